@@ -1,0 +1,105 @@
+//! Attitude quaternions (Hamilton, scalar first, body -> inertial) and their
+//! kinematics `dq/dt = (1/2) q o (0, omega)`.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// A quaternion as `[w, x, y, z]`.
+pub type Quat = [f64; 4];
+
+/// The rotation matrix `A(q)` with `x_I = A x_B`.
+///
+/// It is divided by `|q|^2`, so it is exactly orthogonal even for a quaternion
+/// that has drifted from unit length inside a step; the equations of motion
+/// then do not depend on `|q|`, and renormalising at step ends is exact.
+#[inline]
+pub fn rotation_matrix(q: &Quat) -> Matrix3<f64> {
+    let [w, x, y, z] = *q;
+    let s = 2.0 / (w * w + x * x + y * y + z * z);
+    let (xx, yy, zz) = (s * x * x, s * y * y, s * z * z);
+    let (xy, xz, yz) = (s * x * y, s * x * z, s * y * z);
+    let (wx, wy, wz) = (s * w * x, s * w * y, s * w * z);
+    Matrix3::new(
+        1.0 - yy - zz,
+        xy - wz,
+        xz + wy,
+        xy + wz,
+        1.0 - xx - zz,
+        yz - wx,
+        xz - wy,
+        yz + wx,
+        1.0 - xx - yy,
+    )
+}
+
+/// `dq/dt = (1/2) q o (0, omega)`, omega in body axes.
+#[inline]
+pub fn quaternion_rate(q: &Quat, omega: &Vector3<f64>) -> Quat {
+    let [w, x, y, z] = *q;
+    let (p, r, s) = (omega.x, omega.y, omega.z);
+    [
+        0.5 * (-x * p - y * r - z * s),
+        0.5 * (w * p + y * s - z * r),
+        0.5 * (w * r + z * p - x * s),
+        0.5 * (w * s + x * r - y * p),
+    ]
+}
+
+/// The unit quaternion of a rotation matrix (Shepperd's method, stable for
+/// every rotation), with `w >= 0`.
+pub fn quaternion_from_matrix(a: &Matrix3<f64>) -> Quat {
+    let trace = a.trace();
+    let q = if trace > a[(0, 0)].max(a[(1, 1)]).max(a[(2, 2)]) {
+        let s = 2.0 * (1.0 + trace).sqrt();
+        [0.25 * s, (a[(2, 1)] - a[(1, 2)]) / s, (a[(0, 2)] - a[(2, 0)]) / s, (a[(1, 0)] - a[(0, 1)]) / s]
+    } else if a[(0, 0)] >= a[(1, 1)] && a[(0, 0)] >= a[(2, 2)] {
+        let s = 2.0 * (1.0 + a[(0, 0)] - a[(1, 1)] - a[(2, 2)]).sqrt();
+        [(a[(2, 1)] - a[(1, 2)]) / s, 0.25 * s, (a[(0, 1)] + a[(1, 0)]) / s, (a[(0, 2)] + a[(2, 0)]) / s]
+    } else if a[(1, 1)] >= a[(2, 2)] {
+        let s = 2.0 * (1.0 + a[(1, 1)] - a[(0, 0)] - a[(2, 2)]).sqrt();
+        [(a[(0, 2)] - a[(2, 0)]) / s, (a[(0, 1)] + a[(1, 0)]) / s, 0.25 * s, (a[(1, 2)] + a[(2, 1)]) / s]
+    } else {
+        let s = 2.0 * (1.0 + a[(2, 2)] - a[(0, 0)] - a[(1, 1)]).sqrt();
+        [(a[(1, 0)] - a[(0, 1)]) / s, (a[(0, 2)] + a[(2, 0)]) / s, (a[(1, 2)] + a[(2, 1)]) / s, 0.25 * s]
+    };
+    let sign = if q[0] < 0.0 { -1.0 } else { 1.0 };
+    let n = sign / (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+    [q[0] * n, q[1] * n, q[2] * n, q[3] * n]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_about_z_by_90_degrees_maps_x_to_y() {
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let a = rotation_matrix(&[h, 0.0, 0.0, h]);
+        assert!((a * Vector3::x() - Vector3::y()).norm() < 1e-15);
+        assert!((a * Vector3::z() - Vector3::z()).norm() < 1e-15);
+        // Scaling q changes nothing.
+        assert!((rotation_matrix(&[3.0 * h, 0.0, 0.0, 3.0 * h]) - a).norm() < 1e-15);
+    }
+
+    #[test]
+    fn matrix_and_quaternion_round_trip() {
+        for q in [[0.1, 0.7, -0.3, 0.2], [0.0, 0.0, 1.0, 0.0], [0.9, 0.0, 0.1, -0.4], [0.01, -0.5, 0.5, 0.7]] {
+            let a = rotation_matrix(&q);
+            let back = rotation_matrix(&quaternion_from_matrix(&a));
+            assert!((a - back).norm() < 1e-14, "{q:?}");
+            assert!((a * a.transpose() - Matrix3::identity()).norm() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn quaternion_rate_turns_the_body_at_omega() {
+        // dA/dt = A [omega]x: compare by finite difference of one Euler step.
+        let q = [0.9, 0.1, -0.3, 0.2];
+        let omega = Vector3::new(0.3, -0.2, 0.5);
+        let dq = quaternion_rate(&q, &omega);
+        let dt = 1e-7;
+        let q2 = [q[0] + dt * dq[0], q[1] + dt * dq[1], q[2] + dt * dq[2], q[3] + dt * dq[3]];
+        let da = (rotation_matrix(&q2) - rotation_matrix(&q)) / dt;
+        let expected = rotation_matrix(&q) * omega.cross_matrix();
+        assert!((da - expected).norm() < 1e-6, "{da} vs {expected}");
+    }
+}

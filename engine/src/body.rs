@@ -1,0 +1,130 @@
+//! The satellite's body: principal moments of inertia, the magnetic tensor
+//! of the eddy currents, and the residual magnetic dipole, all in body axes.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Why a body is not physical.
+#[derive(Debug, Error, PartialEq)]
+pub enum BodyError {
+    /// A value is NaN or infinite.
+    #[error("{what} is not a finite number")]
+    NonFinite {
+        /// Which quantity.
+        what: &'static str,
+    },
+    /// A principal moment is zero or negative.
+    #[error("principal moments must be positive, got [{0}, {1}, {2}] kg m^2")]
+    NonPositiveInertia(f64, f64, f64),
+    /// The principal moments break the triangle inequality (no real body has them).
+    #[error(
+        "principal moments [{0}, {1}, {2}] kg m^2 break the triangle inequality: each must be at most the sum of the other two"
+    )]
+    ImpossibleInertia(f64, f64, f64),
+    /// The magnetic tensor is not symmetric.
+    #[error("the magnetic tensor must be symmetric (F_ij = F_ji)")]
+    AsymmetricTensor,
+    /// The magnetic tensor has a negative eigenvalue.
+    #[error("the magnetic tensor must be positive semi-definite; its smallest eigenvalue is {0} S m^4")]
+    IndefiniteTensor(f64),
+}
+
+/// The body's fixed properties (SI, body principal axes).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Body {
+    /// Principal moments of inertia about body x, y, z, kg m^2.
+    /// Default: the typical satellite, [2750, 2570, 4070].
+    pub inertia: Vector3<f64>,
+    /// Magnetic tensor F, S m^4 (symmetric, positive semi-definite).
+    /// Default: F0 I3 with F0 = 62.5e3.
+    pub magnetic_tensor: Matrix3<f64>,
+    /// Residual magnetic dipole m, A m^2. Default: 10 A m^2 along body x.
+    pub residual_moment: Vector3<f64>,
+}
+
+/// F0 of MODEL.md, S m^4: the typical satellite's spherical magnetic tensor scale.
+pub const TYPICAL_TENSOR_SCALE: f64 = 62.5e3;
+
+impl Default for Body {
+    fn default() -> Self {
+        Self {
+            inertia: Vector3::new(2750.0, 2570.0, 4070.0),
+            magnetic_tensor: Matrix3::identity() * TYPICAL_TENSOR_SCALE,
+            residual_moment: Vector3::new(10.0, 0.0, 0.0),
+        }
+    }
+}
+
+impl Body {
+    /// Checks that the body can exist: finite values, positive moments that
+    /// satisfy the triangle inequality, a symmetric positive semi-definite tensor.
+    pub fn validate(&self) -> Result<(), BodyError> {
+        let j = self.inertia;
+        if !j.iter().all(|x| x.is_finite()) {
+            return Err(BodyError::NonFinite { what: "inertia" });
+        }
+        if !self.magnetic_tensor.iter().all(|x| x.is_finite()) {
+            return Err(BodyError::NonFinite { what: "magnetic tensor" });
+        }
+        if !self.residual_moment.iter().all(|x| x.is_finite()) {
+            return Err(BodyError::NonFinite { what: "residual moment" });
+        }
+        if j.iter().any(|&x| x <= 0.0) {
+            return Err(BodyError::NonPositiveInertia(j.x, j.y, j.z));
+        }
+        // A tolerance of a few ulps lets a flat plate (J_z = J_x + J_y) through.
+        let slack = 1e-12 * j.sum();
+        if j.x > j.y + j.z + slack || j.y > j.x + j.z + slack || j.z > j.x + j.y + slack {
+            return Err(BodyError::ImpossibleInertia(j.x, j.y, j.z));
+        }
+        let f = self.magnetic_tensor;
+        let scale = f.abs().max().max(f64::MIN_POSITIVE);
+        if (f - f.transpose()).abs().max() > 1e-12 * scale {
+            return Err(BodyError::AsymmetricTensor);
+        }
+        let smallest = f.symmetric_eigenvalues().min();
+        if smallest < -1e-12 * scale {
+            return Err(BodyError::IndefiniteTensor(smallest));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_typical_body_is_valid() {
+        assert_eq!(Body::default().validate(), Ok(()));
+    }
+
+    #[test]
+    fn impossible_bodies_are_refused_with_the_reason() {
+        let mut body = Body::default();
+        body.inertia = Vector3::new(1000.0, 1000.0, 2500.0);
+        assert_eq!(body.validate(), Err(BodyError::ImpossibleInertia(1000.0, 1000.0, 2500.0)));
+        body.inertia = Vector3::new(1000.0, -1.0, 1000.0);
+        assert!(matches!(body.validate(), Err(BodyError::NonPositiveInertia(..))));
+        body.inertia = Vector3::new(1000.0, f64::NAN, 1000.0);
+        assert_eq!(body.validate(), Err(BodyError::NonFinite { what: "inertia" }));
+
+        let mut body = Body::default();
+        body.magnetic_tensor[(0, 1)] = 1.0e3;
+        assert_eq!(body.validate(), Err(BodyError::AsymmetricTensor));
+        body.magnetic_tensor = Matrix3::from_diagonal(&Vector3::new(1.0e4, -2.0e3, 1.0e4));
+        let err = body.validate().unwrap_err();
+        assert!(err.to_string().contains("-2000"), "{err}");
+    }
+
+    #[test]
+    fn a_flat_plate_and_a_zero_tensor_are_allowed() {
+        let body = Body {
+            inertia: Vector3::new(1.0, 2.0, 3.0),
+            magnetic_tensor: Matrix3::zeros(),
+            residual_moment: Vector3::zeros(),
+        };
+        assert_eq!(body.validate(), Ok(()));
+    }
+}

@@ -1,0 +1,26 @@
+//! Physical constants of MODEL.md, in SI units.
+//!
+//! These are the values every despin result is computed with; changing one
+//! changes every published number, so they are fixed here and nowhere else.
+
+/// Earth's gravity parameter mu_G, m^3/s^2.
+pub const MU_EARTH: f64 = 3.986e14;
+/// Earth's equatorial radius R_E, m.
+pub const EARTH_RADIUS_M: f64 = 6378.245e3;
+/// Second zonal harmonic J2 of the geopotential.
+pub const J2: f64 = 1.082626e-3;
+/// Vacuum permeability mu_0, N/A^2 (MODEL.md's rounded value, not 4 pi 1e-7).
+pub const MU_0: f64 = 1.257e-6;
+/// Earth's magnetic dipole moment mu_E, A m^2.
+pub const EARTH_DIPOLE_A_M2: f64 = 7.94e22;
+/// Earth's rotation rate omega_E, rad/s (used only by the tilted dipole).
+pub const EARTH_ROTATION_RAD_S: f64 = 7.2921159e-5;
+/// Colatitude of the tilted dipole's axis, 11 deg 33', in degrees.
+pub const DIPOLE_TILT_DEG: f64 = 11.55;
+/// Seconds in a day.
+pub const SECONDS_PER_DAY: f64 = 86_400.0;
+/// Days in a (Julian) year, the unit of every `_years` value.
+pub const DAYS_PER_YEAR: f64 = 365.25;
+
+/// The dipole field's constant mu_0 mu_E / (4 pi), T m^3.
+pub const DIPOLE_CONSTANT: f64 = MU_0 * EARTH_DIPOLE_A_M2 / (4.0 * std::f64::consts::PI);

@@ -1,0 +1,158 @@
+//! The geomagnetic field: a centred dipole, aligned with the Earth's axis or
+//! tilted and turning with the Earth, and its rate of change along the orbit.
+//!
+//! `B(R) = C [3 R (k . R) / |R|^5 - k / |R|^3]`, C = mu_0 mu_E / (4 pi), with
+//! the unit dipole direction `k` (MODEL.md). The eddy-current torque needs
+//! `dB/dt = (v . grad) B + dB/dt|_R`, computed by [`field_rate_along_orbit`].
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::constants::{DIPOLE_CONSTANT, DIPOLE_TILT_DEG, EARTH_ROTATION_RAD_S};
+
+/// Which dipole: along the rotation axis, or tilted and turning with the Earth.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DipoleKind {
+    /// `k = sign * Z`, constant in time. The default.
+    #[default]
+    Aligned,
+    /// `k` at colatitude 11.55 deg from `sign * Z`, turning about Z at omega_E.
+    Tilted,
+}
+
+/// The dipole's geometry. Default: aligned, pointing to geographic south.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DipoleField {
+    /// Aligned or tilted. Default: aligned.
+    pub kind: DipoleKind,
+    /// -1: k points to geographic south (the real Earth); +1: to the north.
+    /// Default: -1.
+    pub sign: f64,
+    /// Tilted dipole only: inertial longitude of the dipole axis's northern
+    /// end at t = 0, degrees (from the inertial X axis towards Y). Default: 0.
+    pub tilt_longitude_deg: f64,
+}
+
+impl Default for DipoleField {
+    fn default() -> Self {
+        Self { kind: DipoleKind::Aligned, sign: -1.0, tilt_longitude_deg: 0.0 }
+    }
+}
+
+impl DipoleField {
+    /// The unit dipole direction `k` and its rate `k' = omega_E Z x k` at `t` (s).
+    #[inline]
+    pub fn direction(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+        match self.kind {
+            DipoleKind::Aligned => (Vector3::new(0.0, 0.0, self.sign), Vector3::zeros()),
+            DipoleKind::Tilted => {
+                let (st, ct) = DIPOLE_TILT_DEG.to_radians().sin_cos();
+                let lon = self.tilt_longitude_deg.to_radians() + EARTH_ROTATION_RAD_S * t;
+                let (sl, cl) = lon.sin_cos();
+                let k = self.sign * Vector3::new(st * cl, st * sl, ct);
+                let k_rate = EARTH_ROTATION_RAD_S * Vector3::new(-k.y, k.x, 0.0);
+                (k, k_rate)
+            }
+        }
+    }
+}
+
+/// The dipole field `B(R)`, tesla, for the unit direction `k` at position `r` (m).
+#[inline]
+pub fn dipole_field(k: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
+    let r2 = r.norm_squared();
+    let inv_r3 = 1.0 / (r2 * r2.sqrt());
+    DIPOLE_CONSTANT * inv_r3 * (3.0 * k.dot(r) / r2 * r - k)
+}
+
+/// The field's rate of change along a circular trajectory, T/s:
+/// `(v . grad) B + dB/dt|_R`, valid for `r . v = 0` (MODEL.md).
+/// `k_rate` is the dipole's own turning (zero for the aligned dipole).
+#[inline]
+pub fn field_rate_along_orbit(
+    k: &Vector3<f64>,
+    k_rate: &Vector3<f64>,
+    r: &Vector3<f64>,
+    v: &Vector3<f64>,
+) -> Vector3<f64> {
+    let r2 = r.norm_squared();
+    let inv_r5 = 1.0 / (r2 * r2 * r2.sqrt());
+    let advective = 3.0 * DIPOLE_CONSTANT * inv_r5 * (k.dot(r) * v + k.dot(v) * r);
+    if *k_rate == Vector3::zeros() {
+        advective
+    } else {
+        advective + dipole_field(k_rate, r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::orbit::{Orbit, OrbitElements};
+
+    const R: f64 = 7_148_245.0;
+
+    fn b0() -> f64 {
+        DIPOLE_CONSTANT / R.powi(3)
+    }
+
+    #[test]
+    fn field_at_the_equator_points_north_with_magnitude_b0() {
+        // Hand value: 1.257e-6 * 7.94e22 / (4 pi) / 7148245^3 = 2.1748e-5 T.
+        assert!((b0() - 2.1748e-5).abs() < 1e-8, "B0 = {}", b0());
+        let b = dipole_field(&Vector3::new(0.0, 0.0, -1.0), &Vector3::new(R, 0.0, 0.0));
+        assert!((b - Vector3::new(0.0, 0.0, b0())).norm() < 1e-12 * b0());
+    }
+
+    #[test]
+    fn field_at_the_north_pole_points_down_with_twice_the_magnitude() {
+        let b = dipole_field(&Vector3::new(0.0, 0.0, -1.0), &Vector3::new(0.0, 0.0, R));
+        assert!((b - Vector3::new(0.0, 0.0, -2.0 * b0())).norm() < 1e-12 * b0());
+        // The other sign convention flips the field.
+        let b = dipole_field(&Vector3::new(0.0, 0.0, 1.0), &Vector3::new(0.0, 0.0, R));
+        assert!((b - Vector3::new(0.0, 0.0, 2.0 * b0())).norm() < 1e-12 * b0());
+    }
+
+    #[test]
+    fn field_at_45_degrees_latitude_by_hand() {
+        // B = B0 [3 r_hat (k . r_hat) - k], r_hat = (1, 0, 1)/sqrt 2, k = -Z:
+        // k . r_hat = -1/sqrt 2, so B = B0 (-3/2, 0, -3/2 + 1) = B0 (-1.5, 0, -0.5).
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        let b = dipole_field(&Vector3::new(0.0, 0.0, -1.0), &Vector3::new(R * s, 0.0, R * s));
+        assert!((b / b0() - Vector3::new(-1.5, 0.0, -0.5)).norm() < 1e-12);
+    }
+
+    fn field_rate_matches_finite_difference(dipole: DipoleField, elements: OrbitElements) {
+        let orbit = Orbit::new(&elements);
+        let field_at = |t: f64| {
+            let (k, _) = dipole.direction(t);
+            dipole_field(&k, &orbit.at(t).position)
+        };
+        for t in [0.0, 700.0, 2.0e6] {
+            let s = orbit.at(t);
+            let (k, k_rate) = dipole.direction(t);
+            let rate = field_rate_along_orbit(&k, &k_rate, &s.position, &s.velocity);
+            let dt = 0.05;
+            let fd = (field_at(t + dt) - field_at(t - dt)) / (2.0 * dt);
+            assert!((rate - fd).norm() < 1e-7 * rate.norm(), "t {t}: {rate:?} vs {fd:?}");
+        }
+    }
+
+    #[test]
+    fn field_rate_is_the_derivative_along_the_precessing_orbit() {
+        field_rate_matches_finite_difference(DipoleField::default(), OrbitElements::default());
+    }
+
+    #[test]
+    fn field_rate_includes_the_turning_of_a_tilted_dipole() {
+        let tilted = DipoleField { kind: DipoleKind::Tilted, tilt_longitude_deg: 30.0, ..Default::default() };
+        field_rate_matches_finite_difference(
+            tilted.clone(),
+            OrbitElements { inclination_deg: 81.7, raan0_deg: 40.0, ..Default::default() },
+        );
+        let (k, _) = tilted.direction(0.0);
+        assert!((k.norm() - 1.0).abs() < 1e-15);
+        assert!((k.z + 11.55f64.to_radians().cos()).abs() < 1e-15, "points south: {k:?}");
+    }
+}

@@ -1,0 +1,52 @@
+//! # despin engine
+//!
+//! The physical model of MODEL.md and its integration: one defunct satellite
+//! in a circular low Earth orbit, under the gravity-gradient, residual-dipole
+//! and eddy-current torques, carried over decades by an adaptive DOP853.
+//!
+//! The engine is pure computation: [`simulate`] takes validated [`Params`]
+//! (fixed), an initial [`StateVector`] and a [`RunConfig`], and returns a
+//! [`RunResult`] (samples, per-orbit statistics, step counts and an
+//! [`Outcome`]). No I/O, no global state, no randomness: the same inputs give
+//! the same bits.
+//!
+//! Brief overview of the modules:
+//! - [`orbit`]: circular orbit, J2 nodal precession, draconic rate;
+//! - [`field`]: the centred dipole and its rate along the orbit;
+//! - [`torques`]: gravity gradient, residual dipole, eddy currents;
+//! - [`dynamics`]: Euler's equations and quaternion kinematics;
+//! - [`integrator`]: DOP853 with step-size control;
+//! - [`initial`]: flat-spin initial states and the dodecahedron directions;
+//! - [`observables`], [`stats`]: what a run records;
+//! - [`simulate`]: the run loop.
+//!
+//! ```
+//! use engine::{Params, RunConfig, initial::flat_spin, simulate};
+//! let params = Params::typical();
+//! let y0 = flat_spin(&params.orbit, 30.0, 120.0, 2.0);
+//! let config = RunConfig { horizon_days: 0.5, ..RunConfig::default() };
+//! let run = simulate(&params, &y0, &config);
+//! assert!(run.outcome.is_completed());
+//! assert!((run.samples[0].omega_ratio - 33.4).abs() < 0.1);
+//! ```
+
+pub mod attitude;
+pub mod body;
+pub mod constants;
+pub mod dynamics;
+pub mod field;
+pub mod initial;
+pub mod integrator;
+pub mod model;
+pub mod observables;
+pub mod orbit;
+pub mod simulate;
+pub mod stats;
+pub mod torques;
+
+pub use body::Body;
+pub use dynamics::{Params, ParamsError, StateVector};
+pub use field::{DipoleField, DipoleKind};
+pub use model::ModelSwitches;
+pub use orbit::{Orbit, OrbitElements};
+pub use simulate::{Outcome, RunConfig, RunResult, simulate, simulate_observed};

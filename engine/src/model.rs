@@ -1,0 +1,24 @@
+//! The switches of the model: which torques and terms are on. The defaults are
+//! the full model of MODEL.md; everything can be turned off for studies and tests.
+
+use serde::{Deserialize, Serialize};
+
+/// Which parts of the model are on. Default: all of them.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ModelSwitches {
+    /// Gravity-gradient torque. Default: on.
+    pub gravity_gradient: bool,
+    /// Residual-dipole torque. Default: on.
+    pub residual_moment: bool,
+    /// Eddy-current torque. Default: on.
+    pub eddy_currents: bool,
+    /// The `dB/dt` term of the eddy torque (orbital motion and dipole turning);
+    /// off gives the fast-rotation approximation. Default: on.
+    pub eddy_orbital_terms: bool,
+}
+
+impl Default for ModelSwitches {
+    fn default() -> Self {
+        Self { gravity_gradient: true, residual_moment: true, eddy_currents: true, eddy_orbital_terms: true }
+    }
+}

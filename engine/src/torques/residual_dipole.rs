@@ -1,0 +1,25 @@
+//! Torque of the residual magnetic dipole, `M_M = m x B_b`.
+
+use nalgebra::Vector3;
+
+/// Residual-dipole torque, N m, for the moment `moment` (A m^2) and the field
+/// `field_body` (T), both in body axes.
+#[inline]
+pub fn residual_dipole_torque(moment: &Vector3<f64>, field_body: &Vector3<f64>) -> Vector3<f64> {
+    moment.cross(field_body)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn residual_dipole_torque_by_hand() {
+        // 10 A m^2 along x in a 2e-5 T field along y: 2e-4 N m about z.
+        let m = residual_dipole_torque(&Vector3::new(10.0, 0.0, 0.0), &Vector3::new(0.0, 2e-5, 0.0));
+        assert_eq!(m, Vector3::new(0.0, 0.0, 2e-4));
+        // A moment along the field feels no torque.
+        let b = Vector3::new(1e-5, -2e-5, 3e-5);
+        assert_eq!(residual_dipole_torque(&(b * 1e6), &b).norm(), 0.0);
+    }
+}
