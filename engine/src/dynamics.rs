@@ -58,9 +58,16 @@ impl Params {
         switches: ModelSwitches,
     ) -> Result<Self, ParamsError> {
         body.validate()?;
-        let finite = [elements.altitude_km, elements.inclination_deg, elements.raan0_deg, elements.u0_deg];
+        let finite = [
+            elements.altitude_km,
+            elements.inclination_deg,
+            elements.raan0_deg,
+            elements.u0_deg,
+        ];
         if !finite.iter().all(|x| x.is_finite()) {
-            return Err(ParamsError::Orbit("orbit elements must be finite numbers".into()));
+            return Err(ParamsError::Orbit(
+                "orbit elements must be finite numbers".into(),
+            ));
         }
         if elements.altitude_km <= 0.0 {
             return Err(ParamsError::Orbit(format!(
@@ -78,13 +85,24 @@ impl Params {
             return Err(ParamsError::DipoleSign(field.sign));
         }
         let inverse_inertia = body.inertia.map(|j| 1.0 / j);
-        Ok(Self { orbit: Orbit::new(elements), body, field, switches, inverse_inertia })
+        Ok(Self {
+            orbit: Orbit::new(elements),
+            body,
+            field,
+            switches,
+            inverse_inertia,
+        })
     }
 
     /// The typical satellite of MODEL.md in the sun-synchronous orbit, full model.
     pub fn typical() -> Self {
-        Self::new(&OrbitElements::default(), Body::default(), DipoleField::default(), ModelSwitches::default())
-            .expect("the typical satellite is valid")
+        Self::new(
+            &OrbitElements::default(),
+            Body::default(),
+            DipoleField::default(),
+            ModelSwitches::default(),
+        )
+        .expect("the typical satellite is valid")
     }
 
     /// The total external torque in body axes, N m, at time `t` for the
@@ -110,7 +128,8 @@ impl Params {
                 } else {
                     Vector3::zeros()
                 };
-                torque += eddy_current_torque(&self.body.magnetic_tensor, omega, &field_body, &rate_body);
+                torque +=
+                    eddy_current_torque(&self.body.magnetic_tensor, omega, &field_body, &rate_body);
             }
         }
         torque
@@ -118,7 +137,11 @@ impl Params {
 
     /// Euler's equations: `domega/dt = J^-1 (M - omega x J omega)`.
     #[inline]
-    pub fn angular_acceleration(&self, torque: &Vector3<f64>, omega: &Vector3<f64>) -> Vector3<f64> {
+    pub fn angular_acceleration(
+        &self,
+        torque: &Vector3<f64>,
+        omega: &Vector3<f64>,
+    ) -> Vector3<f64> {
         let momentum = self.body.inertia.component_mul(omega);
         (torque - omega.cross(&momentum)).component_mul(&self.inverse_inertia)
     }
@@ -194,11 +217,27 @@ mod tests {
 
     #[test]
     fn invalid_params_are_refused() {
-        let bad = OrbitElements { inclination_deg: 190.0, ..Default::default() };
-        let err = Params::new(&bad, Body::default(), DipoleField::default(), ModelSwitches::default());
+        let bad = OrbitElements {
+            inclination_deg: 190.0,
+            ..Default::default()
+        };
+        let err = Params::new(
+            &bad,
+            Body::default(),
+            DipoleField::default(),
+            ModelSwitches::default(),
+        );
         assert!(err.unwrap_err().to_string().contains("inclination"));
-        let field = DipoleField { sign: 0.5, ..Default::default() };
-        let err = Params::new(&OrbitElements::default(), Body::default(), field, ModelSwitches::default());
+        let field = DipoleField {
+            sign: 0.5,
+            ..Default::default()
+        };
+        let err = Params::new(
+            &OrbitElements::default(),
+            Body::default(),
+            field,
+            ModelSwitches::default(),
+        );
         assert_eq!(err.unwrap_err(), ParamsError::DipoleSign(0.5));
     }
 }

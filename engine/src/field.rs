@@ -36,7 +36,11 @@ pub struct DipoleField {
 
 impl Default for DipoleField {
     fn default() -> Self {
-        Self { kind: DipoleKind::Aligned, sign: -1.0, tilt_longitude_deg: 0.0 }
+        Self {
+            kind: DipoleKind::Aligned,
+            sign: -1.0,
+            tilt_longitude_deg: 0.0,
+        }
     }
 }
 
@@ -119,7 +123,10 @@ mod tests {
         // B = B0 [3 r_hat (k . r_hat) - k], r_hat = (1, 0, 1)/sqrt 2, k = -Z:
         // k . r_hat = -1/sqrt 2, so B = B0 (-3/2, 0, -3/2 + 1) = B0 (-1.5, 0, -0.5).
         let s = std::f64::consts::FRAC_1_SQRT_2;
-        let b = dipole_field(&Vector3::new(0.0, 0.0, -1.0), &Vector3::new(R * s, 0.0, R * s));
+        let b = dipole_field(
+            &Vector3::new(0.0, 0.0, -1.0),
+            &Vector3::new(R * s, 0.0, R * s),
+        );
         assert!((b / b0() - Vector3::new(-1.5, 0.0, -0.5)).norm() < 1e-12);
     }
 
@@ -135,7 +142,10 @@ mod tests {
             let rate = field_rate_along_orbit(&k, &k_rate, &s.position, &s.velocity);
             let dt = 0.05;
             let fd = (field_at(t + dt) - field_at(t - dt)) / (2.0 * dt);
-            assert!((rate - fd).norm() < 1e-7 * rate.norm(), "t {t}: {rate:?} vs {fd:?}");
+            assert!(
+                (rate - fd).norm() < 1e-7 * rate.norm(),
+                "t {t}: {rate:?} vs {fd:?}"
+            );
         }
     }
 
@@ -146,13 +156,24 @@ mod tests {
 
     #[test]
     fn field_rate_includes_the_turning_of_a_tilted_dipole() {
-        let tilted = DipoleField { kind: DipoleKind::Tilted, tilt_longitude_deg: 30.0, ..Default::default() };
+        let tilted = DipoleField {
+            kind: DipoleKind::Tilted,
+            tilt_longitude_deg: 30.0,
+            ..Default::default()
+        };
         field_rate_matches_finite_difference(
             tilted.clone(),
-            OrbitElements { inclination_deg: 81.7, raan0_deg: 40.0, ..Default::default() },
+            OrbitElements {
+                inclination_deg: 81.7,
+                raan0_deg: 40.0,
+                ..Default::default()
+            },
         );
         let (k, _) = tilted.direction(0.0);
         assert!((k.norm() - 1.0).abs() < 1e-15);
-        assert!((k.z + 11.55f64.to_radians().cos()).abs() < 1e-15, "points south: {k:?}");
+        assert!(
+            (k.z + 11.55f64.to_radians().cos()).abs() < 1e-15,
+            "points south: {k:?}"
+        );
     }
 }

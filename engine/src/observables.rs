@@ -101,11 +101,26 @@ mod tests {
     #[test]
     fn rho_and_sigma_of_known_directions() {
         let params = Params::typical();
-        for (rho, sigma) in [(0.0, 0.0), (30.0, 0.0), (90.0, 90.0), (120.0, 250.0), (180.0, 0.0), (45.0, 359.0)] {
+        for (rho, sigma) in [
+            (0.0, 0.0),
+            (30.0, 0.0),
+            (90.0, 90.0),
+            (120.0, 250.0),
+            (180.0, 0.0),
+            (45.0, 359.0),
+        ] {
             let obs = observe(&params, 0.0, &flat_spin(&params.orbit, rho, sigma, 2.0));
-            assert!((obs.rho_deg - rho).abs() < 1e-9, "rho {rho}: {}", obs.rho_deg);
+            assert!(
+                (obs.rho_deg - rho).abs() < 1e-9,
+                "rho {rho}: {}",
+                obs.rho_deg
+            );
             if rho > 0.0 && rho < 180.0 {
-                assert!((obs.sigma_deg - sigma).abs() < 1e-9, "sigma {sigma}: {}", obs.sigma_deg);
+                assert!(
+                    (obs.sigma_deg - sigma).abs() < 1e-9,
+                    "sigma {sigma}: {}",
+                    obs.sigma_deg
+                );
             }
             // Spin about z, K along z: theta (smallest axis y vs K) is 90 deg.
             assert!((obs.theta_deg - 90.0).abs() < 1e-9);
@@ -130,7 +145,11 @@ mod tests {
         assert!((obs.angular_momentum_nms - momentum).abs() < 1e-12);
         // A quarter turn about z puts body y along -X = -R: delta = 180.
         let h = std::f64::consts::FRAC_1_SQRT_2;
-        let obs = observe(&params, 0.0, &state_from_attitude(&[h, 0.0, 0.0, h], &Vector3::zeros()));
+        let obs = observe(
+            &params,
+            0.0,
+            &state_from_attitude(&[h, 0.0, 0.0, h], &Vector3::zeros()),
+        );
         assert!((obs.delta_deg - 180.0).abs() < 1e-12);
         // Body x now along +Y, the field along +Z: still 90; no moment -> None.
         let mut params = params;

@@ -24,7 +24,12 @@ pub struct OrbitElements {
 
 impl Default for OrbitElements {
     fn default() -> Self {
-        Self { altitude_km: 770.0, inclination_deg: 98.3, raan0_deg: 0.0, u0_deg: 0.0 }
+        Self {
+            altitude_km: 770.0,
+            inclination_deg: 98.3,
+            raan0_deg: 0.0,
+            u0_deg: 0.0,
+        }
     }
 }
 
@@ -74,7 +79,8 @@ impl Orbit {
         let re_over_r2 = (EARTH_RADIUS_M / radius_m).powi(2);
         let nodal_rate =
             -1.5 * J2 * MU_EARTH.sqrt() * EARTH_RADIUS_M.powi(2) / radius_m.powf(3.5) * cos_i;
-        let draconic_rate = mean_motion * (1.0 - 1.5 * J2 * re_over_r2 * (1.0 - 4.0 * cos_i * cos_i));
+        let draconic_rate =
+            mean_motion * (1.0 - 1.5 * J2 * re_over_r2 * (1.0 - 4.0 * cos_i * cos_i));
         Self {
             radius_m,
             inclination,
@@ -112,7 +118,13 @@ impl Orbit {
         // v = R_O omega_D (-sin u N + cos u P) + n_Omega Z x R, with Z x R = (-R_y, R_x, 0).
         let velocity = self.radius_m * self.draconic_rate * (cu * along - su * node)
             + self.nodal_rate * Vector3::new(-position.y, position.x, 0.0);
-        OrbitState { position, velocity, node, along, normal }
+        OrbitState {
+            position,
+            velocity,
+            node,
+            along,
+            normal,
+        }
     }
 }
 
@@ -128,7 +140,10 @@ mod tests {
     #[test]
     fn nodal_precession_of_the_sun_synchronous_orbit_is_0_965_deg_per_day() {
         let rate_deg_day = sso().nodal_rate.to_degrees() * SECONDS_PER_DAY;
-        assert!((rate_deg_day - 0.965).abs() < 0.001, "n_Omega = {rate_deg_day} deg/day");
+        assert!(
+            (rate_deg_day - 0.965).abs() < 0.001,
+            "n_Omega = {rate_deg_day} deg/day"
+        );
     }
 
     #[test]
@@ -137,7 +152,10 @@ mod tests {
         let period_min = std::f64::consts::TAU / orbit.mean_motion / 60.0;
         assert!((period_min - 100.2).abs() < 0.05, "period {period_min} min");
         let two_deg_s = 2f64.to_radians() / orbit.mean_motion;
-        assert!((two_deg_s - 33.4).abs() < 0.05, "2 deg/s = {two_deg_s} omega_0");
+        assert!(
+            (two_deg_s - 33.4).abs() < 0.05,
+            "2 deg/s = {two_deg_s} omega_0"
+        );
     }
 
     #[test]
@@ -163,12 +181,19 @@ mod tests {
 
     #[test]
     fn node_and_start_point_follow_the_elements() {
-        let orbit = Orbit::new(&OrbitElements { raan0_deg: 90.0, u0_deg: 90.0, ..Default::default() });
+        let orbit = Orbit::new(&OrbitElements {
+            raan0_deg: 90.0,
+            u0_deg: 90.0,
+            ..Default::default()
+        });
         let s = orbit.at(0.0);
         assert!((s.node - Vector3::new(0.0, 1.0, 0.0)).norm() < 1e-15);
         // u0 = 90 deg: at the highest latitude, R along P.
         assert!((s.position / orbit.radius_m - s.along).norm() < 1e-15);
-        let polar = Orbit::new(&OrbitElements { inclination_deg: 90.0, ..Default::default() });
+        let polar = Orbit::new(&OrbitElements {
+            inclination_deg: 90.0,
+            ..Default::default()
+        });
         assert_eq!(polar.nodal_rate.abs() < 1e-20, true);
         assert!((polar.draconic_rate / polar.mean_motion - 0.998_707).abs() < 1e-6);
     }
