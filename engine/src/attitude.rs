@@ -50,36 +50,16 @@ pub fn quaternion_from_matrix(a: &Matrix3<f64>) -> Quat {
     let trace = a.trace();
     let q = if trace > a[(0, 0)].max(a[(1, 1)]).max(a[(2, 2)]) {
         let s = 2.0 * (1.0 + trace).sqrt();
-        [
-            0.25 * s,
-            (a[(2, 1)] - a[(1, 2)]) / s,
-            (a[(0, 2)] - a[(2, 0)]) / s,
-            (a[(1, 0)] - a[(0, 1)]) / s,
-        ]
+        [0.25 * s, (a[(2, 1)] - a[(1, 2)]) / s, (a[(0, 2)] - a[(2, 0)]) / s, (a[(1, 0)] - a[(0, 1)]) / s]
     } else if a[(0, 0)] >= a[(1, 1)] && a[(0, 0)] >= a[(2, 2)] {
         let s = 2.0 * (1.0 + a[(0, 0)] - a[(1, 1)] - a[(2, 2)]).sqrt();
-        [
-            (a[(2, 1)] - a[(1, 2)]) / s,
-            0.25 * s,
-            (a[(0, 1)] + a[(1, 0)]) / s,
-            (a[(0, 2)] + a[(2, 0)]) / s,
-        ]
+        [(a[(2, 1)] - a[(1, 2)]) / s, 0.25 * s, (a[(0, 1)] + a[(1, 0)]) / s, (a[(0, 2)] + a[(2, 0)]) / s]
     } else if a[(1, 1)] >= a[(2, 2)] {
         let s = 2.0 * (1.0 + a[(1, 1)] - a[(0, 0)] - a[(2, 2)]).sqrt();
-        [
-            (a[(0, 2)] - a[(2, 0)]) / s,
-            (a[(0, 1)] + a[(1, 0)]) / s,
-            0.25 * s,
-            (a[(1, 2)] + a[(2, 1)]) / s,
-        ]
+        [(a[(0, 2)] - a[(2, 0)]) / s, (a[(0, 1)] + a[(1, 0)]) / s, 0.25 * s, (a[(1, 2)] + a[(2, 1)]) / s]
     } else {
         let s = 2.0 * (1.0 + a[(2, 2)] - a[(0, 0)] - a[(1, 1)]).sqrt();
-        [
-            (a[(1, 0)] - a[(0, 1)]) / s,
-            (a[(0, 2)] + a[(2, 0)]) / s,
-            (a[(1, 2)] + a[(2, 1)]) / s,
-            0.25 * s,
-        ]
+        [(a[(1, 0)] - a[(0, 1)]) / s, (a[(0, 2)] + a[(2, 0)]) / s, (a[(1, 2)] + a[(2, 1)]) / s, 0.25 * s]
     };
     let sign = if q[0] < 0.0 { -1.0 } else { 1.0 };
     let n = sign / (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
@@ -102,12 +82,8 @@ mod tests {
 
     #[test]
     fn matrix_and_quaternion_round_trip() {
-        for q in [
-            [0.1, 0.7, -0.3, 0.2],
-            [0.0, 0.0, 1.0, 0.0],
-            [0.9, 0.0, 0.1, -0.4],
-            [0.01, -0.5, 0.5, 0.7],
-        ] {
+        for q in [[0.1, 0.7, -0.3, 0.2], [0.0, 0.0, 1.0, 0.0], [0.9, 0.0, 0.1, -0.4], [0.01, -0.5, 0.5, 0.7]]
+        {
             let a = rotation_matrix(&q);
             let back = rotation_matrix(&quaternion_from_matrix(&a));
             assert!((a - back).norm() < 1e-14, "{q:?}");
@@ -122,12 +98,7 @@ mod tests {
         let omega = Vector3::new(0.3, -0.2, 0.5);
         let dq = quaternion_rate(&q, &omega);
         let dt = 1e-7;
-        let q2 = [
-            q[0] + dt * dq[0],
-            q[1] + dt * dq[1],
-            q[2] + dt * dq[2],
-            q[3] + dt * dq[3],
-        ];
+        let q2 = [q[0] + dt * dq[0], q[1] + dt * dq[1], q[2] + dt * dq[2], q[3] + dt * dq[3]];
         let da = (rotation_matrix(&q2) - rotation_matrix(&q)) / dt;
         let expected = rotation_matrix(&q) * omega.cross_matrix();
         assert!((da - expected).norm() < 1e-6, "{da} vs {expected}");

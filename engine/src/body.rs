@@ -26,9 +26,7 @@ pub enum BodyError {
     #[error("the magnetic tensor must be symmetric (F_ij = F_ji)")]
     AsymmetricTensor,
     /// The magnetic tensor has a negative eigenvalue.
-    #[error(
-        "the magnetic tensor must be positive semi-definite; its smallest eigenvalue is {0} S m^4"
-    )]
+    #[error("the magnetic tensor must be positive semi-definite; its smallest eigenvalue is {0} S m^4")]
     IndefiniteTensor(f64),
 }
 
@@ -67,14 +65,10 @@ impl Body {
             return Err(BodyError::NonFinite { what: "inertia" });
         }
         if !self.magnetic_tensor.iter().all(|x| x.is_finite()) {
-            return Err(BodyError::NonFinite {
-                what: "magnetic tensor",
-            });
+            return Err(BodyError::NonFinite { what: "magnetic tensor" });
         }
         if !self.residual_moment.iter().all(|x| x.is_finite()) {
-            return Err(BodyError::NonFinite {
-                what: "residual moment",
-            });
+            return Err(BodyError::NonFinite { what: "residual moment" });
         }
         if j.iter().any(|&x| x <= 0.0) {
             return Err(BodyError::NonPositiveInertia(j.x, j.y, j.z));
@@ -110,20 +104,11 @@ mod tests {
     fn impossible_bodies_are_refused_with_the_reason() {
         let mut body = Body::default();
         body.inertia = Vector3::new(1000.0, 1000.0, 2500.0);
-        assert_eq!(
-            body.validate(),
-            Err(BodyError::ImpossibleInertia(1000.0, 1000.0, 2500.0))
-        );
+        assert_eq!(body.validate(), Err(BodyError::ImpossibleInertia(1000.0, 1000.0, 2500.0)));
         body.inertia = Vector3::new(1000.0, -1.0, 1000.0);
-        assert!(matches!(
-            body.validate(),
-            Err(BodyError::NonPositiveInertia(..))
-        ));
+        assert!(matches!(body.validate(), Err(BodyError::NonPositiveInertia(..))));
         body.inertia = Vector3::new(1000.0, f64::NAN, 1000.0);
-        assert_eq!(
-            body.validate(),
-            Err(BodyError::NonFinite { what: "inertia" })
-        );
+        assert_eq!(body.validate(), Err(BodyError::NonFinite { what: "inertia" }));
 
         let mut body = Body::default();
         body.magnetic_tensor[(0, 1)] = 1.0e3;

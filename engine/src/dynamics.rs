@@ -10,10 +10,11 @@ use thiserror::Error;
 
 use crate::attitude::{Quat, quaternion_rate, rotation_matrix};
 use crate::body::{Body, BodyError};
-use crate::field::{DipoleField, dipole_field, field_rate_along_orbit};
+use crate::constants::{DIPOLE_CONSTANT, MU_EARTH};
+use crate::field::{DipoleField, FieldSample};
 use crate::integrator::OdeSystem;
 use crate::model::ModelSwitches;
-use crate::orbit::{Orbit, OrbitElements};
+use crate::orbit::{Orbit, OrbitElements, OrbitState};
 use crate::torques::{eddy_current_torque, gravity_gradient_torque, residual_dipole_torque};
 
 /// Dimension of the state vector.
@@ -47,6 +48,10 @@ pub struct Params {
     /// Which torques and terms are on.
     pub switches: ModelSwitches,
     inverse_inertia: Vector3<f64>,
+    /// C / R_O^3, T: the field scale on the orbit.
+    field_scale: f64,
+    /// mu_G / R_O^3 = omega_0^2, 1/s^2.
+    mu_over_r3: f64,
 }
 
 impl Params {
@@ -58,16 +63,9 @@ impl Params {
         switches: ModelSwitches,
     ) -> Result<Self, ParamsError> {
         body.validate()?;
-        let finite = [
-            elements.altitude_km,
-            elements.inclination_deg,
-            elements.raan0_deg,
-            elements.u0_deg,
-        ];
+        let finite = [elements.altitude_km, elements.inclination_deg, elements.raan0_deg, elements.u0_deg];
         if !finite.iter().all(|x| x.is_finite()) {
-            return Err(ParamsError::Orbit(
-                "orbit elements must be finite numbers".into(),
-            ));
+            return Err(ParamsError::Orbit("orbit elements must be finite numbers".into()));
         }
         if elements.altitude_km <= 0.0 {
             return Err(ParamsError::Orbit(format!(
@@ -85,13 +83,10 @@ impl Params {
             return Err(ParamsError::DipoleSign(field.sign));
         }
         let inverse_inertia = body.inertia.map(|j| 1.0 / j);
-        Ok(Self {
-            orbit: Orbit::new(elements),
-            body,
-            field,
-            switches,
-            inverse_inertia,
-        })
+        let orbit = Orbit::new(elements);
+        let field_scale = DIPOLE_CONSTANT / orbit.radius_m.powi(3);
+        let mu_over_r3 = MU_EARTH / orbit.radius_m.powi(3);
+        Ok(Self { orbit, body, field, switches, inverse_inertia, field_scale, mu_over_r3 })
     }
 
     /// The typical satellite of MODEL.md in the sun-synchronous orbit, full model.
@@ -114,34 +109,33 @@ impl Params {
         let at = a.transpose();
         let mut torque = Vector3::zeros();
         if sw.gravity_gradient {
-            torque += gravity_gradient_torque(&(at * orbit.position), &self.body.inertia);
+            torque += gravity_gradient_torque(&(at * orbit.radial), &self.body.inertia, self.mu_over_r3);
         }
         if sw.residual_moment || sw.eddy_currents {
-            let (k, k_rate) = self.field.direction(t);
-            let field_body = at * dipole_field(&k, &orbit.position);
+            let with_rate = sw.eddy_currents && sw.eddy_orbital_terms;
+            let b = self.field_at(t, &orbit, with_rate);
+            let field_body = at * b.field;
             if sw.residual_moment {
                 torque += residual_dipole_torque(&self.body.residual_moment, &field_body);
             }
             if sw.eddy_currents {
-                let rate_body = if sw.eddy_orbital_terms {
-                    at * field_rate_along_orbit(&k, &k_rate, &orbit.position, &orbit.velocity)
-                } else {
-                    Vector3::zeros()
-                };
-                torque +=
-                    eddy_current_torque(&self.body.magnetic_tensor, omega, &field_body, &rate_body);
+                let rate_body = at * b.rate;
+                torque += eddy_current_torque(&self.body.magnetic_tensor, omega, &field_body, &rate_body);
             }
         }
         torque
     }
 
+    /// The field (and, if asked, its rate along the orbit) at time `t` on the
+    /// orbit state `orbit`, inertial axes.
+    #[inline]
+    pub fn field_at(&self, t: f64, orbit: &OrbitState, with_rate: bool) -> FieldSample {
+        self.field.sample(t, orbit, self.field_scale, self.orbit.radius_m, with_rate)
+    }
+
     /// Euler's equations: `domega/dt = J^-1 (M - omega x J omega)`.
     #[inline]
-    pub fn angular_acceleration(
-        &self,
-        torque: &Vector3<f64>,
-        omega: &Vector3<f64>,
-    ) -> Vector3<f64> {
+    pub fn angular_acceleration(&self, torque: &Vector3<f64>, omega: &Vector3<f64>) -> Vector3<f64> {
         let momentum = self.body.inertia.component_mul(omega);
         (torque - omega.cross(&momentum)).component_mul(&self.inverse_inertia)
     }
@@ -217,27 +211,11 @@ mod tests {
 
     #[test]
     fn invalid_params_are_refused() {
-        let bad = OrbitElements {
-            inclination_deg: 190.0,
-            ..Default::default()
-        };
-        let err = Params::new(
-            &bad,
-            Body::default(),
-            DipoleField::default(),
-            ModelSwitches::default(),
-        );
+        let bad = OrbitElements { inclination_deg: 190.0, ..Default::default() };
+        let err = Params::new(&bad, Body::default(), DipoleField::default(), ModelSwitches::default());
         assert!(err.unwrap_err().to_string().contains("inclination"));
-        let field = DipoleField {
-            sign: 0.5,
-            ..Default::default()
-        };
-        let err = Params::new(
-            &OrbitElements::default(),
-            Body::default(),
-            field,
-            ModelSwitches::default(),
-        );
+        let field = DipoleField { sign: 0.5, ..Default::default() };
+        let err = Params::new(&OrbitElements::default(), Body::default(), field, ModelSwitches::default());
         assert_eq!(err.unwrap_err(), ParamsError::DipoleSign(0.5));
     }
 }

@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::constants::{DIPOLE_CONSTANT, DIPOLE_TILT_DEG, EARTH_ROTATION_RAD_S};
+use crate::orbit::OrbitState;
 
 /// Which dipole: along the rotation axis, or tilted and turning with the Earth.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -36,11 +37,7 @@ pub struct DipoleField {
 
 impl Default for DipoleField {
     fn default() -> Self {
-        Self {
-            kind: DipoleKind::Aligned,
-            sign: -1.0,
-            tilt_longitude_deg: 0.0,
-        }
+        Self { kind: DipoleKind::Aligned, sign: -1.0, tilt_longitude_deg: 0.0 }
     }
 }
 
@@ -65,9 +62,16 @@ impl DipoleField {
 /// The dipole field `B(R)`, tesla, for the unit direction `k` at position `r` (m).
 #[inline]
 pub fn dipole_field(k: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
-    let r2 = r.norm_squared();
-    let inv_r3 = 1.0 / (r2 * r2.sqrt());
-    DIPOLE_CONSTANT * inv_r3 * (3.0 * k.dot(r) / r2 * r - k)
+    let radius = r.norm();
+    dipole_field_at(k, &(r / radius), DIPOLE_CONSTANT / radius.powi(3))
+}
+
+/// The dipole field for the unit direction `r_hat` of the position and the
+/// field scale `C / |R|^3` (T): `scale [3 r_hat (k . r_hat) - k]`. The form
+/// the run loop uses, with the scale of the circular orbit computed once.
+#[inline]
+pub fn dipole_field_at(k: &Vector3<f64>, r_hat: &Vector3<f64>, scale: f64) -> Vector3<f64> {
+    scale * (3.0 * k.dot(r_hat) * r_hat - k)
 }
 
 /// The field's rate of change along a circular trajectory, T/s:
@@ -80,13 +84,49 @@ pub fn field_rate_along_orbit(
     r: &Vector3<f64>,
     v: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let r2 = r.norm_squared();
-    let inv_r5 = 1.0 / (r2 * r2 * r2.sqrt());
-    let advective = 3.0 * DIPOLE_CONSTANT * inv_r5 * (k.dot(r) * v + k.dot(v) * r);
-    if *k_rate == Vector3::zeros() {
-        advective
-    } else {
-        advective + dipole_field(k_rate, r)
+    let radius = r.norm();
+    let r_hat = r / radius;
+    let scale = DIPOLE_CONSTANT / radius.powi(3);
+    field_rate_along_orbit_at(k, k_rate, &r_hat, v, scale, radius)
+}
+
+/// [`field_rate_along_orbit`] for the unit position `r_hat`, the field scale
+/// `C / |R|^3` and the radius `|R|` (m):
+/// `3 scale / |R| [v (k . r_hat) + r_hat (k . v)] + scale [3 r_hat (k' . r_hat) - k']`.
+#[inline]
+pub fn field_rate_along_orbit_at(
+    k: &Vector3<f64>,
+    k_rate: &Vector3<f64>,
+    r_hat: &Vector3<f64>,
+    v: &Vector3<f64>,
+    scale: f64,
+    radius: f64,
+) -> Vector3<f64> {
+    3.0 * scale / radius * (k.dot(r_hat) * v + k.dot(v) * r_hat) + dipole_field_at(k_rate, r_hat, scale)
+}
+
+/// The field and its rate along the orbit at one instant, inertial axes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldSample {
+    /// B, T.
+    pub field: Vector3<f64>,
+    /// dB/dt along the trajectory, T/s.
+    pub rate: Vector3<f64>,
+}
+
+impl DipoleField {
+    /// The field at the orbit state `s` at time `t`, with its rate when
+    /// `with_rate`; `scale` is `C / |R|^3` and `radius` is `|R|`.
+    #[inline]
+    pub fn sample(&self, t: f64, s: &OrbitState, scale: f64, radius: f64, with_rate: bool) -> FieldSample {
+        let (k, k_rate) = self.direction(t);
+        let field = dipole_field_at(&k, &s.radial, scale);
+        let rate = if with_rate {
+            field_rate_along_orbit_at(&k, &k_rate, &s.radial, &s.velocity, scale, radius)
+        } else {
+            Vector3::zeros()
+        };
+        FieldSample { field, rate }
     }
 }
 
@@ -123,10 +163,7 @@ mod tests {
         // B = B0 [3 r_hat (k . r_hat) - k], r_hat = (1, 0, 1)/sqrt 2, k = -Z:
         // k . r_hat = -1/sqrt 2, so B = B0 (-3/2, 0, -3/2 + 1) = B0 (-1.5, 0, -0.5).
         let s = std::f64::consts::FRAC_1_SQRT_2;
-        let b = dipole_field(
-            &Vector3::new(0.0, 0.0, -1.0),
-            &Vector3::new(R * s, 0.0, R * s),
-        );
+        let b = dipole_field(&Vector3::new(0.0, 0.0, -1.0), &Vector3::new(R * s, 0.0, R * s));
         assert!((b / b0() - Vector3::new(-1.5, 0.0, -0.5)).norm() < 1e-12);
     }
 
@@ -142,10 +179,7 @@ mod tests {
             let rate = field_rate_along_orbit(&k, &k_rate, &s.position, &s.velocity);
             let dt = 0.05;
             let fd = (field_at(t + dt) - field_at(t - dt)) / (2.0 * dt);
-            assert!(
-                (rate - fd).norm() < 1e-7 * rate.norm(),
-                "t {t}: {rate:?} vs {fd:?}"
-            );
+            assert!((rate - fd).norm() < 1e-7 * rate.norm(), "t {t}: {rate:?} vs {fd:?}");
         }
     }
 
@@ -156,24 +190,13 @@ mod tests {
 
     #[test]
     fn field_rate_includes_the_turning_of_a_tilted_dipole() {
-        let tilted = DipoleField {
-            kind: DipoleKind::Tilted,
-            tilt_longitude_deg: 30.0,
-            ..Default::default()
-        };
+        let tilted = DipoleField { kind: DipoleKind::Tilted, tilt_longitude_deg: 30.0, ..Default::default() };
         field_rate_matches_finite_difference(
             tilted.clone(),
-            OrbitElements {
-                inclination_deg: 81.7,
-                raan0_deg: 40.0,
-                ..Default::default()
-            },
+            OrbitElements { inclination_deg: 81.7, raan0_deg: 40.0, ..Default::default() },
         );
         let (k, _) = tilted.direction(0.0);
         assert!((k.norm() - 1.0).abs() < 1e-15);
-        assert!(
-            (k.z + 11.55f64.to_radians().cos()).abs() < 1e-15,
-            "points south: {k:?}"
-        );
+        assert!((k.z + 11.55f64.to_radians().cos()).abs() < 1e-15, "points south: {k:?}");
     }
 }

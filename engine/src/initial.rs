@@ -25,33 +25,18 @@ pub fn momentum_direction(orbit: &Orbit, rho_deg: f64, sigma_deg: f64) -> Vector
 pub fn flat_spin(orbit: &Orbit, rho_deg: f64, sigma_deg: f64, omega_deg_s: f64) -> StateVector {
     let z = momentum_direction(orbit, rho_deg, sigma_deg);
     let (node, along, _) = orbit.frame(0.0);
-    let reference = if z.dot(&node).abs() > 0.9 {
-        along
-    } else {
-        node
-    };
+    let reference = if z.dot(&node).abs() > 0.9 { along } else { node };
     let x = z.cross(&reference).normalize();
     let y = z.cross(&x);
     let attitude = Matrix3::from_columns(&[x, y, z]);
-    state_from_attitude(
-        &quaternion_from_matrix(&attitude),
-        &Vector3::new(0.0, 0.0, omega_deg_s.to_radians()),
-    )
+    state_from_attitude(&quaternion_from_matrix(&attitude), &Vector3::new(0.0, 0.0, omega_deg_s.to_radians()))
 }
 
 /// A state from an attitude quaternion (body -> inertial, normalised here)
 /// and the body angular velocity (rad/s).
 pub fn state_from_attitude(q: &Quat, omega: &Vector3<f64>) -> StateVector {
     let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
-    [
-        omega.x,
-        omega.y,
-        omega.z,
-        q[0] / n,
-        q[1] / n,
-        q[2] / n,
-        q[3] / n,
-    ]
+    [omega.x, omega.y, omega.z, q[0] / n, q[1] / n, q[2] / n, q[3] / n]
 }
 
 /// The 20 vertices of the regular dodecahedron of MODEL.md, as unit vectors
@@ -139,10 +124,7 @@ mod tests {
             // Each vertex has exactly 3 nearest neighbours, at the edge angle
             // acos(sqrt(5)/3) = 41.81 deg.
             let edge = (5f64.sqrt() / 3.0).acos();
-            let near = v
-                .iter()
-                .filter(|b| (angle_between(a, b) - edge).abs() < 1e-9)
-                .count();
+            let near = v.iter().filter(|b| (angle_between(a, b) - edge).abs() < 1e-9).count();
             assert_eq!(near, 3, "vertex {i}");
         }
         // Antipodal pairs: the set is centrally symmetric, so its mean is zero.

@@ -19,11 +19,6 @@ pub struct ModelSwitches {
 
 impl Default for ModelSwitches {
     fn default() -> Self {
-        Self {
-            gravity_gradient: true,
-            residual_moment: true,
-            eddy_currents: true,
-            eddy_orbital_terms: true,
-        }
+        Self { gravity_gradient: true, residual_moment: true, eddy_currents: true, eddy_orbital_terms: true }
     }
 }

@@ -10,7 +10,6 @@ use nalgebra::Vector3;
 
 use crate::attitude::rotation_matrix;
 use crate::dynamics::{Params, StateVector, omega_of, quaternion_of};
-use crate::field::dipole_field;
 
 /// The observables at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,13 +69,12 @@ pub fn observe(params: &Params, t: f64, y: &StateVector) -> Observables {
     let momentum_body = inertia.component_mul(&omega);
     let momentum = a * momentum_body;
     let axis = Vector3::ith(smallest_axis(inertia), 1.0);
-    let position_body = a.transpose() * orbit.position;
+    let vertical_body = a.transpose() * orbit.radial;
     let moment = &params.body.residual_moment;
     let delta_m_deg = if *moment == Vector3::zeros() {
         None
     } else {
-        let (k, _) = params.field.direction(t);
-        let field_body = a.transpose() * dipole_field(&k, &orbit.position);
+        let field_body = a.transpose() * params.field_at(t, &orbit, false).field;
         Some(angle_between(&field_body, moment).to_degrees())
     };
     let sigma = momentum.dot(&orbit.along).atan2(momentum.dot(&orbit.node));
@@ -86,7 +84,7 @@ pub fn observe(params: &Params, t: f64, y: &StateVector) -> Observables {
         rho_deg: angle_between(&momentum, &orbit.normal).to_degrees(),
         sigma_deg: wrap_degrees(sigma.to_degrees()),
         theta_deg: angle_between(&axis, &momentum_body).to_degrees(),
-        delta_deg: angle_between(&axis, &position_body).to_degrees(),
+        delta_deg: angle_between(&axis, &vertical_body).to_degrees(),
         delta_m_deg,
         kinetic_energy_j: 0.5 * omega.dot(&momentum_body),
         angular_momentum_nms: momentum_body.norm(),
@@ -101,26 +99,13 @@ mod tests {
     #[test]
     fn rho_and_sigma_of_known_directions() {
         let params = Params::typical();
-        for (rho, sigma) in [
-            (0.0, 0.0),
-            (30.0, 0.0),
-            (90.0, 90.0),
-            (120.0, 250.0),
-            (180.0, 0.0),
-            (45.0, 359.0),
-        ] {
+        for (rho, sigma) in
+            [(0.0, 0.0), (30.0, 0.0), (90.0, 90.0), (120.0, 250.0), (180.0, 0.0), (45.0, 359.0)]
+        {
             let obs = observe(&params, 0.0, &flat_spin(&params.orbit, rho, sigma, 2.0));
-            assert!(
-                (obs.rho_deg - rho).abs() < 1e-9,
-                "rho {rho}: {}",
-                obs.rho_deg
-            );
+            assert!((obs.rho_deg - rho).abs() < 1e-9, "rho {rho}: {}", obs.rho_deg);
             if rho > 0.0 && rho < 180.0 {
-                assert!(
-                    (obs.sigma_deg - sigma).abs() < 1e-9,
-                    "sigma {sigma}: {}",
-                    obs.sigma_deg
-                );
+                assert!((obs.sigma_deg - sigma).abs() < 1e-9, "sigma {sigma}: {}", obs.sigma_deg);
             }
             // Spin about z, K along z: theta (smallest axis y vs K) is 90 deg.
             assert!((obs.theta_deg - 90.0).abs() < 1e-9);
@@ -145,11 +130,7 @@ mod tests {
         assert!((obs.angular_momentum_nms - momentum).abs() < 1e-12);
         // A quarter turn about z puts body y along -X = -R: delta = 180.
         let h = std::f64::consts::FRAC_1_SQRT_2;
-        let obs = observe(
-            &params,
-            0.0,
-            &state_from_attitude(&[h, 0.0, 0.0, h], &Vector3::zeros()),
-        );
+        let obs = observe(&params, 0.0, &state_from_attitude(&[h, 0.0, 0.0, h], &Vector3::zeros()));
         assert!((obs.delta_deg - 180.0).abs() < 1e-12);
         // Body x now along +Y, the field along +Z: still 90; no moment -> None.
         let mut params = params;

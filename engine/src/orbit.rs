@@ -24,12 +24,7 @@ pub struct OrbitElements {
 
 impl Default for OrbitElements {
     fn default() -> Self {
-        Self {
-            altitude_km: 770.0,
-            inclination_deg: 98.3,
-            raan0_deg: 0.0,
-            u0_deg: 0.0,
-        }
+        Self { altitude_km: 770.0, inclination_deg: 98.3, raan0_deg: 0.0, u0_deg: 0.0 }
     }
 }
 
@@ -59,6 +54,8 @@ pub struct Orbit {
 pub struct OrbitState {
     /// Position R, m (inertial).
     pub position: Vector3<f64>,
+    /// Unit vector along R (the local vertical, upwards).
+    pub radial: Vector3<f64>,
     /// Velocity v, m/s (inertial), including the node's motion.
     pub velocity: Vector3<f64>,
     /// Unit vector to the ascending node, N (= S_z).
@@ -77,10 +74,8 @@ impl Orbit {
         let (sin_i, cos_i) = inclination.sin_cos();
         let mean_motion = (MU_EARTH / radius_m.powi(3)).sqrt();
         let re_over_r2 = (EARTH_RADIUS_M / radius_m).powi(2);
-        let nodal_rate =
-            -1.5 * J2 * MU_EARTH.sqrt() * EARTH_RADIUS_M.powi(2) / radius_m.powf(3.5) * cos_i;
-        let draconic_rate =
-            mean_motion * (1.0 - 1.5 * J2 * re_over_r2 * (1.0 - 4.0 * cos_i * cos_i));
+        let nodal_rate = -1.5 * J2 * MU_EARTH.sqrt() * EARTH_RADIUS_M.powi(2) / radius_m.powf(3.5) * cos_i;
+        let draconic_rate = mean_motion * (1.0 - 1.5 * J2 * re_over_r2 * (1.0 - 4.0 * cos_i * cos_i));
         Self {
             radius_m,
             inclination,
@@ -114,17 +109,12 @@ impl Orbit {
     pub fn at(&self, t: f64) -> OrbitState {
         let (node, along, normal) = self.frame(t);
         let (su, cu) = (self.u0 + self.draconic_rate * t).sin_cos();
-        let position = self.radius_m * (cu * node + su * along);
+        let radial = cu * node + su * along;
+        let position = self.radius_m * radial;
         // v = R_O omega_D (-sin u N + cos u P) + n_Omega Z x R, with Z x R = (-R_y, R_x, 0).
         let velocity = self.radius_m * self.draconic_rate * (cu * along - su * node)
             + self.nodal_rate * Vector3::new(-position.y, position.x, 0.0);
-        OrbitState {
-            position,
-            velocity,
-            node,
-            along,
-            normal,
-        }
+        OrbitState { position, radial, velocity, node, along, normal }
     }
 }
 
@@ -140,10 +130,7 @@ mod tests {
     #[test]
     fn nodal_precession_of_the_sun_synchronous_orbit_is_0_965_deg_per_day() {
         let rate_deg_day = sso().nodal_rate.to_degrees() * SECONDS_PER_DAY;
-        assert!(
-            (rate_deg_day - 0.965).abs() < 0.001,
-            "n_Omega = {rate_deg_day} deg/day"
-        );
+        assert!((rate_deg_day - 0.965).abs() < 0.001, "n_Omega = {rate_deg_day} deg/day");
     }
 
     #[test]
@@ -152,10 +139,7 @@ mod tests {
         let period_min = std::f64::consts::TAU / orbit.mean_motion / 60.0;
         assert!((period_min - 100.2).abs() < 0.05, "period {period_min} min");
         let two_deg_s = 2f64.to_radians() / orbit.mean_motion;
-        assert!(
-            (two_deg_s - 33.4).abs() < 0.05,
-            "2 deg/s = {two_deg_s} omega_0"
-        );
+        assert!((two_deg_s - 33.4).abs() < 0.05, "2 deg/s = {two_deg_s} omega_0");
     }
 
     #[test]
@@ -181,19 +165,12 @@ mod tests {
 
     #[test]
     fn node_and_start_point_follow_the_elements() {
-        let orbit = Orbit::new(&OrbitElements {
-            raan0_deg: 90.0,
-            u0_deg: 90.0,
-            ..Default::default()
-        });
+        let orbit = Orbit::new(&OrbitElements { raan0_deg: 90.0, u0_deg: 90.0, ..Default::default() });
         let s = orbit.at(0.0);
         assert!((s.node - Vector3::new(0.0, 1.0, 0.0)).norm() < 1e-15);
         // u0 = 90 deg: at the highest latitude, R along P.
         assert!((s.position / orbit.radius_m - s.along).norm() < 1e-15);
-        let polar = Orbit::new(&OrbitElements {
-            inclination_deg: 90.0,
-            ..Default::default()
-        });
+        let polar = Orbit::new(&OrbitElements { inclination_deg: 90.0, ..Default::default() });
         assert_eq!(polar.nodal_rate.abs() < 1e-20, true);
         assert!((polar.draconic_rate / polar.mean_motion - 0.998_707).abs() < 1e-6);
     }

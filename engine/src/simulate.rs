@@ -30,11 +30,7 @@ pub struct RunConfig {
 /// (rtol 1e-9: a 30-day run agrees with one at rtol 1e-11 to about 1e-8
 /// in omega/omega_0). atol is in the state's units (rad/s and quaternion).
 pub fn default_integrator() -> Dop853Options {
-    Dop853Options {
-        rtol: 1e-9,
-        atol: 1e-12,
-        ..Dop853Options::default()
-    }
+    Dop853Options { rtol: 1e-9, atol: 1e-12, ..Dop853Options::default() }
 }
 
 impl Default for RunConfig {
@@ -80,15 +76,11 @@ impl Outcome {
     pub fn reason(&self) -> Option<String> {
         match self {
             Outcome::Completed => None,
-            Outcome::NonFinite { t_days } => {
-                Some(format!("state became non-finite at t = {t_days:.6} days"))
-            }
+            Outcome::NonFinite { t_days } => Some(format!("state became non-finite at t = {t_days:.6} days")),
             Outcome::StepSizeCollapse { t_days } => {
                 Some(format!("step size collapsed at t = {t_days:.6} days"))
             }
-            Outcome::StepLimit { t_days } => {
-                Some(format!("step limit reached at t = {t_days:.6} days"))
-            }
+            Outcome::StepLimit { t_days } => Some(format!("step limit reached at t = {t_days:.6} days")),
         }
     }
 }
@@ -141,10 +133,7 @@ pub fn simulate_observed(
         next_sample = 1;
     }
     let capacity = (horizon / period).ceil() as usize + 1;
-    let mut per_orbit = PerOrbitSeries {
-        period_s: period,
-        orbits: Vec::with_capacity(capacity),
-    };
+    let mut per_orbit = PerOrbitSeries { period_s: period, orbits: Vec::with_capacity(capacity) };
     let mut orbit = OrbitAccumulator::new(t, &first);
     let mut next_orbit = 1u64;
 
@@ -153,21 +142,17 @@ pub fn simulate_observed(
             break Outcome::Completed;
         }
         if stepper.stats().steps >= config.max_steps {
-            break Outcome::StepLimit {
-                t_days: t / SECONDS_PER_DAY,
-            };
+            break Outcome::StepLimit { t_days: t / SECONDS_PER_DAY };
         }
         let t_sample = sample_dt.map_or(f64::INFINITY, |dt| next_sample as f64 * dt);
         let t_orbit = next_orbit as f64 * period;
         let t_stop = horizon.min(t_sample).min(t_orbit);
         if let Err(e) = stepper.step(params, &mut t, &mut y, t_stop) {
             break match e {
-                StepError::NonFinite { t } => Outcome::NonFinite {
-                    t_days: t / SECONDS_PER_DAY,
-                },
-                StepError::StepSizeCollapse { t, .. } => Outcome::StepSizeCollapse {
-                    t_days: t / SECONDS_PER_DAY,
-                },
+                StepError::NonFinite { t } => Outcome::NonFinite { t_days: t / SECONDS_PER_DAY },
+                StepError::StepSizeCollapse { t, .. } => {
+                    Outcome::StepSizeCollapse { t_days: t / SECONDS_PER_DAY }
+                }
             };
         }
         on_step(t, &y);
@@ -187,12 +172,5 @@ pub fn simulate_observed(
     if !orbit.is_empty() {
         per_orbit.orbits.push(orbit.finish().0);
     }
-    RunResult {
-        outcome,
-        samples,
-        per_orbit,
-        stats: stepper.stats(),
-        final_state: y,
-        final_t_s: t,
-    }
+    RunResult { outcome, samples, per_orbit, stats: stepper.stats(), final_state: y, final_t_s: t }
 }

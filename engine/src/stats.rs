@@ -53,13 +53,7 @@ impl PerOrbitSeries {
 const N_FIELDS: usize = 5;
 
 fn fields(o: &Observables) -> [f64; N_FIELDS] {
-    [
-        o.omega_ratio,
-        o.rho_deg,
-        o.theta_deg,
-        o.delta_deg,
-        o.delta_m_deg.unwrap_or(f64::NAN),
-    ]
+    [o.omega_ratio, o.rho_deg, o.theta_deg, o.delta_deg, o.delta_m_deg.unwrap_or(f64::NAN)]
 }
 
 /// Accumulates the statistics of the current orbit from step-end values.
@@ -77,14 +71,7 @@ impl OrbitAccumulator {
     /// Starts an orbit at time `t` (s) with the observables there.
     pub(crate) fn new(t: f64, first: &Observables) -> Self {
         let v = fields(first);
-        Self {
-            t_start: t,
-            last_t: t,
-            last: v,
-            integral: [0.0; N_FIELDS],
-            min: v,
-            max: v,
-        }
+        Self { t_start: t, last_t: t, last: v, integral: [0.0; N_FIELDS], min: v, max: v }
     }
 
     /// Adds the step ending at `t` (s).
@@ -105,11 +92,7 @@ impl OrbitAccumulator {
     pub(crate) fn finish(&self) -> (OrbitStats, Self) {
         let span = self.last_t - self.t_start;
         let summary = |i: usize| Summary {
-            mean: if span > 0.0 {
-                (self.integral[i] / span) as f32
-            } else {
-                self.last[i] as f32
-            },
+            mean: if span > 0.0 { (self.integral[i] / span) as f32 } else { self.last[i] as f32 },
             min: self.min[i] as f32,
             max: self.max[i] as f32,
         };

@@ -18,18 +18,11 @@ const OFF: ModelSwitches = ModelSwitches {
 };
 
 fn polar() -> OrbitElements {
-    OrbitElements {
-        inclination_deg: 90.0,
-        ..OrbitElements::default()
-    }
+    OrbitElements { inclination_deg: 90.0, ..OrbitElements::default() }
 }
 
 fn config(days: f64) -> RunConfig {
-    RunConfig {
-        horizon_days: days,
-        sample_interval_days: None,
-        ..RunConfig::default()
-    }
+    RunConfig { horizon_days: days, sample_interval_days: None, ..RunConfig::default() }
 }
 
 /// Jacobi elliptic functions sn, cn, dn of parameter m (= k^2), by the
@@ -77,10 +70,7 @@ fn jacobi_functions_are_right() {
 fn torque_free_motion_follows_euler_poinsot_and_conserves_k_and_energy() {
     // I1 < I2 < I3 along x, y, z; omega starts (w1, 0, w3), near the major axis.
     let inertia = Vector3::new(2000.0, 3000.0, 4000.0);
-    let body = Body {
-        inertia,
-        ..Body::default()
-    };
+    let body = Body { inertia, ..Body::default() };
     let params = Params::new(&polar(), body, DipoleField::default(), OFF).unwrap();
     let (w1, w3) = (0.01, 0.03);
     let (i1, i2, i3) = (inertia.x, inertia.y, inertia.z);
@@ -98,8 +88,7 @@ fn torque_free_motion_follows_euler_poinsot_and_conserves_k_and_energy() {
     let energy0 = 0.5 * Vector3::new(w1, 0.0, w3).dot(&k0);
     let a0 = rotation_matrix(&quaternion_of(&y0));
     let k_inertial0 = a0 * k0;
-    let (mut worst_omega, mut worst_k, mut worst_energy, mut worst_k_dir) =
-        (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut worst_omega, mut worst_k, mut worst_energy, mut worst_k_dir) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let run = simulate_observed(&params, &y0, &config(2.0), |t, y| {
         let omega = omega_of(y);
         let k = inertia.component_mul(&omega);
@@ -128,15 +117,8 @@ fn final_mean(run: &engine::RunResult, n: usize) -> f64 {
 
 fn eddy_only_polar(inertia_scale: f64) -> Params {
     let typical = Body::default();
-    let body = Body {
-        inertia: typical.inertia * inertia_scale,
-        ..typical
-    };
-    let switches = ModelSwitches {
-        eddy_currents: true,
-        eddy_orbital_terms: true,
-        ..OFF
-    };
+    let body = Body { inertia: typical.inertia * inertia_scale, ..typical };
+    let switches = ModelSwitches { eddy_currents: true, eddy_orbital_terms: true, ..OFF };
     Params::new(&polar(), body, DipoleField::default(), switches).unwrap()
 }
 
@@ -146,19 +128,13 @@ fn pure_eddy_braking_about_the_normal_of_a_polar_orbit_settles_at_9_5_from_above
     let params = eddy_only_polar(1e-3);
     let omega0_deg_s = params.orbit.mean_motion.to_degrees();
     let expected = 1.8 * params.orbit.draconic_rate / params.orbit.mean_motion;
-    assert!(
-        (expected - 1.7977).abs() < 1e-4,
-        "9/5 u' = {expected} omega_0"
-    );
+    assert!((expected - 1.7977).abs() < 1e-4, "9/5 u' = {expected} omega_0");
     for start in [3.0, 0.5] {
         let y0 = flat_spin(&params.orbit, 0.0, 0.0, start * omega0_deg_s);
         let run = simulate(&params, &y0, &config(12.0));
         let settled = final_mean(&run, 28);
         eprintln!("9:5 from {start}: settled at {settled:.6}, expected {expected:.6}");
-        assert!(
-            (settled - expected).abs() < 2e-4,
-            "from {start}: settled at {settled}, expected {expected}"
-        );
+        assert!((settled - expected).abs() < 2e-4, "from {start}: settled at {settled}, expected {expected}");
         // The spin stays about the orbit normal.
         let last = run.final_state;
         let k = rotation_matrix(&quaternion_of(&last)) * Vector3::z();
@@ -179,29 +155,17 @@ fn fast_spin_about_the_normal_decays_at_f_mean_b2_over_jz_towards_9_5() {
     let pull = 1.8 * orbit.draconic_rate / orbit.mean_motion;
     let orbits = &run.per_orbit.orbits;
     let (i, j) = (5, orbits.len() - 5);
-    let (wi, wj) = (
-        orbits[i].omega_ratio.mean as f64 - pull,
-        orbits[j].omega_ratio.mean as f64 - pull,
-    );
+    let (wi, wj) = (orbits[i].omega_ratio.mean as f64 - pull, orbits[j].omega_ratio.mean as f64 - pull);
     let dt = (run.per_orbit.mid_time_days(j) - run.per_orbit.mid_time_days(i)) * SECONDS_PER_DAY;
     let measured = (wi / wj).ln() / dt;
-    eprintln!(
-        "fast-spin decay about the normal: measured/predicted = {:.6}",
-        measured / rate
-    );
-    assert!(
-        (measured / rate - 1.0).abs() < 2e-4,
-        "measured {measured:e} /s, predicted {rate:e} /s"
-    );
+    eprintln!("fast-spin decay about the normal: measured/predicted = {:.6}", measured / rate);
+    assert!((measured / rate - 1.0).abs() < 2e-4, "measured {measured:e} /s, predicted {rate:e} /s");
 }
 
 #[test]
 fn fast_spin_in_any_direction_decays_at_f_mean_b_perp2_over_jz() {
     // Without the orbital terms there is no pull: the rate is F <|B_perp|^2> / J_z.
-    let switches = ModelSwitches {
-        eddy_currents: true,
-        ..OFF
-    };
+    let switches = ModelSwitches { eddy_currents: true, ..OFF };
     let params = Params::new(&polar(), Body::default(), DipoleField::default(), switches).unwrap();
     let orbit = &params.orbit;
     let (k, _) = params.field.direction(0.0);
@@ -220,16 +184,9 @@ fn fast_spin_in_any_direction_decays_at_f_mean_b_perp2_over_jz() {
     let orbits = &run.per_orbit.orbits;
     let (i, j) = (2, orbits.len() - 3);
     let dt = (run.per_orbit.mid_time_days(j) - run.per_orbit.mid_time_days(i)) * SECONDS_PER_DAY;
-    let measured =
-        (orbits[i].omega_ratio.mean as f64 / orbits[j].omega_ratio.mean as f64).ln() / dt;
-    eprintln!(
-        "fast-spin decay off the normal: measured/predicted = {:.6}",
-        measured / rate
-    );
-    assert!(
-        (measured / rate - 1.0).abs() < 2e-3,
-        "measured {measured:e}, predicted {rate:e}"
-    );
+    let measured = (orbits[i].omega_ratio.mean as f64 / orbits[j].omega_ratio.mean as f64).ln() / dt;
+    eprintln!("fast-spin decay off the normal: measured/predicted = {:.6}", measured / rate);
+    assert!((measured / rate - 1.0).abs() < 2e-3, "measured {measured:e}, predicted {rate:e}");
 }
 
 /// Body y along the vertical, z along the normal, x = y cross z, turning with the orbit.
@@ -247,10 +204,7 @@ fn gravity_equilibrium(params: &Params, pitch_rad: f64) -> engine::StateVector {
 
 #[test]
 fn gravity_gradient_equilibrium_holds_and_pitch_librates_at_the_analytic_frequency() {
-    let switches = ModelSwitches {
-        gravity_gradient: true,
-        ..OFF
-    };
+    let switches = ModelSwitches { gravity_gradient: true, ..OFF };
     let params = Params::new(&polar(), Body::default(), DipoleField::default(), switches).unwrap();
     let omega0 = params.orbit.mean_motion;
 
@@ -258,19 +212,10 @@ fn gravity_gradient_equilibrium_holds_and_pitch_librates_at_the_analytic_frequen
     let run = simulate(
         &params,
         &gravity_equilibrium(&params, 0.0),
-        &RunConfig {
-            horizon_days: 3.0,
-            sample_interval_days: Some(0.25),
-            ..RunConfig::default()
-        },
+        &RunConfig { horizon_days: 3.0, sample_interval_days: Some(0.25), ..RunConfig::default() },
     );
     for s in &run.samples {
-        assert!(
-            s.delta_deg < 1e-4 || s.delta_deg > 180.0 - 1e-4,
-            "delta {} at {} d",
-            s.delta_deg,
-            s.t_days
-        );
+        assert!(s.delta_deg < 1e-4 || s.delta_deg > 180.0 - 1e-4, "delta {} at {} d", s.delta_deg, s.t_days);
         assert!(
             (s.omega_ratio - params.orbit.draconic_rate / omega0).abs() < 1e-8,
             "{} vs {}",
@@ -284,36 +229,26 @@ fn gravity_gradient_equilibrium_holds_and_pitch_librates_at_the_analytic_frequen
     // pitch equation is a pendulum in phi = 2 pitch, whose finite amplitude
     // phi0 lengthens the period by phi0^2 / 16 (3.0e-4 here).
     let phi0 = 4f64.to_radians();
-    let expected_period = std::f64::consts::TAU / (omega0 * (3.0 * 180.0 / 4070.0f64).sqrt())
-        * (1.0 + phi0 * phi0 / 16.0);
+    let expected_period =
+        std::f64::consts::TAU / (omega0 * (3.0 * 180.0 / 4070.0f64).sqrt()) * (1.0 + phi0 * phi0 / 16.0);
     let mut crossings = Vec::new();
     let mut last: Option<(f64, f64)> = None;
-    simulate_observed(
-        &params,
-        &gravity_equilibrium(&params, 2f64.to_radians()),
-        &config(3.0),
-        |t, y| {
-            let a = rotation_matrix(&quaternion_of(y));
-            let s = params.orbit.at(t);
-            let vertical = s.position.normalize();
-            let body_y = a * Vector3::y();
-            let pitch = body_y
-                .dot(&s.normal.cross(&vertical))
-                .atan2(body_y.dot(&vertical));
-            if let Some((t0, p0)) = last {
-                if p0 > 0.0 && pitch <= 0.0 {
-                    crossings.push(t0 + (t - t0) * p0 / (p0 - pitch));
-                }
+    simulate_observed(&params, &gravity_equilibrium(&params, 2f64.to_radians()), &config(3.0), |t, y| {
+        let a = rotation_matrix(&quaternion_of(y));
+        let s = params.orbit.at(t);
+        let vertical = s.position.normalize();
+        let body_y = a * Vector3::y();
+        let pitch = body_y.dot(&s.normal.cross(&vertical)).atan2(body_y.dot(&vertical));
+        if let Some((t0, p0)) = last {
+            if p0 > 0.0 && pitch <= 0.0 {
+                crossings.push(t0 + (t - t0) * p0 / (p0 - pitch));
             }
-            last = Some((t, pitch));
-        },
-    );
+        }
+        last = Some((t, pitch));
+    });
     assert!(crossings.len() >= 10, "{} crossings", crossings.len());
     let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
-    eprintln!(
-        "pitch libration: measured/expected period = {:.7}",
-        measured / expected_period
-    );
+    eprintln!("pitch libration: measured/expected period = {:.7}", measured / expected_period);
     assert!(
         (measured / expected_period - 1.0).abs() < 5e-5,
         "period {measured} s, expected {expected_period} s"
@@ -326,10 +261,7 @@ fn the_tilted_dipole_and_the_fast_rotation_option_change_the_motion_but_not_its_
     let y0 = flat_spin(&params.orbit, 40.0, 100.0, 2.0);
     let base = simulate(&params, &y0, &config(2.0));
     let mut tilted = params.clone();
-    tilted.field = DipoleField {
-        kind: engine::DipoleKind::Tilted,
-        ..DipoleField::default()
-    };
+    tilted.field = DipoleField { kind: engine::DipoleKind::Tilted, ..DipoleField::default() };
     let t = simulate(&tilted, &y0, &config(2.0));
     let mut fast = params.clone();
     fast.switches.eddy_orbital_terms = false;
@@ -345,11 +277,7 @@ fn the_tilted_dipole_and_the_fast_rotation_option_change_the_motion_but_not_its_
 fn runs_are_bit_for_bit_repeatable() {
     let params = Params::typical();
     let y0 = flat_spin(&params.orbit, 70.0, 200.0, 2.0);
-    let cfg = RunConfig {
-        horizon_days: 1.0,
-        sample_interval_days: Some(0.1),
-        ..RunConfig::default()
-    };
+    let cfg = RunConfig { horizon_days: 1.0, sample_interval_days: Some(0.1), ..RunConfig::default() };
     assert_eq!(simulate(&params, &y0, &cfg), simulate(&params, &y0, &cfg));
 }
 
@@ -360,20 +288,14 @@ fn samples_land_on_the_sample_times_and_orbits_tile_the_run() {
     let cfg = RunConfig {
         horizon_days: 2.0,
         sample_interval_days: Some(0.5),
-        integrator: Dop853Options {
-            rtol: 1e-8,
-            ..RunConfig::default().integrator
-        },
+        integrator: Dop853Options { rtol: 1e-8, ..RunConfig::default().integrator },
         ..RunConfig::default()
     };
     let run = simulate(&params, &y0, &cfg);
     let times: Vec<f64> = run.samples.iter().map(|s| s.t_days).collect();
     assert_eq!(times, vec![0.0, 0.5, 1.0, 1.5, 2.0]);
     let period_days = params.orbit.draconic_period() / SECONDS_PER_DAY;
-    assert_eq!(
-        run.per_orbit.orbits.len(),
-        (2.0 / period_days).ceil() as usize
-    );
+    assert_eq!(run.per_orbit.orbits.len(), (2.0 / period_days).ceil() as usize);
     assert_eq!(run.final_t_s, 2.0 * SECONDS_PER_DAY);
     for o in &run.per_orbit.orbits {
         assert!(o.omega_ratio.min <= o.omega_ratio.mean && o.omega_ratio.mean <= o.omega_ratio.max);

@@ -111,11 +111,7 @@ impl<const N: usize> Dop853<N> {
             dnf += (f0[i] / sk).powi(2);
             dny += (y[i] / sk).powi(2);
         }
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            (dny / dnf).sqrt() * 0.01
-        };
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { (dny / dnf).sqrt() * 0.01 };
         h = h.min(o.h_max);
         let y1: [f64; N] = std::array::from_fn(|i| y[i] + h * f0[i]);
         let mut f1 = [0.0; N];
@@ -128,11 +124,7 @@ impl<const N: usize> Dop853<N> {
         }
         let der2 = der2.sqrt() / h;
         let der12 = der2.abs().max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(1.0 / 8.0)
-        };
+        let h1 = if der12 <= 1e-15 { (h * 1e-3).max(1e-6) } else { (0.01 / der12).powf(1.0 / 8.0) };
         (100.0 * h).min(h1).min(o.h_max)
     }
 
@@ -288,20 +280,14 @@ mod tests {
 
     fn fixed_step_error(n: usize) -> f64 {
         // Huge tolerances: every step is accepted, at the clamp to t_stop.
-        let options = Dop853Options {
-            rtol: 1e3,
-            atol: 1e3,
-            ..Default::default()
-        };
+        let options = Dop853Options { rtol: 1e3, atol: 1e3, ..Default::default() };
         let mut stepper = Dop853::<1>::new(options);
         let (mut t, mut y) = (0.0, [1.0]);
         stepper.start(&TimeDependent, t, &y);
         let h = 2.0 / n as f64;
         for i in 1..=n {
             stepper.h = h;
-            stepper
-                .step(&TimeDependent, &mut t, &mut y, i as f64 * h)
-                .unwrap();
+            stepper.step(&TimeDependent, &mut t, &mut y, i as f64 * h).unwrap();
         }
         (y[0] - 2f64.sin().exp()).abs()
     }
@@ -310,20 +296,13 @@ mod tests {
     fn fixed_steps_converge_at_order_8_on_a_time_dependent_problem() {
         let (e1, e2) = (fixed_step_error(8), fixed_step_error(16));
         let order = (e1 / e2).log2();
-        assert!(
-            (7.5..9.0).contains(&order),
-            "observed order {order} ({e1:e}, {e2:e})"
-        );
+        assert!((7.5..9.0).contains(&order), "observed order {order} ({e1:e}, {e2:e})");
     }
 
     #[test]
     fn adaptive_steps_meet_the_tolerance() {
         for rtol in [1e-6, 1e-9, 1e-12] {
-            let options = Dop853Options {
-                rtol,
-                atol: rtol,
-                ..Default::default()
-            };
+            let options = Dop853Options { rtol, atol: rtol, ..Default::default() };
             let mut stepper = Dop853::<2>::new(options);
             let (mut t, mut y) = (0.0, [0.0, 1.0]);
             stepper.start(&Oscillator, t, &y);
@@ -336,10 +315,7 @@ mod tests {
             // Global error over 10 periods within a modest multiple of the tolerance.
             assert!(err < 50.0 * rtol, "rtol {rtol}: error {err:e}");
             let stats = stepper.stats();
-            assert_eq!(
-                stats.rhs_evaluations,
-                2 + 12 * (stats.steps + stats.rejected)
-            );
+            assert_eq!(stats.rhs_evaluations, 2 + 12 * (stats.steps + stats.rejected));
         }
     }
 
@@ -362,13 +338,7 @@ mod tests {
             }
         };
         let err = result.unwrap_err();
-        assert!(
-            matches!(
-                err,
-                StepError::StepSizeCollapse { .. } | StepError::NonFinite { .. }
-            ),
-            "{err:?}"
-        );
+        assert!(matches!(err, StepError::StepSizeCollapse { .. } | StepError::NonFinite { .. }), "{err:?}");
         assert!((t - 1.0).abs() < 1e-3, "stopped at {t}");
     }
 }

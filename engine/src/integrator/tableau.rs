@@ -25,19 +25,7 @@ pub const C: [f64; 12] = [
 /// Coupling coefficients a_ij, row i (stage i+1) uses stages 1..=i.
 pub const A: [[f64; 11]; 12] = [
     [0.0; 11],
-    [
-        5.26001519587677318785587544488e-2,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-    ],
+    [5.26001519587677318785587544488e-2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [
         1.97250569845378994544595329183e-2,
         5.91751709536136983633785987549e-2,
@@ -236,9 +224,8 @@ mod tests {
         // sum b_i a_ij c_j = 1/6; sum b_i a_ij c_j^2 = 1/12;
         // sum b_i c_i a_ij c_j = 1/8; sum b_i a_ij a_jk c_k = 1/24;
         // sum b_i a_ij c_j^3 = 1/20.
-        let ac = |p: i32| -> [f64; 12] {
-            std::array::from_fn(|i| (0..11).map(|j| A[i][j] * C[j].powi(p)).sum())
-        };
+        let ac =
+            |p: i32| -> [f64; 12] { std::array::from_fn(|i| (0..11).map(|j| A[i][j] * C[j].powi(p)).sum()) };
         let dot = |v: &[f64; 12]| -> f64 { B.iter().zip(v).map(|(b, x)| b * x).sum() };
         assert!((dot(&ac(1)) - 1.0 / 6.0).abs() < 1e-13);
         assert!((dot(&ac(2)) - 1.0 / 12.0).abs() < 1e-13);

@@ -36,10 +36,7 @@ mod tests {
             &Vector3::new(2e-5, 0.0, 0.0),
             &Vector3::zeros(),
         );
-        assert!(
-            (m - Vector3::new(0.0, 0.0, -7.5e-7)).norm() < 1e-20,
-            "{m:?}"
-        );
+        assert!((m - Vector3::new(0.0, 0.0, -7.5e-7)).norm() < 1e-20, "{m:?}");
     }
 
     #[test]

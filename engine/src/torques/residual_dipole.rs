@@ -16,8 +16,7 @@ mod tests {
     #[test]
     fn residual_dipole_torque_by_hand() {
         // 10 A m^2 along x in a 2e-5 T field along y: 2e-4 N m about z.
-        let m =
-            residual_dipole_torque(&Vector3::new(10.0, 0.0, 0.0), &Vector3::new(0.0, 2e-5, 0.0));
+        let m = residual_dipole_torque(&Vector3::new(10.0, 0.0, 0.0), &Vector3::new(0.0, 2e-5, 0.0));
         assert_eq!(m, Vector3::new(0.0, 0.0, 2e-4));
         // A moment along the field feels no torque.
         let b = Vector3::new(1e-5, -2e-5, 3e-5);
