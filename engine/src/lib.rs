@@ -43,6 +43,7 @@ pub mod orbit;
 pub mod simulate;
 pub mod stats;
 pub mod torques;
+pub mod trig;
 
 pub use body::Body;
 pub use dynamics::{Params, ParamsError, StateVector};

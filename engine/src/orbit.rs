@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::constants::{EARTH_RADIUS_M, J2, MU_EARTH};
+use crate::trig::sin_cos;
 
 /// A circular orbit, as the user gives it (edges in km and degrees).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -97,7 +98,7 @@ impl Orbit {
 
     /// The semi-orbital frame (N, P, h) at time `t` (s), without the position.
     pub fn frame(&self, t: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        let (so, co) = (self.raan0 + self.nodal_rate * t).sin_cos();
+        let (so, co) = sin_cos(self.raan0 + self.nodal_rate * t);
         let node = Vector3::new(co, so, 0.0);
         let along = Vector3::new(-self.cos_i * so, self.cos_i * co, self.sin_i);
         let normal = Vector3::new(self.sin_i * so, -self.sin_i * co, self.cos_i);
@@ -108,7 +109,7 @@ impl Orbit {
     #[inline]
     pub fn at(&self, t: f64) -> OrbitState {
         let (node, along, normal) = self.frame(t);
-        let (su, cu) = (self.u0 + self.draconic_rate * t).sin_cos();
+        let (su, cu) = sin_cos(self.u0 + self.draconic_rate * t);
         let radial = cu * node + su * along;
         let position = self.radius_m * radial;
         // v = R_O omega_D (-sin u N + cos u P) + n_Omega Z x R, with Z x R = (-R_y, R_x, 0).

@@ -12,6 +12,12 @@ use crate::integrator::{Dop853, Dop853Options, StepError, StepStats};
 use crate::observables::{Observables, observe};
 use crate::stats::{OrbitAccumulator, PerOrbitSeries};
 
+/// The per-orbit statistics use every accepted step, but no two observations
+/// closer than 1/128 of an orbit: in the slow phase (tens of steps per orbit)
+/// that is every step; in the fast phase it skips most of them, whose angles
+/// only follow the spin.
+pub const OBSERVATIONS_PER_ORBIT: f64 = 128.0;
+
 /// How to run one simulation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunConfig {
@@ -136,6 +142,8 @@ pub fn simulate_observed(
     let mut per_orbit = PerOrbitSeries { period_s: period, orbits: Vec::with_capacity(capacity) };
     let mut orbit = OrbitAccumulator::new(t, &first);
     let mut next_orbit = 1u64;
+    let min_spacing = period / OBSERVATIONS_PER_ORBIT;
+    let mut last_observed = t;
 
     let outcome = loop {
         if t >= horizon {
@@ -156,13 +164,21 @@ pub fn simulate_observed(
             };
         }
         on_step(t, &y);
+        let at_sample = t == t_sample;
+        let at_orbit_end = t == t_orbit;
+        // In the fast phase there are hundreds of steps per orbit; the
+        // statistics need no more than OBSERVATIONS_PER_ORBIT of them.
+        if !(at_sample || at_orbit_end || t - last_observed >= min_spacing) {
+            continue;
+        }
+        last_observed = t;
         let obs = observe(params, t, &y);
         orbit.add(t, &obs);
-        if t == t_sample {
+        if at_sample {
             samples.push(obs);
             next_sample += 1;
         }
-        if t == t_orbit {
+        if at_orbit_end {
             let (stats, next) = orbit.finish();
             per_orbit.orbits.push(stats);
             orbit = next;

@@ -166,10 +166,12 @@ impl<const N: usize> Dop853<N> {
                 self.stats.rejected += 1;
                 continue;
             }
-            let fac11 = err.powf(expo1);
+            // err^(1/8) by three square roots when beta = 0 (pow is slow).
+            let fac11 = if o.beta == 0.0 { err.sqrt().sqrt().sqrt() } else { err.powf(expo1) };
             if err <= 1.0 {
                 // Accepted: the derivative at the new point becomes k_1.
-                let fac = (fac11 / self.facold.powf(o.beta) / o.safety).clamp(facc2, facc1);
+                let fac = (fac11 / if o.beta == 0.0 { 1.0 } else { self.facold.powf(o.beta) } / o.safety)
+                    .clamp(facc2, facc1);
                 let mut h_new = h / fac;
                 self.facold = err.max(1e-4);
                 let mut y_new = y_new;
