@@ -1,0 +1,12 @@
+//! The scenarios built into the binary, by name.
+
+/// `(name, TOML text)` of every embedded scenario.
+pub const EMBEDDED: &[(&str, &str)] = &[("typical-sso", include_str!("../../scenarios/typical-sso.toml"))];
+
+/// The scenario `despin simulate` uses when none is named.
+pub const DEFAULT_SCENARIO: &str = "typical-sso";
+
+/// The text of the embedded scenario `name`.
+pub fn embedded(name: &str) -> Option<&'static str> {
+    EMBEDDED.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)
+}
