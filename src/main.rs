@@ -1,1 +1,123 @@
-fn main() {}
+//! `despin`: the command line. Parses arguments (clap), resolves scenarios,
+//! runs the work, and maps every error to its exit status in one place
+//! ([`Failure::exit_code`]): 2 for bad usage or bad input, 1 for a failure
+//! while running.
+
+mod simulate;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use sampling::Scenario;
+use sampling::embedded::{DEFAULT_SCENARIO, EMBEDDED, embedded};
+
+/// Predicts how defunct satellites end up rotating.
+#[derive(Parser, Debug)]
+#[command(name = "despin", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Integrates one run of a scenario and writes its full trajectory.
+    Simulate {
+        /// A scenario file, or the name of an embedded scenario (see `despin scenarios`).
+        #[arg(default_value = DEFAULT_SCENARIO)]
+        scenario: String,
+        /// The run's index in the scenario's design (0-based).
+        #[arg(long = "run", default_value_t = 0)]
+        run: u64,
+        /// Where to write the trajectory (Arrow IPC file).
+        #[arg(short = 'o', long = "output", default_value = "trajectory.arrow")]
+        output: PathBuf,
+        /// Also write the per-orbit statistics (Arrow IPC file).
+        #[arg(long = "orbits")]
+        orbits: Option<PathBuf>,
+    },
+    /// Lists the embedded scenarios.
+    Scenarios,
+}
+
+/// An error with its exit status.
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad usage or bad input: exit status 2.
+    Input(String),
+    /// A failure while running: exit status 1.
+    Run(String),
+}
+
+impl Failure {
+    fn exit_code(&self) -> ExitCode {
+        match self {
+            Failure::Input(_) => ExitCode::from(2),
+            Failure::Run(_) => ExitCode::from(1),
+        }
+    }
+
+    fn message(&self) -> &str {
+        match self {
+            Failure::Input(m) | Failure::Run(m) => m,
+        }
+    }
+}
+
+/// A scenario resolved from a path or an embedded name: its text, the name
+/// used in messages, and the parsed scenario.
+pub struct LoadedScenario {
+    /// The exact text (goes into every file's metadata).
+    pub text: String,
+    /// The file's path, or `embedded:NAME`.
+    pub source: String,
+    /// The parsed, validated scenario.
+    pub scenario: Scenario,
+}
+
+/// Reads `arg` as a file if one exists there, else as an embedded name.
+pub fn load_scenario(arg: &str) -> Result<LoadedScenario, Failure> {
+    let path = std::path::Path::new(arg);
+    let (text, source) = if path.exists() {
+        let text = std::fs::read_to_string(path).map_err(|e| Failure::Input(format!("{arg}: {e}")))?;
+        (text, arg.to_string())
+    } else if let Some(text) = embedded(arg) {
+        (text.to_string(), format!("embedded:{arg}"))
+    } else {
+        let names: Vec<&str> = EMBEDDED.iter().map(|(n, _)| *n).collect();
+        return Err(Failure::Input(format!(
+            "{arg}: no such file, and no embedded scenario of that name (embedded: {})",
+            names.join(", ")
+        )));
+    };
+    let scenario = Scenario::parse(&text, &source).map_err(|e| Failure::Input(e.to_string()))?;
+    Ok(LoadedScenario { text, source, scenario })
+}
+
+fn list_scenarios() {
+    for (name, text) in EMBEDDED {
+        let description = Scenario::parse(text, name).map(|s| s.description).unwrap_or_default();
+        println!("{name:<16} {description}");
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate { scenario, run, output, orbits } => {
+            simulate::simulate_command(&scenario, run, &output, orbits.as_deref())
+        }
+        Command::Scenarios => {
+            list_scenarios();
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => {
+            eprintln!("despin: {}", failure.message());
+            failure.exit_code()
+        }
+    }
+}

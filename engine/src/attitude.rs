@@ -11,7 +11,7 @@ pub type Quat = [f64; 4];
 /// It is divided by `|q|^2`, so it is exactly orthogonal even for a quaternion
 /// that has drifted from unit length inside a step; the equations of motion
 /// then do not depend on `|q|`, and renormalising at step ends is exact.
-#[inline]
+#[inline(always)]
 pub fn rotation_matrix(q: &Quat) -> Matrix3<f64> {
     let [w, x, y, z] = *q;
     let s = 2.0 / (w * w + x * x + y * y + z * z);
@@ -32,7 +32,7 @@ pub fn rotation_matrix(q: &Quat) -> Matrix3<f64> {
 }
 
 /// `dq/dt = (1/2) q o (0, omega)`, omega in body axes.
-#[inline]
+#[inline(always)]
 pub fn quaternion_rate(q: &Quat, omega: &Vector3<f64>) -> Quat {
     let [w, x, y, z] = *q;
     let (p, r, s) = (omega.x, omega.y, omega.z);

@@ -102,16 +102,16 @@ mod tests {
 
     #[test]
     fn impossible_bodies_are_refused_with_the_reason() {
-        let mut body = Body::default();
-        body.inertia = Vector3::new(1000.0, 1000.0, 2500.0);
+        let mut body = Body { inertia: Vector3::new(1000.0, 1000.0, 2500.0), ..Body::default() };
         assert_eq!(body.validate(), Err(BodyError::ImpossibleInertia(1000.0, 1000.0, 2500.0)));
         body.inertia = Vector3::new(1000.0, -1.0, 1000.0);
         assert!(matches!(body.validate(), Err(BodyError::NonPositiveInertia(..))));
         body.inertia = Vector3::new(1000.0, f64::NAN, 1000.0);
         assert_eq!(body.validate(), Err(BodyError::NonFinite { what: "inertia" }));
 
-        let mut body = Body::default();
-        body.magnetic_tensor[(0, 1)] = 1.0e3;
+        let mut tensor = Body::default().magnetic_tensor;
+        tensor[(0, 1)] = 1.0e3;
+        let mut body = Body { magnetic_tensor: tensor, ..Body::default() };
         assert_eq!(body.validate(), Err(BodyError::AsymmetricTensor));
         body.magnetic_tensor = Matrix3::from_diagonal(&Vector3::new(1.0e4, -2.0e3, 1.0e4));
         let err = body.validate().unwrap_err();

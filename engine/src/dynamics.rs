@@ -169,6 +169,19 @@ impl OdeSystem<STATE_DIM> for Params {
     /// not depend on `|q|` except through `dq/dt`, which is linear in q,
     /// scaling the q part of the derivative by the same factor keeps the
     /// first-same-as-last derivative exact without a new evaluation.
+    /// Tolerances relative to |omega| for the angular velocity and to
+    /// |q| = 1 for the quaternion, the same for every component: components
+    /// pass through zero as the body turns, and Hairer's per-component
+    /// `|y_i|` would tighten the tolerance a thousandfold at each crossing,
+    /// making the step size jitter and one step in five fail in the slow
+    /// phase. Invariant under rotations of the body frame.
+    #[inline]
+    fn tolerance_scale(&self, y: &StateVector, y_new: &StateVector) -> StateVector {
+        let w = |v: &StateVector| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let omega = w(y).max(w(y_new));
+        [omega, omega, omega, 1.0, 1.0, 1.0, 1.0]
+    }
+
     #[inline]
     fn project(&self, y: &mut StateVector, dy: &mut StateVector) {
         let n = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]).sqrt();

@@ -43,7 +43,7 @@ impl Default for DipoleField {
 
 impl DipoleField {
     /// The unit dipole direction `k` and its rate `k' = omega_E Z x k` at `t` (s).
-    #[inline]
+    #[inline(always)]
     pub fn direction(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
         match self.kind {
             DipoleKind::Aligned => (Vector3::new(0.0, 0.0, self.sign), Vector3::zeros()),
@@ -60,7 +60,7 @@ impl DipoleField {
 }
 
 /// The dipole field `B(R)`, tesla, for the unit direction `k` at position `r` (m).
-#[inline]
+#[inline(always)]
 pub fn dipole_field(k: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
     let radius = r.norm();
     dipole_field_at(k, &(r / radius), DIPOLE_CONSTANT / radius.powi(3))
@@ -69,7 +69,7 @@ pub fn dipole_field(k: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
 /// The dipole field for the unit direction `r_hat` of the position and the
 /// field scale `C / |R|^3` (T): `scale [3 r_hat (k . r_hat) - k]`. The form
 /// the run loop uses, with the scale of the circular orbit computed once.
-#[inline]
+#[inline(always)]
 pub fn dipole_field_at(k: &Vector3<f64>, r_hat: &Vector3<f64>, scale: f64) -> Vector3<f64> {
     scale * (3.0 * k.dot(r_hat) * r_hat - k)
 }
@@ -77,7 +77,7 @@ pub fn dipole_field_at(k: &Vector3<f64>, r_hat: &Vector3<f64>, scale: f64) -> Ve
 /// The field's rate of change along a circular trajectory, T/s:
 /// `(v . grad) B + dB/dt|_R`, valid for `r . v = 0` (MODEL.md).
 /// `k_rate` is the dipole's own turning (zero for the aligned dipole).
-#[inline]
+#[inline(always)]
 pub fn field_rate_along_orbit(
     k: &Vector3<f64>,
     k_rate: &Vector3<f64>,
@@ -93,7 +93,7 @@ pub fn field_rate_along_orbit(
 /// [`field_rate_along_orbit`] for the unit position `r_hat`, the field scale
 /// `C / |R|^3` and the radius `|R|` (m):
 /// `3 scale / |R| [v (k . r_hat) + r_hat (k . v)] + scale [3 r_hat (k' . r_hat) - k']`.
-#[inline]
+#[inline(always)]
 pub fn field_rate_along_orbit_at(
     k: &Vector3<f64>,
     k_rate: &Vector3<f64>,
@@ -117,7 +117,7 @@ pub struct FieldSample {
 impl DipoleField {
     /// The field at the orbit state `s` at time `t`, with its rate when
     /// `with_rate`; `scale` is `C / |R|^3` and `radius` is `|R|`.
-    #[inline]
+    #[inline(always)]
     pub fn sample(&self, t: f64, s: &OrbitState, scale: f64, radius: f64, with_rate: bool) -> FieldSample {
         let (k, k_rate) = self.direction(t);
         let field = dipole_field_at(&k, &s.radial, scale);

@@ -97,6 +97,7 @@ impl Orbit {
     }
 
     /// The semi-orbital frame (N, P, h) at time `t` (s), without the position.
+    #[inline(always)]
     pub fn frame(&self, t: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let (so, co) = sin_cos(self.raan0 + self.nodal_rate * t);
         let node = Vector3::new(co, so, 0.0);
@@ -106,7 +107,7 @@ impl Orbit {
     }
 
     /// Position, velocity and frame at time `t` (s).
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, t: f64) -> OrbitState {
         let (node, along, normal) = self.frame(t);
         let (su, cu) = sin_cos(self.u0 + self.draconic_rate * t);
@@ -172,7 +173,7 @@ mod tests {
         // u0 = 90 deg: at the highest latitude, R along P.
         assert!((s.position / orbit.radius_m - s.along).norm() < 1e-15);
         let polar = Orbit::new(&OrbitElements { inclination_deg: 90.0, ..Default::default() });
-        assert_eq!(polar.nodal_rate.abs() < 1e-20, true);
+        assert!(polar.nodal_rate.abs() < 1e-20);
         assert!((polar.draconic_rate / polar.mean_motion - 0.998_707).abs() < 1e-6);
     }
 }

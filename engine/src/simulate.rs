@@ -32,11 +32,15 @@ pub struct RunConfig {
     pub max_steps: u64,
 }
 
-/// The default tolerances, chosen by the convergence study in the README
-/// (rtol 1e-9: a 30-day run agrees with one at rtol 1e-11 to about 1e-8
-/// in omega/omega_0). atol is in the state's units (rad/s and quaternion).
+/// The default tolerances: rtol 1e-8, atol 1e-11 (in the state's units,
+/// rad/s and quaternion components), chosen by the convergence study of
+/// `benches/convergence.rs` (README): in the regular fast phase a 30-day run
+/// agrees with one at 1/100 of the tolerances to 2e-5 in omega/omega_0 and
+/// 5e-5 deg in rho, with 25% fewer steps than at 1e-9; in the chaotic slow
+/// phase single trajectories part within weeks at every tolerance, and only
+/// campaign statistics can converge (MODEL.md).
 pub fn default_integrator() -> Dop853Options {
-    Dop853Options { rtol: 1e-9, atol: 1e-12, ..Dop853Options::default() }
+    Dop853Options { rtol: 1e-8, atol: 1e-11, ..Dop853Options::default() }
 }
 
 impl Default for RunConfig {

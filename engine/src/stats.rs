@@ -75,6 +75,7 @@ impl OrbitAccumulator {
     }
 
     /// Adds the step ending at `t` (s).
+    #[allow(clippy::needless_range_loop)] // one index over five arrays reads best
     pub(crate) fn add(&mut self, t: f64, obs: &Observables) {
         let v = fields(obs);
         let dt = t - self.last_t;

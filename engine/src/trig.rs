@@ -10,6 +10,8 @@
 //! platform (no libm, no fused multiply-add), which the determinism contract
 //! likes. Larger arguments fall back to the standard library.
 
+#![allow(clippy::excessive_precision)] // fdlibm's digits, kept as published
+
 // fdlibm's __kernel_sin and __kernel_cos coefficients (Sun Microsystems, 1993).
 const S1: f64 = -1.666_666_666_666_663_243_48e-1;
 const S2: f64 = 8.333_333_333_322_489_461_24e-3;
@@ -25,7 +27,7 @@ const C5: f64 = 2.087_572_321_298_174_827_90e-9;
 const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 
 /// 2 / pi.
-const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
+const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
 /// The first 33 bits of pi/2, so that `n * PIO2_HI` is exact for |n| < 2^20.
 const FAST_LIMIT: f64 = 1.6e6;
 /// See `FAST_LIMIT`.
@@ -55,7 +57,8 @@ fn kernel_cos(x: f64) -> f64 {
 /// `(sin x, cos x)`.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < FAST_LIMIT) {
+    // Also catches NaN, which fails every comparison.
+    if x.abs() >= FAST_LIMIT || x.is_nan() {
         return x.sin_cos();
     }
     let n = (x * INV_PIO2 + ROUND) - ROUND;

@@ -21,8 +21,15 @@ fn polar() -> OrbitElements {
     OrbitElements { inclination_deg: 90.0, ..OrbitElements::default() }
 }
 
+/// The anchors test the model, not the default tolerance: they integrate at
+/// rtol 1e-10 so that the integration error stays far below their tolerances.
 fn config(days: f64) -> RunConfig {
-    RunConfig { horizon_days: days, sample_interval_days: None, ..RunConfig::default() }
+    RunConfig {
+        horizon_days: days,
+        sample_interval_days: None,
+        integrator: Dop853Options { rtol: 1e-10, atol: 1e-13, ..Dop853Options::default() },
+        ..RunConfig::default()
+    }
 }
 
 /// Jacobi elliptic functions sn, cn, dn of parameter m (= k^2), by the
@@ -100,12 +107,15 @@ fn torque_free_motion_follows_euler_poinsot_and_conserves_k_and_energy() {
         worst_k_dir = worst_k_dir.max((k_inertial - k_inertial0).norm() / k0.norm());
     });
     assert!(run.outcome.is_completed());
+    eprintln!(
+        "Euler-Poinsot: omega {worst_omega:.1e}, |K| {worst_k:.1e}, energy {worst_energy:.1e}, K direction {worst_k_dir:.1e}"
+    );
     // Two days are about 1700 radians of the elliptic phase.
     assert!(lambda * 2.0 * SECONDS_PER_DAY > 1500.0);
-    assert!(worst_omega < 1e-6, "omega error {worst_omega:e}");
-    assert!(worst_k < 5e-9, "|K| drift {worst_k:e}");
-    assert!(worst_energy < 5e-9, "energy drift {worst_energy:e}");
-    assert!(worst_k_dir < 1e-6, "K direction drift {worst_k_dir:e}");
+    assert!(worst_omega < 3e-7, "omega error {worst_omega:e}");
+    assert!(worst_k < 2e-9, "|K| drift {worst_k:e}");
+    assert!(worst_energy < 4e-9, "energy drift {worst_energy:e}");
+    assert!(worst_k_dir < 2e-9, "K direction drift {worst_k_dir:e}");
 }
 
 /// Mean of the per-orbit mean omega/omega_0 over the last `n` orbits.
@@ -212,7 +222,7 @@ fn gravity_gradient_equilibrium_holds_and_pitch_librates_at_the_analytic_frequen
     let run = simulate(
         &params,
         &gravity_equilibrium(&params, 0.0),
-        &RunConfig { horizon_days: 3.0, sample_interval_days: Some(0.25), ..RunConfig::default() },
+        &RunConfig { sample_interval_days: Some(0.25), ..config(3.0) },
     );
     for s in &run.samples {
         assert!(s.delta_deg < 1e-4 || s.delta_deg > 180.0 - 1e-4, "delta {} at {} d", s.delta_deg, s.t_days);

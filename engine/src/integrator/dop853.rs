@@ -105,9 +105,10 @@ impl<const N: usize> Dop853<N> {
     fn initial_step<S: OdeSystem<N>>(&mut self, system: &S, t: f64, y: &[f64; N]) -> f64 {
         let o = &self.options;
         let f0 = self.k[0];
+        let scale = system.tolerance_scale(y, y);
         let (mut dnf, mut dny) = (0.0, 0.0);
         for i in 0..N {
-            let sk = o.atol + o.rtol * y[i].abs();
+            let sk = o.atol + o.rtol * scale[i];
             dnf += (f0[i] / sk).powi(2);
             dny += (y[i] / sk).powi(2);
         }
@@ -119,7 +120,7 @@ impl<const N: usize> Dop853<N> {
         self.stats.rhs_evaluations += 1;
         let mut der2 = 0.0;
         for i in 0..N {
-            let sk = o.atol + o.rtol * y[i].abs();
+            let sk = o.atol + o.rtol * scale[i];
             der2 += ((f1[i] - f0[i]) / sk).powi(2);
         }
         let der2 = der2.sqrt() / h;
@@ -158,7 +159,7 @@ impl<const N: usize> Dop853<N> {
             }
 
             let y_new = self.stages(system, *t, y, h);
-            let err = self.error_norm(y, &y_new, h);
+            let err = self.error_norm(&system.tolerance_scale(y, &y_new), h);
             if !err.is_finite() {
                 non_finite = true;
                 self.h = 0.1 * h;
@@ -206,6 +207,7 @@ impl<const N: usize> Dop853<N> {
 
     /// Stages 2..12 and the 8th-order solution at `t + h`.
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // one index over several arrays reads best
     fn stages<S: OdeSystem<N>>(&mut self, system: &S, t: f64, y: &[f64; N], h: f64) -> [f64; N] {
         for s in 1..12 {
             let mut y_stage = *y;
@@ -233,14 +235,14 @@ impl<const N: usize> Dop853<N> {
     }
 
     /// Hairer's combined error norm: the 5th-order estimate, damped by the
-    /// 3rd-order one, scaled by `atol + rtol max(|y|, |y_new|)`.
+    /// 3rd-order one, each component scaled by `atol + rtol scale_i`.
     #[inline(always)]
-    fn error_norm(&self, y: &[f64; N], y_new: &[f64; N], h: f64) -> f64 {
+    fn error_norm(&self, scale: &[f64; N], h: f64) -> f64 {
         let o = &self.options;
         let k = &self.k;
         let (mut err5, mut err3) = (0.0, 0.0);
         for i in 0..N {
-            let sk = o.atol + o.rtol * y[i].abs().max(y_new[i].abs());
+            let sk = o.atol + o.rtol * scale[i];
             let mut e5 = 0.0;
             let mut bk = 0.0;
             for j in 0..12 {

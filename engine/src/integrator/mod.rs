@@ -24,6 +24,17 @@ pub trait OdeSystem<const N: usize> {
     /// error estimate. Default: nothing.
     #[inline]
     fn project(&self, _y: &mut [f64; N], _dy: &mut [f64; N]) {}
+
+    /// The magnitudes the relative tolerance applies to, component by
+    /// component, for a step from `y` to `y_new`: the error of component i
+    /// is measured against `atol + rtol * scale_i`. Default: Hairer's
+    /// `max(|y_i|, |y_new_i|)`. A system whose components are parts of
+    /// vectors (which pass through zero as the vector turns) does better
+    /// with the vector's norm.
+    #[inline]
+    fn tolerance_scale(&self, y: &[f64; N], y_new: &[f64; N]) -> [f64; N] {
+        std::array::from_fn(|i| y[i].abs().max(y_new[i].abs()))
+    }
 }
 
 /// Work done by an integrator.

@@ -6,6 +6,8 @@
 //! The tests below check the tableau itself: row sums equal the nodes, and the
 //! weights satisfy the order conditions up to order 8.
 
+#![allow(clippy::excessive_precision)] // the published digits are kept as published
+
 /// Nodes c_1..c_12 (c_1 = 0, c_12 = 1).
 pub const C: [f64; 12] = [
     0.0,

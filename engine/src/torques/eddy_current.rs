@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 /// Eddy-current torque, N m. `tensor` is F (S m^4), `omega` the angular
 /// velocity (rad/s), `field_body` B_b (T) and `field_rate_body` A^T dB/dt
 /// (T/s), all in body axes.
-#[inline]
+#[inline(always)]
 pub fn eddy_current_torque(
     tensor: &Matrix3<f64>,
     omega: &Vector3<f64>,

@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 /// Gravity-gradient torque, N m, for the unit vertical `r_hat_body` (body
 /// axes), the principal moments `inertia` (kg m^2) and
 /// `mu_over_r3 = mu_G / |R|^3` (1/s^2, omega_0^2 on a circular orbit).
-#[inline]
+#[inline(always)]
 pub fn gravity_gradient_torque(
     r_hat_body: &Vector3<f64>,
     inertia: &Vector3<f64>,

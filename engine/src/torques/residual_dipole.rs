@@ -4,7 +4,7 @@ use nalgebra::Vector3;
 
 /// Residual-dipole torque, N m, for the moment `moment` (A m^2) and the field
 /// `field_body` (T), both in body axes.
-#[inline]
+#[inline(always)]
 pub fn residual_dipole_torque(moment: &Vector3<f64>, field_body: &Vector3<f64>) -> Vector3<f64> {
     moment.cross(field_body)
 }

@@ -1,0 +1,221 @@
+//! Arrow IPC files: the trajectory table, schema metadata, atomic writes.
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use arrow::array::{ArrayRef, Float32Array, Float64Array, RecordBatch, UInt64Array};
+use arrow::datatypes::{DataType, Field, Schema};
+use arrow::error::ArrowError;
+use arrow::ipc::writer::FileWriter;
+use engine::observables::Observables;
+use engine::stats::{OrbitStats, PerOrbitSeries, Summary};
+use thiserror::Error;
+
+/// Why a file could not be written.
+#[derive(Debug, Error)]
+pub enum IoError {
+    /// The file system refused.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Arrow refused.
+    #[error("{path}: {source}")]
+    Arrow {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: ArrowError,
+    },
+}
+
+/// What makes a file citable: the version that wrote it, the scenario text
+/// and the seed (DESIGN.md), plus any further `despin.*` entries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Provenance {
+    /// `despin.version`.
+    pub version: String,
+    /// `despin.scenario`: the scenario's full text.
+    pub scenario: String,
+    /// `despin.seed`.
+    pub seed: u64,
+    /// Further entries, keys without the `despin.` prefix.
+    pub extra: Vec<(String, String)>,
+}
+
+impl Provenance {
+    fn metadata(&self) -> HashMap<String, String> {
+        let mut m = HashMap::new();
+        m.insert("despin.version".into(), self.version.clone());
+        m.insert("despin.scenario".into(), self.scenario.clone());
+        m.insert("despin.seed".into(), self.seed.to_string());
+        for (k, v) in &self.extra {
+            m.insert(format!("despin.{k}"), v.clone());
+        }
+        m
+    }
+}
+
+/// The columns of `trajectory.arrow`, in order.
+pub const TRAJECTORY_COLUMNS: [&str; 9] = [
+    "t_days",
+    "omega_ratio",
+    "rho_deg",
+    "sigma_deg",
+    "theta_deg",
+    "delta_deg",
+    "delta_m_deg",
+    "kinetic_energy_j",
+    "angular_momentum_nms",
+];
+
+/// The trajectory of one run as a record batch (DESIGN.md's columns, plus
+/// the two diagnostics); `delta_m_deg` is null when there is no moment.
+pub fn trajectory_batch(samples: &[Observables], provenance: &Provenance) -> Result<RecordBatch, ArrowError> {
+    let col = |f: fn(&Observables) -> f64| -> ArrayRef {
+        Arc::new(Float64Array::from_iter_values(samples.iter().map(f)))
+    };
+    let columns: Vec<ArrayRef> = vec![
+        col(|o| o.t_days),
+        col(|o| o.omega_ratio),
+        col(|o| o.rho_deg),
+        col(|o| o.sigma_deg),
+        col(|o| o.theta_deg),
+        col(|o| o.delta_deg),
+        Arc::new(Float64Array::from_iter(samples.iter().map(|o| o.delta_m_deg))),
+        col(|o| o.kinetic_energy_j),
+        col(|o| o.angular_momentum_nms),
+    ];
+    let fields: Vec<Field> =
+        TRAJECTORY_COLUMNS.iter().map(|n| Field::new(*n, DataType::Float64, *n == "delta_m_deg")).collect();
+    let schema = Schema::new(fields).with_metadata(provenance.metadata());
+    RecordBatch::try_new(Arc::new(schema), columns)
+}
+
+/// A named accessor: a column's name suffix and how to read it.
+type Named<T, V> = (&'static str, fn(&T) -> V);
+
+/// The per-orbit statistics of one run as a record batch: `orbit`,
+/// `t_mid_days`, and `mean`/`min`/`max` of each observable
+/// (`omega_ratio_mean`, ..., `delta_m_deg_max`; NaN when there is no moment).
+pub fn per_orbit_batch(series: &PerOrbitSeries, provenance: &Provenance) -> Result<RecordBatch, ArrowError> {
+    let n = series.orbits.len();
+    let mut fields = vec![
+        Field::new("orbit", DataType::UInt64, false),
+        Field::new("t_mid_days", DataType::Float64, false),
+    ];
+    let mut columns: Vec<ArrayRef> = vec![
+        Arc::new(UInt64Array::from_iter_values(0..n as u64)),
+        Arc::new(Float64Array::from_iter_values((0..n).map(|i| series.mid_time_days(i)))),
+    ];
+    let pick: [Named<OrbitStats, Summary>; 5] = [
+        ("omega_ratio", |o| o.omega_ratio),
+        ("rho_deg", |o| o.rho_deg),
+        ("theta_deg", |o| o.theta_deg),
+        ("delta_deg", |o| o.delta_deg),
+        ("delta_m_deg", |o| o.delta_m_deg),
+    ];
+    for (name, get) in pick {
+        let stat: [Named<Summary, f32>; 3] = [("mean", |s| s.mean), ("min", |s| s.min), ("max", |s| s.max)];
+        for (which, value) in stat {
+            fields.push(Field::new(format!("{name}_{which}"), DataType::Float32, false));
+            columns
+                .push(Arc::new(Float32Array::from_iter_values(series.orbits.iter().map(|o| value(&get(o))))));
+        }
+    }
+    let schema = Schema::new(fields).with_metadata(provenance.metadata());
+    RecordBatch::try_new(Arc::new(schema), columns)
+}
+
+/// Writes `batches` (all of one schema) as an Arrow IPC file at `path`,
+/// through a temporary file in the same directory renamed into place.
+pub fn write_arrow_file(path: &Path, batches: &[RecordBatch]) -> Result<(), IoError> {
+    let schema = batches.first().map(|b| b.schema()).expect("at least one batch");
+    let tmp = temporary_path(path);
+    let io_err = |source| IoError::Io { path: path.to_path_buf(), source };
+    let arrow_err = |source| IoError::Arrow { path: path.to_path_buf(), source };
+    let result = (|| {
+        let file = File::create(&tmp).map_err(io_err)?;
+        let mut writer = FileWriter::try_new(BufWriter::new(file), &schema).map_err(arrow_err)?;
+        for b in batches {
+            writer.write(b).map_err(arrow_err)?;
+        }
+        writer.finish().map_err(arrow_err)?;
+        let file =
+            writer.into_inner().map_err(arrow_err)?.into_inner().map_err(|e| io_err(e.into_error()))?;
+        file.sync_all().map_err(io_err)?;
+        std::fs::rename(&tmp, path).map_err(io_err)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// `DIR/.NAME.tmp-PID`: hidden, in the same directory (so the rename is atomic).
+fn temporary_path(path: &Path) -> PathBuf {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use arrow::array::Array;
+    use arrow::ipc::reader::FileReader;
+
+    fn sample(t: f64, delta_m: Option<f64>) -> Observables {
+        Observables {
+            t_days: t,
+            omega_ratio: 33.4 - t,
+            rho_deg: 10.0,
+            sigma_deg: 20.0,
+            theta_deg: 90.0,
+            delta_deg: 45.0,
+            delta_m_deg: delta_m,
+            kinetic_energy_j: 1.0,
+            angular_momentum_nms: 2.0,
+        }
+    }
+
+    #[test]
+    fn trajectory_round_trips_with_metadata_and_nulls() {
+        let dir = std::env::temp_dir().join(format!("despin-io-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("trajectory.arrow");
+        let prov =
+            Provenance { version: "0.1.0".into(), scenario: "name = \"x\"".into(), seed: 7, extra: vec![] };
+        let batch = trajectory_batch(&[sample(0.0, Some(90.0)), sample(1.0, None)], &prov).unwrap();
+        write_arrow_file(&path, &[batch]).unwrap();
+        let reader = FileReader::try_new(File::open(&path).unwrap(), None).unwrap();
+        let schema = reader.schema();
+        assert_eq!(schema.metadata()["despin.seed"], "7");
+        assert_eq!(schema.metadata()["despin.scenario"], "name = \"x\"");
+        let names: Vec<_> = schema.fields().iter().map(|f| f.name().clone()).collect();
+        assert_eq!(names, TRAJECTORY_COLUMNS);
+        let batches: Vec<_> = reader.map(|b| b.unwrap()).collect();
+        let dm = batches[0].column(6).as_any().downcast_ref::<Float64Array>().unwrap();
+        assert_eq!((dm.value(0), dm.is_null(1)), (90.0, true));
+        let w = batches[0].column(1).as_any().downcast_ref::<Float64Array>().unwrap();
+        assert_eq!(w.value(1), 32.4);
+        // No temporary file is left behind.
+        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(left.len(), 1, "{left:?}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn an_unwritable_path_is_an_error_naming_it_and_leaves_nothing() {
+        let prov = Provenance { version: "0".into(), scenario: String::new(), seed: 0, extra: vec![] };
+        let batch = trajectory_batch(&[sample(0.0, None)], &prov).unwrap();
+        let path = Path::new("/nonexistent-despin-dir/trajectory.arrow");
+        let err = write_arrow_file(path, &[batch]).unwrap_err().to_string();
+        assert!(err.contains("/nonexistent-despin-dir/trajectory.arrow"), "{err}");
+    }
+}

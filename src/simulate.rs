@@ -1,0 +1,73 @@
+//! `despin simulate`: one run of a scenario, its full trajectory to a file.
+
+use std::path::Path;
+use std::time::Instant;
+
+use analysis::io::{Provenance, per_orbit_batch, trajectory_batch, write_arrow_file};
+
+use crate::{Failure, load_scenario};
+
+/// Runs `run` of `scenario_arg` and writes its trajectory to `output`.
+pub fn simulate_command(
+    scenario_arg: &str,
+    run: u64,
+    output: &Path,
+    orbits: Option<&Path>,
+) -> Result<(), Failure> {
+    let loaded = load_scenario(scenario_arg)?;
+    let scenario = &loaded.scenario;
+    let count = scenario.run_count();
+    let spec = scenario.run(run).ok_or_else(|| {
+        Failure::Input(format!("--run {run}: {} has runs 0..{} ({count} in all)", loaded.source, count - 1))
+    })?;
+    for path in std::iter::once(output).chain(orbits) {
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
+            && !parent.is_dir()
+        {
+            return Err(Failure::Input(format!(
+                "{}: the directory {} does not exist",
+                path.display(),
+                parent.display()
+            )));
+        }
+    }
+    eprintln!(
+        "despin: simulating run {run} of {} ({count} runs): rho0 {:.2} deg, sigma0 {:.2} deg, {:.1} years",
+        loaded.source,
+        spec.rho0_deg,
+        spec.sigma0_deg,
+        spec.config.horizon_days / engine::constants::DAYS_PER_YEAR
+    );
+    let start = Instant::now();
+    let result = engine::simulate(&spec.params, &spec.initial_state, &spec.config);
+    let wall = start.elapsed().as_secs_f64();
+    let status = result.outcome.reason().unwrap_or_else(|| "completed".into());
+    let provenance = Provenance {
+        version: env!("CARGO_PKG_VERSION").into(),
+        scenario: loaded.text.clone(),
+        seed: spec.seed,
+        extra: vec![("run_id".into(), run.to_string()), ("outcome".into(), status.clone())],
+    };
+    let batch = trajectory_batch(&result.samples, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
+    write_arrow_file(output, &[batch]).map_err(|e| Failure::Run(e.to_string()))?;
+    if let Some(path) = orbits {
+        let batch =
+            per_orbit_batch(&result.per_orbit, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
+        write_arrow_file(path, &[batch]).map_err(|e| Failure::Run(e.to_string()))?;
+    }
+    let last = result.samples.last();
+    eprintln!(
+        "despin: {status} in {wall:.2} s: {} steps ({} rejected), {} rhs evaluations; final omega/omega_0 {:.3}",
+        result.stats.steps,
+        result.stats.rejected,
+        result.stats.rhs_evaluations,
+        last.map_or(f64::NAN, |s| s.omega_ratio),
+    );
+    eprintln!("despin: wrote {} ({} samples)", output.display(), result.samples.len());
+    if let Some(reason) = result.outcome.reason() {
+        return Err(Failure::Run(format!(
+            "run {run} failed: {reason} (the trajectory up to then is in the file)"
+        )));
+    }
+    Ok(())
+}
