@@ -1,0 +1,114 @@
+//! The `despin` binary end to end: what a user types, what lands on disk.
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use arrow::array::{Array, Float64Array};
+use arrow::ipc::reader::FileReader;
+
+fn despin(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_despin")).args(args).current_dir(dir).output().expect("despin runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("despin-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const SHORT: &str = r#"name = "short"
+description = "two days of the typical satellite"
+seed = 11
+horizon_years = 0.005476
+sample_interval_days = 0.25
+[orbit]
+altitude_km = 770
+inclination_deg = 98.3
+[body]
+inertia_kg_m2 = [2750, 2570, 4070]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = 62.5e3
+[body.residual_moment]
+magnitude_a_m2 = 10
+direction = "x"
+[initial]
+omega_deg_s = 2.0
+direction = "dodecahedron"
+"#;
+
+#[test]
+fn scenarios_lists_the_embedded_scenarios() {
+    let out = despin(&["scenarios"], &std::env::temp_dir());
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("typical-sso") && text.contains("40 years"), "{text}");
+}
+
+#[test]
+fn simulate_writes_a_trajectory_with_the_contract_columns_and_metadata() {
+    let dir = temp_dir("simulate");
+    std::fs::write(dir.join("short.toml"), SHORT).unwrap();
+    let out = despin(&["simulate", "short.toml", "--run", "7", "-o", "traj.arrow", "--orbits", "orbits.arrow"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let reader = FileReader::try_new(File::open(dir.join("traj.arrow")).unwrap(), None).unwrap();
+    let schema = reader.schema();
+    let meta = schema.metadata();
+    assert_eq!(meta["despin.seed"], "11");
+    assert_eq!(meta["despin.scenario"], SHORT);
+    assert_eq!(meta["despin.run_id"], "7");
+    assert_eq!(meta["despin.version"], env!("CARGO_PKG_VERSION"));
+    for name in ["t_days", "omega_ratio", "rho_deg", "sigma_deg", "theta_deg", "delta_deg", "delta_m_deg"] {
+        assert!(schema.field_with_name(name).is_ok(), "column {name}");
+    }
+    let batches: Vec<_> = reader.map(|b| b.unwrap()).collect();
+    let rows: usize = batches.iter().map(|b| b.num_rows()).sum();
+    assert_eq!(rows, 9, "t = 0, 0.25, ..., 2.0 days");
+    let col = |name: &str| {
+        batches[0].column_by_name(name).unwrap().as_any().downcast_ref::<Float64Array>().unwrap().clone()
+    };
+    assert_eq!(col("t_days").value(8), 2.0);
+    assert!((col("omega_ratio").value(0) - 33.4).abs() < 0.05);
+    let (rho, sigma) = engine::initial::dodecahedron_directions()[7];
+    assert!((col("rho_deg").value(0) - rho).abs() < 1e-9 && (col("sigma_deg").value(0) - sigma).abs() < 1e-9);
+    // Braking in two days is slow but visible.
+    assert!(col("omega_ratio").value(8) < col("omega_ratio").value(0));
+    assert_eq!(col("delta_m_deg").null_count(), 0);
+    let orbits = FileReader::try_new(File::open(dir.join("orbits.arrow")).unwrap(), None).unwrap();
+    let n: usize = orbits.map(|b| b.unwrap().num_rows()).sum();
+    assert_eq!(n, 29, "two days are 28.7 draconic orbits");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_input_exits_2_with_file_line_and_key_and_writes_nothing() {
+    let dir = temp_dir("bad");
+    let broken = SHORT.replace("[2750, 2570, 4070]", "[1000, 1000, 2500]");
+    std::fs::write(dir.join("broken.toml"), broken).unwrap();
+    let out = despin(&["simulate", "broken.toml", "-o", "traj.arrow"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("broken.toml:10: body.inertia_kg_m2:") && err.contains("triangle"), "{err}");
+
+    let out = despin(&["simulate", "missing.toml"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing.toml: no such file"));
+
+    std::fs::write(dir.join("short.toml"), SHORT).unwrap();
+    let out = despin(&["simulate", "short.toml", "--run", "20"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("runs 0..19"));
+
+    let out = despin(&["simulate", "short.toml", "-o", "no/such/dir/t.arrow"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("does not exist"));
+
+    let out = despin(&["simulate", "short.toml", "--bogus"], &dir);
+    assert_eq!(out.status.code(), Some(2), "clap usage errors are 2 as well");
+
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left.len(), 2, "only the two scenario files: {left:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
