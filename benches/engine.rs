@@ -28,19 +28,49 @@ fn time<R>(repeats: usize, mut f: impl FnMut() -> R) -> (f64, R) {
     (median(times), last.unwrap())
 }
 
+/// The cost of one right-hand side, full and with parts switched off, and
+/// of the orbit alone: where the time of an evaluation goes.
 fn bench_rhs(params: &Params) {
     let y0 = flat_spin(&params.orbit, 40.0, 100.0, 2.0);
     let n = 2_000_000;
-    let (secs, _) = time(5, || {
-        let mut dy = [0.0; 7];
+    let per_call = |p: &Params| {
+        let (secs, _) = time(5, || {
+            let mut dy = [0.0; 7];
+            let mut acc = 0.0;
+            for i in 0..n {
+                p.rhs(black_box(i as f64 * 0.37), black_box(&y0), &mut dy);
+                acc += dy[0];
+            }
+            black_box(acc)
+        });
+        secs / n as f64 * 1e9
+    };
+    let off = engine::ModelSwitches {
+        gravity_gradient: false,
+        residual_moment: false,
+        eddy_currents: false,
+        eddy_orbital_terms: false,
+    };
+    let with = |switches: engine::ModelSwitches| {
+        let mut p = params.clone();
+        p.switches = switches;
+        p
+    };
+    let (orbit_s, _) = time(5, || {
         let mut acc = 0.0;
         for i in 0..n {
-            params.rhs(black_box(i as f64 * 0.37), black_box(&y0), &mut dy);
-            acc += dy[0];
+            acc += params.orbit.at(black_box(i as f64 * 0.37)).position.x;
         }
         black_box(acc)
     });
-    println!("rhs evaluation (full model): {:.1} ns", secs / n as f64 * 1e9);
+    println!(
+        "rhs evaluation: full model {:.1} ns; kinematics only {:.1} ns; + gravity gradient {:.1} ns; + eddy currents {:.1} ns; orbit position alone {:.1} ns",
+        per_call(params),
+        per_call(&with(off.clone())),
+        per_call(&with(engine::ModelSwitches { gravity_gradient: true, ..off.clone() })),
+        per_call(&with(engine::ModelSwitches { eddy_currents: true, eddy_orbital_terms: true, ..off })),
+        orbit_s / n as f64 * 1e9
+    );
 }
 
 fn bench_phase(name: &str, params: &Params, omega_deg_s: f64, days: f64, rtol: f64) {
@@ -144,12 +174,16 @@ fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let params = Params::typical();
     bench_rhs(&params);
-    bench_phase("fast", &params, 2.0, if quick { 1.0 } else { 5.0 }, 1e-9);
+    for rtol in [1e-9, 1e-8] {
+        bench_phase("fast", &params, 2.0, if quick { 1.0 } else { 5.0 }, rtol);
+    }
     let two_omega0 = 2.0 * params.orbit.mean_motion.to_degrees();
-    bench_phase("slow", &params, two_omega0, if quick { 5.0 } else { 30.0 }, 1e-9);
+    for rtol in [1e-9, 1e-8] {
+        bench_phase("slow", &params, two_omega0, if quick { 5.0 } else { 30.0 }, rtol);
+    }
     bench_against_ode_solvers(&params);
     if !quick {
-        for rtol in [1e-9, 1e-7] {
+        for rtol in [1e-9, 1e-8, 1e-7] {
             bench_full(&params, rtol, 3);
         }
     }

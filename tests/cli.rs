@@ -51,7 +51,10 @@ fn scenarios_lists_the_embedded_scenarios() {
 fn simulate_writes_a_trajectory_with_the_contract_columns_and_metadata() {
     let dir = temp_dir("simulate");
     std::fs::write(dir.join("short.toml"), SHORT).unwrap();
-    let out = despin(&["simulate", "short.toml", "--run", "7", "-o", "traj.arrow", "--orbits", "orbits.arrow"], &dir);
+    let out = despin(
+        &["simulate", "short.toml", "--run", "7", "-o", "traj.arrow", "--orbits", "orbits.arrow"],
+        &dir,
+    );
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let reader = FileReader::try_new(File::open(dir.join("traj.arrow")).unwrap(), None).unwrap();
     let schema = reader.schema();

@@ -158,8 +158,9 @@ impl<const N: usize> Dop853<N> {
                 });
             }
 
-            let y_new = self.stages(system, *t, y, h);
-            let err = self.error_norm(&system.tolerance_scale(y, &y_new), h);
+            let slope = self.stages(system, *t, y, h);
+            let y_new: [f64; N] = std::array::from_fn(|i| y[i] + h * slope[i]);
+            let err = self.error_norm(&slope, &system.tolerance_scale(y, &y_new), h);
             if !err.is_finite() {
                 non_finite = true;
                 self.h = 0.1 * h;
@@ -205,7 +206,8 @@ impl<const N: usize> Dop853<N> {
         }
     }
 
-    /// Stages 2..12 and the 8th-order solution at `t + h`.
+    /// Stages 2..12; returns `sum_j b_j k_j`, the 8th-order solution's
+    /// slope (`y_new = y + h * slope`, as in Hairer's code).
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // one index over several arrays reads best
     fn stages<S: OdeSystem<N>>(&mut self, system: &S, t: f64, y: &[f64; N], h: f64) -> [f64; N] {
@@ -222,36 +224,37 @@ impl<const N: usize> Dop853<N> {
             system.rhs(t + C[s] * h, &y_stage, &mut self.k[s]);
         }
         self.stats.rhs_evaluations += 11;
-        let mut y_new = *y;
-        for (j, &b) in B.iter().enumerate() {
-            if b != 0.0 {
-                let hb = h * b;
+        self.combine(&B)
+    }
+
+    /// `sum_j w_j k_j` over the stages with a nonzero weight.
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)]
+    fn combine(&self, weights: &[f64; 12]) -> [f64; N] {
+        let mut sum = [0.0; N];
+        for (j, &w) in weights.iter().enumerate() {
+            if w != 0.0 {
                 for i in 0..N {
-                    y_new[i] += hb * self.k[j][i];
+                    sum[i] += w * self.k[j][i];
                 }
             }
         }
-        y_new
+        sum
     }
 
     /// Hairer's combined error norm: the 5th-order estimate, damped by the
     /// 3rd-order one, each component scaled by `atol + rtol scale_i`.
     #[inline(always)]
-    fn error_norm(&self, scale: &[f64; N], h: f64) -> f64 {
+    fn error_norm(&self, slope: &[f64; N], scale: &[f64; N], h: f64) -> f64 {
         let o = &self.options;
         let k = &self.k;
+        let e5 = self.combine(&ER);
         let (mut err5, mut err3) = (0.0, 0.0);
         for i in 0..N {
-            let sk = o.atol + o.rtol * scale[i];
-            let mut e5 = 0.0;
-            let mut bk = 0.0;
-            for j in 0..12 {
-                e5 += ER[j] * k[j][i];
-                bk += B[j] * k[j][i];
-            }
-            let e3 = bk - BHH[0] * k[0][i] - BHH[1] * k[8][i] - BHH[2] * k[11][i];
-            err5 += (e5 / sk).powi(2);
-            err3 += (e3 / sk).powi(2);
+            let inv_sk = 1.0 / (o.atol + o.rtol * scale[i]);
+            let e3 = slope[i] - BHH[0] * k[0][i] - BHH[1] * k[8][i] - BHH[2] * k[11][i];
+            err5 += (e5[i] * inv_sk).powi(2);
+            err3 += (e3 * inv_sk).powi(2);
         }
         let mut deno = err5 + 0.01 * err3;
         if deno <= 0.0 {
