@@ -1,7 +1,13 @@
 //! The scenarios built into the binary, by name.
 
 /// `(name, TOML text)` of every embedded scenario.
-pub const EMBEDDED: &[(&str, &str)] = &[("typical-sso", include_str!("../../scenarios/typical-sso.toml"))];
+pub const EMBEDDED: &[(&str, &str)] = &[
+    ("typical-sso", include_str!("../../scenarios/typical-sso.toml")),
+    ("paper-sso", include_str!("../../scenarios/paper-sso.toml")),
+    ("paper-prograde", include_str!("../../scenarios/paper-prograde.toml")),
+    ("paper-polar", include_str!("../../scenarios/paper-polar.toml")),
+    ("paper-no-moment", include_str!("../../scenarios/paper-no-moment.toml")),
+];
 
 /// The scenario `despin simulate` uses when none is named.
 pub const DEFAULT_SCENARIO: &str = "typical-sso";

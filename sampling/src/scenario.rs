@@ -26,7 +26,34 @@ pub struct ScenarioError {
     pub message: String,
 }
 
-/// The scenario as written (the fixed-value subset of DESIGN.md).
+/// A number of the scenario: a fixed value, or a factorial dimension.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Number {
+    /// One value for every run.
+    Fixed(f64),
+    /// A factorial dimension: every level is crossed with every other.
+    Levels {
+        /// The levels, in the order the runs take them.
+        levels: Vec<f64>,
+    },
+}
+
+/// A non-numeric choice of the scenario (a direction): fixed, or a
+/// factorial dimension.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Choice<T> {
+    /// One value for every run.
+    Fixed(T),
+    /// A factorial dimension.
+    Levels {
+        /// The levels, in the order the runs take them.
+        levels: Vec<T>,
+    },
+}
+
+/// The scenario as written (DESIGN.md's format; numbers fixed or `levels`).
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
@@ -58,10 +85,22 @@ pub struct Scenario {
     /// Integrator tolerances. Default: engine's defaults.
     #[serde(default)]
     pub integrator: IntegratorSection,
+    /// `[[cells]]`: explicit parameter sets, each a label and dotted keys
+    /// that override the base scenario (e.g. MODEL.md's three prograde
+    /// cells). Default: one cell, the base itself.
+    #[serde(default)]
+    pub cells: Vec<toml::Table>,
+    /// The cells resolved against the base (filled by [`Scenario::parse`]).
+    #[serde(skip)]
+    expanded: Vec<Scenario>,
 }
 
 fn one() -> f64 {
     1.0
+}
+
+fn zero() -> Number {
+    Number::Fixed(0.0)
 }
 
 /// `[sampling]`.
@@ -81,15 +120,15 @@ pub struct Sampling {
 #[serde(deny_unknown_fields)]
 pub struct OrbitSection {
     /// Altitude, km.
-    pub altitude_km: f64,
+    pub altitude_km: Number,
     /// Inclination, deg.
-    pub inclination_deg: f64,
+    pub inclination_deg: Number,
     /// Node longitude at t = 0, deg. Default: 0.
-    #[serde(default)]
-    pub raan_deg: f64,
+    #[serde(default = "zero")]
+    pub raan_deg: Number,
     /// Argument of latitude at t = 0, deg. Default: 0.
-    #[serde(default)]
-    pub u0_deg: f64,
+    #[serde(default = "zero")]
+    pub u0_deg: Number,
 }
 
 /// `[body]`.
@@ -112,7 +151,7 @@ pub struct TensorSection {
     /// `spherical`, `diagonal` or `full`.
     pub kind: String,
     /// spherical: F = scale I, S m^4.
-    pub scale_s_m4: Option<f64>,
+    pub scale_s_m4: Option<Number>,
     /// diagonal: the diagonal, S m^4.
     pub diagonal_s_m4: Option<[f64; 3]>,
     /// full: the symmetric matrix, S m^4.
@@ -134,9 +173,9 @@ pub enum BodyDirection {
 #[serde(deny_unknown_fields)]
 pub struct MomentSection {
     /// |m|, A m^2.
-    pub magnitude_a_m2: f64,
+    pub magnitude_a_m2: Number,
     /// Its direction in body axes.
-    pub direction: BodyDirection,
+    pub direction: Choice<BodyDirection>,
 }
 
 /// The initial direction of K.
@@ -159,7 +198,7 @@ pub enum InitialDirection {
 #[serde(deny_unknown_fields)]
 pub struct InitialSection {
     /// Flat-spin rate about body z, deg/s.
-    pub omega_deg_s: Option<f64>,
+    pub omega_deg_s: Option<Number>,
     /// Direction of K.
     pub direction: Option<InitialDirection>,
     /// A known body rate instead of a flat spin, deg/s (with `attitude_quaternion`).
@@ -249,12 +288,164 @@ pub struct RunSpec {
     pub config: RunConfig,
 }
 
+/// One factorial cell's values: every `levels` resolved to one level.
+#[derive(Clone, Debug, PartialEq)]
+struct Resolved {
+    altitude_km: f64,
+    inclination_deg: f64,
+    raan_deg: f64,
+    u0_deg: f64,
+    scale_s_m4: Option<f64>,
+    moment: Option<(f64, BodyDirection)>,
+    omega_deg_s: Option<f64>,
+    /// `key=value` of every factor, for the group label.
+    label: Vec<String>,
+}
+
+/// The factors of a scenario, in file-independent fixed order: dotted key and
+/// number of levels (1 for a fixed value).
+fn factor_counts(s: &Scenario) -> Vec<usize> {
+    let n = |x: &Number| match x {
+        Number::Fixed(_) => 1,
+        Number::Levels { levels } => levels.len(),
+    };
+    let mut counts =
+        vec![n(&s.orbit.altitude_km), n(&s.orbit.inclination_deg), n(&s.orbit.raan_deg), n(&s.orbit.u0_deg)];
+    counts.push(s.body.magnetic_tensor.scale_s_m4.as_ref().map_or(1, n));
+    counts.push(s.body.residual_moment.as_ref().map_or(1, |m| n(&m.magnitude_a_m2)));
+    counts.push(s.body.residual_moment.as_ref().map_or(1, |m| match &m.direction {
+        Choice::Fixed(_) => 1,
+        Choice::Levels { levels } => levels.len(),
+    }));
+    counts.push(s.initial.omega_deg_s.as_ref().map_or(1, n));
+    counts
+}
+
+/// The short name of a dotted key (its last part), for labels.
+fn short(key: &str) -> &str {
+    key.rsplit('.').next().unwrap_or(key)
+}
+
+fn pick(key: &str, x: &Number, index: usize, label: &mut Vec<String>) -> f64 {
+    match x {
+        Number::Fixed(v) => *v,
+        Number::Levels { levels } => {
+            label.push(format!("{}={}", short(key), levels[index]));
+            levels[index]
+        }
+    }
+}
+
+impl BodyDirection {
+    fn label(&self) -> String {
+        match self {
+            BodyDirection::Named(n) => n.clone(),
+            BodyDirection::Vector(v) => format!("[{},{},{}]", v[0], v[1], v[2]),
+        }
+    }
+}
+
 impl Scenario {
-    /// Parses a scenario's text; `file` names it in messages.
+    /// Parses a scenario's text; `file` names it in messages. Every cell
+    /// and every combination of levels is checked here, so a scenario that
+    /// parses expands without error.
     pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
-        let scenario: Scenario = toml::from_str(text).map_err(|e| from_toml_error(&e, text, file))?;
-        scenario.validate(text, file)?;
+        let mut scenario: Scenario = toml::from_str(text).map_err(|e| from_toml_error(&e, text, file))?;
+        if scenario.cells.is_empty() {
+            scenario.check_all(text, file, "")?;
+            scenario.expanded = vec![scenario.clone()];
+        } else {
+            let mut expanded = Vec::new();
+            for i in 0..scenario.cells.len() {
+                let cell = scenario.cell(i, text, file)?;
+                cell.check_all(text, file, &format!("cells[{i}]: "))?;
+                expanded.push(cell);
+            }
+            scenario.expanded = expanded;
+        }
         Ok(scenario)
+    }
+
+    /// Cell `i`: the base scenario with the cell's keys set.
+    fn cell(&self, i: usize, text: &str, file: &str) -> Result<Scenario, ScenarioError> {
+        let mut base: toml::Table = toml::from_str(text).map_err(|e| from_toml_error(&e, text, file))?;
+        base.remove("cells");
+        let mut overrides = self.cells[i].clone();
+        let label = overrides.remove("label");
+        merge(&mut base, overrides);
+        let mut cell: Scenario =
+            toml::Value::Table(base).try_into().map_err(|e: toml::de::Error| ScenarioError {
+                file: file.into(),
+                line: None,
+                key: format!("cells[{i}]"),
+                message: e.message().trim().into(),
+            })?;
+        cell.cells.clear();
+        if let Some(label) = label {
+            cell.name = label.as_str().map(str::to_string).unwrap_or_else(|| label.to_string());
+        }
+        Ok(cell)
+    }
+
+    fn combinations(&self) -> usize {
+        factor_counts(self).iter().product()
+    }
+
+    /// Combination `c` of the levels (first factor slowest).
+    fn resolve(&self, c: usize) -> Resolved {
+        let counts = factor_counts(self);
+        let mut idx = vec![0; counts.len()];
+        let mut rest = c;
+        for f in (0..counts.len()).rev() {
+            idx[f] = rest % counts[f];
+            rest /= counts[f];
+        }
+        let mut label = Vec::new();
+        let o = &self.orbit;
+        let altitude_km = pick("orbit.altitude_km", &o.altitude_km, idx[0], &mut label);
+        let inclination_deg = pick("orbit.inclination_deg", &o.inclination_deg, idx[1], &mut label);
+        let raan_deg = pick("orbit.raan_deg", &o.raan_deg, idx[2], &mut label);
+        let u0_deg = pick("orbit.u0_deg", &o.u0_deg, idx[3], &mut label);
+        let scale_s_m4 =
+            self.body.magnetic_tensor.scale_s_m4.as_ref().map(|x| pick("scale_s_m4", x, idx[4], &mut label));
+        let moment = self.body.residual_moment.as_ref().map(|m| {
+            let magnitude = pick("magnitude_a_m2", &m.magnitude_a_m2, idx[5], &mut label);
+            let dir = match &m.direction {
+                Choice::Fixed(d) => d.clone(),
+                Choice::Levels { levels } => {
+                    label.push(format!("direction={}", levels[idx[6]].label()));
+                    levels[idx[6]].clone()
+                }
+            };
+            (magnitude, dir)
+        });
+        let omega_deg_s =
+            self.initial.omega_deg_s.as_ref().map(|x| pick("omega_deg_s", x, idx[7], &mut label));
+        Resolved { altitude_km, inclination_deg, raan_deg, u0_deg, scale_s_m4, moment, omega_deg_s, label }
+    }
+
+    fn check_all(&self, text: &str, file: &str, prefix: &str) -> Result<(), ScenarioError> {
+        let counts = factor_counts(self);
+        if let Some(pos) = counts.iter().position(|&n| n == 0) {
+            let key = [
+                "orbit.altitude_km",
+                "orbit.inclination_deg",
+                "orbit.raan_deg",
+                "orbit.u0_deg",
+                "body.magnetic_tensor.scale_s_m4",
+                "body.residual_moment.magnitude_a_m2",
+                "body.residual_moment.direction",
+                "initial.omega_deg_s",
+            ][pos];
+            return Err(Self::err(text, file, key, "levels must not be empty"));
+        }
+        for c in 0..self.combinations() {
+            self.validate(&self.resolve(c), text, file).map_err(|mut e| {
+                e.message = format!("{prefix}{}", e.message);
+                e
+            })?;
+        }
+        Ok(())
     }
 
     fn err(text: &str, file: &str, key: &str, message: impl Into<String>) -> ScenarioError {
@@ -265,9 +456,8 @@ impl Scenario {
             message: message.into(),
         }
     }
-
     /// The physical checks that serde cannot do, each naming its key.
-    fn validate(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
+    fn validate(&self, r: &Resolved, text: &str, file: &str) -> Result<(), ScenarioError> {
         let e = |key: &str, msg: String| Err(Self::err(text, file, key, msg));
         let finite = |key: &str, x: f64| -> Result<(), ScenarioError> {
             if x.is_finite() {
@@ -294,28 +484,22 @@ impl Scenario {
                 ),
             );
         }
-        finite("orbit.altitude_km", self.orbit.altitude_km)?;
-        if self.orbit.altitude_km <= 0.0 {
-            return e(
-                "orbit.altitude_km",
-                format!("must be above the surface, got {} km", self.orbit.altitude_km),
-            );
+        finite("orbit.altitude_km", r.altitude_km)?;
+        if r.altitude_km <= 0.0 {
+            return e("orbit.altitude_km", format!("must be above the surface, got {} km", r.altitude_km));
         }
-        finite("orbit.inclination_deg", self.orbit.inclination_deg)?;
-        if !(0.0..=180.0).contains(&self.orbit.inclination_deg) {
-            return e(
-                "orbit.inclination_deg",
-                format!("must be within 0..180, got {}", self.orbit.inclination_deg),
-            );
+        finite("orbit.inclination_deg", r.inclination_deg)?;
+        if !(0.0..=180.0).contains(&r.inclination_deg) {
+            return e("orbit.inclination_deg", format!("must be within 0..180, got {}", r.inclination_deg));
         }
-        finite("orbit.raan_deg", self.orbit.raan_deg)?;
-        finite("orbit.u0_deg", self.orbit.u0_deg)?;
+        finite("orbit.raan_deg", r.raan_deg)?;
+        finite("orbit.u0_deg", r.u0_deg)?;
         for x in self.body.inertia_kg_m2 {
             finite("body.inertia_kg_m2", x)?;
         }
         let t = &self.body.magnetic_tensor;
         match t.kind.as_str() {
-            "spherical" if t.scale_s_m4.is_none() => {
+            "spherical" if r.scale_s_m4.is_none() => {
                 return e("body.magnetic_tensor.scale_s_m4", "is required for kind = \"spherical\"".into());
             }
             "diagonal" if t.diagonal_s_m4.is_none() => {
@@ -332,15 +516,12 @@ impl Scenario {
                 );
             }
         }
-        if let Some(m) = &self.body.residual_moment {
-            finite("body.residual_moment.magnitude_a_m2", m.magnitude_a_m2)?;
-            if m.magnitude_a_m2 < 0.0 {
-                return e(
-                    "body.residual_moment.magnitude_a_m2",
-                    format!("must be >= 0, got {}", m.magnitude_a_m2),
-                );
+        if let Some((magnitude, direction)) = &r.moment {
+            finite("body.residual_moment.magnitude_a_m2", *magnitude)?;
+            if *magnitude < 0.0 {
+                return e("body.residual_moment.magnitude_a_m2", format!("must be >= 0, got {magnitude}"));
             }
-            match &m.direction {
+            match direction {
                 BodyDirection::Named(n) if !["x", "y", "z", "d"].contains(&n.as_str()) => {
                     return e(
                         "body.residual_moment.direction",
@@ -356,7 +537,7 @@ impl Scenario {
             }
         }
         // The body as a whole (triangle inequality, tensor definiteness).
-        self.body().validate().map_err(|err| {
+        self.body(r).validate().map_err(|err| {
             let key = match err {
                 engine::body::BodyError::NonFinite { what: "magnetic tensor" }
                 | engine::body::BodyError::AsymmetricTensor
@@ -392,7 +573,7 @@ impl Scenario {
                 return e("initial.omega_body_deg_s", "is required with attitude_quaternion".into());
             }
             (None, None) => {
-                let Some(w) = i.omega_deg_s else {
+                let Some(w) = r.omega_deg_s else {
                     return e("initial.omega_deg_s", "is required (the flat-spin rate, deg/s)".into());
                 };
                 finite("initial.omega_deg_s", w)?;
@@ -439,20 +620,20 @@ impl Scenario {
     }
 
     /// The body in SI, body axes.
-    pub fn body(&self) -> Body {
+    fn body(&self, r: &Resolved) -> Body {
         let t = &self.body.magnetic_tensor;
         let magnetic_tensor = match t.kind.as_str() {
-            "spherical" => Matrix3::identity() * t.scale_s_m4.unwrap_or(0.0),
+            "spherical" => Matrix3::identity() * r.scale_s_m4.unwrap_or(0.0),
             "diagonal" => Matrix3::from_diagonal(&Vector3::from(t.diagonal_s_m4.unwrap_or_default())),
             _ => {
                 let f = t.full_s_m4.unwrap_or_default();
                 Matrix3::from_fn(|i, j| f[i][j])
             }
         };
-        let residual_moment = match &self.body.residual_moment {
+        let residual_moment = match &r.moment {
             None => Vector3::zeros(),
-            Some(m) => {
-                let dir = match &m.direction {
+            Some((magnitude, direction)) => {
+                let dir = match direction {
                     BodyDirection::Named(n) => match n.as_str() {
                         "x" => Vector3::x(),
                         "y" => Vector3::y(),
@@ -461,7 +642,7 @@ impl Scenario {
                     },
                     BodyDirection::Vector(v) => Vector3::from(*v).normalize(),
                 };
-                dir * m.magnitude_a_m2
+                dir * *magnitude
             }
         };
         Body { inertia: Vector3::from(self.body.inertia_kg_m2), magnetic_tensor, residual_moment }
@@ -478,18 +659,40 @@ impl Scenario {
 
     /// How many runs the scenario expands to.
     pub fn run_count(&self) -> u64 {
-        self.directions().len() as u64
+        self.expanded.iter().map(|c| (c.combinations() * c.directions().len()) as u64).sum()
+    }
+
+    /// The number of groups (cells times combinations of levels).
+    pub fn group_count(&self) -> usize {
+        self.expanded.iter().map(Scenario::combinations).sum()
     }
 
     /// Run `run_id` alone (equal to row `run_id` of [`Scenario::runs`]).
+    /// Runs are ordered by cell (file order), then by combination of levels
+    /// (the first factor slowest: altitude, inclination, RAAN, u0, tensor
+    /// scale, moment magnitude, moment direction, spin rate), then by
+    /// initial direction (fastest).
     pub fn run(&self, run_id: u64) -> Option<RunSpec> {
-        let (rho, sigma) = *self.directions().get(run_id as usize)?;
+        let mut k = run_id as usize;
+        for cell in &self.expanded {
+            let dirs = cell.directions();
+            let n = cell.combinations() * dirs.len();
+            if k < n {
+                return Some(cell.build(run_id, self.seed, k / dirs.len(), dirs[k % dirs.len()]));
+            }
+            k -= n;
+        }
+        None
+    }
+
+    fn build(&self, run_id: u64, seed: u64, combination: usize, (rho, sigma): (f64, f64)) -> RunSpec {
+        let r = self.resolve(combination);
         let m = &self.model;
         let elements = OrbitElements {
-            altitude_km: self.orbit.altitude_km,
-            inclination_deg: self.orbit.inclination_deg,
-            raan0_deg: self.orbit.raan_deg,
-            u0_deg: self.orbit.u0_deg,
+            altitude_km: r.altitude_km,
+            inclination_deg: r.inclination_deg,
+            raan0_deg: r.raan_deg,
+            u0_deg: r.u0_deg,
         };
         let field =
             DipoleField { kind: m.dipole, sign: m.dipole_sign, tilt_longitude_deg: m.dipole_longitude_deg };
@@ -499,7 +702,7 @@ impl Scenario {
             eddy_currents: m.eddy_currents,
             eddy_orbital_terms: m.eddy_orbital_terms,
         };
-        let params = Params::new(&elements, self.body(), field, switches).expect("validated at parse time");
+        let params = Params::new(&elements, self.body(&r), field, switches).expect("validated at parse time");
         let i = &self.initial;
         let (initial_state, omega_initial_deg_s, rho0_deg, sigma0_deg) =
             match (i.omega_body_deg_s, i.attitude_quaternion) {
@@ -510,7 +713,7 @@ impl Scenario {
                     (y, Vector3::from(w).norm(), obs.rho_deg, obs.sigma_deg)
                 }
                 _ => {
-                    let w = i.omega_deg_s.unwrap_or(0.0);
+                    let w = r.omega_deg_s.unwrap_or(0.0);
                     (flat_spin(&params.orbit, rho, sigma, w), w, rho, sigma)
                 }
             };
@@ -525,17 +728,22 @@ impl Scenario {
             },
             ..RunConfig::default()
         };
-        Some(RunSpec {
+        let group = if r.label.is_empty() {
+            self.name.clone()
+        } else {
+            format!("{} {}", self.name, r.label.join(" "))
+        };
+        RunSpec {
             run_id,
-            seed: self.seed,
-            group: self.name.clone(),
+            seed,
+            group,
             params,
             initial_state,
             omega_initial_deg_s,
             rho0_deg,
             sigma0_deg,
             config,
-        })
+        }
     }
 
     /// Every run, in run-index order.
@@ -550,14 +758,18 @@ fn from_toml_error(e: &toml::de::Error, text: &str, file: &str) -> ScenarioError
     let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
     let mut message = e.message().trim().to_string();
     if message.contains("invalid type: map") {
-        message.push_str(
-            " (factorial levels and distributions are not supported by this version: give a single value)",
-        );
+        message.push_str(" (this key takes a plain value, not levels or a distribution)");
+    }
+    if message.contains("did not match any variant of untagged enum Number") {
+        message = "expected a number or { levels = [...] }".into();
+    }
+    if message.contains("did not match any variant of untagged enum Choice") {
+        message = "expected a direction (x, y, z, d or [mx, my, mz]) or { levels = [...] }".into();
     }
     // serde names the offending field in backticks ("unknown field `foo`", "missing field `bar`").
     let key = message.split('`').nth(1).filter(|_| message.contains("field")).unwrap_or("").to_string();
     // A wrong value's key is the one assigned on its line; a syntax error has none.
-    let data_error = ["invalid type", "invalid value", "unknown variant", "invalid length"]
+    let data_error = ["invalid type", "invalid value", "unknown variant", "invalid length", "expected a"]
         .iter()
         .any(|p| message.starts_with(p));
     let key = if key.is_empty() && data_error {
@@ -605,4 +817,16 @@ pub fn line_of_key(text: &str, dotted: &str) -> Option<usize> {
         }
     }
     None
+}
+
+/// Sets every key of `overrides` in `base`, descending into tables.
+fn merge(base: &mut toml::Table, overrides: toml::Table) {
+    for (key, value) in overrides {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
+    }
 }

@@ -19,6 +19,37 @@ fn every_embedded_scenario_parses_and_expands() {
 }
 
 #[test]
+fn the_paper_sets_expand_exactly_as_model_md_lists_them() {
+    let expected = [
+        ("typical-sso", 20, 1),
+        ("paper-sso", 320, 16),
+        ("paper-prograde", 60, 3),
+        ("paper-polar", 20, 1),
+        ("paper-no-moment", 40, 2),
+    ];
+    assert_eq!(EMBEDDED.len(), expected.len());
+    for (name, runs, groups) in expected {
+        let s = Scenario::parse(sampling::embedded::embedded(name).unwrap(), name).unwrap();
+        assert_eq!((s.run_count(), s.group_count()), (runs, groups), "{name}");
+        let all = s.runs();
+        assert!(all.iter().all(|r| r.config.horizon_days == 40.0 * 365.25), "{name}: 40 years");
+        let mut labels: Vec<&str> = all.iter().map(|r| r.group.as_str()).collect();
+        labels.dedup();
+        assert_eq!(labels.len(), groups, "{name}: groups are contiguous and distinct");
+    }
+    let prograde = Scenario::parse(sampling::embedded::embedded("paper-prograde").unwrap(), "p").unwrap();
+    let first = prograde.run(0).unwrap();
+    assert_eq!(first.params.body.residual_moment, nalgebra::Vector3::new(0.0, 20.0, 0.0));
+    assert!((first.params.orbit.inclination - 81.7f64.to_radians()).abs() < 1e-15);
+    let second = prograde.run(20).unwrap();
+    assert_eq!(second.params.body.magnetic_tensor[(1, 1)], 125e3);
+    let polar = Scenario::parse(sampling::embedded::embedded("paper-polar").unwrap(), "p").unwrap();
+    assert_eq!(polar.run(5).unwrap().params.body.residual_moment, nalgebra::Vector3::new(0.0, 0.0, 20.0));
+    let none = Scenario::parse(sampling::embedded::embedded("paper-no-moment").unwrap(), "p").unwrap();
+    assert_eq!(none.run(25).unwrap().params.body.residual_moment, nalgebra::Vector3::zeros());
+}
+
+#[test]
 fn typical_sso_is_the_typical_satellite_over_the_dodecahedron() {
     let text = sampling::embedded::embedded("typical-sso").unwrap();
     let s = Scenario::parse(text, "typical-sso").unwrap();
@@ -65,7 +96,11 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
     let cases: &[(&str, &str, &str)] = &[
         // (replace, with, expected fragments separated by '|')
         ("altitude_km = 770", "altitude_km = 770\naltitude_kn = 3", "bad.toml:5:|altitude_kn|unknown field"),
-        ("inclination_deg = 98.3", "inclination_deg = \"high\"", "bad.toml:5:|inclination_deg|"),
+        (
+            "inclination_deg = 98.3",
+            "inclination_deg = \"high\"",
+            "bad.toml:5:|inclination_deg|expected a number",
+        ),
         ("[2750, 2570, 4070]", "[1000, 1000, 2500]", "bad.toml:7:|body.inertia_kg_m2|triangle inequality"),
         ("[2750, 2570, 4070]", "[2750, -1, 4070]", "bad.toml:7:|body.inertia_kg_m2|positive"),
         ("inclination_deg = 98.3", "inclination_deg = nan", "bad.toml:5:|orbit.inclination_deg|finite"),
@@ -96,10 +131,58 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
 }
 
 #[test]
-fn levels_and_distributions_are_refused_plainly_for_now() {
-    let msg = error_of(&GOOD.replace("altitude_km = 770", "altitude_km = { levels = [770, 800] }"));
-    assert!(msg.contains("bad.toml:4") && msg.contains("altitude_km"), "{msg}");
-    assert!(msg.contains("not supported by this version"), "{msg}");
+fn levels_cross_with_each_other_and_the_directions_first_factor_slowest() {
+    let text = GOOD
+        .replace("scale_s_m4 = 62.5e3", "scale_s_m4 = { levels = [62.5e3, 125e3] }")
+        .replace("magnitude_a_m2 = 10", "magnitude_a_m2 = { levels = [10, 20] }")
+        .replace("direction = \"x\"", "direction = { levels = [\"x\", \"y\", \"z\", \"d\"] }")
+        .replace("direction = { rho_deg = 30, sigma_deg = 120 }", "direction = \"dodecahedron\"");
+    let s = Scenario::parse(&text, "f.toml").unwrap();
+    assert_eq!((s.run_count(), s.group_count()), (320, 16));
+    let runs = s.runs();
+    // Directions fastest, then the moment direction, magnitude, tensor scale.
+    assert_eq!(runs[0].group, "t scale_s_m4=62500 magnitude_a_m2=10 direction=x");
+    assert_eq!(runs[19].group, runs[0].group);
+    assert_eq!(runs[20].group, "t scale_s_m4=62500 magnitude_a_m2=10 direction=y");
+    assert_eq!(runs[319].group, "t scale_s_m4=125000 magnitude_a_m2=20 direction=d");
+    let d = runs[319].params.body.residual_moment;
+    assert!((d - nalgebra::Vector3::new(1.0, 1.0, 1.0) * 20.0 / 3f64.sqrt()).norm() < 1e-12);
+    assert_eq!(runs[160].params.body.magnetic_tensor[(0, 0)], 125e3);
+    let (rho, sigma) = engine::initial::dodecahedron_directions()[7];
+    assert_eq!((runs[27].rho0_deg, runs[27].sigma0_deg), (rho, sigma));
+    for k in [0, 19, 20, 163, 319] {
+        assert_eq!(Some(runs[k].clone()), s.run(k as u64));
+    }
+    assert!(s.run(320).is_none());
+}
+
+#[test]
+fn a_bad_level_is_refused_with_its_key_and_line() {
+    let msg = error_of(&GOOD.replace("altitude_km = 770", "altitude_km = { levels = [770, -5] }"));
+    assert!(msg.contains("bad.toml:4: orbit.altitude_km:") && msg.contains("-5"), "{msg}");
+    let msg = error_of(&GOOD.replace("altitude_km = 770", "altitude_km = { levels = [] }"));
+    assert!(msg.contains("orbit.altitude_km") && msg.contains("empty"), "{msg}");
+    let msg = error_of(&GOOD.replace("altitude_km = 770", "altitude_km = \"high\""));
+    assert!(msg.contains("bad.toml:4: altitude_km: expected a number or { levels"), "{msg}");
     let msg = error_of(&format!("{GOOD}[sampling]\ndesign = \"sobol\"\n"));
     assert!(msg.contains("sampling.design") && msg.contains("not supported yet"), "{msg}");
+}
+
+#[test]
+fn cells_override_the_base_and_label_their_groups() {
+    let text = format!(
+        "{}\n[[cells]]\nlabel = \"two-y\"\nbody.residual_moment.magnitude_a_m2 = 20\nbody.residual_moment.direction = \"y\"\n\n[[cells]]\nlabel = \"polar\"\norbit.inclination_deg = 90\n",
+        GOOD
+    );
+    let s = Scenario::parse(&text, "c.toml").unwrap();
+    assert_eq!(s.run_count(), 2);
+    let runs = s.runs();
+    assert_eq!(runs[0].group, "two-y");
+    assert_eq!(runs[0].params.body.residual_moment, nalgebra::Vector3::new(0.0, 20.0, 0.0));
+    assert_eq!(runs[1].group, "polar");
+    assert_eq!(runs[1].params.orbit.inclination, 90f64.to_radians());
+    assert_eq!(runs[1].params.body.residual_moment, nalgebra::Vector3::new(10.0, 0.0, 0.0));
+    let bad = format!("{GOOD}\n[[cells]]\nlabel = \"x\"\norbit.inclination_deg = 200\n");
+    let msg = error_of(&bad);
+    assert!(msg.contains("cells[0]") && msg.contains("0..180"), "{msg}");
 }
