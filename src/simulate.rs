@@ -45,8 +45,12 @@ pub fn simulate_command(
     let provenance = Provenance {
         version: env!("CARGO_PKG_VERSION").into(),
         scenario: loaded.text.clone(),
-        seed: spec.seed,
-        extra: vec![("run_id".into(), run.to_string()), ("outcome".into(), status.clone())],
+        seed: scenario.seed,
+        extra: vec![
+            ("run_id".into(), run.to_string()),
+            ("run_seed".into(), spec.seed.to_string()),
+            ("outcome".into(), status.clone()),
+        ],
     };
     let batch = trajectory_batch(&result.samples, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
     write_arrow_file(output, &[batch]).map_err(|e| Failure::Run(e.to_string()))?;

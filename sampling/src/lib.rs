@@ -13,7 +13,10 @@
 //! Brief overview: [`scenario`] (the file format and its validation),
 //! [`embedded`] (the scenarios built into the binary), [`RunSpec`] (one run).
 
+pub mod directions;
+pub mod distribution;
 pub mod embedded;
 pub mod scenario;
+pub mod seeds;
 
 pub use scenario::{RunSpec, Scenario, ScenarioError};

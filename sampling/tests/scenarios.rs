@@ -165,7 +165,7 @@ fn a_bad_level_is_refused_with_its_key_and_line() {
     let msg = error_of(&GOOD.replace("altitude_km = 770", "altitude_km = \"high\""));
     assert!(msg.contains("bad.toml:4: altitude_km: expected a number or { levels"), "{msg}");
     let msg = error_of(&format!("{GOOD}[sampling]\ndesign = \"sobol\"\n"));
-    assert!(msg.contains("sampling.design") && msg.contains("not supported yet"), "{msg}");
+    assert!(msg.contains("sampling.runs") && msg.contains("required"), "{msg}");
 }
 
 #[test]

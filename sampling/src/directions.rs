@@ -1,0 +1,112 @@
+//! Direction sets: Fibonacci lattices and uniform directions on the sphere,
+//! and uniform attitudes on SO(3).
+
+use nalgebra::{Matrix3, Vector3};
+use rand_chacha::ChaCha20Rng;
+
+use crate::seeds::uniform01;
+
+/// The `n` points of the Fibonacci lattice on the unit sphere, as (rho,
+/// sigma) in degrees in the (N, P, h) basis: `cos rho = 1 - (2i + 1)/n`,
+/// `sigma = 360 i / phi` (mod 360), i = 0..n.
+pub fn fibonacci(n: usize) -> Vec<(f64, f64)> {
+    let phi = (1.0 + 5f64.sqrt()) / 2.0;
+    (0..n)
+        .map(|i| {
+            let z = 1.0 - (2 * i + 1) as f64 / n as f64;
+            let sigma = (360.0 * i as f64 / phi).rem_euclid(360.0);
+            (z.clamp(-1.0, 1.0).acos().to_degrees(), sigma)
+        })
+        .collect()
+}
+
+/// A direction uniform on the sphere from two uniforms in [0, 1):
+/// `cos rho = 1 - 2 u1`, `sigma = 360 u2`. Returns (rho, sigma) in degrees.
+pub fn isotropic_from_unit(u1: f64, u2: f64) -> (f64, f64) {
+    ((1.0 - 2.0 * u1).clamp(-1.0, 1.0).acos().to_degrees(), 360.0 * u2)
+}
+
+/// A direction uniform on the sphere, drawn from `rng`.
+pub fn isotropic(rng: &mut ChaCha20Rng) -> (f64, f64) {
+    let u1 = uniform01(rng);
+    let u2 = uniform01(rng);
+    isotropic_from_unit(u1, u2)
+}
+
+/// A unit vector uniform on the sphere, drawn from `rng` (body axes).
+pub fn isotropic_vector(rng: &mut ChaCha20Rng) -> Vector3<f64> {
+    let (rho, sigma) = isotropic(rng);
+    let (sr, cr) = rho.to_radians().sin_cos();
+    let (ss, cs) = sigma.to_radians().sin_cos();
+    Vector3::new(sr * cs, sr * ss, cr)
+}
+
+/// A rotation uniform on SO(3) (Shoemake's method: a uniform unit
+/// quaternion from three uniforms). Uniform Euler angles are not uniform.
+pub fn uniform_rotation(rng: &mut ChaCha20Rng) -> Matrix3<f64> {
+    let (u1, u2, u3) = (uniform01(rng), uniform01(rng), uniform01(rng));
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    let tau = std::f64::consts::TAU;
+    let q = [a * (tau * u2).sin(), a * (tau * u2).cos(), b * (tau * u3).sin(), b * (tau * u3).cos()];
+    engine::attitude::rotation_matrix(&[q[3], q[0], q[1], q[2]])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::seeds::stream;
+
+    #[test]
+    fn fibonacci_points_are_spread_evenly() {
+        let pts = fibonacci(200);
+        assert_eq!(pts.len(), 200);
+        // Equal-area: as many points with cos rho > 0 as below.
+        let north = pts.iter().filter(|(r, _)| *r < 90.0).count();
+        assert_eq!(north, 100);
+        // Mean direction near zero.
+        let mean: Vector3<f64> = pts
+            .iter()
+            .map(|(r, s)| {
+                let (sr, cr) = r.to_radians().sin_cos();
+                let (ss, cs) = s.to_radians().sin_cos();
+                Vector3::new(sr * cs, sr * ss, cr)
+            })
+            .sum::<Vector3<f64>>()
+            / 200.0;
+        assert!(mean.norm() < 0.01, "{mean:?}");
+    }
+
+    #[test]
+    fn isotropic_vectors_have_the_moments_of_the_uniform_sphere() {
+        let mut rng = stream(1, 1);
+        let n = 40_000;
+        let (mut m, mut zz) = (Vector3::zeros(), 0.0);
+        for _ in 0..n {
+            let v = isotropic_vector(&mut rng);
+            m += v;
+            zz += v.z * v.z;
+        }
+        // E[v] = 0, E[z^2] = 1/3; standard errors 0.003 and 0.0015.
+        assert!((m / n as f64).norm() < 0.015);
+        assert!((zz / n as f64 - 1.0 / 3.0).abs() < 0.006);
+    }
+
+    #[test]
+    fn uniform_rotations_are_rotations_with_uniform_axes() {
+        let mut rng = stream(2, 3);
+        let n = 20_000;
+        let mut trace = 0.0;
+        let mut z_axis_zz = 0.0;
+        for _ in 0..n {
+            let r = uniform_rotation(&mut rng);
+            assert!((r * r.transpose() - Matrix3::identity()).norm() < 1e-12);
+            assert!((r.determinant() - 1.0).abs() < 1e-12);
+            trace += r.trace();
+            z_axis_zz += (r * Vector3::z()).z.powi(2);
+        }
+        // Haar measure: E[R] = 0, so E[trace] = 0 (uniform Euler angles give
+        // a positive mean), and the image of any axis is uniform: E[z^2] = 1/3.
+        assert!((trace / n as f64).abs() < 0.03, "{}", trace / n as f64);
+        assert!((z_axis_zz / n as f64 - 1.0 / 3.0).abs() < 0.01);
+    }
+}
