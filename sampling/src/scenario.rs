@@ -1120,7 +1120,7 @@ impl Scenario {
             match s.validate(&r) {
                 Ok(()) => break r,
                 // Only random values can be re-drawn; a fixed value or a level is refused.
-                Err(err) if r.factors.iter().all(|(key, _)| !s.is_random(key)) => return Err(err),
+                Err(err) if !s.key_is_random(&err.0) => return Err(err),
                 Err(err) if redraws >= MAX_REDRAWS => {
                     return Err((err.0, format!("{} ({MAX_REDRAWS} re-draws all impossible)", err.1)));
                 }
@@ -1145,6 +1145,27 @@ impl Scenario {
         });
         let dir = r.direction.unwrap_or(dir);
         Ok(s.build(run_id, seed, dir, r, saltelli, redraws))
+    }
+
+    /// Whether any value behind the validation key `key` is drawn.
+    fn key_is_random(&self, key: &str) -> bool {
+        let slots: &[usize] = match key {
+            "body.inertia_kg_m2" => &[4, 5, 6],
+            "body.magnetic_tensor" => {
+                if self.body.magnetic_tensor.orientation.as_deref() == Some("random") {
+                    return true;
+                }
+                &[7, 8, 9, 10]
+            }
+            "body.residual_moment" | "body.residual_moment.magnitude_a_m2" => &[11, 13],
+            _ => {
+                return FACTOR_KEYS
+                    .iter()
+                    .position(|k| *k == key)
+                    .is_some_and(|i| self.is_random(FACTOR_KEYS[i]));
+            }
+        };
+        slots.iter().any(|&i| self.is_random(FACTOR_KEYS[i]))
     }
 
     /// Whether the factor `key` is drawn (a distribution, or levels of a

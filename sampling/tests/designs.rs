@@ -1,0 +1,196 @@
+//! The designs: what each one promises, checked on expanded scenarios.
+
+use sampling::Scenario;
+use sampling::scenario::SaltelliRow;
+
+/// A scenario with two uncertain numbers and a design.
+fn scenario(design: &str, runs: u64, direction: &str) -> String {
+    format!(
+        r#"name = "d"
+seed = 99
+horizon_years = 1
+[sampling]
+design = "{design}"
+runs = {runs}
+[orbit]
+altitude_km = {{ uniform = [700, 900] }}
+inclination_deg = 98.3
+[body]
+inertia_kg_m2 = [2750, 2570, 4070]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = {{ log_uniform = [3e4, 3e5] }}
+[body.residual_moment]
+magnitude_a_m2 = {{ choice = [0, 10, 20] }}
+direction = "x"
+[initial]
+omega_deg_s = 2.0
+direction = {direction}
+"#
+    )
+}
+
+fn factor(run: &sampling::RunSpec, key: &str) -> f64 {
+    run.factors.iter().find(|(k, _)| k == key).unwrap_or_else(|| panic!("{key} in {:?}", run.factors)).1
+}
+
+#[test]
+fn monte_carlo_draws_match_their_distributions_and_runs_expand_alone() {
+    let s = Scenario::parse(&scenario("monte-carlo", 4000, "\"isotropic\""), "mc.toml").unwrap();
+    assert_eq!(s.run_count(), 4000);
+    let runs = s.runs();
+    let alt: Vec<f64> = runs.iter().map(|r| factor(r, "orbit.altitude_km")).collect();
+    let mean = alt.iter().sum::<f64>() / alt.len() as f64;
+    // Uniform [700, 900]: mean 800, sd 57.7; standard error 0.9.
+    assert!((mean - 800.0).abs() < 5.0, "{mean}");
+    assert!(alt.iter().all(|a| (700.0..=900.0).contains(a)));
+    // Isotropic directions: cos rho uniform on [-1, 1], mean 0, E[cos^2] = 1/3.
+    let c: Vec<f64> = runs.iter().map(|r| r.rho0_deg.to_radians().cos()).collect();
+    assert!((c.iter().sum::<f64>() / 4000.0).abs() < 0.05);
+    assert!((c.iter().map(|x| x * x).sum::<f64>() / 4000.0 - 1.0 / 3.0).abs() < 0.03);
+    // The same run made alone is identical, and seeds are distinct.
+    for k in [0u64, 1, 1234, 3999] {
+        assert_eq!(s.run(k).unwrap(), runs[k as usize]);
+    }
+    let mut seeds: Vec<u64> = runs.iter().map(|r| r.seed).collect();
+    seeds.sort();
+    seeds.dedup();
+    assert_eq!(seeds.len(), 4000);
+    // A different scenario seed gives different draws.
+    let other = Scenario::parse(
+        &scenario("monte-carlo", 4000, "\"isotropic\"").replace("seed = 99", "seed = 100"),
+        "x",
+    )
+    .unwrap();
+    assert_ne!(factor(&other.run(0).unwrap(), "orbit.altitude_km"), alt[0]);
+}
+
+#[test]
+fn latin_hypercube_strata_each_hold_one_point() {
+    let n = 50;
+    let s = Scenario::parse(&scenario("latin-hypercube", n, "{ rho_deg = 30, sigma_deg = 10 }"), "lhs.toml")
+        .unwrap();
+    let runs = s.runs();
+    assert_eq!(runs.len(), n as usize);
+    // Altitude: uniform strata of width 4 km over [700, 900].
+    let mut strata: Vec<usize> =
+        runs.iter().map(|r| ((factor(r, "orbit.altitude_km") - 700.0) / 4.0) as usize).collect();
+    strata.sort();
+    assert_eq!(strata, (0..n as usize).collect::<Vec<_>>());
+    // Log-uniform scale: strata equal in log.
+    let (a, b): (f64, f64) = (3e4, 3e5);
+    let mut strata: Vec<usize> = runs
+        .iter()
+        .map(|r| {
+            ((factor(r, "body.magnetic_tensor.scale_s_m4").ln() - a.ln()) / (b / a).ln() * n as f64) as usize
+        })
+        .collect();
+    strata.sort();
+    assert_eq!(strata, (0..n as usize).collect::<Vec<_>>());
+}
+
+#[test]
+fn sobol_points_are_a_net_in_every_projection() {
+    // 64 Owen-scrambled Sobol' points: each one-dimensional projection has
+    // exactly one point in each of 64 equal intervals, and every pair of the
+    // first two coordinates one point in each of the 8 x 8 squares.
+    let s =
+        Scenario::parse(&scenario("sobol", 64, "{ rho_deg = 30, sigma_deg = 10 }"), "sobol.toml").unwrap();
+    let runs = s.runs();
+    let u_alt: Vec<f64> = runs.iter().map(|r| (factor(r, "orbit.altitude_km") - 700.0) / 200.0).collect();
+    let (a, b): (f64, f64) = (3e4, 3e5);
+    let u_scale: Vec<f64> =
+        runs.iter().map(|r| (factor(r, "body.magnetic_tensor.scale_s_m4") / a).ln() / (b / a).ln()).collect();
+    for u in [&u_alt, &u_scale] {
+        let mut cells: Vec<usize> = u.iter().map(|x| (x * 64.0) as usize).collect();
+        cells.sort();
+        assert_eq!(cells, (0..64).collect::<Vec<_>>());
+    }
+    let mut squares: Vec<usize> =
+        u_alt.iter().zip(&u_scale).map(|(x, y)| (x * 8.0) as usize * 8 + (y * 8.0) as usize).collect();
+    squares.sort();
+    assert_eq!(squares, (0..64).collect::<Vec<_>>());
+}
+
+#[test]
+fn saltelli_rows_are_a_b_and_their_mixes() {
+    let n = 8;
+    let s = Scenario::parse(&scenario("saltelli", n, "\"isotropic\""), "saltelli.toml").unwrap();
+    // d = altitude, scale, magnitude, and the two coordinates of K's direction.
+    let d = 5usize;
+    assert_eq!(s.run_count(), n * (d as u64 + 2));
+    let runs = s.runs();
+    for base in 0..n as usize {
+        let block = &runs[base * (d + 2)..(base + 1) * (d + 2)];
+        assert_eq!(block[0].saltelli, Some((base, SaltelliRow::A)));
+        assert_eq!(block[1].saltelli, Some((base, SaltelliRow::B)));
+        let (a, b) = (&block[0].factors, &block[1].factors);
+        assert_eq!(a.len(), d);
+        for i in 0..d {
+            let mix = &block[2 + i];
+            assert_eq!(mix.saltelli, Some((base, SaltelliRow::AB(i))));
+            for j in 0..d {
+                let expected = if j == i { &b[j] } else { &a[j] };
+                assert_eq!(&mix.factors[j], expected, "base {base}, A_B^{i}, factor {j}");
+            }
+        }
+    }
+    // A Saltelli design cannot cross a direction set.
+    let err =
+        Scenario::parse(&scenario("saltelli", 8, "\"dodecahedron\""), "s.toml").unwrap_err().to_string();
+    assert!(err.contains("initial.direction") && err.contains("saltelli"), "{err}");
+}
+
+#[test]
+fn factorial_designs_cross_directions_and_draw_distributions_per_run() {
+    let text = scenario("factorial", 0, "{ fibonacci = 12 }").replace("runs = 0\n", "");
+    let s = Scenario::parse(&text, "f.toml").unwrap();
+    assert_eq!(s.run_count(), 12);
+    let runs = s.runs();
+    let dirs = sampling::directions::fibonacci(12);
+    for (r, (rho, sigma)) in runs.iter().zip(&dirs) {
+        assert_eq!((r.rho0_deg, r.sigma0_deg), (*rho, *sigma));
+    }
+    // Each run draws its own altitude.
+    assert_ne!(factor(&runs[0], "orbit.altitude_km"), factor(&runs[1], "orbit.altitude_km"));
+}
+
+#[test]
+fn impossible_draws_are_redrawn_deterministically_and_impossible_levels_refused() {
+    // Inertia drawn independently often breaks the triangle inequality.
+    let text = scenario("monte-carlo", 300, "\"isotropic\"").replace(
+        "inertia_kg_m2 = [2750, 2570, 4070]",
+        "inertia_kg_m2 = [{ uniform = [500, 4000] }, 2570, 4070]",
+    );
+    let s = Scenario::parse(&text, "r.toml").unwrap();
+    let runs = s.runs();
+    assert!(runs.iter().any(|r| r.redraws > 0), "some draws must have been impossible");
+    for r in &runs {
+        let j = r.params.body.inertia;
+        assert!(j.x <= j.y + j.z && j.z <= j.x + j.y, "{j:?}");
+    }
+    assert_eq!(s.run(17).unwrap(), runs[17]);
+    let bad = scenario("factorial", 0, "\"dodecahedron\"").replace("runs = 0\n", "").replace(
+        "inertia_kg_m2 = [2750, 2570, 4070]",
+        "inertia_kg_m2 = [{ levels = [2750, 9000] }, 2570, 4070]",
+    );
+    let err = Scenario::parse(&bad, "bad.toml").unwrap_err().to_string();
+    assert!(err.contains("bad.toml:10: body.inertia_kg_m2:") && err.contains("triangle"), "{err}");
+    assert!(!err.contains("re-draws"), "a level is refused, not re-drawn: {err}");
+}
+
+#[test]
+fn random_tensor_axes_keep_the_eigenvalues() {
+    let text = scenario("monte-carlo", 20, "\"isotropic\"").replace(
+        "kind = \"spherical\"\nscale_s_m4 = { log_uniform = [3e4, 3e5] }",
+        "kind = \"diagonal\"\ndiagonal_s_m4 = [1e4, 2e4, 4e4]\norientation = \"random\"",
+    );
+    let s = Scenario::parse(&text, "t.toml").unwrap();
+    for r in s.runs() {
+        let f = r.params.body.magnetic_tensor;
+        let mut ev: Vec<f64> = f.symmetric_eigenvalues().iter().copied().collect();
+        ev.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        assert!((ev[0] - 1e4).abs() < 1e-6 && (ev[2] - 4e4).abs() < 1e-6, "{ev:?}");
+        assert!(f[(0, 1)].abs() > 1.0, "axes are turned");
+    }
+}
