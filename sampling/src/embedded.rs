@@ -2,11 +2,14 @@
 
 /// `(name, TOML text)` of every embedded scenario.
 pub const EMBEDDED: &[(&str, &str)] = &[
+    ("quick", include_str!("../../scenarios/quick.toml")),
     ("typical-sso", include_str!("../../scenarios/typical-sso.toml")),
     ("paper-sso", include_str!("../../scenarios/paper-sso.toml")),
     ("paper-prograde", include_str!("../../scenarios/paper-prograde.toml")),
     ("paper-polar", include_str!("../../scenarios/paper-polar.toml")),
     ("paper-no-moment", include_str!("../../scenarios/paper-no-moment.toml")),
+    ("population", include_str!("../../scenarios/population.toml")),
+    ("sensitivity", include_str!("../../scenarios/sensitivity.toml")),
 ];
 
 /// The scenario `despin simulate` uses when none is named.

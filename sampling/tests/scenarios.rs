@@ -21,18 +21,23 @@ fn every_embedded_scenario_parses_and_expands() {
 #[test]
 fn the_paper_sets_expand_exactly_as_model_md_lists_them() {
     let expected = [
+        ("quick", 96, 8),
         ("typical-sso", 20, 1),
         ("paper-sso", 320, 16),
         ("paper-prograde", 60, 3),
         ("paper-polar", 20, 1),
         ("paper-no-moment", 40, 2),
+        ("population", 1000, 1),
+        ("sensitivity", 320, 1),
     ];
     assert_eq!(EMBEDDED.len(), expected.len());
     for (name, runs, groups) in expected {
         let s = Scenario::parse(sampling::embedded::embedded(name).unwrap(), name).unwrap();
         assert_eq!((s.run_count(), s.group_count()), (runs, groups), "{name}");
         let all = s.runs();
-        assert!(all.iter().all(|r| r.config.horizon_days == 40.0 * 365.25), "{name}: 40 years");
+        if name.starts_with("paper") {
+            assert!(all.iter().all(|r| r.config.horizon_days == 40.0 * 365.25), "{name}: 40 years");
+        }
         let mut labels: Vec<&str> = all.iter().map(|r| r.group.as_str()).collect();
         labels.dedup();
         assert_eq!(labels.len(), groups, "{name}: groups are contiguous and distinct");
