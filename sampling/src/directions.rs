@@ -4,6 +4,8 @@
 use nalgebra::{Matrix3, Vector3};
 use rand_chacha::ChaCha20Rng;
 
+pub use engine::observables::wrap_degrees;
+
 use crate::seeds::uniform01;
 
 /// The `n` points of the Fibonacci lattice on the unit sphere, as (rho,

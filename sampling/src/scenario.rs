@@ -297,6 +297,11 @@ pub struct MomentSection {
 pub enum InitialDirection {
     /// `dodecahedron` (20 directions per design point) or `isotropic`.
     Named(String),
+    /// A fixed direction as a vector in the (N, P, h) basis (normalised).
+    Vector {
+        /// [N, P, h] components.
+        vector: [f64; 3],
+    },
     /// A Fibonacci lattice of N directions per design point.
     Fibonacci {
         /// N.
@@ -672,6 +677,11 @@ impl Scenario {
         match &self.initial.direction {
             Some(InitialDirection::Angles { rho_deg, sigma_deg }) => vec![(*rho_deg, *sigma_deg)],
             Some(InitialDirection::Fibonacci { fibonacci: n }) => fibonacci(*n),
+            Some(InitialDirection::Vector { vector: v }) => {
+                let v = Vector3::from(*v).normalize();
+                let sigma = crate::directions::wrap_degrees(v.y.atan2(v.x).to_degrees());
+                vec![(v.z.clamp(-1.0, 1.0).acos().to_degrees(), sigma)]
+            }
             Some(InitialDirection::Named(n)) if n == "dodecahedron" => dodecahedron_directions().to_vec(),
             // isotropic: drawn per run; a known state: no direction.
             _ => vec![(f64::NAN, f64::NAN)],
@@ -884,6 +894,11 @@ impl Scenario {
                                 "unknown direction set `{n}`: expected \"dodecahedron\", \"isotropic\", {{ fibonacci = N }} or {{ rho_deg = .., sigma_deg = .. }}"
                             ),
                         );
+                    }
+                    Some(InitialDirection::Vector { vector: v })
+                        if !(v.iter().all(|x| x.is_finite()) && Vector3::from(*v).norm() > 0.0) =>
+                    {
+                        return e("initial.direction", "vector must be finite and nonzero".into());
                     }
                     Some(InitialDirection::Fibonacci { fibonacci: 0 }) => {
                         return e("initial.direction", "fibonacci needs at least one point".into());

@@ -162,6 +162,17 @@ fn levels_cross_with_each_other_and_the_directions_first_factor_slowest() {
 }
 
 #[test]
+fn a_direction_of_k_can_be_a_vector_in_the_semi_orbital_basis() {
+    let text =
+        GOOD.replace("direction = { rho_deg = 30, sigma_deg = 120 }", "direction = { vector = [0, 1, 1] }");
+    let run = Scenario::parse(&text, "v.toml").unwrap().run(0).unwrap();
+    assert!((run.rho0_deg - 45.0).abs() < 1e-12 && (run.sigma0_deg - 90.0).abs() < 1e-12);
+    let bad =
+        GOOD.replace("direction = { rho_deg = 30, sigma_deg = 120 }", "direction = { vector = [0, 0, 0] }");
+    assert!(error_of(&bad).contains("bad.toml:16: initial.direction: vector must be finite and nonzero"));
+}
+
+#[test]
 fn a_bad_level_is_refused_with_its_key_and_line() {
     let msg = error_of(&GOOD.replace("altitude_km = 770", "altitude_km = { levels = [770, -5] }"));
     assert!(msg.contains("bad.toml:4: orbit.altitude_km:") && msg.contains("-5"), "{msg}");
