@@ -3,6 +3,7 @@
 //! ([`Failure::exit_code`]): 2 for bad usage or bad input, 1 for a failure
 //! while running.
 
+mod campaign;
 mod simulate;
 
 use std::path::PathBuf;
@@ -36,6 +37,35 @@ enum Command {
         /// Also write the per-orbit statistics (Arrow IPC file).
         #[arg(long = "orbits")]
         orbits: Option<PathBuf>,
+    },
+    /// Runs every run of a scenario (or of one shard) in parallel; writes DIR/runs.arrow.
+    Run {
+        /// A scenario file, or the name of an embedded scenario.
+        #[arg(default_value = "quick")]
+        scenario: String,
+        /// The campaign directory.
+        #[arg(short = 'o', long = "output", default_value = "despin-out")]
+        output: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Continue the campaign already in DIR (nothing finished is redone).
+        #[arg(long)]
+        resume: bool,
+        /// Run only shard K of N: the runs whose index i has i mod N = K - 1.
+        #[arg(long)]
+        shard: Option<campaign::Shard>,
+        /// Runs per chunk on disk (a crash loses at most the chunk in flight).
+        #[arg(long, default_value_t = campaign::DEFAULT_CHUNK)]
+        chunk: u64,
+    },
+    /// Merges finished shard directories into DIR, as an unsharded run would have written it.
+    Merge {
+        /// The merged campaign directory.
+        #[arg(short = 'o', long = "output")]
+        output: PathBuf,
+        /// The shard directories (all N of them).
+        shards: Vec<PathBuf>,
     },
     /// Lists the embedded scenarios.
     Scenarios,
@@ -108,6 +138,10 @@ fn main() -> ExitCode {
         Command::Simulate { scenario, run, output, orbits } => {
             simulate::simulate_command(&scenario, run, &output, orbits.as_deref())
         }
+        Command::Run { scenario, output, threads, resume, shard, chunk } => {
+            campaign::run_command(&campaign::RunArgs { scenario, out: output, threads, resume, shard, chunk })
+        }
+        Command::Merge { output, shards } => campaign::merge_command(&output, &shards),
         Command::Scenarios => {
             list_scenarios();
             Ok(())

@@ -50,7 +50,8 @@ pub struct Provenance {
 }
 
 impl Provenance {
-    fn metadata(&self) -> HashMap<String, String> {
+    /// The schema metadata entries.
+    pub fn metadata(&self) -> HashMap<String, String> {
         let mut m = HashMap::new();
         m.insert("despin.version".into(), self.version.clone());
         m.insert("despin.scenario".into(), self.scenario.clone());

@@ -7,3 +7,4 @@
 //! Classification and statistics come with the analysis issue.
 
 pub mod io;
+pub mod runs;

@@ -385,6 +385,8 @@ pub struct IntegratorSection {
     pub rtol: Option<f64>,
     /// Absolute tolerance. Default: the engine's.
     pub atol: Option<f64>,
+    /// Give a run up (recorded as failed) after this many steps. Default: 10^9.
+    pub max_steps: Option<u64>,
 }
 
 /// Which row of Saltelli's cross-design a run is.
@@ -410,6 +412,8 @@ pub struct RunSpec {
     pub group: String,
     /// The model's parameters, validated.
     pub params: Params,
+    /// The orbit as given (km, deg).
+    pub elements: OrbitElements,
     /// The initial state.
     pub initial_state: StateVector,
     /// Initial spin rate, deg/s.
@@ -1236,6 +1240,7 @@ impl Scenario {
             eddy_orbital_terms: m.eddy_orbital_terms,
         };
         let params = Params::new(&elements, self.body(&r), field, switches).expect("validated");
+        let elements_kept = elements.clone();
         let i = &self.initial;
         let (initial_state, omega_initial_deg_s, rho0_deg, sigma0_deg) =
             match (i.omega_body_deg_s, i.attitude_quaternion) {
@@ -1259,7 +1264,7 @@ impl Scenario {
                 atol: self.integrator.atol.unwrap_or(defaults.atol),
                 ..defaults
             },
-            ..RunConfig::default()
+            max_steps: self.integrator.max_steps.unwrap_or(RunConfig::default().max_steps),
         };
         let group = if r.label.is_empty() {
             self.name.clone()
@@ -1271,6 +1276,7 @@ impl Scenario {
             seed,
             group,
             params,
+            elements: elements_kept,
             initial_state,
             omega_initial_deg_s,
             rho0_deg,

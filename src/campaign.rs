@@ -1,0 +1,437 @@
+//! `despin run` and `despin merge`: campaigns of many runs, in parallel,
+//! streamed to disk in chunks, resumable and shardable.
+//!
+//! Layout of a campaign directory:
+//! - `manifest.toml`: what the campaign is (scenario hash, seed, runs,
+//!   shard, chunk size); a resume must match it;
+//! - `scenario.toml`: the exact scenario text;
+//! - `chunks/chunk-NNNNNN.arrow`: the finished rows of run ids
+//!   `[c * chunk, (c + 1) * chunk)` that belong to this shard, each written
+//!   to a temporary name and renamed, so a chunk on disk is complete;
+//! - `runs.arrow`: every row in run-index order, in batches of `chunk` rows
+//!   (the same bytes whatever the threads, shards or interruptions);
+//! - `timings.csv`: wall time of each run (kept out of runs.arrow).
+
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use analysis::io::{Provenance, write_arrow_file};
+use analysis::runs::{RunRow, read_runs, runs_batch};
+use rayon::prelude::*;
+use sampling::{RunSpec, Scenario};
+
+use crate::{Failure, LoadedScenario, load_scenario};
+
+/// Runs per chunk unless told otherwise.
+pub const DEFAULT_CHUNK: u64 = 64;
+
+/// A shard `K/N`: the runs whose index i has i mod N = K - 1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// K, 1-based.
+    pub k: u64,
+    /// N.
+    pub n: u64,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (k, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: a shard is K/N, e.g. 2/8"))?;
+        let (k, n): (u64, u64) = (
+            k.trim().parse().map_err(|_| format!("`{s}`: K is not a number"))?,
+            n.trim().parse().map_err(|_| format!("`{s}`: N is not a number"))?,
+        );
+        if n == 0 || k == 0 || k > n {
+            return Err(format!("`{s}`: need 1 <= K <= N"));
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+/// What `despin run` was asked.
+pub struct RunArgs {
+    /// Scenario path or embedded name.
+    pub scenario: String,
+    /// Output directory.
+    pub out: PathBuf,
+    /// Worker threads (default: all cores).
+    pub threads: Option<usize>,
+    /// Continue what is on disk.
+    pub resume: bool,
+    /// Run one shard only.
+    pub shard: Option<Shard>,
+    /// Runs per chunk.
+    pub chunk: u64,
+}
+
+/// The manifest: what a campaign directory holds.
+#[derive(Clone, Debug, PartialEq)]
+struct Manifest {
+    scenario_hash: String,
+    seed: u64,
+    runs: u64,
+    shard: Shard,
+    chunk: u64,
+}
+
+impl Manifest {
+    fn text(&self) -> String {
+        format!(
+            "# despin campaign manifest: a resume must match it\nscenario_hash = \"{}\"\nseed = {}\nruns = {}\nshard = \"{}/{}\"\nchunk = {}\n",
+            self.scenario_hash, self.seed, self.runs, self.shard.k, self.shard.n, self.chunk
+        )
+    }
+
+    fn parse(text: &str) -> Option<Manifest> {
+        let t: toml::Table = toml::from_str(text).ok()?;
+        let shard: Shard = t.get("shard")?.as_str()?.parse().ok()?;
+        Some(Manifest {
+            scenario_hash: t.get("scenario_hash")?.as_str()?.to_string(),
+            seed: t.get("seed")?.as_integer()? as u64,
+            runs: t.get("runs")?.as_integer()? as u64,
+            shard,
+            chunk: t.get("chunk")?.as_integer()? as u64,
+        })
+    }
+}
+
+/// FNV-1a, 64 bits: enough to tell two scenario texts apart.
+fn text_hash(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+fn input(msg: String) -> Failure {
+    Failure::Input(msg)
+}
+
+fn run_err(msg: String) -> Failure {
+    Failure::Run(msg)
+}
+
+fn provenance(loaded: &LoadedScenario) -> Provenance {
+    Provenance {
+        version: env!("CARGO_PKG_VERSION").into(),
+        scenario: loaded.text.clone(),
+        seed: loaded.scenario.seed,
+        extra: vec![],
+    }
+}
+
+/// The final omega/omega_0 window: the last year, or the last quarter of a
+/// shorter run. (The regime classifier will refine this.)
+pub fn final_window_days(horizon_days: f64) -> f64 {
+    (365.25f64).min(horizon_days / 4.0)
+}
+
+/// Integrates one run and makes its row; a panic or a numerical failure
+/// becomes a `failed` row with its reason.
+pub fn compute_row(spec: &RunSpec) -> (RunRow, f64) {
+    let start = Instant::now();
+    let config = engine::RunConfig { sample_interval_days: None, ..spec.config.clone() };
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        engine::simulate(&spec.params, &spec.initial_state, &config)
+    }));
+    let f = spec.params.body.magnetic_tensor;
+    let m = spec.params.body.residual_moment;
+    let j = spec.params.body.inertia;
+    let mut row = RunRow {
+        run_id: spec.run_id,
+        seed: spec.seed,
+        group: spec.group.clone(),
+        altitude_km: spec.elements.altitude_km,
+        inclination_deg: spec.elements.inclination_deg,
+        inertia: [j.x, j.y, j.z],
+        tensor: [f[(0, 0)], f[(1, 1)], f[(2, 2)], f[(0, 1)], f[(0, 2)], f[(1, 2)]],
+        moment: [m.x, m.y, m.z],
+        omega_initial_deg_s: spec.omega_initial_deg_s,
+        rho0_deg: spec.rho0_deg,
+        sigma0_deg: spec.sigma0_deg,
+        horizon_days: spec.config.horizon_days,
+        status: "ok".into(),
+        error: None,
+        regime: None,
+        deceleration_days: None,
+        final_omega_mean: None,
+        final_omega_std: None,
+        final_regime_days: None,
+        steps: 0,
+        rhs_evaluations: 0,
+    };
+    match result {
+        Err(panic) => {
+            let why = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            row.status = "failed".into();
+            row.error = Some(format!("internal error: {why}"));
+        }
+        Ok(run) => {
+            row.steps = run.stats.steps;
+            row.rhs_evaluations = run.stats.rhs_evaluations;
+            if let Some(reason) = run.outcome.reason() {
+                row.status = "failed".into();
+                row.error = Some(reason);
+            } else {
+                let start_day = spec.config.horizon_days - final_window_days(spec.config.horizon_days);
+                let series = &run.per_orbit;
+                let window: Vec<f64> = (0..series.orbits.len())
+                    .filter(|&i| series.mid_time_days(i) >= start_day)
+                    .map(|i| series.orbits[i].omega_ratio.mean as f64)
+                    .collect();
+                if !window.is_empty() {
+                    let mean = window.iter().sum::<f64>() / window.len() as f64;
+                    let var = window.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / window.len() as f64;
+                    row.final_omega_mean = Some(mean);
+                    row.final_omega_std = Some(var.sqrt());
+                }
+            }
+        }
+    }
+    (row, start.elapsed().as_secs_f64())
+}
+
+fn chunk_path(out: &Path, c: u64) -> PathBuf {
+    out.join("chunks").join(format!("chunk-{c:06}.arrow"))
+}
+
+/// The run ids of chunk `c` in `shard`.
+fn chunk_ids(c: u64, chunk: u64, total: u64, shard: Shard) -> Vec<u64> {
+    (c * chunk..((c + 1) * chunk).min(total)).filter(|i| i % shard.n == shard.k - 1).collect()
+}
+
+/// Writes `rows` (sorted by run id) as `path`, in batches of `chunk` rows.
+fn write_runs(path: &Path, rows: &[RunRow], chunk: u64, provenance: &Provenance) -> Result<(), Failure> {
+    let batches: Vec<_> = if rows.is_empty() {
+        vec![runs_batch(&[], provenance).map_err(|e| run_err(e.to_string()))?]
+    } else {
+        rows.chunks(chunk as usize)
+            .map(|c| runs_batch(c, provenance))
+            .collect::<Result<_, _>>()
+            .map_err(|e| run_err(e.to_string()))?
+    };
+    write_arrow_file(path, &batches).map_err(|e| run_err(e.to_string()))
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), Failure> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text)
+        .and_then(|_| std::fs::rename(&tmp, path))
+        .map_err(|e| run_err(format!("{}: {e}", path.display())))
+}
+
+/// `despin run`.
+pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
+    let loaded = load_scenario(&args.scenario)?;
+    let scenario: &Scenario = &loaded.scenario;
+    let total = scenario.run_count();
+    let shard = args.shard.unwrap_or(Shard { k: 1, n: 1 });
+    if args.chunk == 0 {
+        return Err(input("--chunk must be at least 1".into()));
+    }
+    let manifest = Manifest {
+        scenario_hash: text_hash(&loaded.text),
+        seed: scenario.seed,
+        runs: total,
+        shard,
+        chunk: args.chunk,
+    };
+    let out = &args.out;
+    std::fs::create_dir_all(out.join("chunks")).map_err(|e| input(format!("{}: {e}", out.display())))?;
+    let manifest_path = out.join("manifest.toml");
+    match std::fs::read_to_string(&manifest_path) {
+        Ok(text) => {
+            if !args.resume {
+                return Err(input(format!(
+                    "{} already holds a campaign: add --resume to continue it, or choose another -o",
+                    out.display()
+                )));
+            }
+            let Some(found) = Manifest::parse(&text) else {
+                return Err(input(format!("{}: not a despin manifest", manifest_path.display())));
+            };
+            if found != manifest {
+                let what = if found.scenario_hash != manifest.scenario_hash {
+                    "a different scenario".to_string()
+                } else if found.seed != manifest.seed {
+                    format!("seed {} (this scenario has seed {})", found.seed, manifest.seed)
+                } else if found.shard != manifest.shard {
+                    format!("shard {}/{}", found.shard.k, found.shard.n)
+                } else {
+                    format!("chunk size {}", found.chunk)
+                };
+                return Err(input(format!(
+                    "refusing to resume: {} was started with {what}; resume it with the same scenario and options",
+                    out.display()
+                )));
+            }
+        }
+        Err(_) => {
+            write_text(&out.join("scenario.toml"), &loaded.text)?;
+            write_text(&manifest_path, &manifest.text())?;
+        }
+    }
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = args.threads {
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build().map_err(|e| run_err(e.to_string()))?;
+    let provenance = provenance(&loaded);
+    let chunks = total.div_ceil(args.chunk);
+    let mine: u64 = (0..total).filter(|i| i % shard.n == shard.k - 1).count() as u64;
+    let terminal = std::io::stderr().is_terminal();
+    let start = Instant::now();
+    let (mut done, mut computed, mut failed, mut skipped) = (0u64, 0u64, 0u64, 0u64);
+    let mut timings = String::from("run_id,wall_s\n");
+    for c in 0..chunks {
+        let ids = chunk_ids(c, args.chunk, total, shard);
+        if ids.is_empty() {
+            continue;
+        }
+        let path = chunk_path(out, c);
+        if path.exists() {
+            // A chunk on disk was renamed into place whole; check it anyway.
+            match read_runs(&path) {
+                Ok((rows, _)) if rows.iter().map(|r| r.run_id).eq(ids.iter().copied()) => {
+                    failed += rows.iter().filter(|r| r.status != "ok").count() as u64;
+                    done += ids.len() as u64;
+                    skipped += ids.len() as u64;
+                    continue;
+                }
+                _ => {
+                    eprintln!("despin: {} is incomplete or corrupt; redoing it", path.display());
+                    let _ = std::fs::remove_file(&path);
+                }
+            }
+        }
+        let results: Vec<(RunRow, f64)> = pool.install(|| {
+            ids.par_iter().map(|&id| compute_row(&scenario.run(id).expect("in range"))).collect()
+        });
+        for (row, wall) in &results {
+            timings.push_str(&format!("{},{wall:.3}\n", row.run_id));
+        }
+        let rows: Vec<RunRow> = results.into_iter().map(|(r, _)| r).collect();
+        failed += rows.iter().filter(|r| r.status != "ok").count() as u64;
+        write_runs(&path, &rows, args.chunk, &provenance)?;
+        done += ids.len() as u64;
+        computed += ids.len() as u64;
+        if terminal {
+            let minutes = start.elapsed().as_secs_f64() / 60.0;
+            let rate = computed as f64 / minutes.max(1e-9);
+            let eta = (mine - done) as f64 / rate.max(1e-9);
+            eprint!("\rdespin: {done}/{mine} runs, {rate:.1} runs/min, ETA {eta:.1} min, {failed} failed   ");
+        }
+    }
+    if terminal {
+        eprintln!();
+    }
+    // Gather every chunk into runs.arrow, in run-index order.
+    let mut rows = Vec::with_capacity(mine as usize);
+    for c in 0..chunks {
+        if !chunk_ids(c, args.chunk, total, shard).is_empty() {
+            rows.extend(read_runs(&chunk_path(out, c)).map_err(run_err)?.0);
+        }
+    }
+    write_runs(&out.join("runs.arrow"), &rows, args.chunk, &provenance)?;
+    let timings_path = out.join("timings.csv");
+    let previous = std::fs::read_to_string(&timings_path).unwrap_or_default();
+    let merged =
+        if previous.is_empty() { timings } else { previous + timings.trim_start_matches("run_id,wall_s\n") };
+    write_text(&timings_path, &merged)?;
+    summary(&rows, start.elapsed().as_secs_f64(), computed, skipped, out);
+    Ok(())
+}
+
+fn summary(rows: &[RunRow], wall: f64, computed: u64, skipped: u64, out: &Path) {
+    let failed: Vec<&RunRow> = rows.iter().filter(|r| r.status != "ok").collect();
+    let mut by_group: BTreeMap<&str, (usize, f64)> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.status == "ok") {
+        let e = by_group.entry(r.group.as_str()).or_default();
+        e.0 += 1;
+        e.1 += r.final_omega_mean.unwrap_or(f64::NAN);
+    }
+    eprintln!(
+        "despin: {} runs ({computed} computed, {skipped} resumed from disk), {} failed, in {wall:.1} s",
+        rows.len(),
+        failed.len()
+    );
+    for (group, (n, sum)) in &by_group {
+        eprintln!("  {group}: {n} ok, mean final omega/omega_0 {:.3}", sum / *n as f64);
+    }
+    for r in failed.iter().take(10) {
+        eprintln!("  run {} failed: {}", r.run_id, r.error.as_deref().unwrap_or("?"));
+    }
+    if failed.len() > 10 {
+        eprintln!("  ... and {} more failures (see the status and error columns)", failed.len() - 10);
+    }
+    eprintln!("despin: wrote {}", out.join("runs.arrow").display());
+}
+
+/// `despin merge -o DIR SHARD_DIR...`.
+pub fn merge_command(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
+    if shards.is_empty() {
+        return Err(input("merge needs the shard directories".into()));
+    }
+    let mut manifests = Vec::new();
+    for dir in shards {
+        let path = dir.join("manifest.toml");
+        let text = std::fs::read_to_string(&path).map_err(|e| input(format!("{}: {e}", path.display())))?;
+        let m = Manifest::parse(&text)
+            .ok_or_else(|| input(format!("{}: not a despin manifest", path.display())))?;
+        manifests.push(m);
+    }
+    let first = manifests[0].clone();
+    for (m, dir) in manifests.iter().zip(shards) {
+        if (m.scenario_hash.as_str(), m.seed, m.runs, m.chunk, m.shard.n)
+            != (first.scenario_hash.as_str(), first.seed, first.runs, first.chunk, first.shard.n)
+        {
+            return Err(input(format!(
+                "{}: this shard belongs to another campaign than {}",
+                dir.display(),
+                shards[0].display()
+            )));
+        }
+    }
+    let mut ks: Vec<u64> = manifests.iter().map(|m| m.shard.k).collect();
+    ks.sort();
+    if ks != (1..=first.shard.n).collect::<Vec<_>>() {
+        return Err(input(format!(
+            "the shards given are {ks:?} of {}: every shard 1..{} is needed once",
+            first.shard.n, first.shard.n
+        )));
+    }
+    let text = std::fs::read_to_string(shards[0].join("scenario.toml"))
+        .map_err(|e| input(format!("{}: {e}", shards[0].join("scenario.toml").display())))?;
+    let mut rows = Vec::new();
+    for (m, dir) in manifests.iter().zip(shards) {
+        let path = dir.join("runs.arrow");
+        let (shard_rows, _) = read_runs(&path).map_err(|e| input(format!("{e} (is the shard finished?)")))?;
+        let expected: Vec<u64> = (0..m.runs).filter(|i| i % m.shard.n == m.shard.k - 1).collect();
+        if !shard_rows.iter().map(|r| r.run_id).eq(expected.iter().copied()) {
+            return Err(input(format!("{}: shard {}/{} is incomplete", dir.display(), m.shard.k, m.shard.n)));
+        }
+        rows.extend(shard_rows);
+    }
+    rows.sort_by_key(|r| r.run_id);
+    std::fs::create_dir_all(out).map_err(|e| input(format!("{}: {e}", out.display())))?;
+    let loaded = LoadedScenario {
+        scenario: Scenario::parse(&text, "scenario.toml").map_err(|e| input(e.to_string()))?,
+        source: "merge".into(),
+        text: text.clone(),
+    };
+    write_text(&out.join("scenario.toml"), &text)?;
+    let manifest = Manifest { shard: Shard { k: 1, n: 1 }, ..first.clone() };
+    write_text(&out.join("manifest.toml"), &manifest.text())?;
+    write_runs(&out.join("runs.arrow"), &rows, first.chunk, &provenance(&loaded))?;
+    summary(&rows, 0.0, 0, rows.len() as u64, out);
+    Ok(())
+}
