@@ -1,0 +1,164 @@
+//! `despin run` and `despin merge` end to end: the same bytes whatever the
+//! threads, shards or interruptions; failures recorded; resumes refused
+//! when they would mix campaigns.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use analysis::runs::read_runs;
+
+fn despin(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_despin")).args(args).current_dir(dir).output().expect("despin runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("despin-campaign-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// 20 short runs, and 20 more starved of steps so that they fail mid-run.
+fn scenario(days: f64) -> String {
+    format!(
+        r#"name = "camp"
+seed = 5
+horizon_years = {}
+[orbit]
+altitude_km = 770
+inclination_deg = 98.3
+[body]
+inertia_kg_m2 = [2750, 2570, 4070]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = 62.5e3
+[body.residual_moment]
+magnitude_a_m2 = 10
+direction = "x"
+[initial]
+omega_deg_s = 2.0
+direction = "dodecahedron"
+
+[[cells]]
+label = "ok"
+
+[[cells]]
+label = "starved"
+integrator.max_steps = 50
+"#,
+        days / 365.25
+    )
+}
+
+fn ok(out: &Output) {
+    assert!(out.status.success(), "despin failed: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+fn bytes(path: PathBuf) -> Vec<u8> {
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn runs_arrow_is_identical_across_threads_and_shards_and_records_failures() {
+    let dir = temp_dir("identical");
+    std::fs::write(dir.join("s.toml"), scenario(3.0)).unwrap();
+    ok(&despin(&["run", "s.toml", "-o", "one", "--threads", "1", "--chunk", "7"], &dir));
+    ok(&despin(&["run", "s.toml", "-o", "two", "--threads", "2", "--chunk", "7"], &dir));
+    let reference = bytes(dir.join("one/runs.arrow"));
+    assert_eq!(reference, bytes(dir.join("two/runs.arrow")), "threads 1 and 2 differ");
+
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        ok(&despin(&["run", "s.toml", "-o", &format!("shard{k}"), "--shard", &shard, "--chunk", "7"], &dir));
+    }
+    ok(&despin(&["merge", "-o", "merged", "shard2", "shard1", "shard3"], &dir));
+    assert_eq!(reference, bytes(dir.join("merged/runs.arrow")), "merged shards differ");
+
+    let (rows, meta) = read_runs(&dir.join("one/runs.arrow")).unwrap();
+    assert_eq!(meta["despin.seed"], "5");
+    assert_eq!(rows.len(), 40);
+    assert!(rows.iter().enumerate().all(|(i, r)| r.run_id == i as u64), "rows in run-index order");
+    for r in &rows[..20] {
+        assert_eq!((r.status.as_str(), r.group.as_str()), ("ok", "ok"));
+        let w = r.final_omega_mean.unwrap();
+        assert!(w > 30.0 && w < 33.5, "three days of braking from 33.4: {w}");
+        assert!(r.steps > 1000);
+    }
+    for r in &rows[20..] {
+        assert_eq!(r.status, "failed");
+        assert!(r.error.as_deref().unwrap().contains("step limit"), "{:?}", r.error);
+        assert_eq!(r.final_omega_mean, None);
+    }
+    // The summary names the failures.
+    let out = despin(&["run", "s.toml", "-o", "three", "--chunk", "7"], &dir);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("20 failed") && err.contains("run 20 failed: step limit"), "{err}");
+
+    // Incomplete shard sets are refused.
+    let out = despin(&["merge", "-o", "bad", "shard1", "shard2"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("every shard 1..3"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_campaign_killed_mid_way_and_resumed_equals_an_uninterrupted_one() {
+    let dir = temp_dir("kill");
+    std::fs::write(dir.join("s.toml"), scenario(40.0)).unwrap();
+    ok(&despin(&["run", "s.toml", "-o", "reference", "--chunk", "2"], &dir));
+
+    let mut child = Command::new(env!("CARGO_BIN_EXE_despin"))
+        .args(["run", "s.toml", "-o", "killed", "--chunk", "2", "--threads", "1"])
+        .current_dir(&dir)
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let chunks = dir.join("killed/chunks");
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        let n = std::fs::read_dir(&chunks)
+            .map(|d| {
+                d.filter(|e| e.as_ref().is_ok_and(|e| e.file_name().to_string_lossy().starts_with("chunk-")))
+                    .count()
+            })
+            .unwrap_or(0);
+        if n >= 3 {
+            break;
+        }
+        assert!(Instant::now() < deadline, "no chunks appeared");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    assert!(!dir.join("killed/runs.arrow").exists(), "killed before the end");
+
+    // Resuming requires --resume, and refuses another scenario.
+    let out = despin(&["run", "s.toml", "-o", "killed", "--chunk", "2"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--resume"));
+    std::fs::write(dir.join("other.toml"), scenario(40.0).replace("seed = 5", "seed = 6")).unwrap();
+    let out = despin(&["run", "other.toml", "-o", "killed", "--chunk", "2", "--resume"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("refusing to resume") && err.contains("different scenario"), "{err}");
+
+    // A chunk damaged on disk is detected and redone.
+    let first = chunks.join("chunk-000000.arrow");
+    let data = std::fs::read(&first).unwrap();
+    std::fs::write(&first, &data[..data.len() / 2]).unwrap();
+
+    let out = despin(&["run", "s.toml", "-o", "killed", "--chunk", "2", "--resume"], &dir);
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("corrupt; redoing it"), "{err}");
+    let resumed: u64 = err
+        .split(" computed, ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no resume count in {err}"));
+    assert!(resumed >= 4, "finished chunks are not recomputed: {err}");
+    assert_eq!(bytes(dir.join("reference/runs.arrow")), bytes(dir.join("killed/runs.arrow")));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
