@@ -1,0 +1,87 @@
+//! Campaign benchmarks (`cargo bench --bench campaign [-- --quick]`):
+//! throughput of `despin run` on 1 and 2 threads, and peak memory for
+//! 10,000 short runs. Runs the real binary; reports medians of repeats and
+//! the peak resident set size from `wait4`.
+
+use std::path::Path;
+use std::process::Command;
+use std::time::Instant;
+
+fn scenario(runs: u64, days: f64) -> String {
+    format!(
+        r#"name = "bench"
+seed = 3
+horizon_years = {}
+sample_interval_days = 1
+[sampling]
+design = "monte-carlo"
+runs = {runs}
+[orbit]
+altitude_km = 770
+inclination_deg = 98.3
+[body]
+inertia_kg_m2 = [2750, 2570, 4070]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = {{ uniform = [62.5e3, 125e3] }}
+[body.residual_moment]
+magnitude_a_m2 = {{ uniform = [0, 20] }}
+direction = "isotropic"
+[initial]
+omega_deg_s = {{ uniform = [0.1, 2.0] }}
+direction = "isotropic"
+"#,
+        days / 365.25
+    )
+}
+
+/// Runs despin, returning (wall seconds, peak RSS in MB of the child).
+fn run(dir: &Path, args: &[&str]) -> (f64, f64) {
+    let start = Instant::now();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_despin")).args(args).current_dir(dir).spawn().unwrap();
+    let pid = child.id() as libc::pid_t;
+    let mut status = 0;
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: wait4 on our own child, with valid out-pointers.
+    let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    assert_eq!(r, pid, "wait4");
+    let _ = child.try_wait();
+    assert!(libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0, "despin failed");
+    (start.elapsed().as_secs_f64(), usage.ru_maxrss as f64 / 1024.0)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    v[v.len() / 2]
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let dir = std::env::temp_dir().join(format!("despin-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (runs, days) = if quick { (16, 20.0) } else { (64, 60.0) };
+    std::fs::write(dir.join("t.toml"), scenario(runs, days)).unwrap();
+    let repeats = if quick { 1 } else { 3 };
+    let mut walls = [Vec::new(), Vec::new()];
+    for i in 0..repeats {
+        for (t, w) in [1usize, 2].iter().zip(walls.iter_mut()) {
+            let out = format!("t{t}-{i}");
+            let _ = std::fs::remove_dir_all(dir.join(&out));
+            w.push(run(&dir, &["run", "t.toml", "-o", &out, "--threads", &t.to_string(), "--chunk", "16"]).0);
+        }
+    }
+    let (one, two) = (median(walls[0].clone()), median(walls[1].clone()));
+    println!(
+        "throughput, {runs} runs of {days} days: 1 thread {:.1} runs/min ({one:.2} s), 2 threads {:.1} runs/min ({two:.2} s): speed-up {:.2}x",
+        runs as f64 / one * 60.0,
+        runs as f64 / two * 60.0,
+        one / two
+    );
+    let n = if quick { 1000 } else { 10_000 };
+    std::fs::write(dir.join("m.toml"), scenario(n, 0.5)).unwrap();
+    let (wall, rss) = run(&dir, &["run", "m.toml", "-o", "mem", "--threads", "2"]);
+    println!("memory, {n} runs of half a day: peak RSS {rss:.0} MB, {wall:.1} s");
+    let (wall, rss) = run(&dir, &["run", "m.toml", "-o", "mem", "--threads", "2", "--resume"]);
+    println!("resume of the finished {n}-run campaign: peak RSS {rss:.0} MB, {wall:.1} s");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
