@@ -19,7 +19,6 @@ use std::time::Instant;
 
 use analysis::io::{Provenance, write_arrow_file};
 use analysis::runs::{RunRow, read_runs, runs_batch};
-use rayon::prelude::*;
 use sampling::{RunSpec, Scenario};
 
 use crate::{Failure, LoadedScenario, load_scenario};
@@ -292,6 +291,9 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     let start = Instant::now();
     let (mut done, mut computed, mut failed, mut skipped) = (0u64, 0u64, 0u64, 0u64);
     let mut timings = String::from("run_id,wall_s\n");
+
+    // The chunks still to compute (finished ones on disk are checked and kept).
+    let mut pending: Vec<(u64, Vec<u64>)> = Vec::new();
     for c in 0..chunks {
         let ids = chunk_ids(c, args.chunk, total, shard);
         if ids.is_empty() {
@@ -313,23 +315,59 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
                 }
             }
         }
-        let results: Vec<(RunRow, f64)> = pool.install(|| {
-            ids.par_iter().map(|&id| compute_row(&scenario.run(id).expect("in range"))).collect()
+        pending.push((c, ids));
+    }
+
+    // Workers on the rayon pool take run ids in order from a shared counter
+    // and send their rows here; each chunk is written as soon as all its
+    // runs are in, so memory holds only the runs in flight and a few
+    // finished out of order, and no thread waits at a chunk's end.
+    let todo: std::sync::Arc<Vec<u64>> =
+        std::sync::Arc::new(pending.iter().flat_map(|(_, ids)| ids.clone()).collect());
+    let next = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let shared = std::sync::Arc::new(scenario.clone());
+    let (tx, rx) = std::sync::mpsc::channel::<(RunRow, f64)>();
+    for _ in 0..pool.current_num_threads() {
+        let (todo, next, shared, tx) = (todo.clone(), next.clone(), shared.clone(), tx.clone());
+        pool.spawn(move || {
+            loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(&id) = todo.get(i) else { break };
+                let spec = shared.run(id).expect("in range");
+                if tx.send(compute_row(&spec)).is_err() {
+                    break;
+                }
+            }
         });
-        for (row, wall) in &results {
-            timings.push_str(&format!("{},{wall:.3}\n", row.run_id));
+    }
+    drop(tx);
+    let mut finished: BTreeMap<u64, RunRow> = BTreeMap::new();
+    let mut chunk_queue = pending.into_iter().peekable();
+    for (row, wall) in rx {
+        timings.push_str(&format!("{},{wall:.3}\n", row.run_id));
+        failed += (row.status != "ok") as u64;
+        finished.insert(row.run_id, row);
+        while let Some((c, ids)) = chunk_queue.peek() {
+            if !ids.iter().all(|id| finished.contains_key(id)) {
+                break;
+            }
+            let rows: Vec<RunRow> = ids.iter().map(|id| finished.remove(id).expect("present")).collect();
+            write_runs(&chunk_path(out, *c), &rows, args.chunk, &provenance)?;
+            done += ids.len() as u64;
+            computed += ids.len() as u64;
+            chunk_queue.next();
+            if terminal {
+                let minutes = start.elapsed().as_secs_f64() / 60.0;
+                let rate = computed as f64 / minutes.max(1e-9);
+                let eta = (mine - done) as f64 / rate.max(1e-9);
+                eprint!(
+                    "\rdespin: {done}/{mine} runs, {rate:.1} runs/min, ETA {eta:.1} min, {failed} failed   "
+                );
+            }
         }
-        let rows: Vec<RunRow> = results.into_iter().map(|(r, _)| r).collect();
-        failed += rows.iter().filter(|r| r.status != "ok").count() as u64;
-        write_runs(&path, &rows, args.chunk, &provenance)?;
-        done += ids.len() as u64;
-        computed += ids.len() as u64;
-        if terminal {
-            let minutes = start.elapsed().as_secs_f64() / 60.0;
-            let rate = computed as f64 / minutes.max(1e-9);
-            let eta = (mine - done) as f64 / rate.max(1e-9);
-            eprint!("\rdespin: {done}/{mine} runs, {rate:.1} runs/min, ETA {eta:.1} min, {failed} failed   ");
-        }
+    }
+    if chunk_queue.peek().is_some() {
+        return Err(run_err("a worker stopped before its runs were done".into()));
     }
     if terminal {
         eprintln!();
