@@ -133,11 +133,15 @@ pub fn final_window_days(horizon_days: f64) -> f64 {
 /// Integrates one run and makes its row; a panic or a numerical failure
 /// becomes a `failed` row with its reason.
 pub fn compute_row(spec: &RunSpec) -> (RunRow, f64) {
-    let start = Instant::now();
     let config = engine::RunConfig { sample_interval_days: None, ..spec.config.clone() };
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        engine::simulate(&spec.params, &spec.initial_state, &config)
-    }));
+    row_of(spec, || engine::simulate(&spec.params, &spec.initial_state, &config))
+}
+
+/// The row of `spec` from the integration `integrate`, which may panic: a
+/// panic is caught and recorded as a failure, never propagated.
+fn row_of(spec: &RunSpec, integrate: impl FnOnce() -> engine::RunResult) -> (RunRow, f64) {
+    let start = Instant::now();
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(integrate));
     let f = spec.params.body.magnetic_tensor;
     let m = spec.params.body.residual_moment;
     let j = spec.params.body.inertia;
@@ -472,4 +476,42 @@ pub fn merge_command(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
     write_runs(&out.join("runs.arrow"), &rows, first.chunk, &provenance(&loaded))?;
     summary(&rows, 0.0, 0, rows.len() as u64, out);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec() -> RunSpec {
+        let text = sampling::embedded::embedded("quick").unwrap();
+        Scenario::parse(text, "quick").unwrap().run(3).unwrap()
+    }
+
+    #[test]
+    fn a_panicking_run_becomes_a_failed_row_with_its_reason() {
+        let spec = spec();
+        let (row, _) = row_of(&spec, || panic!("the integrator fell over"));
+        assert_eq!(row.status, "failed");
+        assert_eq!(row.error.as_deref(), Some("internal error: the integrator fell over"));
+        assert_eq!((row.run_id, row.regime.as_deref(), row.final_omega_mean), (3, None, None));
+        // The row still says which run it was.
+        assert_eq!(row.group, spec.group);
+        assert_eq!(row.inertia, [2750.0, 2570.0, 4070.0]);
+    }
+
+    #[test]
+    fn shards_parse_and_bad_ones_are_refused() {
+        assert_eq!("2/8".parse::<Shard>(), Ok(Shard { k: 2, n: 8 }));
+        for bad in ["0/3", "4/3", "3", "a/b", "1/0"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+        let ids = chunk_ids(1, 10, 25, Shard { k: 2, n: 3 });
+        assert_eq!(ids, vec![10, 13, 16, 19]);
+    }
+
+    #[test]
+    fn the_final_window_is_a_year_or_a_quarter() {
+        assert_eq!(final_window_days(14610.0), 365.25);
+        assert_eq!(final_window_days(100.0), 25.0);
+    }
 }

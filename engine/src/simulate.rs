@@ -142,7 +142,8 @@ pub fn simulate_observed(
         samples.push(first);
         next_sample = 1;
     }
-    let capacity = (horizon / period).ceil() as usize + 1;
+    // Reserve for the whole run, within reason (a huge horizon just grows).
+    let capacity = ((horizon / period).ceil() as usize).saturating_add(1).min(1 << 22);
     let mut per_orbit = PerOrbitSeries { period_s: period, orbits: Vec::with_capacity(capacity) };
     let mut orbit = OrbitAccumulator::new(t, &first);
     let mut next_orbit = 1u64;
