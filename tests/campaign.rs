@@ -19,24 +19,16 @@ fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// The typical satellite's orbit and body, shared by the tests.
+const TYPICAL: &str = include_str!("fixtures/typical_satellite.toml");
+
 /// 20 short runs, and 20 more starved of steps so that they fail mid-run.
 fn scenario(days: f64) -> String {
     format!(
         r#"name = "camp"
 seed = 5
 horizon_years = {}
-[orbit]
-altitude_km = 770
-inclination_deg = 98.3
-[body]
-inertia_kg_m2 = [2750, 2570, 4070]
-[body.magnetic_tensor]
-kind = "spherical"
-scale_s_m4 = 62.5e3
-[body.residual_moment]
-magnitude_a_m2 = 10
-direction = "x"
-[initial]
+{TYPICAL}[initial]
 omega_deg_s = 2.0
 direction = "dodecahedron"
 

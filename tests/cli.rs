@@ -18,26 +18,19 @@ fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
-const SHORT: &str = r#"name = "short"
+const SHORT: &str = concat!(
+    r#"name = "short"
 description = "two days of the typical satellite"
 seed = 11
 horizon_years = 0.005476
 sample_interval_days = 0.25
-[orbit]
-altitude_km = 770
-inclination_deg = 98.3
-[body]
-inertia_kg_m2 = [2750, 2570, 4070]
-[body.magnetic_tensor]
-kind = "spherical"
-scale_s_m4 = 62.5e3
-[body.residual_moment]
-magnitude_a_m2 = 10
-direction = "x"
-[initial]
+"#,
+    include_str!("fixtures/typical_satellite.toml"),
+    r#"[initial]
 omega_deg_s = 2.0
 direction = "dodecahedron"
-"#;
+"#
+);
 
 #[test]
 fn scenarios_lists_the_embedded_scenarios() {

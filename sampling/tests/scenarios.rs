@@ -67,23 +67,16 @@ fn typical_sso_is_the_typical_satellite_over_the_dodecahedron() {
     assert!(s.run(20).is_none());
 }
 
-const GOOD: &str = r#"name = "t"
+const GOOD: &str = concat!(
+    r#"name = "t"
 horizon_years = 1
-[orbit]
-altitude_km = 770
-inclination_deg = 98.3
-[body]
-inertia_kg_m2 = [2750, 2570, 4070]
-[body.magnetic_tensor]
-kind = "spherical"
-scale_s_m4 = 62.5e3
-[body.residual_moment]
-magnitude_a_m2 = 10
-direction = "x"
-[initial]
+"#,
+    include_str!("../../tests/fixtures/typical_satellite.toml"),
+    r#"[initial]
 omega_deg_s = 2.0
 direction = { rho_deg = 30, sigma_deg = 120 }
-"#;
+"#
+);
 
 fn error_of(text: &str) -> String {
     Scenario::parse(text, "bad.toml").expect_err("should be refused").to_string()
