@@ -2,25 +2,14 @@
 //! threads, shards or interruptions; failures recorded; resumes refused
 //! when they would mix campaigns.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use analysis::runs::read_runs;
-
-fn despin(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_despin")).args(args).current_dir(dir).output().expect("despin runs")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("despin-campaign-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// The typical satellite's orbit and body, shared by the tests.
-const TYPICAL: &str = include_str!("fixtures/typical_satellite.toml");
+use common::{TYPICAL, despin, temp_dir};
 
 /// 20 short runs, and 20 more starved of steps so that they fail mid-run.
 fn scenario(days: f64) -> String {

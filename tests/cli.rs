@@ -1,22 +1,11 @@
 //! The `despin` binary end to end: what a user types, what lands on disk.
 
 use std::fs::File;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
 use arrow::array::{Array, Float64Array};
 use arrow::ipc::reader::FileReader;
-
-fn despin(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_despin")).args(args).current_dir(dir).output().expect("despin runs")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("despin-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{despin, temp_dir};
 
 const SHORT: &str = concat!(
     r#"name = "short"
