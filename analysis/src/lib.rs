@@ -1,10 +1,16 @@
 //! # despin analysis
 //!
-//! What turns runs into files and answers. This first version holds
-//! [`io`]: the Arrow IPC files despin writes (the trajectory of one run),
-//! with the schema metadata that makes every file citable, written to a
-//! temporary name and renamed so that nothing half-written is ever left.
-//! Classification and statistics come with the analysis issue.
+//! What turns runs into files and answers. So far:
+//! - [`io`]: Arrow IPC files with the schema metadata that makes every file
+//!   citable (trajectory and per-orbit tables), written to a temporary name
+//!   and renamed so that nothing half-written is ever left;
+//! - [`runs`]: the per-run table `runs.arrow`, written and read back;
+//! - [`stats`]: Wilson intervals, Kaplan-Meier, quantiles, for the
+//!   campaign tables.
+//!
+//! Regime classification and the aggregate tables come with the analysis
+//! issue.
 
 pub mod io;
 pub mod runs;
+pub mod stats;

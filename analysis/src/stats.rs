@@ -1,0 +1,142 @@
+//! Statistics the campaign tables need: Wilson score intervals for regime
+//! probabilities, the Kaplan-Meier estimate for times with right-censored
+//! runs (deceleration not ended, or still irregular, at the horizon), and
+//! sample quantiles. Pure functions, tested against published values.
+
+/// The 95% two-sided standard normal quantile.
+pub const Z95: f64 = 1.959_963_984_540_054;
+
+/// The Wilson score interval for `count` successes in `n` trials at the
+/// normal quantile `z` (1.96 for 95%). Returns `(low, high)`; `(0, 1)` for
+/// `n = 0`. Unlike the Wald interval it stays inside [0, 1] and keeps its
+/// coverage near 0 and 1, where regime probabilities often are.
+pub fn wilson_interval(count: u64, n: u64, z: f64) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let (k, n) = (count as f64, n as f64);
+    let p = k / n;
+    let z2 = z * z;
+    let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+    let half = z / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+    ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+/// One step of a Kaplan-Meier curve: the survival probability just after `t`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurvivalStep {
+    /// Event time.
+    pub t: f64,
+    /// Runs still at risk just before `t`.
+    pub at_risk: usize,
+    /// Events at `t`.
+    pub events: usize,
+    /// S(t) just after `t`.
+    pub survival: f64,
+}
+
+/// The Kaplan-Meier estimate of S(t) = P(T > t) from `(time, observed)`
+/// pairs, `observed = false` for a run censored at `time` (the event had
+/// not happened by then). Censored runs at an event time count as at risk
+/// there (the usual convention).
+pub fn kaplan_meier(data: &[(f64, bool)]) -> Vec<SurvivalStep> {
+    let mut sorted: Vec<(f64, bool)> = data.iter().copied().filter(|(t, _)| t.is_finite()).collect();
+    sorted.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap().then(b.1.cmp(&a.1)));
+    let mut at_risk = sorted.len();
+    let mut survival = 1.0;
+    let mut steps = Vec::new();
+    let mut i = 0;
+    while i < sorted.len() {
+        let t = sorted[i].0;
+        let (mut events, mut leaving) = (0, 0);
+        while i < sorted.len() && sorted[i].0 == t {
+            events += sorted[i].1 as usize;
+            leaving += 1;
+            i += 1;
+        }
+        if events > 0 {
+            survival *= 1.0 - events as f64 / at_risk as f64;
+            steps.push(SurvivalStep { t, at_risk, events, survival });
+        }
+        at_risk -= leaving;
+    }
+    steps
+}
+
+/// The Kaplan-Meier median: the first time S(t) <= 1/2, or `None` when the
+/// curve never gets there (too many runs censored).
+pub fn kaplan_meier_median(steps: &[SurvivalStep]) -> Option<f64> {
+    steps.iter().find(|s| s.survival <= 0.5).map(|s| s.t)
+}
+
+/// The sample quantile at probability `p` of sorted values, with linear
+/// interpolation between order statistics (type 7 of Hyndman & Fan, the
+/// default of R, NumPy and pandas). `None` for no values.
+pub fn quantile_sorted(sorted: &[f64], p: f64) -> Option<f64> {
+    if sorted.is_empty() {
+        return None;
+    }
+    let h = (sorted.len() - 1) as f64 * p.clamp(0.0, 1.0);
+    let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+    Some(sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_matches_published_intervals() {
+        // Newcombe (1998), Statistics in Medicine 17:857, table I, 95%:
+        // 81/263 -> (0.2553, 0.3662); 15/148 -> (0.0624, 0.1605);
+        // 0/20 -> (0, 0.1611); 1/29 -> (0.0061, 0.1718).
+        let cases = [
+            (81, 263, 0.2553, 0.3662),
+            (15, 148, 0.0624, 0.1605),
+            (0, 20, 0.0, 0.1611),
+            (1, 29, 0.0061, 0.1718),
+        ];
+        for (k, n, lo, hi) in cases {
+            let (l, h) = wilson_interval(k, n, Z95);
+            assert!((l - lo).abs() < 5e-5 && (h - hi).abs() < 5e-5, "{k}/{n}: ({l:.4}, {h:.4})");
+        }
+        assert_eq!(wilson_interval(0, 0, Z95), (0.0, 1.0));
+        let (l, h) = wilson_interval(20, 20, Z95);
+        assert!((h - 1.0).abs() < 1e-12 && (l - 0.8389).abs() < 5e-5);
+    }
+
+    #[test]
+    fn kaplan_meier_by_hand() {
+        // Times 1, 2+, 3, 3, 4+, 5 (+ = censored), worked by hand:
+        // t = 1: 6 at risk, 1 event -> 5/6;
+        // t = 3: 4 at risk (1 left at 1, one censored at 2), 2 events -> 5/6 * 2/4 = 5/12;
+        // t = 5: 1 at risk (4+ censored), 1 event -> 0.
+        let data = [(1.0, true), (2.0, false), (3.0, true), (3.0, true), (4.0, false), (5.0, true)];
+        let km = kaplan_meier(&data);
+        assert_eq!(km.len(), 3);
+        assert_eq!((km[0].t, km[0].at_risk, km[0].events), (1.0, 6, 1));
+        assert!((km[0].survival - 5.0 / 6.0).abs() < 1e-15);
+        assert_eq!((km[1].t, km[1].at_risk, km[1].events), (3.0, 4, 2));
+        assert!((km[1].survival - 5.0 / 12.0).abs() < 1e-15);
+        assert_eq!((km[2].at_risk, km[2].survival), (1, 0.0));
+        assert_eq!(kaplan_meier_median(&km), Some(3.0));
+        // All censored: no events, no median.
+        let km = kaplan_meier(&[(1.0, false), (2.0, false)]);
+        assert!(km.is_empty() && kaplan_meier_median(&km).is_none());
+        // Without censoring it is the empirical survival function.
+        let km = kaplan_meier(&[(2.0, true), (1.0, true), (4.0, true), (3.0, true)]);
+        let s: Vec<f64> = km.iter().map(|s| s.survival).collect();
+        assert_eq!(s, vec![0.75, 0.5, 0.25, 0.0]);
+    }
+
+    #[test]
+    fn quantiles_interpolate_like_numpy() {
+        // numpy.quantile([1, 2, 3, 4, 10], [0, 0.25, 0.5, 0.9, 1]) = [1, 2, 3, 7.6, 10].
+        let v = [1.0, 2.0, 3.0, 4.0, 10.0];
+        let q: Vec<f64> =
+            [0.0, 0.25, 0.5, 0.9, 1.0].iter().map(|&p| quantile_sorted(&v, p).unwrap()).collect();
+        assert_eq!(q[..3], [1.0, 2.0, 3.0]);
+        assert!((q[3] - 7.6).abs() < 1e-12 && q[4] == 10.0);
+        assert_eq!(quantile_sorted(&[], 0.5), None);
+    }
+}
