@@ -6,11 +6,14 @@
 //!   and renamed so that nothing half-written is ever left;
 //! - [`runs`]: the per-run table `runs.arrow`, written and read back;
 //! - [`stats`]: Wilson intervals, Kaplan-Meier, quantiles, for the
-//!   campaign tables.
+//!   campaign tables;
+//! - [`sensitivity`]: Sobol' indices (Saltelli 2010 first order, Jansen
+//!   total) with bootstrap intervals, Spearman and PRCC.
 //!
 //! Regime classification and the aggregate tables come with the analysis
 //! issue.
 
 pub mod io;
 pub mod runs;
+pub mod sensitivity;
 pub mod stats;

@@ -1,0 +1,276 @@
+//! Variance-based and rank-based sensitivity estimators.
+//!
+//! - Sobol' indices from Saltelli's cross-design: for base points j = 1..N
+//!   with outputs f(A_j), f(B_j) and f(A_B^i_j) (A with column i from B),
+//!   the first-order index by Saltelli et al. (2010), eq. (b) of their
+//!   table 2, `S_i = mean(f(B) (f(A_B^i) - f(A))) / V`, and the total index
+//!   by Jansen (1999), `ST_i = mean((f(A) - f(A_B^i))^2) / (2 V)`, with V
+//!   the variance of all f(A) and f(B) together. Confidence intervals by
+//!   a seeded bootstrap over the base points (percentile method).
+//! - Rank measures for any plain Monte Carlo or Latin hypercube sample:
+//!   Spearman's rank correlation and the partial rank correlation
+//!   coefficient (PRCC: the correlation of the ranks of factor and output
+//!   after removing, by least squares, the linear effect of the other
+//!   factors' ranks).
+
+use nalgebra::{DMatrix, DVector};
+use rand_chacha::ChaCha20Rng;
+use rand_chacha::rand_core::{Rng, SeedableRng};
+
+/// Outputs of one Saltelli design: `a[j]`, `b[j]`, `ab[i][j]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SaltelliOutputs {
+    /// f(A_j).
+    pub a: Vec<f64>,
+    /// f(B_j).
+    pub b: Vec<f64>,
+    /// f(A_B^i_j), one vector per factor i.
+    pub ab: Vec<Vec<f64>>,
+}
+
+/// First-order and total index of one factor, with bootstrap intervals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SobolIndex {
+    /// First-order index.
+    pub s1: f64,
+    /// Its interval.
+    pub s1_low: f64,
+    /// Its interval.
+    pub s1_high: f64,
+    /// Total index.
+    pub st: f64,
+    /// Its interval.
+    pub st_low: f64,
+    /// Its interval.
+    pub st_high: f64,
+}
+
+fn variance(a: &[f64], b: &[f64], idx: &[usize]) -> f64 {
+    let n = 2.0 * idx.len() as f64;
+    let mean = idx.iter().map(|&j| a[j] + b[j]).sum::<f64>() / n;
+    idx.iter().map(|&j| (a[j] - mean).powi(2) + (b[j] - mean).powi(2)).sum::<f64>() / (n - 1.0)
+}
+
+/// The point estimates (S_i, ST_i) of every factor over the base points `idx`.
+fn estimate(o: &SaltelliOutputs, idx: &[usize]) -> Vec<(f64, f64)> {
+    let v = variance(&o.a, &o.b, idx);
+    let n = idx.len() as f64;
+    o.ab.iter()
+        .map(|abi| {
+            let s1 = idx.iter().map(|&j| o.b[j] * (abi[j] - o.a[j])).sum::<f64>() / n / v;
+            let st = idx.iter().map(|&j| (o.a[j] - abi[j]).powi(2)).sum::<f64>() / (2.0 * n) / v;
+            (s1, st)
+        })
+        .collect()
+}
+
+/// Sobol' indices with `level` (e.g. 0.95) percentile bootstrap intervals
+/// from `resamples` resamples of the base points, drawn from ChaCha20
+/// seeded with `seed` (so the intervals are reproducible).
+pub fn sobol_indices(o: &SaltelliOutputs, resamples: usize, level: f64, seed: u64) -> Vec<SobolIndex> {
+    let n = o.a.len();
+    let all: Vec<usize> = (0..n).collect();
+    let point = estimate(o, &all);
+    let mut rng = ChaCha20Rng::seed_from_u64(seed);
+    let mut boot: Vec<Vec<(f64, f64)>> = Vec::with_capacity(resamples);
+    let mut idx = vec![0; n];
+    for _ in 0..resamples {
+        for x in idx.iter_mut() {
+            *x = (rng.next_u64() % n as u64) as usize;
+        }
+        boot.push(estimate(o, &idx));
+    }
+    let tail = (1.0 - level) / 2.0;
+    let interval = |mut v: Vec<f64>| -> (f64, f64) {
+        v.retain(|x| x.is_finite());
+        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        (
+            crate::stats::quantile_sorted(&v, tail).unwrap_or(f64::NAN),
+            crate::stats::quantile_sorted(&v, 1.0 - tail).unwrap_or(f64::NAN),
+        )
+    };
+    point
+        .iter()
+        .enumerate()
+        .map(|(i, &(s1, st))| {
+            let (s1_low, s1_high) = interval(boot.iter().map(|b| b[i].0).collect());
+            let (st_low, st_high) = interval(boot.iter().map(|b| b[i].1).collect());
+            SobolIndex { s1, s1_low, s1_high, st, st_low, st_high }
+        })
+        .collect()
+}
+
+/// Ranks 1..n, ties given their mean rank.
+pub fn ranks(x: &[f64]) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..x.len()).collect();
+    order.sort_by(|&a, &b| x[a].partial_cmp(&x[b]).unwrap_or(std::cmp::Ordering::Equal));
+    let mut r = vec![0.0; x.len()];
+    let mut i = 0;
+    while i < order.len() {
+        let mut j = i;
+        while j + 1 < order.len() && x[order[j + 1]] == x[order[i]] {
+            j += 1;
+        }
+        let mean_rank = (i + j) as f64 / 2.0 + 1.0;
+        for k in i..=j {
+            r[order[k]] = mean_rank;
+        }
+        i = j + 1;
+    }
+    r
+}
+
+fn pearson(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in x.iter().zip(y) {
+        sxy += (a - mx) * (b - my);
+        sxx += (a - mx).powi(2);
+        syy += (b - my).powi(2);
+    }
+    sxy / (sxx * syy).sqrt()
+}
+
+/// Spearman's rank correlation of `x` and `y`.
+pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
+    pearson(&ranks(x), &ranks(y))
+}
+
+/// The partial rank correlation of each factor (columns of `factors`, one
+/// vector per factor) with `y`.
+pub fn prcc(factors: &[Vec<f64>], y: &[f64]) -> Vec<f64> {
+    let n = y.len();
+    let ranked: Vec<Vec<f64>> = factors.iter().map(|f| ranks(f)).collect();
+    let ry = ranks(y);
+    let residual = |target: &[f64], others: &[&Vec<f64>]| -> Vec<f64> {
+        let m = DMatrix::from_fn(n, others.len() + 1, |r, c| if c == 0 { 1.0 } else { others[c - 1][r] });
+        let t = DVector::from_column_slice(target);
+        let coef = m.clone().svd(true, true).solve(&t, 1e-12).expect("least squares");
+        (t - m * coef).iter().copied().collect()
+    };
+    (0..factors.len())
+        .map(|i| {
+            let others: Vec<&Vec<f64>> =
+                ranked.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, f)| f).collect();
+            pearson(&residual(&ranked[i], &others), &residual(&ry, &others))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn uniforms(rng: &mut ChaCha20Rng, n: usize, d: usize) -> Vec<Vec<f64>> {
+        (0..n)
+            .map(|_| (0..d).map(|_| (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64).collect())
+            .collect()
+    }
+
+    /// Saltelli outputs of `f` on `n` random base points in [0, 1)^d.
+    fn design(f: impl Fn(&[f64]) -> f64, n: usize, d: usize, seed: u64) -> SaltelliOutputs {
+        let mut rng = ChaCha20Rng::seed_from_u64(seed);
+        let a = uniforms(&mut rng, n, d);
+        let b = uniforms(&mut rng, n, d);
+        let ab = (0..d)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        let mut x = a[j].clone();
+                        x[i] = b[j][i];
+                        f(&x)
+                    })
+                    .collect()
+            })
+            .collect();
+        SaltelliOutputs { a: a.iter().map(|x| f(x)).collect(), b: b.iter().map(|x| f(x)).collect(), ab }
+    }
+
+    fn ishigami(x: &[f64]) -> f64 {
+        let pi = std::f64::consts::PI;
+        let (x1, x2, x3) = (pi * (2.0 * x[0] - 1.0), pi * (2.0 * x[1] - 1.0), pi * (2.0 * x[2] - 1.0));
+        x1.sin() + 7.0 * x2.sin().powi(2) + 0.1 * x3.powi(4) * x1.sin()
+    }
+
+    /// Ishigami (a = 7, b = 0.1) in closed form.
+    fn ishigami_truth() -> ([f64; 3], [f64; 3]) {
+        let pi4 = std::f64::consts::PI.powi(4);
+        let (a, b) = (7.0, 0.1);
+        let v1 = 0.5 * (1.0 + b * pi4 / 5.0).powi(2);
+        let v2 = a * a / 8.0;
+        let v13 = b * b * pi4 * pi4 * 8.0 / 225.0;
+        let v = v1 + v2 + v13;
+        ([v1 / v, v2 / v, 0.0], [(v1 + v13) / v, v2 / v, v13 / v])
+    }
+
+    #[test]
+    fn ishigami_indices_converge_to_the_closed_form() {
+        let (s1, st) = ishigami_truth();
+        assert!((s1[0] - 0.3139).abs() < 1e-4 && (st[2] - 0.2437).abs() < 1e-4);
+        let worst = |n: usize| {
+            // The largest error over the six indices, averaged over 4 seeds.
+            (0..4u64)
+                .map(|seed| {
+                    let idx = sobol_indices(&design(ishigami, n, 3, seed), 0, 0.95, 0);
+                    (0..3)
+                        .map(|i| (idx[i].s1 - s1[i]).abs().max((idx[i].st - st[i]).abs()))
+                        .fold(0.0, f64::max)
+                })
+                .sum::<f64>()
+                / 4.0
+        };
+        let (coarse, fine) = (worst(1 << 10), worst(1 << 14));
+        eprintln!("Ishigami: mean largest error {coarse:.4} at N = 1024, {fine:.4} at N = 16384");
+        assert!(fine < 0.02, "N = 16384: error {fine}");
+        assert!(fine < coarse / 2.0, "no convergence: {coarse} -> {fine}");
+    }
+
+    #[test]
+    fn a_linear_model_has_its_variance_shares() {
+        // Y = sum a_i X_i, X_i uniform: S_i = ST_i = a_i^2 / sum a_j^2.
+        let a = [1.0, 2.0, 3.0, 0.0];
+        let total: f64 = a.iter().map(|x| x * x).sum();
+        let idx =
+            sobol_indices(&design(|x| a.iter().zip(x).map(|(c, v)| c * v).sum(), 8192, 4, 9), 200, 0.95, 1);
+        for i in 0..4 {
+            let share = a[i] * a[i] / total;
+            assert!((idx[i].s1 - share).abs() < 0.03, "S{i} = {} vs {share}", idx[i].s1);
+            assert!((idx[i].st - share).abs() < 0.03, "ST{i} = {} vs {share}", idx[i].st);
+            assert!(idx[i].s1_low <= idx[i].s1 && idx[i].s1 <= idx[i].s1_high);
+        }
+        assert_eq!(idx[3].st, 0.0, "a factor with no effect has no total effect");
+    }
+
+    #[test]
+    fn bootstrap_intervals_cover_the_truth_at_about_the_stated_rate() {
+        let a = [1.0, 2.0];
+        let share = [0.2, 0.8];
+        let (mut covered, mut total) = (0, 0);
+        for seed in 0..60u64 {
+            let o = design(|x| a[0] * x[0] + a[1] * x[1], 256, 2, 100 + seed);
+            for (i, idx) in sobol_indices(&o, 300, 0.95, seed).iter().enumerate() {
+                total += 2;
+                covered += (idx.s1_low <= share[i] && share[i] <= idx.s1_high) as usize;
+                covered += (idx.st_low <= share[i] && share[i] <= idx.st_high) as usize;
+            }
+        }
+        let rate = covered as f64 / total as f64;
+        eprintln!("bootstrap coverage of 95% intervals: {rate:.3} over {total}");
+        assert!((0.88..=1.0).contains(&rate), "coverage {rate}");
+    }
+
+    #[test]
+    fn rank_measures_see_monotone_effects_and_ignore_noise() {
+        let mut rng = ChaCha20Rng::seed_from_u64(4);
+        let pts = uniforms(&mut rng, 2000, 3);
+        // y increases with x0 (steeply, non-linearly), decreases with x1, ignores x2.
+        let y: Vec<f64> = pts.iter().map(|p| (5.0 * p[0]).exp() - 3.0 * p[1]).collect();
+        let cols: Vec<Vec<f64>> = (0..3).map(|i| pts.iter().map(|p| p[i]).collect()).collect();
+        assert!(spearman(&cols[0], &y) > 0.8);
+        let p = prcc(&cols, &y);
+        assert!(p[0] > 0.95 && p[1] < -0.3 && p[2].abs() < 0.1, "{p:?}");
+        assert_eq!(ranks(&[3.0, 1.0, 3.0, 2.0]), vec![3.5, 1.0, 3.5, 2.0]);
+        assert!((spearman(&[1.0, 2.0, 3.0], &[10.0, 20.0, 30.0]) - 1.0).abs() < 1e-15);
+    }
+}
