@@ -4,6 +4,7 @@
 //! while running.
 
 mod campaign;
+mod sensitivity;
 mod simulate;
 
 use std::path::PathBuf;
@@ -66,6 +67,20 @@ enum Command {
         output: PathBuf,
         /// The shard directories (all N of them).
         shards: Vec<PathBuf>,
+    },
+    /// Runs a Saltelli scenario and writes Sobol' indices to DIR/sensitivity.arrow.
+    Sensitivity {
+        /// A scenario file or embedded name with sampling.design = "saltelli".
+        scenario: String,
+        /// The campaign directory.
+        #[arg(short = 'o', long = "output", default_value = "despin-sensitivity")]
+        output: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Continue the campaign already in DIR.
+        #[arg(long)]
+        resume: bool,
     },
     /// Lists the embedded scenarios.
     Scenarios,
@@ -142,6 +157,9 @@ fn main() -> ExitCode {
             campaign::run_command(&campaign::RunArgs { scenario, out: output, threads, resume, shard, chunk })
         }
         Command::Merge { output, shards } => campaign::merge_command(&output, &shards),
+        Command::Sensitivity { scenario, output, threads, resume } => {
+            sensitivity::sensitivity_command(&scenario, &output, threads, resume)
+        }
         Command::Scenarios => {
             list_scenarios();
             Ok(())

@@ -143,3 +143,61 @@ fn a_campaign_killed_mid_way_and_resumed_equals_an_uninterrupted_one() {
     assert_eq!(bytes(dir.join("reference/runs.arrow")), bytes(dir.join("killed/runs.arrow")));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn sensitivity_runs_a_saltelli_campaign_and_ranks_the_tensor_first_for_braking() {
+    let dir = temp_dir("sensitivity");
+    let text = r#"name = "sens"
+seed = 8
+horizon_years = 0.00548
+[sampling]
+design = "saltelli"
+runs = 32
+[orbit]
+altitude_km = 770
+inclination_deg = { uniform = [85, 100] }
+[body]
+inertia_kg_m2 = [2750, 2570, 4070]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = { uniform = [62.5e4, 1.25e6] }
+[body.residual_moment]
+magnitude_a_m2 = { uniform = [0, 20] }
+direction = "x"
+[initial]
+omega_deg_s = 2.0
+direction = { rho_deg = 20, sigma_deg = 40 }
+"#;
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+    let out = despin(&["sensitivity", "s.toml", "-o", "sens"], &dir);
+    ok(&out);
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains("body.magnetic_tensor.scale_s_m4"), "{table}");
+    let file = std::fs::File::open(dir.join("sens/sensitivity.arrow")).unwrap();
+    let reader = arrow::ipc::reader::FileReader::try_new(file, None).unwrap();
+    assert_eq!(reader.schema().metadata()["despin.seed"], "8");
+    let batch = reader.into_iter().next().unwrap().unwrap();
+    let names: Vec<String> = batch.schema().fields().iter().map(|f| f.name().clone()).collect();
+    assert_eq!(names, ["output", "factor", "s1", "s1_low", "s1_high", "st", "st_low", "st_high", "n"]);
+    assert_eq!(batch.num_rows(), 3);
+    let col =
+        |i: usize| batch.column(i).as_any().downcast_ref::<arrow::array::Float64Array>().unwrap().clone();
+    let factor = batch.column(1).as_any().downcast_ref::<arrow::array::StringArray>().unwrap().clone();
+    let st = col(5);
+    let scale = (0..3).find(|&i| factor.value(i) == "body.magnetic_tensor.scale_s_m4").unwrap();
+    // Two days of braking: the tensor decides the final rate.
+    for i in 0..3 {
+        if i != scale {
+            assert!(st.value(scale) > st.value(i), "{table}");
+        }
+    }
+    assert!(st.value(scale) > 0.8, "{table}");
+    let s1 = col(2);
+    assert!(s1.value(scale) > 0.8 && s1.value(scale) < 1.1, "{table}");
+    // A design that is not saltelli is refused plainly.
+    std::fs::write(dir.join("mc.toml"), text.replace("saltelli", "monte-carlo")).unwrap();
+    let out = despin(&["sensitivity", "mc.toml", "-o", "mc"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("saltelli"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

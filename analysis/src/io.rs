@@ -134,6 +134,48 @@ pub fn per_orbit_batch(series: &PerOrbitSeries, provenance: &Provenance) -> Resu
     RecordBatch::try_new(Arc::new(schema), columns)
 }
 
+/// One row of `sensitivity.arrow`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensitivityRow {
+    /// The output (e.g. `final_omega_mean`, or a regime indicator).
+    pub output: String,
+    /// The factor.
+    pub factor: String,
+    /// The indices and their intervals.
+    pub index: crate::sensitivity::SobolIndex,
+    /// Base points used.
+    pub n: u64,
+}
+
+/// `sensitivity.arrow`: `output`, `factor`, `s1`, `s1_low`, `s1_high`, `st`,
+/// `st_low`, `st_high`, `n`.
+pub fn sensitivity_batch(
+    rows: &[SensitivityRow],
+    provenance: &Provenance,
+) -> Result<RecordBatch, ArrowError> {
+    let f = |g: fn(&SensitivityRow) -> f64| -> ArrayRef {
+        Arc::new(Float64Array::from_iter_values(rows.iter().map(g)))
+    };
+    let columns: Vec<ArrayRef> = vec![
+        Arc::new(arrow::array::StringArray::from_iter_values(rows.iter().map(|r| r.output.as_str()))),
+        Arc::new(arrow::array::StringArray::from_iter_values(rows.iter().map(|r| r.factor.as_str()))),
+        f(|r| r.index.s1),
+        f(|r| r.index.s1_low),
+        f(|r| r.index.s1_high),
+        f(|r| r.index.st),
+        f(|r| r.index.st_low),
+        f(|r| r.index.st_high),
+        Arc::new(UInt64Array::from_iter_values(rows.iter().map(|r| r.n))),
+    ];
+    let mut fields =
+        vec![Field::new("output", DataType::Utf8, false), Field::new("factor", DataType::Utf8, false)];
+    for name in ["s1", "s1_low", "s1_high", "st", "st_low", "st_high"] {
+        fields.push(Field::new(name, DataType::Float64, false));
+    }
+    fields.push(Field::new("n", DataType::UInt64, false));
+    RecordBatch::try_new(Arc::new(Schema::new(fields).with_metadata(provenance.metadata())), columns)
+}
+
 /// Writes `batches` (all of one schema) as an Arrow IPC file at `path`,
 /// through a temporary file in the same directory renamed into place.
 pub fn write_arrow_file(path: &Path, batches: &[RecordBatch]) -> Result<(), IoError> {

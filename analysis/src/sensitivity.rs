@@ -5,7 +5,8 @@
 //!   the first-order index by Saltelli et al. (2010), eq. (b) of their
 //!   table 2, `S_i = mean(f(B) (f(A_B^i) - f(A))) / V`, and the total index
 //!   by Jansen (1999), `ST_i = mean((f(A) - f(A_B^i))^2) / (2 V)`, with V
-//!   the variance of all f(A) and f(B) together. Confidence intervals by
+//!   the variance of all f(A) and f(B) together (f(B) centred on their
+//!   mean, which leaves the expectation and removes the mean's noise). Confidence intervals by
 //!   a seeded bootstrap over the base points (percentile method).
 //! - Rank measures for any plain Monte Carlo or Latin hypercube sample:
 //!   Spearman's rank correlation and the partial rank correlation
@@ -52,12 +53,17 @@ fn variance(a: &[f64], b: &[f64], idx: &[usize]) -> f64 {
 }
 
 /// The point estimates (S_i, ST_i) of every factor over the base points `idx`.
+///
+/// f(B) is centred on the mean of f(A) and f(B) first: the estimator's
+/// expectation does not change, but a large mean (omega/omega_0 near 33 with
+/// a spread of 0.1, say) no longer multiplies the noise of f(A_B^i) - f(A).
 fn estimate(o: &SaltelliOutputs, idx: &[usize]) -> Vec<(f64, f64)> {
     let v = variance(&o.a, &o.b, idx);
     let n = idx.len() as f64;
+    let mean = idx.iter().map(|&j| o.a[j] + o.b[j]).sum::<f64>() / (2.0 * n);
     o.ab.iter()
         .map(|abi| {
-            let s1 = idx.iter().map(|&j| o.b[j] * (abi[j] - o.a[j])).sum::<f64>() / n / v;
+            let s1 = idx.iter().map(|&j| (o.b[j] - mean) * (abi[j] - o.a[j])).sum::<f64>() / n / v;
             let st = idx.iter().map(|&j| (o.a[j] - abi[j]).powi(2)).sum::<f64>() / (2.0 * n) / v;
             (s1, st)
         })
