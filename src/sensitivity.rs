@@ -18,6 +18,9 @@ use sampling::scenario::{Design, SaltelliRow};
 use crate::campaign::{DEFAULT_CHUNK, RunArgs, run_command};
 use crate::{Failure, load_scenario};
 
+/// An output of a run: its name and how to read it from the run's row.
+type Output = (&'static str, fn(&RunRow) -> Option<f64>);
+
 /// Bootstrap resamples for the intervals.
 pub const RESAMPLES: usize = 1000;
 
@@ -46,7 +49,7 @@ pub fn sensitivity_command(
     })?;
     let (rows, _) = read_runs(&out.join("runs.arrow")).map_err(Failure::Run)?;
     let specs = s.runs();
-    let outputs: [(&str, fn(&RunRow) -> Option<f64>); 1] = [("final_omega_mean", |r| r.final_omega_mean)];
+    let outputs: [Output; 1] = [("final_omega_mean", |r| r.final_omega_mean)];
     let mut table = Vec::new();
     // Group the runs of each base point: (A, B, [A_B^i]).
     let mut blocks: BTreeMap<usize, Vec<(SaltelliRow, &RunRow)>> = BTreeMap::new();
