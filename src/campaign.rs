@@ -132,9 +132,34 @@ pub fn final_window_days(horizon_days: f64) -> f64 {
 
 /// Integrates one run and makes its row; a panic or a numerical failure
 /// becomes a `failed` row with its reason.
-pub fn compute_row(spec: &RunSpec) -> (RunRow, f64) {
-    let config = engine::RunConfig { sample_interval_days: None, ..spec.config.clone() };
-    row_of(spec, || engine::simulate(&spec.params, &spec.initial_state, &config))
+///
+/// With a campaign directory and provenance, it also writes the run's
+/// trajectory into `trajectories/run-NNNNNN.arrow` when the scenario's
+/// `[output]` asks; a trajectory that cannot be written fails the run.
+pub fn compute_row(spec: &RunSpec, dir: Option<(&Path, &Provenance)>) -> (RunRow, f64) {
+    let wanted = dir.filter(|_| spec.write_trajectory);
+    let sample_interval_days = if wanted.is_some() { spec.config.sample_interval_days } else { None };
+    let config = engine::RunConfig { sample_interval_days, ..spec.config.clone() };
+    let mut samples = Vec::new();
+    let (mut row, wall) = row_of(spec, || {
+        let run = engine::simulate(&spec.params, &spec.initial_state, &config);
+        samples = run.samples.clone();
+        run
+    });
+    if let Some((out, provenance)) = wanted {
+        let mut provenance = provenance.clone();
+        provenance.extra.push(("run_id".into(), spec.run_id.to_string()));
+        provenance.extra.push(("run_seed".into(), spec.seed.to_string()));
+        let path = out.join("trajectories").join(format!("run-{:06}.arrow", spec.run_id));
+        let written = analysis::io::trajectory_batch(&samples, &provenance)
+            .map_err(|e| e.to_string())
+            .and_then(|b| write_arrow_file(&path, &[b]).map_err(|e| e.to_string()));
+        if let Err(e) = written {
+            row.status = "failed".into();
+            row.error = Some(format!("trajectory not written: {e}"));
+        }
+    }
+    (row, wall)
 }
 
 /// The row of `spec` from the integration `integrate`, which may panic: a
@@ -250,6 +275,8 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     };
     let out = &args.out;
     std::fs::create_dir_all(out.join("chunks")).map_err(|e| input(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(out.join("trajectories"))
+        .map_err(|e| input(format!("{}: {e}", out.display())))?;
     let manifest_path = out.join("manifest.toml");
     match std::fs::read_to_string(&manifest_path) {
         Ok(text) => {
@@ -331,14 +358,16 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     let next = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
     let shared = std::sync::Arc::new(scenario.clone());
     let (tx, rx) = std::sync::mpsc::channel::<(RunRow, f64)>();
+    let dir = std::sync::Arc::new((out.to_path_buf(), provenance.clone()));
     for _ in 0..pool.current_num_threads() {
-        let (todo, next, shared, tx) = (todo.clone(), next.clone(), shared.clone(), tx.clone());
+        let (todo, next, shared, tx, dir) =
+            (todo.clone(), next.clone(), shared.clone(), tx.clone(), dir.clone());
         pool.spawn(move || {
             loop {
                 let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 let Some(&id) = todo.get(i) else { break };
                 let spec = shared.run(id).expect("in range");
-                if tx.send(compute_row(&spec)).is_err() {
+                if tx.send(compute_row(&spec, Some((&dir.0, &dir.1)))).is_err() {
                     break;
                 }
             }
@@ -474,6 +503,18 @@ pub fn merge_command(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
     let manifest = Manifest { shard: Shard { k: 1, n: 1 }, ..first.clone() };
     write_text(&out.join("manifest.toml"), &manifest.text())?;
     write_runs(&out.join("runs.arrow"), &rows, first.chunk, &provenance(&loaded))?;
+    // The shards' trajectories (their names hold the run id, so they cannot clash).
+    for dir in shards {
+        let Ok(entries) = std::fs::read_dir(dir.join("trajectories")) else { continue };
+        std::fs::create_dir_all(out.join("trajectories")).map_err(|e| run_err(e.to_string()))?;
+        for entry in entries.flatten() {
+            let name = entry.file_name();
+            if name.to_string_lossy().starts_with("run-") {
+                std::fs::copy(entry.path(), out.join("trajectories").join(&name))
+                    .map_err(|e| run_err(format!("{}: {e}", entry.path().display())))?;
+            }
+        }
+    }
     summary(&rows, 0.0, 0, rows.len() as u64, out);
     Ok(())
 }

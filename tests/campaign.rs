@@ -43,7 +43,8 @@ fn bytes(path: PathBuf) -> Vec<u8> {
 #[test]
 fn runs_arrow_is_identical_across_threads_and_shards_and_records_failures() {
     let dir = temp_dir("identical");
-    std::fs::write(dir.join("s.toml"), scenario(3.0)).unwrap();
+    let text = format!("{}\n[output]\ntrajectories = [3, 25]\n", scenario(3.0));
+    std::fs::write(dir.join("s.toml"), text).unwrap();
     ok(&despin(&["run", "s.toml", "-o", "one", "--threads", "1", "--chunk", "7"], &dir));
     ok(&despin(&["run", "s.toml", "-o", "two", "--threads", "2", "--chunk", "7"], &dir));
     let reference = bytes(dir.join("one/runs.arrow"));
@@ -55,6 +56,20 @@ fn runs_arrow_is_identical_across_threads_and_shards_and_records_failures() {
     }
     ok(&despin(&["merge", "-o", "merged", "shard2", "shard1", "shard3"], &dir));
     assert_eq!(reference, bytes(dir.join("merged/runs.arrow")), "merged shards differ");
+
+    // The runs the scenario's [output] names write their trajectories, the
+    // same whatever the threads or shards; a failed run's stops where it failed.
+    for run in ["run-000003.arrow", "run-000025.arrow"] {
+        let one = bytes(dir.join("one/trajectories").join(run));
+        assert_eq!(one, bytes(dir.join("two/trajectories").join(run)));
+        assert_eq!(one, bytes(dir.join("merged/trajectories").join(run)));
+    }
+    assert_eq!(std::fs::read_dir(dir.join("one/trajectories")).unwrap().count(), 2);
+    let file = std::fs::File::open(dir.join("one/trajectories/run-000003.arrow")).unwrap();
+    let reader = arrow::ipc::reader::FileReader::try_new(file, None).unwrap();
+    assert_eq!(reader.schema().metadata()["despin.run_id"], "3");
+    let samples: usize = reader.map(|b| b.unwrap().num_rows()).sum();
+    assert_eq!(samples, 4, "t = 0, 1, 2, 3 days");
 
     let (rows, meta) = read_runs(&dir.join("one/runs.arrow")).unwrap();
     assert_eq!(meta["despin.seed"], "5");

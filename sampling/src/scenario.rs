@@ -178,6 +178,9 @@ pub struct Scenario {
     /// Integrator tolerances. Default: engine's defaults.
     #[serde(default)]
     pub integrator: IntegratorSection,
+    /// Output options. Default: no trajectories.
+    #[serde(default)]
+    pub output: OutputSection,
     /// `[[cells]]`: explicit parameter sets, each a label and dotted keys
     /// that override the base scenario (e.g. MODEL.md's three prograde
     /// cells). Default: one cell, the base itself.
@@ -377,6 +380,36 @@ impl Default for ModelSection {
     }
 }
 
+/// Which runs of a campaign write their full trajectory.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum TrajectorySelection {
+    /// `"none"` (the default) or `"all"`.
+    Named(String),
+    /// These run ids.
+    Runs(Vec<u64>),
+}
+
+/// `[output]`: what a campaign writes besides runs.arrow.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSection {
+    /// Runs whose trajectory (samples every `sample_interval_days`) goes to
+    /// `DIR/trajectories/run-NNNNNN.arrow`. Default: none.
+    #[serde(default = "no_trajectories")]
+    pub trajectories: TrajectorySelection,
+}
+
+fn no_trajectories() -> TrajectorySelection {
+    TrajectorySelection::Named("none".into())
+}
+
+impl Default for OutputSection {
+    fn default() -> Self {
+        Self { trajectories: no_trajectories() }
+    }
+}
+
 /// `[integrator]`.
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -431,6 +464,8 @@ pub struct RunSpec {
     pub saltelli: Option<(usize, SaltelliRow)>,
     /// How many times an impossible draw was re-drawn.
     pub redraws: u32,
+    /// Whether a campaign writes this run's trajectory (`[output]`).
+    pub write_trajectory: bool,
 }
 
 /// The numeric factors, in this fixed order (the order of factorial
@@ -921,6 +956,15 @@ impl Scenario {
                 }
             }
         }
+        if let TrajectorySelection::Named(n) = &self.output.trajectories
+            && n != "none"
+            && n != "all"
+        {
+            return e(
+                "output.trajectories",
+                format!("`{n}`: expected \"none\", \"all\" or a list of run ids"),
+            );
+        }
         if self.model.dipole_sign != 1.0 && self.model.dipole_sign != -1.0 {
             return e("model.dipole_sign", format!("must be -1 or +1, got {}", self.model.dipole_sign));
         }
@@ -1285,6 +1329,10 @@ impl Scenario {
             factors: r.factors,
             saltelli,
             redraws,
+            write_trajectory: match &self.output.trajectories {
+                TrajectorySelection::Named(n) => n == "all",
+                TrajectorySelection::Runs(ids) => ids.contains(&run_id),
+            },
         }
     }
 

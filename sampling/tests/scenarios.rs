@@ -166,6 +166,20 @@ fn a_direction_of_k_can_be_a_vector_in_the_semi_orbital_basis() {
 }
 
 #[test]
+fn output_options_select_the_runs_that_write_trajectories() {
+    let dodeca =
+        GOOD.replace("direction = { rho_deg = 30, sigma_deg = 120 }", "direction = \"dodecahedron\"");
+    let s = Scenario::parse(&format!("{dodeca}[output]\ntrajectories = [2, 5]\n"), "o.toml").unwrap();
+    let chosen: Vec<u64> = s.runs().iter().filter(|r| r.write_trajectory).map(|r| r.run_id).collect();
+    assert_eq!(chosen, vec![2, 5]);
+    let s = Scenario::parse(&format!("{dodeca}[output]\ntrajectories = \"all\"\n"), "o.toml").unwrap();
+    assert!(s.runs().iter().all(|r| r.write_trajectory));
+    assert!(Scenario::parse(&dodeca, "o.toml").unwrap().runs().iter().all(|r| !r.write_trajectory));
+    let msg = error_of(&format!("{dodeca}[output]\ntrajectories = \"some\"\n"));
+    assert!(msg.contains("output.trajectories") && msg.contains("\"all\""), "{msg}");
+}
+
+#[test]
 fn a_bad_level_is_refused_with_its_key_and_line() {
     let msg = error_of(&GOOD.replace("altitude_km = 770", "altitude_km = { levels = [770, -5] }"));
     assert!(msg.contains("bad.toml:4: orbit.altitude_km:") && msg.contains("-5"), "{msg}");
