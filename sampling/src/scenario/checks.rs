@@ -1,0 +1,260 @@
+//! The checks of a scenario: structural ones at parse time, and the
+//! physical validity of each run's values.
+
+use nalgebra::Vector3;
+
+use super::expand::Resolved;
+use super::format::*;
+
+impl Scenario {
+    /// The structural checks, independent of the drawn values.
+    pub(super) fn check_static(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
+        let e = |key: &str, msg: String| Err(Self::err(text, file, key, msg));
+        if !(self.horizon_years.is_finite() && self.horizon_years > 0.0) {
+            return e("horizon_years", format!("must be a positive number, got {}", self.horizon_years));
+        }
+        if !(self.sample_interval_days.is_finite() && self.sample_interval_days > 0.0) {
+            return e(
+                "sample_interval_days",
+                format!("must be a positive number, got {}", self.sample_interval_days),
+            );
+        }
+        let design = self.sampling.design;
+        match (design, self.sampling.runs) {
+            (Design::Factorial, _) => {}
+            (_, None | Some(0)) => return e("sampling.runs", "is required (> 0) for a random design".into()),
+            (Design::Sobol | Design::Saltelli, Some(n)) if n > 1 << 16 => {
+                return e("sampling.runs", format!("the Sobol' designs take at most 65536 points, got {n}"));
+            }
+            _ => {}
+        }
+        for (slot, n) in self.numbers().iter().enumerate() {
+            let Some(n) = n else { continue };
+            let key = FACTOR_KEYS[slot].split('[').next().unwrap_or_default();
+            match n {
+                Number::Levels { levels } if levels.is_empty() => {
+                    return e(key, "levels must not be empty".into());
+                }
+                Number::Levels { levels } if levels.iter().any(|x| !x.is_finite()) => {
+                    return e(key, "levels must be finite numbers".into());
+                }
+                Number::Fixed(x) if !x.is_finite() => {
+                    return e(key, format!("must be a finite number, got {x}"));
+                }
+                _ => {}
+            }
+            if let Some(d) = n.distribution() {
+                d.check().or_else(|m| e(key, m))?;
+            }
+        }
+        let d = self.dimension();
+        if matches!(design, Design::Sobol | Design::Saltelli) && 2 * d > sobol_burley::NUM_DIMENSIONS as usize
+        {
+            return e("sampling.design", format!("too many uncertain inputs ({d}) for the Sobol' generator"));
+        }
+        if design == Design::Saltelli && self.directions().len() > 1 {
+            return e(
+                "initial.direction",
+                "a saltelli design needs every input in the design: use a fixed or \"isotropic\" direction"
+                    .into(),
+            );
+        }
+        let t = &self.body.magnetic_tensor;
+        match t.kind.as_str() {
+            "spherical" if t.scale_s_m4.is_none() => {
+                return e("body.magnetic_tensor.scale_s_m4", "is required for kind = \"spherical\"".into());
+            }
+            "diagonal" if t.diagonal_s_m4.is_none() => {
+                return e("body.magnetic_tensor.diagonal_s_m4", "is required for kind = \"diagonal\"".into());
+            }
+            "full" if t.full_s_m4.is_none() => {
+                return e("body.magnetic_tensor.full_s_m4", "is required for kind = \"full\"".into());
+            }
+            "spherical" | "diagonal" | "full" => {}
+            other => {
+                return e(
+                    "body.magnetic_tensor.kind",
+                    format!("unknown kind `{other}`, expected spherical, diagonal or full"),
+                );
+            }
+        }
+        match t.orientation.as_deref() {
+            None | Some("body") => {}
+            Some("random") if t.kind == "diagonal" => {}
+            Some(o) => {
+                return e(
+                    "body.magnetic_tensor.orientation",
+                    format!("`{o}`: expected \"body\" or \"random\" (random needs kind = \"diagonal\")"),
+                );
+            }
+        }
+        if let Some(m) = &self.body.residual_moment {
+            let dirs: Vec<&BodyDirection> = match &m.direction {
+                Choice::Fixed(d) => vec![d],
+                Choice::Levels { levels } if levels.is_empty() => {
+                    return e("body.residual_moment.direction", "levels must not be empty".into());
+                }
+                Choice::Levels { levels } => levels.iter().collect(),
+            };
+            for d in dirs {
+                match d {
+                    BodyDirection::Named(n) if !["x", "y", "z", "d", "isotropic"].contains(&n.as_str()) => {
+                        return e(
+                            "body.residual_moment.direction",
+                            format!(
+                                "unknown direction `{n}`, expected x, y, z, d, isotropic or [mx, my, mz]"
+                            ),
+                        );
+                    }
+                    BodyDirection::Named(n)
+                        if n == "isotropic" && matches!(m.direction, Choice::Levels { .. }) =>
+                    {
+                        return e("body.residual_moment.direction", "isotropic cannot be a level".into());
+                    }
+                    BodyDirection::Vector(v)
+                        if !(v.iter().all(|x| x.is_finite()) && Vector3::from(*v).norm() > 0.0) =>
+                    {
+                        return e(
+                            "body.residual_moment.direction",
+                            "must be a finite, nonzero vector".into(),
+                        );
+                    }
+                    _ => {}
+                }
+            }
+        }
+        let i = &self.initial;
+        match (i.omega_body_deg_s, i.attitude_quaternion) {
+            (Some(w), Some(q)) => {
+                if i.omega_deg_s.is_some() || i.direction.is_some() {
+                    return e(
+                        "initial",
+                        "give either omega_deg_s with direction, or omega_body_deg_s with attitude_quaternion".into(),
+                    );
+                }
+                if !w.iter().all(|x| x.is_finite()) {
+                    return e("initial.omega_body_deg_s", "must be finite numbers".into());
+                }
+                let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if !n.is_finite() || (n - 1.0).abs() > 1e-6 {
+                    return e(
+                        "initial.attitude_quaternion",
+                        format!("must be a unit quaternion, its norm is {n}"),
+                    );
+                }
+            }
+            (Some(_), None) => {
+                return e("initial.attitude_quaternion", "is required with omega_body_deg_s".into());
+            }
+            (None, Some(_)) => {
+                return e("initial.omega_body_deg_s", "is required with attitude_quaternion".into());
+            }
+            (None, None) => {
+                if i.omega_deg_s.is_none() {
+                    return e("initial.omega_deg_s", "is required (the flat-spin rate, deg/s)".into());
+                }
+                match &i.direction {
+                    None => return e("initial.direction", "is required".into()),
+                    Some(InitialDirection::Named(n)) if n != "dodecahedron" && n != "isotropic" => {
+                        return e(
+                            "initial.direction",
+                            format!(
+                                "unknown direction set `{n}`: expected \"dodecahedron\", \"isotropic\", {{ fibonacci = N }} or {{ rho_deg = .., sigma_deg = .. }}"
+                            ),
+                        );
+                    }
+                    Some(InitialDirection::Vector { vector: v })
+                        if !(v.iter().all(|x| x.is_finite()) && Vector3::from(*v).norm() > 0.0) =>
+                    {
+                        return e("initial.direction", "vector must be finite and nonzero".into());
+                    }
+                    Some(InitialDirection::Fibonacci { fibonacci: 0 }) => {
+                        return e("initial.direction", "fibonacci needs at least one point".into());
+                    }
+                    Some(InitialDirection::Angles { rho_deg, sigma_deg })
+                        if !(rho_deg.is_finite()
+                            && sigma_deg.is_finite()
+                            && (0.0..=180.0).contains(rho_deg)) =>
+                    {
+                        return e(
+                            "initial.direction",
+                            format!("rho_deg must be within 0..180, got {rho_deg}"),
+                        );
+                    }
+                    _ => {}
+                }
+            }
+        }
+        if let TrajectorySelection::Named(n) = &self.output.trajectories
+            && n != "none"
+            && n != "all"
+        {
+            return e(
+                "output.trajectories",
+                format!("`{n}`: expected \"none\", \"all\" or a list of run ids"),
+            );
+        }
+        if self.model.dipole_sign != 1.0 && self.model.dipole_sign != -1.0 {
+            return e("model.dipole_sign", format!("must be -1 or +1, got {}", self.model.dipole_sign));
+        }
+        if !self.model.dipole_longitude_deg.is_finite() {
+            return e("model.dipole_longitude_deg", "must be a finite number".into());
+        }
+        for (key, v) in [("integrator.rtol", self.integrator.rtol), ("integrator.atol", self.integrator.atol)]
+        {
+            if let Some(x) = v
+                && !(x.is_finite() && x > 0.0 && x < 1.0)
+            {
+                return e(key, format!("must be within (0, 1), got {x}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The physical checks of one run's values: `Err((key, why))`.
+    pub(super) fn validate(&self, r: &Resolved) -> Result<(), (String, String)> {
+        let e = |key: &str, msg: String| Err((key.to_string(), msg));
+        let checks = [
+            ("orbit.altitude_km", r.altitude_km),
+            ("orbit.inclination_deg", r.inclination_deg),
+            ("orbit.raan_deg", r.raan_deg),
+            ("orbit.u0_deg", r.u0_deg),
+        ];
+        for (key, x) in checks {
+            if !x.is_finite() {
+                return e(key, format!("must be a finite number, got {x}"));
+            }
+        }
+        if r.altitude_km <= 0.0 {
+            return e("orbit.altitude_km", format!("must be above the surface, got {} km", r.altitude_km));
+        }
+        if !(0.0..=180.0).contains(&r.inclination_deg) {
+            return e("orbit.inclination_deg", format!("must be within 0..180, got {}", r.inclination_deg));
+        }
+        if let Some(m) = r.moment
+            && !m.iter().all(|x| x.is_finite())
+        {
+            return e("body.residual_moment.magnitude_a_m2", "must be a finite number".into());
+        }
+        if let Some(mag) = r.moment_magnitude
+            && mag < 0.0
+        {
+            return e("body.residual_moment.magnitude_a_m2", format!("must be >= 0, got {mag}"));
+        }
+        if let Some(w) = r.omega_deg_s
+            && !(w.is_finite() && w >= 0.0)
+        {
+            return e("initial.omega_deg_s", format!("must be >= 0, got {w}"));
+        }
+        self.body(r).validate().map_err(|err| {
+            let key = match err {
+                engine::body::BodyError::NonFinite { what: "magnetic tensor" }
+                | engine::body::BodyError::AsymmetricTensor
+                | engine::body::BodyError::IndefiniteTensor(_) => "body.magnetic_tensor",
+                engine::body::BodyError::NonFinite { what: "residual moment" } => "body.residual_moment",
+                _ => "body.inertia_kg_m2",
+            };
+            (key.to_string(), err.to_string())
+        })
+    }
+}

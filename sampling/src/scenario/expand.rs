@@ -1,0 +1,636 @@
+//! From a parsed scenario to runs: cells, designs, unit points, resolving a
+//! run's values from its source, and building the run.
+
+use engine::initial::{dodecahedron_directions, flat_spin, state_from_attitude};
+use engine::integrator::Dop853Options;
+use engine::{Body, DipoleField, ModelSwitches, OrbitElements, Params, RunConfig};
+use nalgebra::{Matrix3, Vector3};
+use rand_chacha::ChaCha20Rng;
+
+use crate::directions::{fibonacci, isotropic_from_unit, uniform_rotation};
+use crate::seeds::{DESIGN_STREAM, run_stream, stream, uniform01};
+
+use super::format::*;
+use super::toml_errors::{from_toml_error, line_of_key, merge};
+
+/// One cell of a scenario: its scenario and, for the stratified designs,
+/// its unit points.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Cell {
+    pub(super) scenario: Scenario,
+    /// Runs before this cell.
+    pub(super) offset: u64,
+    /// Unit coordinates of each design point (latin-hypercube, sobol,
+    /// saltelli rows), or empty.
+    pub(super) units: Vec<Vec<f64>>,
+}
+
+/// One run's values, resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Resolved {
+    pub(super) altitude_km: f64,
+    pub(super) inclination_deg: f64,
+    pub(super) raan_deg: f64,
+    pub(super) u0_deg: f64,
+    pub(super) inertia: [f64; 3],
+    scale_s_m4: Option<f64>,
+    diagonal_s_m4: Option<[f64; 3]>,
+    pub(super) tensor_rotation: Option<Matrix3<f64>>,
+    /// The moment vector, A m^2 (body axes), and its magnitude.
+    pub(super) moment: Option<Vector3<f64>>,
+    pub(super) moment_magnitude: Option<f64>,
+    pub(super) omega_deg_s: Option<f64>,
+    /// K's direction when drawn (isotropic).
+    pub(super) direction: Option<(f64, f64)>,
+    pub(super) label: Vec<String>,
+    pub(super) factors: Vec<(String, f64)>,
+}
+
+/// Where a run's uncertain values come from.
+pub(super) struct Source<'a> {
+    /// Factorial: the level index of each factor (by [`FACTOR_KEYS`] slot).
+    pub(super) levels: Option<Vec<usize>>,
+    /// Stratified designs: the point's unit coordinates, consumed in order.
+    pub(super) unit: Option<&'a [f64]>,
+    pub(super) next_unit: usize,
+    pub(super) rng: ChaCha20Rng,
+}
+
+impl Source<'_> {
+    pub(super) fn uniform(&mut self) -> f64 {
+        match self.unit {
+            Some(u) if self.next_unit < u.len() => {
+                self.next_unit += 1;
+                u[self.next_unit - 1]
+            }
+            _ => uniform01(&mut self.rng),
+        }
+    }
+
+    pub(super) fn number(&mut self, slot: usize, x: &Number, r: &mut Resolved) -> f64 {
+        let key = FACTOR_KEYS[slot];
+        match x {
+            Number::Fixed(v) => *v,
+            Number::Levels { levels } => {
+                let i = match &self.levels {
+                    Some(idx) => idx[slot],
+                    None => ((self.uniform() * levels.len() as f64) as usize).min(levels.len() - 1),
+                };
+                if self.levels.is_some() {
+                    r.label.push(format!("{}={}", short(key), levels[i]));
+                }
+                r.factors.push((key.into(), levels[i]));
+                levels[i]
+            }
+            _ => {
+                let d = x.distribution().expect("a distribution");
+                let v = if self.unit.is_some() { d.quantile(self.uniform()) } else { d.draw(&mut self.rng) };
+                r.factors.push((key.into(), v));
+                v
+            }
+        }
+    }
+}
+
+/// The short name of a dotted key (its last part), for labels.
+pub(super) fn short(key: &str) -> &str {
+    key.rsplit('.').next().unwrap_or(key)
+}
+
+impl BodyDirection {
+    pub(super) fn label(&self) -> String {
+        match self {
+            BodyDirection::Named(n) => n.clone(),
+            BodyDirection::Vector(v) => format!("[{},{},{}]", v[0], v[1], v[2]),
+        }
+    }
+
+    pub(super) fn is_isotropic(&self) -> bool {
+        matches!(self, BodyDirection::Named(n) if n == "isotropic")
+    }
+
+    /// The unit vector (isotropic handled by the caller).
+    pub(super) fn vector(&self) -> Vector3<f64> {
+        match self {
+            BodyDirection::Named(n) => match n.as_str() {
+                "x" => Vector3::x(),
+                "y" => Vector3::y(),
+                "z" => Vector3::z(),
+                _ => Vector3::new(1.0, 1.0, 1.0) / 3f64.sqrt(),
+            },
+            BodyDirection::Vector(v) => Vector3::from(*v).normalize(),
+        }
+    }
+}
+
+pub(super) const MAX_REDRAWS: u32 = 1000;
+
+impl Scenario {
+    /// Parses a scenario's text; `file` names it in messages. Every cell,
+    /// every combination of levels and every run of a random design is
+    /// checked here, so a scenario that parses expands without error.
+    pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
+        let mut scenario: Scenario = toml::from_str(text).map_err(|e| from_toml_error(&e, text, file))?;
+        let cells = if scenario.cells.is_empty() {
+            vec![scenario.clone()]
+        } else {
+            (0..scenario.cells.len()).map(|i| scenario.cell(i, text, file)).collect::<Result<_, _>>()?
+        };
+        let mut offset = 0;
+        for (i, cell) in cells.into_iter().enumerate() {
+            let prefix = if scenario.cells.is_empty() { String::new() } else { format!("cells[{i}]: ") };
+            let with_prefix = |mut e: ScenarioError| {
+                e.message = format!("{prefix}{}", e.message);
+                e
+            };
+            cell.check_static(text, file).map_err(with_prefix)?;
+            let units = cell.unit_points(scenario.seed, i as u64);
+            let c = Cell { scenario: cell, offset, units };
+            offset += c.run_count();
+            scenario.expanded.push(c);
+        }
+        // Every run resolves to a valid body (fixed values and levels are
+        // refused with their key; random draws are re-drawn).
+        for (i, c) in scenario.expanded.iter().enumerate() {
+            let prefix = if scenario.cells.is_empty() { String::new() } else { format!("cells[{i}]: ") };
+            for k in 0..c.run_count() {
+                scenario
+                    .try_run(c, k)
+                    .map_err(|(key, message)| Self::err(text, file, &key, format!("{prefix}{message}")))?;
+            }
+        }
+        Ok(scenario)
+    }
+
+    /// Cell `i`: the base scenario with the cell's keys set.
+    pub(super) fn cell(&self, i: usize, text: &str, file: &str) -> Result<Scenario, ScenarioError> {
+        let mut base: toml::Table = toml::from_str(text).map_err(|e| from_toml_error(&e, text, file))?;
+        base.remove("cells");
+        let mut overrides = self.cells[i].clone();
+        let label = overrides.remove("label");
+        merge(&mut base, overrides);
+        let mut cell: Scenario =
+            toml::Value::Table(base).try_into().map_err(|e: toml::de::Error| ScenarioError {
+                file: file.into(),
+                line: None,
+                key: format!("cells[{i}]"),
+                message: e.message().trim().into(),
+            })?;
+        cell.cells.clear();
+        if let Some(label) = label {
+            cell.name = label.as_str().map(str::to_string).unwrap_or_else(|| label.to_string());
+        }
+        Ok(cell)
+    }
+
+    /// The numbers of [`FACTOR_KEYS`] (all but the direction), in order.
+    pub(super) fn numbers(&self) -> Vec<Option<&Number>> {
+        let b = &self.body;
+        let t = &b.magnetic_tensor;
+        let diag = |i: usize| t.diagonal_s_m4.as_ref().map(|d| &d[i]);
+        vec![
+            Some(&self.orbit.altitude_km),
+            Some(&self.orbit.inclination_deg),
+            Some(&self.orbit.raan_deg),
+            Some(&self.orbit.u0_deg),
+            Some(&b.inertia_kg_m2[0]),
+            Some(&b.inertia_kg_m2[1]),
+            Some(&b.inertia_kg_m2[2]),
+            t.scale_s_m4.as_ref(),
+            diag(0),
+            diag(1),
+            diag(2),
+            b.residual_moment.as_ref().map(|m| &m.magnitude_a_m2),
+            self.initial.omega_deg_s.as_ref(),
+        ]
+    }
+
+    pub(super) fn moment_direction_levels(&self) -> usize {
+        match self.body.residual_moment.as_ref().map(|m| &m.direction) {
+            Some(Choice::Levels { levels }) => levels.len(),
+            _ => 1,
+        }
+    }
+
+    /// The number of level combinations (factorial).
+    pub(super) fn combinations(&self) -> usize {
+        self.numbers().iter().map(|n| n.map_or(1, Number::levels)).product::<usize>()
+            * self.moment_direction_levels()
+    }
+
+    /// Dimension of the unit points: one per uncertain number, one for a
+    /// direction with levels, two per isotropic direction.
+    pub(super) fn dimension(&self) -> usize {
+        let numbers = self.numbers().iter().filter(|n| n.is_some_and(|n| !n.is_fixed())).count();
+        let moment = match self.body.residual_moment.as_ref().map(|m| &m.direction) {
+            Some(Choice::Levels { .. }) => 1,
+            Some(Choice::Fixed(d)) if d.is_isotropic() => 2,
+            _ => 0,
+        };
+        let initial = if self.isotropic_initial() { 2 } else { 0 };
+        numbers + moment + initial
+    }
+
+    pub(super) fn isotropic_initial(&self) -> bool {
+        matches!(&self.initial.direction, Some(InitialDirection::Named(n)) if n == "isotropic")
+    }
+
+    /// The initial directions crossed with every design point.
+    pub(super) fn directions(&self) -> Vec<(f64, f64)> {
+        match &self.initial.direction {
+            Some(InitialDirection::Angles { rho_deg, sigma_deg }) => vec![(*rho_deg, *sigma_deg)],
+            Some(InitialDirection::Fibonacci { fibonacci: n }) => fibonacci(*n),
+            Some(InitialDirection::Vector { vector: v }) => {
+                let v = Vector3::from(*v).normalize();
+                let sigma = crate::directions::wrap_degrees(v.y.atan2(v.x).to_degrees());
+                vec![(v.z.clamp(-1.0, 1.0).acos().to_degrees(), sigma)]
+            }
+            Some(InitialDirection::Named(n)) if n == "dodecahedron" => dodecahedron_directions().to_vec(),
+            // isotropic: drawn per run; a known state: no direction.
+            _ => vec![(f64::NAN, f64::NAN)],
+        }
+    }
+
+    /// Design points of this cell.
+    pub(super) fn points(&self) -> usize {
+        match self.sampling.design {
+            Design::Factorial => self.combinations(),
+            Design::Saltelli => self.sampling.runs.unwrap_or(0) as usize * (self.dimension() + 2),
+            _ => self.sampling.runs.unwrap_or(0) as usize,
+        }
+    }
+
+    /// The unit coordinates of every design point of a stratified design.
+    pub(super) fn unit_points(&self, seed: u64, cell: u64) -> Vec<Vec<f64>> {
+        let d = self.dimension();
+        let n = self.sampling.runs.unwrap_or(0) as usize;
+        // Scrambles differ by cell; the design stream is disjoint from runs.
+        let scramble = (seed ^ cell.wrapping_mul(0x9e37_79b9_7f4a_7c15)) as u32;
+        match self.sampling.design {
+            Design::LatinHypercube => {
+                let mut rng = stream(seed, DESIGN_STREAM - cell);
+                let mut cols: Vec<Vec<f64>> = Vec::with_capacity(d);
+                for _ in 0..d {
+                    // A uniform permutation (Fisher-Yates), then a uniform
+                    // position inside each stratum.
+                    let mut perm: Vec<usize> = (0..n).collect();
+                    for i in (1..n).rev() {
+                        let j = ((uniform01(&mut rng) * (i + 1) as f64) as usize).min(i);
+                        perm.swap(i, j);
+                    }
+                    cols.push(perm.iter().map(|&p| (p as f64 + uniform01(&mut rng)) / n as f64).collect());
+                }
+                (0..n).map(|k| cols.iter().map(|c| c[k]).collect()).collect()
+            }
+            Design::Sobol => (0..n).map(|k| sobol_point(k, 0, d, scramble)).collect(),
+            Design::Saltelli => {
+                let mut rows = Vec::with_capacity(n * (d + 2));
+                for k in 0..n {
+                    let a = sobol_point(k, 0, d, scramble);
+                    let b = sobol_point(k, d, d, scramble);
+                    rows.push(a.clone());
+                    rows.push(b.clone());
+                    for i in 0..d {
+                        let mut ab = a.clone();
+                        ab[i] = b[i];
+                        rows.push(ab);
+                    }
+                }
+                rows
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    /// Resolves design point `point` of this cell from `source`.
+    pub(super) fn resolve(&self, source: &mut Source) -> Resolved {
+        let mut r = Resolved {
+            altitude_km: 0.0,
+            inclination_deg: 0.0,
+            raan_deg: 0.0,
+            u0_deg: 0.0,
+            inertia: [0.0; 3],
+            scale_s_m4: None,
+            diagonal_s_m4: None,
+            tensor_rotation: None,
+            moment: None,
+            moment_magnitude: None,
+            omega_deg_s: None,
+            direction: None,
+            label: Vec::new(),
+            factors: Vec::new(),
+        };
+        let numbers = self.numbers();
+        let mut v = [f64::NAN; 13];
+        for (slot, n) in numbers.iter().enumerate() {
+            if let Some(n) = n {
+                v[slot] = source.number(slot, n, &mut r);
+            }
+        }
+        r.altitude_km = v[0];
+        r.inclination_deg = v[1];
+        r.raan_deg = v[2];
+        r.u0_deg = v[3];
+        r.inertia = [v[4], v[5], v[6]];
+        r.scale_s_m4 = numbers[7].map(|_| v[7]);
+        r.diagonal_s_m4 = numbers[8].map(|_| [v[8], v[9], v[10]]);
+        if let Some(m) = &self.body.residual_moment {
+            let dir = match &m.direction {
+                Choice::Fixed(d) if d.is_isotropic() => {
+                    let (u1, u2) = (source.uniform(), source.uniform());
+                    let (rho, sigma) = isotropic_from_unit(u1, u2);
+                    let (sr, cr) = rho.to_radians().sin_cos();
+                    let (ss, cs) = sigma.to_radians().sin_cos();
+                    r.factors.push(("body.residual_moment.direction.theta_deg".into(), rho));
+                    r.factors.push(("body.residual_moment.direction.phi_deg".into(), sigma));
+                    Vector3::new(sr * cs, sr * ss, cr)
+                }
+                Choice::Fixed(d) => d.vector(),
+                Choice::Levels { levels } => {
+                    let i = match &source.levels {
+                        Some(_) => source.levels.as_ref().map_or(0, |idx| idx[13]),
+                        None => ((source.uniform() * levels.len() as f64) as usize).min(levels.len() - 1),
+                    };
+                    if source.levels.is_some() {
+                        r.label.push(format!("direction={}", levels[i].label()));
+                    }
+                    r.factors.push((FACTOR_KEYS[13].into(), i as f64));
+                    levels[i].vector()
+                }
+            };
+            r.moment = Some(dir * v[11]);
+            r.moment_magnitude = Some(v[11]);
+        }
+        r.omega_deg_s = numbers[12].map(|_| v[12]);
+        if self.isotropic_initial() {
+            let (u1, u2) = (source.uniform(), source.uniform());
+            let (rho, sigma) = isotropic_from_unit(u1, u2);
+            r.factors.push(("initial.direction.rho_deg".into(), rho));
+            r.factors.push(("initial.direction.sigma_deg".into(), sigma));
+            r.direction = Some((rho, sigma));
+        }
+        if self.body.magnetic_tensor.orientation.as_deref() == Some("random") {
+            r.tensor_rotation = Some(uniform_rotation(&mut source.rng));
+        }
+        r
+    }
+
+    /// The body in SI, body axes.
+    pub(super) fn body(&self, r: &Resolved) -> Body {
+        let t = &self.body.magnetic_tensor;
+        let magnetic_tensor = match t.kind.as_str() {
+            "spherical" => Matrix3::identity() * r.scale_s_m4.unwrap_or(0.0),
+            "diagonal" => {
+                let d = Matrix3::from_diagonal(&Vector3::from(r.diagonal_s_m4.unwrap_or_default()));
+                match r.tensor_rotation {
+                    // Symmetrised so that rounding cannot make it asymmetric.
+                    Some(rot) => {
+                        let f = rot * d * rot.transpose();
+                        (f + f.transpose()) * 0.5
+                    }
+                    None => d,
+                }
+            }
+            _ => {
+                let f = t.full_s_m4.unwrap_or_default();
+                Matrix3::from_fn(|i, j| f[i][j])
+            }
+        };
+        Body {
+            inertia: Vector3::from(r.inertia),
+            magnetic_tensor,
+            residual_moment: r.moment.unwrap_or_else(Vector3::zeros),
+        }
+    }
+
+    /// How many runs the scenario expands to.
+    pub fn run_count(&self) -> u64 {
+        self.expanded.iter().map(Cell::run_count).sum()
+    }
+
+    /// The number of groups: cells times combinations of levels in
+    /// factorial designs, cells otherwise.
+    pub fn group_count(&self) -> usize {
+        self.expanded
+            .iter()
+            .map(
+                |c| {
+                    if c.scenario.sampling.design == Design::Factorial {
+                        c.scenario.combinations()
+                    } else {
+                        1
+                    }
+                },
+            )
+            .sum()
+    }
+
+    /// Run `run_id` alone (equal to row `run_id` of [`Scenario::runs`]).
+    /// Runs are ordered by cell (file order), then by design point
+    /// (factorial: the first factor of [`FACTOR_KEYS`] slowest), then by
+    /// initial direction (fastest).
+    pub fn run(&self, run_id: u64) -> Option<RunSpec> {
+        let cell = self.expanded.iter().find(|c| run_id >= c.offset && run_id < c.offset + c.run_count())?;
+        Some(self.try_run(cell, run_id - cell.offset).expect("checked at parse time"))
+    }
+
+    /// Every run, in run-index order.
+    pub fn runs(&self) -> Vec<RunSpec> {
+        (0..self.run_count()).filter_map(|k| self.run(k)).collect()
+    }
+
+    /// Run `k` (within the cell) of `cell`, or the key and reason why its
+    /// values are impossible.
+    pub(super) fn try_run(&self, cell: &Cell, k: u64) -> Result<RunSpec, (String, String)> {
+        let s = &cell.scenario;
+        let dirs = s.directions();
+        let (point, dir) = ((k as usize) / dirs.len(), dirs[(k as usize) % dirs.len()]);
+        let run_id = cell.offset + k;
+        let (seed, rng) = run_stream(self.seed, run_id);
+        let levels = (s.sampling.design == Design::Factorial).then(|| s.level_indices(point));
+        let unit = cell.units.get(point).map(Vec::as_slice);
+        let mut source = Source { levels, unit, next_unit: 0, rng };
+        let mut redraws = 0;
+        let r = loop {
+            let r = s.resolve(&mut source);
+            match s.validate(&r) {
+                Ok(()) => break r,
+                // Only random values can be re-drawn; a fixed value or a level is refused.
+                Err(err) if !s.key_is_random(&err.0) => return Err(err),
+                Err(err) if redraws >= MAX_REDRAWS => {
+                    return Err((err.0, format!("{} ({MAX_REDRAWS} re-draws all impossible)", err.1)));
+                }
+                Err(_) => {
+                    redraws += 1;
+                    // Later attempts draw from the run's stream only.
+                    source.unit = None;
+                }
+            }
+        };
+        let saltelli = (s.sampling.design == Design::Saltelli).then(|| {
+            let d = s.dimension();
+            let (base, row) = (point / (d + 2), point % (d + 2));
+            (
+                base,
+                match row {
+                    0 => SaltelliRow::A,
+                    1 => SaltelliRow::B,
+                    i => SaltelliRow::AB(i - 2),
+                },
+            )
+        });
+        let dir = r.direction.unwrap_or(dir);
+        Ok(s.build(run_id, seed, dir, r, saltelli, redraws))
+    }
+
+    /// Whether any value behind the validation key `key` is drawn.
+    pub(super) fn key_is_random(&self, key: &str) -> bool {
+        let slots: &[usize] = match key {
+            "body.inertia_kg_m2" => &[4, 5, 6],
+            "body.magnetic_tensor" => {
+                if self.body.magnetic_tensor.orientation.as_deref() == Some("random") {
+                    return true;
+                }
+                &[7, 8, 9, 10]
+            }
+            "body.residual_moment" | "body.residual_moment.magnitude_a_m2" => &[11, 13],
+            _ => {
+                return FACTOR_KEYS
+                    .iter()
+                    .position(|k| *k == key)
+                    .is_some_and(|i| self.is_random(FACTOR_KEYS[i]));
+            }
+        };
+        slots.iter().any(|&i| self.is_random(FACTOR_KEYS[i]))
+    }
+
+    /// Whether the factor `key` is drawn (a distribution, or levels of a
+    /// random design, or an isotropic direction).
+    pub(super) fn is_random(&self, key: &str) -> bool {
+        if key.contains(".direction.") {
+            return true;
+        }
+        let random_design = self.sampling.design != Design::Factorial;
+        match FACTOR_KEYS.iter().position(|k| *k == key) {
+            Some(13) => random_design,
+            Some(slot) => self.numbers()[slot]
+                .is_some_and(|n| n.distribution().is_some() || (random_design && !n.is_fixed())),
+            None => false,
+        }
+    }
+
+    /// The level index of every factor slot for combination `c` (first slowest).
+    pub(super) fn level_indices(&self, c: usize) -> Vec<usize> {
+        let mut counts: Vec<usize> = self.numbers().iter().map(|n| n.map_or(1, Number::levels)).collect();
+        counts.push(self.moment_direction_levels());
+        let mut idx = vec![0; counts.len()];
+        let mut rest = c;
+        for f in (0..counts.len()).rev() {
+            idx[f] = rest % counts[f];
+            rest /= counts[f];
+        }
+        idx
+    }
+
+    pub(super) fn build(
+        &self,
+        run_id: u64,
+        seed: u64,
+        (rho, sigma): (f64, f64),
+        r: Resolved,
+        saltelli: Option<(usize, SaltelliRow)>,
+        redraws: u32,
+    ) -> RunSpec {
+        let m = &self.model;
+        let elements = OrbitElements {
+            altitude_km: r.altitude_km,
+            inclination_deg: r.inclination_deg,
+            raan0_deg: r.raan_deg,
+            u0_deg: r.u0_deg,
+        };
+        let field =
+            DipoleField { kind: m.dipole, sign: m.dipole_sign, tilt_longitude_deg: m.dipole_longitude_deg };
+        let switches = ModelSwitches {
+            gravity_gradient: m.gravity_gradient,
+            residual_moment: m.residual_moment,
+            eddy_currents: m.eddy_currents,
+            eddy_orbital_terms: m.eddy_orbital_terms,
+        };
+        let params = Params::new(&elements, self.body(&r), field, switches).expect("validated");
+        let elements_kept = elements.clone();
+        let i = &self.initial;
+        let (initial_state, omega_initial_deg_s, rho0_deg, sigma0_deg) =
+            match (i.omega_body_deg_s, i.attitude_quaternion) {
+                (Some(w), Some(q)) => {
+                    let omega = Vector3::from(w).map(f64::to_radians);
+                    let y = state_from_attitude(&q, &omega);
+                    let obs = engine::observables::observe(&params, 0.0, &y);
+                    (y, Vector3::from(w).norm(), obs.rho_deg, obs.sigma_deg)
+                }
+                _ => {
+                    let w = r.omega_deg_s.unwrap_or(0.0);
+                    (flat_spin(&params.orbit, rho, sigma, w), w, rho, sigma)
+                }
+            };
+        let defaults = engine::simulate::default_integrator();
+        let config = RunConfig {
+            horizon_days: self.horizon_years * engine::constants::DAYS_PER_YEAR,
+            sample_interval_days: Some(self.sample_interval_days),
+            integrator: Dop853Options {
+                rtol: self.integrator.rtol.unwrap_or(defaults.rtol),
+                atol: self.integrator.atol.unwrap_or(defaults.atol),
+                ..defaults
+            },
+            max_steps: self.integrator.max_steps.unwrap_or(RunConfig::default().max_steps),
+        };
+        let group = if r.label.is_empty() {
+            self.name.clone()
+        } else {
+            format!("{} {}", self.name, r.label.join(" "))
+        };
+        RunSpec {
+            run_id,
+            seed,
+            group,
+            params,
+            elements: elements_kept,
+            initial_state,
+            omega_initial_deg_s,
+            rho0_deg,
+            sigma0_deg,
+            config,
+            factors: r.factors,
+            saltelli,
+            redraws,
+            write_trajectory: match &self.output.trajectories {
+                TrajectorySelection::Named(n) => n == "all",
+                TrajectorySelection::Runs(ids) => ids.contains(&run_id),
+            },
+        }
+    }
+
+    pub(super) fn err(text: &str, file: &str, key: &str, message: impl Into<String>) -> ScenarioError {
+        let base = key.split('[').next().unwrap_or(key);
+        ScenarioError {
+            file: file.into(),
+            line: line_of_key(text, base),
+            key: base.into(),
+            message: message.into(),
+        }
+    }
+}
+
+impl Cell {
+    pub(super) fn run_count(&self) -> u64 {
+        (self.scenario.points() * self.scenario.directions().len()) as u64
+    }
+}
+
+/// Point `k` of the Owen-scrambled Sobol' sequence in dimensions
+/// `first..first + d` (sobol_burley: Burley's hash-based Owen scrambling,
+/// 24-bit coordinates), centred in their 2^-24 cells.
+fn sobol_point(k: usize, first: usize, d: usize, scramble: u32) -> Vec<f64> {
+    (first..first + d)
+        .map(|j| sobol_burley::sample(k as u32, j as u32, scramble) as f64 + 0.5 / (1u64 << 24) as f64)
+        .collect()
+}

@@ -1,0 +1,47 @@
+//! The scenario file: its serde structure, its validation, and its
+//! expansion into runs.
+//!
+//! Every error names the file, the line and the key (`file:line: key: what`).
+//! Unknown keys are errors (a misspelt key silently ignored would change a
+//! published result).
+//!
+//! ## How a scenario becomes runs
+//!
+//! A scenario has one or more cells (`[[cells]]`, or the base alone). In
+//! each cell, every number is fixed, a factorial dimension (`levels`) or a
+//! distribution. The design decides how they become runs:
+//! - `factorial`: every combination of levels (the first factor slowest, in
+//!   the order of [`FACTOR_KEYS`]); distributions are drawn per run;
+//! - `monte-carlo`: `runs` points, every uncertain number drawn from the
+//!   run's own stream (levels uniformly among them);
+//! - `latin-hypercube`: `runs` points, each uncertain number's unit
+//!   coordinate stratified into `runs` equal strata (one point per stratum),
+//!   mapped through the distribution's quantile function;
+//! - `sobol`: `runs` Owen-scrambled Sobol' points, mapped likewise;
+//! - `saltelli`: the cross-design of Sobol' sensitivity, `runs` base points
+//!   each giving the rows A, B and A_B^i (i = 1..d) of Saltelli (2010).
+//!
+//! Each design point is crossed with the initial-direction set (the 20
+//! dodecahedron vertices, a Fibonacci lattice, or one fixed direction);
+//! `isotropic` directions are uncertain inputs instead (two unit coordinates).
+//!
+//! ## Invalid draws
+//!
+//! Fixed values and levels are checked at parse time: an impossible body is
+//! refused with its key. A random draw that gives an impossible body (an
+//! inertia breaking the triangle inequality, say) is re-drawn from the run's
+//! own stream, so the expansion stays a pure function of (scenario, run):
+//! up to 1000 times; a scenario whose draws fail that often is refused at
+//! parse time. For the Latin hypercube and Sobol' designs, the re-drawn
+//! run leaves its stratum, which `RunSpec::redraws` records.
+//!
+//! Files: [`format`] (the structure, serde), `checks` (what is refused),
+//! `expand` (cells, designs, runs), `toml_errors` (file:line:key messages).
+
+mod checks;
+mod expand;
+pub mod format;
+mod toml_errors;
+
+pub use format::*;
+pub use toml_errors::line_of_key;

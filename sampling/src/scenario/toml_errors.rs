@@ -1,0 +1,83 @@
+//! TOML errors as [`ScenarioError`]s with file, line and key; finding the
+//! line of a dotted key; merging a cell's keys into the base.
+
+use super::format::ScenarioError;
+
+/// A toml error as a [`ScenarioError`]: its line from the span, its key
+/// from the message where serde names one.
+pub(super) fn from_toml_error(e: &toml::de::Error, text: &str, file: &str) -> ScenarioError {
+    let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+    let mut message = e.message().trim().to_string();
+    if message.contains("invalid type: map") {
+        message.push_str(" (this key takes a plain value, not levels or a distribution)");
+    }
+    if message.contains("did not match any variant of untagged enum Number") {
+        message = "expected a number or { levels = [...] }".into();
+    }
+    if message.contains("did not match any variant of untagged enum Choice") {
+        message = "expected a direction (x, y, z, d or [mx, my, mz]) or { levels = [...] }".into();
+    }
+    // serde names the offending field in backticks ("unknown field `foo`", "missing field `bar`").
+    let key = message.split('`').nth(1).filter(|_| message.contains("field")).unwrap_or("").to_string();
+    // A wrong value's key is the one assigned on its line; a syntax error has none.
+    let data_error = ["invalid type", "invalid value", "unknown variant", "invalid length", "expected a"]
+        .iter()
+        .any(|p| message.starts_with(p));
+    let key = if key.is_empty() && data_error {
+        line.and_then(|l| text.lines().nth(l - 1)).and_then(key_on_line).unwrap_or_default()
+    } else {
+        key
+    };
+    ScenarioError { file: file.into(), line, key, message }
+}
+
+/// The key assigned on a line of TOML (`key = ...`), if any.
+pub(super) fn key_on_line(line: &str) -> Option<String> {
+    let (k, _) = line.split_once('=')?;
+    let k = k.trim();
+    (!k.is_empty() && !k.starts_with('#') && !k.starts_with('[')).then(|| k.to_string())
+}
+
+/// The 1-based line where the dotted key `a.b.c` is set: the line `c = ...`
+/// after the header `[a.b]`, or `b.c = ...` after `[a]`, or a line opening
+/// the table `[a.b.c]` itself.
+pub fn line_of_key(text: &str, dotted: &str) -> Option<usize> {
+    let parts: Vec<&str> = dotted.split('.').collect();
+    let mut table: Vec<String> = Vec::new();
+    for (n, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if let Some(header) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+            table = header
+                .trim_matches(|c| c == '[' || c == ']')
+                .split('.')
+                .map(|s| s.trim().to_string())
+                .collect();
+            if table.iter().map(String::as_str).eq(parts.iter().copied()) {
+                return Some(n + 1);
+            }
+            continue;
+        }
+        let Some(key) = key_on_line(line) else { continue };
+        let full: Vec<String> = table
+            .iter()
+            .cloned()
+            .chain(key.split('.').map(|s| s.trim().trim_matches('"').to_string()))
+            .collect();
+        if full.iter().map(String::as_str).eq(parts.iter().copied()) {
+            return Some(n + 1);
+        }
+    }
+    None
+}
+
+/// Sets every key of `overrides` in `base`, descending into tables.
+pub(super) fn merge(base: &mut toml::Table, overrides: toml::Table) {
+    for (key, value) in overrides {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
+    }
+}
