@@ -35,7 +35,7 @@
 //! parse time. For the Latin hypercube and Sobol' designs, the re-drawn
 //! run leaves its stratum, which `RunSpec::redraws` records.
 //!
-//! Files: [`format`] (the structure, serde), `checks` (what is refused),
+//! Files: [`format`](mod@format) (the structure, serde), `checks` (what is refused),
 //! `expand` (cells, designs, runs), `toml_errors` (file:line:key messages).
 
 mod checks;
