@@ -142,8 +142,9 @@ pub fn compute_row(spec: &RunSpec, dir: Option<(&Path, &Provenance)>) -> (RunRow
     let config = engine::RunConfig { sample_interval_days, ..spec.config.clone() };
     let mut samples = Vec::new();
     let (mut row, wall) = row_of(spec, || {
-        let run = engine::simulate(&spec.params, &spec.initial_state, &config);
-        samples = run.samples.clone();
+        // The row needs only the statistics: move the samples out, not copy them.
+        let mut run = engine::simulate(&spec.params, &spec.initial_state, &config);
+        samples = std::mem::take(&mut run.samples);
         run
     });
     if let Some((out, provenance)) = wanted {
