@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use analysis::io::{Provenance, write_arrow_file};
+use analysis::regimes::{Regime, RunClassification, Settings, classify_run};
 use analysis::runs::{RunRow, read_runs, runs_batch};
 use sampling::{RunSpec, Scenario};
 
@@ -124,24 +125,28 @@ fn provenance(loaded: &LoadedScenario) -> Provenance {
     }
 }
 
-/// The final omega/omega_0 window: the last year, or the last quarter of a
-/// shorter run. (The regime classifier will refine this.)
-pub fn final_window_days(horizon_days: f64) -> f64 {
-    (365.25f64).min(horizon_days / 4.0)
+/// The classification settings of a scenario's `[analysis]` section.
+pub fn settings_of(scenario: &sampling::Scenario) -> Settings {
+    let a = &scenario.analysis;
+    Settings {
+        window_days: a.window_years * engine::constants::DAYS_PER_YEAR,
+        end_omega: a.deceleration_end_omega,
+        ..Settings::default()
+    }
 }
 
-/// Integrates one run and makes its row; a panic or a numerical failure
-/// becomes a `failed` row with its reason.
+/// Integrates one run, classifies it with `settings` and makes its row; a
+/// panic or a numerical failure becomes a `failed` row with its reason.
 ///
 /// With a campaign directory and provenance, it also writes the run's
 /// trajectory into `trajectories/run-NNNNNN.arrow` when the scenario's
 /// `[output]` asks; a trajectory that cannot be written fails the run.
-pub fn compute_row(spec: &RunSpec, dir: Option<(&Path, &Provenance)>) -> (RunRow, f64) {
+pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Provenance)>) -> (RunRow, f64) {
     let wanted = dir.filter(|_| spec.write_trajectory);
     let sample_interval_days = if wanted.is_some() { spec.config.sample_interval_days } else { None };
     let config = engine::RunConfig { sample_interval_days, ..spec.config.clone() };
     let mut samples = Vec::new();
-    let (mut row, wall) = row_of(spec, || {
+    let (mut row, wall) = row_of(spec, settings, || {
         // The row needs only the statistics: move the samples out, not copy them.
         let mut run = engine::simulate(&spec.params, &spec.initial_state, &config);
         samples = std::mem::take(&mut run.samples);
@@ -165,7 +170,11 @@ pub fn compute_row(spec: &RunSpec, dir: Option<(&Path, &Provenance)>) -> (RunRow
 
 /// The row of `spec` from the integration `integrate`, which may panic: a
 /// panic is caught and recorded as a failure, never propagated.
-fn row_of(spec: &RunSpec, integrate: impl FnOnce() -> engine::RunResult) -> (RunRow, f64) {
+fn row_of(
+    spec: &RunSpec,
+    settings: &Settings,
+    integrate: impl FnOnce() -> engine::RunResult,
+) -> (RunRow, f64) {
     let start = Instant::now();
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(integrate));
     let f = spec.params.body.magnetic_tensor;
@@ -185,14 +194,7 @@ fn row_of(spec: &RunSpec, integrate: impl FnOnce() -> engine::RunResult) -> (Run
         sigma0_deg: spec.sigma0_deg,
         horizon_days: spec.config.horizon_days,
         status: "ok".into(),
-        error: None,
-        regime: None,
-        deceleration_days: None,
-        final_omega_mean: None,
-        final_omega_std: None,
-        final_regime_days: None,
-        steps: 0,
-        rhs_evaluations: 0,
+        ..RunRow::default()
     };
     match result {
         Err(panic) => {
@@ -211,22 +213,33 @@ fn row_of(spec: &RunSpec, integrate: impl FnOnce() -> engine::RunResult) -> (Run
                 row.status = "failed".into();
                 row.error = Some(reason);
             } else {
-                let start_day = spec.config.horizon_days - final_window_days(spec.config.horizon_days);
-                let series = &run.per_orbit;
-                let window: Vec<f64> = (0..series.orbits.len())
-                    .filter(|&i| series.mid_time_days(i) >= start_day)
-                    .map(|i| series.orbits[i].omega_ratio.mean as f64)
-                    .collect();
-                if !window.is_empty() {
-                    let mean = window.iter().sum::<f64>() / window.len() as f64;
-                    let var = window.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / window.len() as f64;
-                    row.final_omega_mean = Some(mean);
-                    row.final_omega_std = Some(var.sqrt());
-                }
+                fill_classification(
+                    &mut row,
+                    &classify_run(&run.per_orbit, spec.config.horizon_days, settings),
+                );
             }
         }
     }
     (row, start.elapsed().as_secs_f64())
+}
+
+/// Copies a run's classification into its row (NaN features become nulls).
+fn fill_classification(row: &mut RunRow, c: &RunClassification) {
+    let finite = |x: f64| x.is_finite().then_some(x);
+    let f = &c.features;
+    row.regime = Some(c.regime.name().into());
+    row.deceleration_days = c.deceleration.end_days;
+    row.deceleration_efold_days = c.deceleration.efold_days;
+    row.final_omega_mean = finite(f.omega_mean);
+    row.final_omega_std = finite(f.omega_std);
+    row.final_regime_days = c.final_regime_days;
+    row.final_omega_swing = finite(f.omega_swing);
+    row.final_rho_cone_deg = finite(f.rho_cone);
+    row.final_vertical_deg = finite(f.vertical_max);
+    row.final_theta_range_deg = finite(f.theta_range);
+    row.final_delta_m_mean_deg = finite(f.delta_m_mean);
+    row.final_delta_m_range_deg = finite(f.delta_m_range);
+    row.regime_windows = c.windows.iter().map(|r| r.name().to_string()).collect();
 }
 
 fn chunk_path(out: &Path, c: u64) -> PathBuf {
@@ -323,6 +336,13 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     let start = Instant::now();
     let (mut done, mut computed, mut failed, mut skipped) = (0u64, 0u64, 0u64, 0u64);
     let mut timings = String::from("run_id,wall_s\n");
+    // Final regimes so far, for the progress line.
+    let mut tally = [0u64; 7];
+    let count = |tally: &mut [u64; 7], row: &RunRow| {
+        if let Some(k) = row.regime.as_deref().and_then(|n| Regime::ALL.iter().position(|r| r.name() == n)) {
+            tally[k] += 1;
+        }
+    };
 
     // The chunks still to compute (finished ones on disk are checked and kept).
     let mut pending: Vec<(u64, Vec<u64>)> = Vec::new();
@@ -337,6 +357,7 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
             match read_runs(&path) {
                 Ok((rows, _)) if rows.iter().map(|r| r.run_id).eq(ids.iter().copied()) => {
                     failed += rows.iter().filter(|r| r.status != "ok").count() as u64;
+                    rows.iter().for_each(|r| count(&mut tally, r));
                     done += ids.len() as u64;
                     skipped += ids.len() as u64;
                     continue;
@@ -360,6 +381,7 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     let shared = std::sync::Arc::new(scenario.clone());
     let (tx, rx) = std::sync::mpsc::channel::<(RunRow, f64)>();
     let dir = std::sync::Arc::new((out.to_path_buf(), provenance.clone()));
+    let settings = settings_of(scenario);
     for _ in 0..pool.current_num_threads() {
         let (todo, next, shared, tx, dir) =
             (todo.clone(), next.clone(), shared.clone(), tx.clone(), dir.clone());
@@ -368,7 +390,7 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
                 let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 let Some(&id) = todo.get(i) else { break };
                 let spec = shared.run(id).expect("in range");
-                if tx.send(compute_row(&spec, Some((&dir.0, &dir.1)))).is_err() {
+                if tx.send(compute_row(&spec, &settings, Some((&dir.0, &dir.1)))).is_err() {
                     break;
                 }
             }
@@ -380,6 +402,7 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     for (row, wall) in rx {
         timings.push_str(&format!("{},{wall:.3}\n", row.run_id));
         failed += (row.status != "ok") as u64;
+        count(&mut tally, &row);
         finished.insert(row.run_id, row);
         while let Some((c, ids)) = chunk_queue.peek() {
             if !ids.iter().all(|id| finished.contains_key(id)) {
@@ -394,8 +417,15 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
                 let minutes = start.elapsed().as_secs_f64() / 60.0;
                 let rate = computed as f64 / minutes.max(1e-9);
                 let eta = (mine - done) as f64 / rate.max(1e-9);
+                let regimes: Vec<String> = Regime::ALL
+                    .iter()
+                    .zip(tally)
+                    .filter(|(_, n)| *n > 0)
+                    .map(|(r, n)| format!("{} {n}", r.short()))
+                    .collect();
                 eprint!(
-                    "\rdespin: {done}/{mine} runs, {rate:.1} runs/min, ETA {eta:.1} min, {failed} failed   "
+                    "\rdespin: {done}/{mine} runs, {rate:.1} runs/min, ETA {eta:.1} min, {failed} failed | {}   ",
+                    regimes.join(", ")
                 );
             }
         }
@@ -420,6 +450,11 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
         if previous.is_empty() { timings } else { previous + timings.trim_start_matches("run_id,wall_s\n") };
     write_text(&timings_path, &merged)?;
     summary(&rows, start.elapsed().as_secs_f64(), computed, skipped, out);
+    if shard.n == 1 {
+        print!("{}", crate::analyze::write_aggregates(out, &rows, scenario, &provenance)?);
+    } else {
+        eprintln!("despin: shard {}/{} done; `despin merge` writes the aggregate tables", shard.k, shard.n);
+    }
     Ok(())
 }
 
@@ -517,6 +552,7 @@ pub fn merge_command(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
         }
     }
     summary(&rows, 0.0, 0, rows.len() as u64, out);
+    print!("{}", crate::analyze::write_aggregates(out, &rows, &loaded.scenario, &provenance(&loaded))?);
     Ok(())
 }
 
@@ -532,7 +568,7 @@ mod tests {
     #[test]
     fn a_panicking_run_becomes_a_failed_row_with_its_reason() {
         let spec = spec();
-        let (row, _) = row_of(&spec, || panic!("the integrator fell over"));
+        let (row, _) = row_of(&spec, &Settings::default(), || panic!("the integrator fell over"));
         assert_eq!(row.status, "failed");
         assert_eq!(row.error.as_deref(), Some("internal error: the integrator fell over"));
         assert_eq!((row.run_id, row.regime.as_deref(), row.final_omega_mean), (3, None, None));
@@ -549,11 +585,5 @@ mod tests {
         }
         let ids = chunk_ids(1, 10, 25, Shard { k: 2, n: 3 });
         assert_eq!(ids, vec![10, 13, 16, 19]);
-    }
-
-    #[test]
-    fn the_final_window_is_a_year_or_a_quarter() {
-        assert_eq!(final_window_days(14610.0), 365.25);
-        assert_eq!(final_window_days(100.0), 25.0);
     }
 }

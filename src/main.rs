@@ -3,6 +3,7 @@
 //! ([`Failure::exit_code`]): 2 for bad usage or bad input, 1 for a failure
 //! while running.
 
+mod analyze;
 mod campaign;
 mod sensitivity;
 mod simulate;
@@ -82,6 +83,11 @@ enum Command {
         #[arg(long)]
         resume: bool,
     },
+    /// Recomputes the aggregate tables of a campaign from DIR/runs.arrow alone.
+    Analyze {
+        /// The campaign directory.
+        dir: PathBuf,
+    },
     /// Lists the embedded scenarios.
     Scenarios,
 }
@@ -160,6 +166,7 @@ fn main() -> ExitCode {
         Command::Sensitivity { scenario, output, threads, resume } => {
             sensitivity::sensitivity_command(&scenario, &output, threads, resume)
         }
+        Command::Analyze { dir } => analyze::analyze_command(&dir),
         Command::Scenarios => {
             list_scenarios();
             Ok(())

@@ -134,6 +134,90 @@ pub fn per_orbit_batch(series: &PerOrbitSeries, provenance: &Provenance) -> Resu
     RecordBatch::try_new(Arc::new(schema), columns)
 }
 
+/// Reads a per-orbit file written by [`per_orbit_batch`] back into a
+/// series (the period from the orbits' middle times).
+pub fn read_per_orbit(path: &Path) -> Result<PerOrbitSeries, String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let reader = arrow::ipc::reader::FileReader::try_new(File::open(path).map_err(|e| err(&e))?, None)
+        .map_err(|e| err(&e))?;
+    let mut series = PerOrbitSeries::default();
+    for batch in reader {
+        let b = batch.map_err(|e| err(&e))?;
+        let f32s = |name: &str| -> Result<Float32Array, String> {
+            b.column_by_name(name)
+                .and_then(|c| c.as_any().downcast_ref::<Float32Array>().cloned())
+                .ok_or_else(|| err(&format!("no Float32 column {name}")))
+        };
+        if series.period_s == 0.0 {
+            let t = b
+                .column_by_name("t_mid_days")
+                .and_then(|c| c.as_any().downcast_ref::<Float64Array>().cloned())
+                .ok_or_else(|| err(&"no Float64 column t_mid_days"))?;
+            if !t.is_empty() {
+                series.period_s = 2.0 * t.value(0) * engine::constants::SECONDS_PER_DAY;
+            }
+        }
+        let mut cols = Vec::new();
+        for name in ["omega_ratio", "rho_deg", "theta_deg", "delta_deg", "delta_m_deg"] {
+            cols.push([
+                f32s(&format!("{name}_mean"))?,
+                f32s(&format!("{name}_min"))?,
+                f32s(&format!("{name}_max"))?,
+            ]);
+        }
+        for i in 0..b.num_rows() {
+            let s = |k: usize| Summary {
+                mean: cols[k][0].value(i),
+                min: cols[k][1].value(i),
+                max: cols[k][2].value(i),
+            };
+            series.orbits.push(OrbitStats {
+                omega_ratio: s(0),
+                rho_deg: s(1),
+                theta_deg: s(2),
+                delta_deg: s(3),
+                delta_m_deg: s(4),
+            });
+        }
+    }
+    Ok(series)
+}
+
+/// A column of a small result table.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Column {
+    /// Utf8, not null.
+    Text(&'static str, Vec<String>),
+    /// UInt64, not null.
+    Count(&'static str, Vec<u64>),
+    /// Float64, nullable.
+    Real(&'static str, Vec<Option<f64>>),
+}
+
+/// A result table (regimes, deceleration, ...) as one record batch with the
+/// provenance metadata.
+pub fn table_batch(columns: Vec<Column>, provenance: &Provenance) -> Result<RecordBatch, ArrowError> {
+    let mut fields = Vec::new();
+    let mut arrays: Vec<ArrayRef> = Vec::new();
+    for c in columns {
+        match c {
+            Column::Text(n, v) => {
+                fields.push(Field::new(n, DataType::Utf8, false));
+                arrays.push(Arc::new(arrow::array::StringArray::from_iter_values(v)));
+            }
+            Column::Count(n, v) => {
+                fields.push(Field::new(n, DataType::UInt64, false));
+                arrays.push(Arc::new(UInt64Array::from(v)));
+            }
+            Column::Real(n, v) => {
+                fields.push(Field::new(n, DataType::Float64, true));
+                arrays.push(Arc::new(Float64Array::from(v)));
+            }
+        }
+    }
+    RecordBatch::try_new(Arc::new(Schema::new(fields).with_metadata(provenance.metadata())), arrays)
+}
+
 /// One row of `sensitivity.arrow`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SensitivityRow {

@@ -13,7 +13,11 @@
 //! Regime classification and the aggregate tables come with the analysis
 //! issue.
 
+pub mod deceleration;
 pub mod io;
+pub mod regimes;
+pub mod report;
 pub mod runs;
 pub mod sensitivity;
 pub mod stats;
+pub mod tables;

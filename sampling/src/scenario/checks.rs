@@ -194,6 +194,22 @@ impl Scenario {
                 format!("`{n}`: expected \"none\", \"all\" or a list of run ids"),
             );
         }
+        let a = &self.analysis;
+        if !(a.window_years.is_finite() && a.window_years > 0.0) {
+            return e(
+                "analysis.window_years",
+                format!("must be a positive number of years, got {}", a.window_years),
+            );
+        }
+        if let Some(t) = a.report_years.iter().find(|t| !(t.is_finite() && **t > 0.0)) {
+            return e("analysis.report_years", format!("must be positive numbers of years, got {t}"));
+        }
+        if !(a.deceleration_end_omega.is_finite() && a.deceleration_end_omega > 0.0) {
+            return e(
+                "analysis.deceleration_end_omega",
+                format!("must be a positive omega/omega_0, got {}", a.deceleration_end_omega),
+            );
+        }
         if self.model.dipole_sign != 1.0 && self.model.dipole_sign != -1.0 {
             return e("model.dipole_sign", format!("must be -1 or +1, got {}", self.model.dipole_sign));
         }

@@ -142,6 +142,10 @@ pub struct Scenario {
     /// Output options. Default: no trajectories.
     #[serde(default)]
     pub output: OutputSection,
+    /// How runs are classified and reported. Default: yearly windows,
+    /// reports at 5, 10 and 25 years and the horizon.
+    #[serde(default)]
+    pub analysis: AnalysisSection,
     /// `[[cells]]`: explicit parameter sets, each a label and dotted keys
     /// that override the base scenario (e.g. MODEL.md's three prograde
     /// cells). Default: one cell, the base itself.
@@ -368,6 +372,38 @@ pub(super) fn no_trajectories() -> TrajectorySelection {
 impl Default for OutputSection {
     fn default() -> Self {
         Self { trajectories: no_trajectories() }
+    }
+}
+
+/// `[analysis]`: the classification's windows and the reported times. The
+/// thresholds of the decision itself are fixed in `analysis::regimes`
+/// (documented there), so that regimes mean the same in every campaign.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisSection {
+    /// Length of a classification window, years. Default: 1.
+    #[serde(default = "one")]
+    pub window_years: f64,
+    /// Times at which regime probabilities are reported, years (the horizon
+    /// is always added). Default: [5, 10, 25].
+    #[serde(default = "default_report_years")]
+    pub report_years: Vec<f64>,
+    /// omega/omega_0 at which the deceleration stage ends. Default: 3.
+    #[serde(default = "three")]
+    pub deceleration_end_omega: f64,
+}
+
+pub(super) fn default_report_years() -> Vec<f64> {
+    vec![5.0, 10.0, 25.0]
+}
+
+pub(super) fn three() -> f64 {
+    3.0
+}
+
+impl Default for AnalysisSection {
+    fn default() -> Self {
+        Self { window_years: 1.0, report_years: default_report_years(), deceleration_end_omega: 3.0 }
     }
 }
 

@@ -1,0 +1,454 @@
+//! The campaign's aggregate tables, computed from the rows of runs.arrow
+//! alone (so `despin analyze` reproduces what `despin run` wrote): regime
+//! probabilities with Wilson intervals, per group and over all runs, at the
+//! horizon and at chosen times; deceleration-time summaries with a
+//! Kaplan-Meier estimate that keeps the runs still braking at the horizon;
+//! the time to reach the final regime, likewise; and the paper's cross
+//! tables of regime counts by residual-moment direction and (|m|, F) cell.
+//!
+//! Failed runs are left out of every probability and summary (they are
+//! counted in the `failed` columns), since their regime is unknown.
+//! Groups appear in the order of their first run, then `all`.
+
+use std::collections::BTreeMap;
+
+use crate::io::Column;
+use crate::regimes::{Regime, window_ends};
+use crate::runs::RunRow;
+use crate::stats::{SurvivalStep, Z95, kaplan_meier, quantile_sorted, wilson_interval};
+
+/// The name of the group of every run.
+pub const ALL: &str = "all";
+
+/// The groups of `rows` in the order of their first run, then `all`, each
+/// with its rows.
+pub fn groups(rows: &[RunRow]) -> Vec<(String, Vec<&RunRow>)> {
+    let mut order: Vec<String> = Vec::new();
+    let mut members: BTreeMap<&str, Vec<&RunRow>> = BTreeMap::new();
+    for r in rows {
+        if !members.contains_key(r.group.as_str()) {
+            order.push(r.group.clone());
+        }
+        members.entry(&r.group).or_default().push(r);
+    }
+    let mut out: Vec<(String, Vec<&RunRow>)> =
+        order.into_iter().map(|g| (g.clone(), members.remove(g.as_str()).unwrap())).collect();
+    out.push((ALL.into(), rows.iter().collect()));
+    out
+}
+
+fn ok<'a>(rows: &[&'a RunRow]) -> Vec<&'a RunRow> {
+    rows.iter().copied().filter(|r| r.status == "ok").collect()
+}
+
+/// One row of regimes.arrow (and, with a time, of regimes_over_time.arrow).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RegimeCount {
+    /// The group, or `all`.
+    pub group: String,
+    /// Years from the start (the horizon for the final regime).
+    pub t_years: f64,
+    /// The regime.
+    pub regime: Regime,
+    /// Runs in it.
+    pub count: u64,
+    /// Runs classified (completed, and reaching `t_years`).
+    pub runs: u64,
+    /// Failed runs of the group, not in `runs`.
+    pub failed: u64,
+    /// count / runs.
+    pub probability: f64,
+    /// 95% Wilson interval.
+    pub ci_low: f64,
+    /// See `ci_low`.
+    pub ci_high: f64,
+}
+
+fn counts(group: &str, t_years: f64, regimes: &[Regime], failed: u64) -> Vec<RegimeCount> {
+    let runs = regimes.len() as u64;
+    Regime::ALL
+        .into_iter()
+        .map(|regime| {
+            let count = regimes.iter().filter(|r| **r == regime).count() as u64;
+            let (ci_low, ci_high) = wilson_interval(count, runs, Z95);
+            let probability = if runs == 0 { f64::NAN } else { count as f64 / runs as f64 };
+            RegimeCount {
+                group: group.into(),
+                t_years,
+                regime,
+                count,
+                runs,
+                failed,
+                probability,
+                ci_low,
+                ci_high,
+            }
+        })
+        .collect()
+}
+
+fn regime_of(r: &RunRow) -> Option<Regime> {
+    r.regime.as_deref().and_then(Regime::from_name)
+}
+
+/// The final regimes: every regime of every group, then `all`.
+pub fn final_regimes(rows: &[RunRow]) -> Vec<RegimeCount> {
+    let mut out = Vec::new();
+    for (group, members) in groups(rows) {
+        let done: Vec<Regime> = ok(&members).iter().filter_map(|r| regime_of(r)).collect();
+        let failed = (members.len() - ok(&members).len()) as u64;
+        let horizon = members.iter().map(|r| r.horizon_days).fold(0.0, f64::max) / DAYS_PER_YEAR;
+        out.extend(counts(&group, horizon, &done, failed));
+    }
+    out
+}
+
+const DAYS_PER_YEAR: f64 = engine::constants::DAYS_PER_YEAR;
+
+/// The reported times, years: `report_years` up to the longest horizon,
+/// then the horizon itself, sorted and without repeats.
+pub fn report_times(rows: &[RunRow], report_years: &[f64]) -> Vec<f64> {
+    let horizon = rows.iter().map(|r| r.horizon_days).fold(0.0, f64::max) / DAYS_PER_YEAR;
+    let mut t: Vec<f64> = report_years.iter().copied().filter(|t| *t < horizon - 1e-9).collect();
+    t.push(horizon);
+    t.sort_by(f64::total_cmp);
+    t.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    t
+}
+
+/// The regime of run `r` in the window ending at (or last before) `t_years`;
+/// `None` if the run did not reach `t_years` or was not classified.
+pub fn regime_at(r: &RunRow, t_years: f64, window_days: f64) -> Option<Regime> {
+    let t = t_years * DAYS_PER_YEAR;
+    if r.status != "ok" || t > r.horizon_days + 1e-6 {
+        return None;
+    }
+    let ends = window_ends(r.horizon_days, window_days);
+    let k = ends.iter().rposition(|e| *e <= t + 1e-6)?;
+    r.regime_windows.get(k).and_then(|n| Regime::from_name(n))
+}
+
+/// regimes_over_time: for every group and reported time, every regime.
+pub fn regimes_over_time(rows: &[RunRow], window_days: f64, report_years: &[f64]) -> Vec<RegimeCount> {
+    let mut out = Vec::new();
+    let times = report_times(rows, report_years);
+    for (group, members) in groups(rows) {
+        let failed = (members.len() - ok(&members).len()) as u64;
+        for &t in &times {
+            let at: Vec<Regime> = members.iter().filter_map(|r| regime_at(r, t, window_days)).collect();
+            out.extend(counts(&group, t, &at, failed));
+        }
+    }
+    out
+}
+
+/// The columns of regimes.arrow (`with_time`: regimes_over_time.arrow).
+pub fn regime_columns(rows: &[RegimeCount], with_time: bool) -> Vec<Column> {
+    let mut c = vec![Column::Text("group", rows.iter().map(|r| r.group.clone()).collect())];
+    if with_time {
+        c.push(Column::Real("t_years", rows.iter().map(|r| Some(r.t_years)).collect()));
+    }
+    c.extend([
+        Column::Text("regime", rows.iter().map(|r| r.regime.name().into()).collect()),
+        Column::Count("count", rows.iter().map(|r| r.count).collect()),
+        Column::Count("runs", rows.iter().map(|r| r.runs).collect()),
+        Column::Real(
+            "probability",
+            rows.iter().map(|r| Some(r.probability).filter(|p| p.is_finite())).collect(),
+        ),
+        Column::Real("ci_low", rows.iter().map(|r| Some(r.ci_low)).collect()),
+        Column::Real("ci_high", rows.iter().map(|r| Some(r.ci_high)).collect()),
+        Column::Count("failed", rows.iter().map(|r| r.failed).collect()),
+    ]);
+    c
+}
+
+/// The time at which a Kaplan-Meier curve first falls to `1 - p` or below:
+/// the p-quantile of the event time, censored runs included. `None` when
+/// the curve stays above (too many runs censored before it gets there).
+pub fn km_quantile(steps: &[SurvivalStep], p: f64) -> Option<f64> {
+    steps.iter().find(|s| s.survival <= 1.0 - p + 1e-12).map(|s| s.t)
+}
+
+/// A summary of event times over a group: the plain statistics over the
+/// runs whose event happened, and Kaplan-Meier quantiles over all runs with
+/// the others censored at their horizon.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeSummary {
+    /// The group, or `all`.
+    pub group: String,
+    /// Completed runs.
+    pub runs: u64,
+    /// Runs whose event happened (deceleration ended, final regime reached).
+    pub ended: u64,
+    /// Mean over `ended`, days.
+    pub mean: Option<f64>,
+    /// Standard deviation over `ended` (n - 1), days.
+    pub std: Option<f64>,
+    /// Minimum, 5, 25, 50, 75, 95% quantiles and maximum over `ended`, days.
+    pub quantiles: [Option<f64>; 7],
+    /// Kaplan-Meier 25, 50, 75% quantiles over all `runs`, days.
+    pub km: [Option<f64>; 3],
+    /// Mean and median of a second quantity over `ended` (the e-folding
+    /// time for deceleration), days.
+    pub extra: [Option<f64>; 2],
+}
+
+const QUANTILES: [f64; 7] = [0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0];
+
+/// Summaries of the event time `time` (None: not happened by the horizon)
+/// per group, with an optional second quantity `extra` averaged over the
+/// runs where it is known.
+pub fn time_summaries(
+    rows: &[RunRow],
+    time: fn(&RunRow) -> Option<f64>,
+    extra: fn(&RunRow) -> Option<f64>,
+) -> Vec<TimeSummary> {
+    groups(rows)
+        .into_iter()
+        .map(|(group, members)| {
+            let done = ok(&members);
+            let mut times: Vec<f64> = done.iter().filter_map(|r| time(r)).collect();
+            times.sort_by(f64::total_cmp);
+            let n = times.len();
+            let mean = (n > 0).then(|| times.iter().sum::<f64>() / n as f64);
+            let std = mean
+                .filter(|_| n > 1)
+                .map(|m| (times.iter().map(|t| (t - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt());
+            let data: Vec<(f64, bool)> =
+                done.iter().map(|r| time(r).map_or((r.horizon_days, false), |t| (t, true))).collect();
+            let curve = kaplan_meier(&data);
+            let mut second: Vec<f64> = done.iter().filter_map(|r| extra(r)).collect();
+            second.sort_by(f64::total_cmp);
+            let second_mean = (!second.is_empty()).then(|| second.iter().sum::<f64>() / second.len() as f64);
+            TimeSummary {
+                group,
+                runs: done.len() as u64,
+                ended: n as u64,
+                mean,
+                std,
+                quantiles: QUANTILES.map(|p| quantile_sorted(&times, p)),
+                km: [0.25, 0.5, 0.75].map(|p| km_quantile(&curve, p)),
+                extra: [second_mean, quantile_sorted(&second, 0.5)],
+            }
+        })
+        .collect()
+}
+
+/// deceleration.arrow: DESIGN.md's columns (over the runs whose deceleration
+/// ended), then the Kaplan-Meier quantiles (all runs, the others censored
+/// at the horizon) and the e-folding time.
+pub fn deceleration_columns(s: &[TimeSummary]) -> Vec<Column> {
+    let q = |k: usize| s.iter().map(|r| r.quantiles[k]).collect();
+    vec![
+        Column::Text("group", s.iter().map(|r| r.group.clone()).collect()),
+        Column::Count("runs", s.iter().map(|r| r.runs).collect()),
+        Column::Count("ended", s.iter().map(|r| r.ended).collect()),
+        Column::Real("mean_days", s.iter().map(|r| r.mean).collect()),
+        Column::Real("std_days", s.iter().map(|r| r.std).collect()),
+        Column::Real("min_days", q(0)),
+        Column::Real("p05_days", q(1)),
+        Column::Real("p25_days", q(2)),
+        Column::Real("p50_days", q(3)),
+        Column::Real("p75_days", q(4)),
+        Column::Real("p95_days", q(5)),
+        Column::Real("max_days", q(6)),
+        Column::Real("km_p25_days", s.iter().map(|r| r.km[0]).collect()),
+        Column::Real("km_p50_days", s.iter().map(|r| r.km[1]).collect()),
+        Column::Real("km_p75_days", s.iter().map(|r| r.km[2]).collect()),
+        Column::Real("efold_mean_days", s.iter().map(|r| r.extra[0]).collect()),
+        Column::Real("efold_p50_days", s.iter().map(|r| r.extra[1]).collect()),
+    ]
+}
+
+/// final_regime_times.arrow: when the final regime set in, over the runs
+/// that reached a settled one, and Kaplan-Meier quantiles over all runs
+/// with those still chaotic or decelerating censored at the horizon.
+pub fn settling_columns(s: &[TimeSummary]) -> Vec<Column> {
+    let q = |k: usize| s.iter().map(|r| r.quantiles[k]).collect();
+    vec![
+        Column::Text("group", s.iter().map(|r| r.group.clone()).collect()),
+        Column::Count("runs", s.iter().map(|r| r.runs).collect()),
+        Column::Count("settled", s.iter().map(|r| r.ended).collect()),
+        Column::Real("mean_days", s.iter().map(|r| r.mean).collect()),
+        Column::Real("std_days", s.iter().map(|r| r.std).collect()),
+        Column::Real("min_days", q(0)),
+        Column::Real("p25_days", q(2)),
+        Column::Real("p50_days", q(3)),
+        Column::Real("p75_days", q(4)),
+        Column::Real("max_days", q(6)),
+        Column::Real("km_p25_days", s.iter().map(|r| r.km[0]).collect()),
+        Column::Real("km_p50_days", s.iter().map(|r| r.km[1]).collect()),
+        Column::Real("km_p75_days", s.iter().map(|r| r.km[2]).collect()),
+    ]
+}
+
+/// The residual moment's direction in body axes as a label: `x`, `y`,
+/// `z`, `d` (the diagonal (1, 1, 1)/sqrt 3), with a `-` for the opposite
+/// ones, `none` for no moment, and `other`.
+pub fn moment_direction(m: [f64; 3]) -> String {
+    let norm = (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]).sqrt();
+    if norm == 0.0 {
+        return "none".into();
+    }
+    let u = m.map(|x| x / norm);
+    let s = 1.0 / 3f64.sqrt();
+    let named = [("x", [1.0, 0.0, 0.0]), ("y", [0.0, 1.0, 0.0]), ("z", [0.0, 0.0, 1.0]), ("d", [s, s, s])];
+    for (name, v) in named {
+        let dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+        if (dot - 1.0).abs() < 1e-9 {
+            return name.into();
+        }
+        if (dot + 1.0).abs() < 1e-9 {
+            return format!("-{name}");
+        }
+    }
+    "other".into()
+}
+
+/// One cell of a cross table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CrossCell {
+    /// Orbit inclination, deg.
+    pub inclination_deg: f64,
+    /// Orbit altitude, km.
+    pub altitude_km: f64,
+    /// See [`moment_direction`].
+    pub moment_direction: String,
+    /// |m|, A m^2.
+    pub moment_a_m2: f64,
+    /// The tensor's scale, trace/3, S m^4.
+    pub f_scale_s_m4: f64,
+    /// Final-regime counts, in [`Regime::ALL`] order.
+    pub counts: [u64; 7],
+}
+
+/// Regime counts by orbit, moment direction and (|m|, F) cell: the
+/// paper's tables. `None` when the campaign is not such a design (more
+/// than `max_cells` distinct cells per orbit, or directions that are not
+/// named), since the table would then be one run per cell.
+pub fn cross_table(rows: &[RunRow], max_cells: usize) -> Option<Vec<CrossCell>> {
+    let round = |x: f64| if x == 0.0 { 0.0 } else { format!("{x:.6e}").parse::<f64>().unwrap() };
+    let mut cells: BTreeMap<(u64, u64, String, u64, u64), [u64; 7]> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.status == "ok") {
+        let Some(regime) = regime_of(r) else { continue };
+        let dir = moment_direction(r.moment);
+        if dir == "other" {
+            return None;
+        }
+        let mag = round((r.moment.iter().map(|x| x * x).sum::<f64>()).sqrt());
+        let f = round((r.tensor[0] + r.tensor[1] + r.tensor[2]) / 3.0);
+        let key = (
+            round(r.inclination_deg).to_bits(),
+            round(r.altitude_km).to_bits(),
+            dir,
+            mag.to_bits(),
+            f.to_bits(),
+        );
+        let k = Regime::ALL.iter().position(|x| *x == regime).unwrap();
+        cells.entry(key).or_default()[k] += 1;
+    }
+    let out: Vec<CrossCell> = cells
+        .into_iter()
+        .map(|((i, a, dir, m, f), counts)| CrossCell {
+            inclination_deg: f64::from_bits(i),
+            altitude_km: f64::from_bits(a),
+            moment_direction: dir,
+            moment_a_m2: f64::from_bits(m),
+            f_scale_s_m4: f64::from_bits(f),
+            counts,
+        })
+        .collect();
+    let mut per_orbit: BTreeMap<(u64, u64), usize> = BTreeMap::new();
+    for c in &out {
+        *per_orbit.entry((c.inclination_deg.to_bits(), c.altitude_km.to_bits())).or_default() += 1;
+    }
+    (per_orbit.values().all(|n| *n <= max_cells)).then_some(out)
+}
+
+/// cross_table.arrow: one row per cell and regime.
+pub fn cross_columns(cells: &[CrossCell]) -> Vec<Column> {
+    let rows: Vec<(&CrossCell, usize)> = cells.iter().flat_map(|c| (0..7).map(move |k| (c, k))).collect();
+    vec![
+        Column::Real("altitude_km", rows.iter().map(|(c, _)| Some(c.altitude_km)).collect()),
+        Column::Real("inclination_deg", rows.iter().map(|(c, _)| Some(c.inclination_deg)).collect()),
+        Column::Text("moment_direction", rows.iter().map(|(c, _)| c.moment_direction.clone()).collect()),
+        Column::Real("moment_a_m2", rows.iter().map(|(c, _)| Some(c.moment_a_m2)).collect()),
+        Column::Real("f_scale_s_m4", rows.iter().map(|(c, _)| Some(c.f_scale_s_m4)).collect()),
+        Column::Text("regime", rows.iter().map(|(_, k)| Regime::ALL[*k].name().into()).collect()),
+        Column::Count("count", rows.iter().map(|(c, k)| c.counts[*k]).collect()),
+        Column::Count("runs", rows.iter().map(|(c, _)| c.counts.iter().sum()).collect()),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(group: &str, decel: Option<f64>, status: &str) -> RunRow {
+        RunRow {
+            group: group.into(),
+            status: status.into(),
+            horizon_days: 100.0,
+            deceleration_days: decel,
+            regime: Some(if decel.is_some() { "chaos" } else { "decelerating" }.into()),
+            ..RunRow::default()
+        }
+    }
+
+    #[test]
+    fn time_summaries_keep_censored_runs_in_the_kaplan_meier_quantiles_only() {
+        // Hand computation: times 10, 20, 30, then two runs censored at 100
+        // and a failed run (left out). S = 4/5, 3/5, 2/5 after 10, 20, 30:
+        // KM p25 is the first time S <= 0.75 (20), p50 the first S <= 0.5
+        // (30), p75 never (S stays 0.4).
+        let rows = vec![
+            row("a", Some(30.0), "ok"),
+            row("a", Some(10.0), "ok"),
+            row("a", None, "ok"),
+            row("a", Some(20.0), "ok"),
+            row("a", None, "ok"),
+            row("a", Some(1.0), "failed"),
+        ];
+        let s = time_summaries(&rows, |r| r.deceleration_days, |_| None);
+        assert_eq!(s.len(), 2);
+        let a = &s[0];
+        assert_eq!((a.group.as_str(), a.runs, a.ended), ("a", 5, 3));
+        assert_eq!(a.mean, Some(20.0));
+        assert_eq!(a.std, Some(10.0));
+        assert_eq!(a.quantiles[0], Some(10.0));
+        assert_eq!(a.quantiles[3], Some(20.0));
+        assert_eq!(a.quantiles[6], Some(30.0));
+        assert_eq!(a.km, [Some(20.0), Some(30.0), None]);
+        assert_eq!(s[1].group, ALL);
+    }
+
+    #[test]
+    fn regime_counts_cover_every_regime_and_leave_failed_runs_out() {
+        let rows = vec![row("a", Some(1.0), "ok"), row("b", None, "ok"), row("b", None, "failed")];
+        let t = final_regimes(&rows);
+        assert_eq!(t.len(), 3 * 7);
+        let b_decel = t.iter().find(|c| c.group == "b" && c.regime == Regime::Decelerating).unwrap();
+        assert_eq!((b_decel.count, b_decel.runs, b_decel.failed, b_decel.probability), (1, 1, 1, 1.0));
+        let all_chaos = t.iter().find(|c| c.group == ALL && c.regime == Regime::Chaos).unwrap();
+        assert_eq!((all_chaos.count, all_chaos.runs), (1, 2));
+    }
+
+    #[test]
+    fn moment_directions_are_named() {
+        let s = 10.0 / 3f64.sqrt();
+        assert_eq!(moment_direction([10.0, 0.0, 0.0]), "x");
+        assert_eq!(moment_direction([0.0, -20.0, 0.0]), "-y");
+        assert_eq!(moment_direction([0.0, 0.0, 5.0]), "z");
+        assert_eq!(moment_direction([s, s, s]), "d");
+        assert_eq!(moment_direction([0.0; 3]), "none");
+        assert_eq!(moment_direction([1.0, 2.0, 0.0]), "other");
+    }
+
+    #[test]
+    fn reported_times_stop_at_the_horizon_and_include_it() {
+        let rows = vec![RunRow { horizon_days: 12.0 * DAYS_PER_YEAR, ..RunRow::default() }];
+        assert_eq!(report_times(&rows, &[5.0, 10.0, 25.0]), vec![5.0, 10.0, 12.0]);
+        assert_eq!(report_times(&rows, &[12.0, 1.0]), vec![1.0, 12.0]);
+    }
+}

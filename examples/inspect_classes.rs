@@ -1,0 +1,60 @@
+//! Development aid: classifies per-orbit files and prints each run's windows.
+use analysis::regimes::{Settings, WindowFeatures, classify_run, orbits_in, window_ends};
+
+fn main() {
+    let settings = Settings::default();
+    for path in std::env::args().skip(1) {
+        let series = analysis::io::read_per_orbit(std::path::Path::new(&path)).unwrap();
+        let horizon = series.orbits.len() as f64 * series.period_s / 86400.0;
+        let c = classify_run(&series, horizon.floor(), &settings);
+        let f = c.features;
+        let codes: String = c
+            .windows
+            .iter()
+            .map(|r| match r.short() {
+                "decel" => 'D',
+                "chaos" => '.',
+                "grav" => 'G',
+                "mag-rot" => 'M',
+                "mag-tumb" => 'T',
+                "9:5" => '9',
+                "19:10" => 'X',
+                _ => '?',
+            })
+            .collect();
+        println!(
+            "{:<40} {:<28} {codes} dec {:>6.0} tau {:>6.0} set {:>6.0} | w {:.3} sd {:.3} sw {:.3} cone {:5.1} vert {:5.1} dm {:5.1}/{:5.1} th {:5.1}",
+            path.rsplit('/').next().unwrap(),
+            c.regime.name(),
+            c.deceleration.end_days.unwrap_or(f64::NAN),
+            c.deceleration.efold_days.unwrap_or(f64::NAN),
+            c.final_regime_days.unwrap_or(f64::NAN),
+            f.omega_mean,
+            f.omega_std,
+            f.omega_swing,
+            f.rho_cone,
+            f.vertical_max,
+            f.delta_m_mean,
+            f.delta_m_range,
+            f.theta_range
+        );
+        if std::env::var("WINDOWS").is_ok() {
+            for (k, end) in window_ends(horizon.floor(), settings.window_days).iter().enumerate() {
+                let f = WindowFeatures::of(orbits_in(&series, end - settings.window_days, *end));
+                println!(
+                    "   {:>5.0} {:<10} w {:.3} sd {:.3} sw {:.3} cone {:5.1} vert {:5.1} dm {:5.1}/{:5.1} th {:5.1}",
+                    end,
+                    c.windows[k].short(),
+                    f.omega_mean,
+                    f.omega_std,
+                    f.omega_swing,
+                    f.rho_cone,
+                    f.vertical_max,
+                    f.delta_m_mean,
+                    f.delta_m_range,
+                    f.theta_range
+                );
+            }
+        }
+    }
+}

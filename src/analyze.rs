@@ -1,0 +1,100 @@
+//! The campaign's aggregates: written by `despin run` (and `merge`) at the
+//! end, and recomputed from DIR/runs.arrow alone by `despin analyze DIR`.
+//! Both go through [`write_aggregates`], so the files are the same bytes.
+
+use std::path::Path;
+
+use analysis::io::{Column, Provenance, table_batch, write_arrow_file};
+use analysis::runs::{RunRow, read_runs};
+use analysis::{report, tables};
+use sampling::Scenario;
+
+use crate::Failure;
+
+/// The aggregate files, in the order they are written.
+pub const FILES: [&str; 5] = [
+    "regimes.arrow",
+    "regimes_over_time.arrow",
+    "deceleration.arrow",
+    "final_regime_times.arrow",
+    "cross_table.arrow",
+];
+
+/// Most (|m|, F, direction) cells per orbit for a cross table.
+const MAX_CROSS_CELLS: usize = 64;
+
+fn write(out: &Path, name: &str, columns: Vec<Column>, provenance: &Provenance) -> Result<(), Failure> {
+    let batch = table_batch(columns, provenance).map_err(|e| Failure::Run(format!("{name}: {e}")))?;
+    write_arrow_file(&out.join(name), &[batch]).map_err(|e| Failure::Run(e.to_string()))
+}
+
+/// Computes every aggregate of `rows`, writes the files into `out` and
+/// returns the report to print.
+pub fn write_aggregates(
+    out: &Path,
+    rows: &[RunRow],
+    scenario: &Scenario,
+    provenance: &Provenance,
+) -> Result<String, Failure> {
+    let settings = crate::campaign::settings_of(scenario);
+    let finals = tables::final_regimes(rows);
+    let over_time = tables::regimes_over_time(rows, settings.window_days, &scenario.analysis.report_years);
+    let decel = tables::time_summaries(rows, |r| r.deceleration_days, |r| r.deceleration_efold_days);
+    let settled = tables::time_summaries(rows, |r| r.final_regime_days, |_| None);
+    let cross = tables::cross_table(rows, MAX_CROSS_CELLS);
+    write(out, FILES[0], tables::regime_columns(&finals, false), provenance)?;
+    write(out, FILES[1], tables::regime_columns(&over_time, true), provenance)?;
+    write(out, FILES[2], tables::deceleration_columns(&decel), provenance)?;
+    write(out, FILES[3], tables::settling_columns(&settled), provenance)?;
+    let mut text = [
+        report::final_regimes(&finals),
+        report::regimes_over_time(&over_time),
+        report::deceleration(&decel),
+        report::settling(&settled),
+    ]
+    .join("\n");
+    match cross {
+        Some(cells) => {
+            write(out, FILES[4], tables::cross_columns(&cells), provenance)?;
+            text.push('\n');
+            text.push_str(&report::cross_tables(&cells));
+        }
+        None => {
+            // Not a factorial design: no cross table, and no stale one left.
+            let _ = std::fs::remove_file(out.join(FILES[4]));
+            text.push_str(
+                "\n(no cross table: the residual moments are not a factorial set of named directions)\n",
+            );
+        }
+    }
+    Ok(text)
+}
+
+/// `despin analyze DIR`.
+pub fn analyze_command(dir: &Path) -> Result<(), Failure> {
+    let path = dir.join("runs.arrow");
+    if !path.is_file() {
+        return Err(Failure::Input(format!(
+            "{}: no runs.arrow here (is it a campaign directory written by `despin run`?)",
+            dir.display()
+        )));
+    }
+    let (rows, metadata) = read_runs(&path).map_err(Failure::Input)?;
+    let field = |key: &str| {
+        metadata
+            .get(key)
+            .cloned()
+            .ok_or_else(|| Failure::Input(format!("{}: no {key} in its metadata", path.display())))
+    };
+    let text = field("despin.scenario")?;
+    let seed: u64 = field("despin.seed")?
+        .parse()
+        .map_err(|e| Failure::Input(format!("{}: despin.seed: {e}", path.display())))?;
+    let source = format!("{} (despin.scenario)", path.display());
+    let scenario = Scenario::parse(&text, &source).map_err(|e| Failure::Input(e.to_string()))?;
+    let provenance = Provenance { version: field("despin.version")?, scenario: text, seed, extra: vec![] };
+    let report = write_aggregates(dir, &rows, &scenario, &provenance)?;
+    print!("{report}");
+    eprintln!("despin: wrote {} in {}", FILES.join(", "), dir.display());
+    Ok(())
+}
