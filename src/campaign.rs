@@ -27,6 +27,10 @@ use crate::{Failure, LoadedScenario, load_scenario};
 /// Runs per chunk unless told otherwise.
 pub const DEFAULT_CHUNK: u64 = 64;
 
+/// Rows per record batch of runs.arrow: fixed, so that its bytes depend on
+/// neither the chunk size, nor threads, shards or resumes.
+pub const RUNS_BATCH_ROWS: u64 = 1024;
+
 /// A shard `K/N`: the runs whose index i has i mod N = K - 1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
@@ -443,7 +447,7 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
             rows.extend(read_runs(&chunk_path(out, c)).map_err(run_err)?.0);
         }
     }
-    write_runs(&out.join("runs.arrow"), &rows, args.chunk, &provenance)?;
+    write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance)?;
     let timings_path = out.join("timings.csv");
     let previous = std::fs::read_to_string(&timings_path).unwrap_or_default();
     let merged =
@@ -538,7 +542,7 @@ pub fn merge_command(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
     write_text(&out.join("scenario.toml"), &text)?;
     let manifest = Manifest { shard: Shard { k: 1, n: 1 }, ..first.clone() };
     write_text(&out.join("manifest.toml"), &manifest.text())?;
-    write_runs(&out.join("runs.arrow"), &rows, first.chunk, &provenance(&loaded))?;
+    write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance(&loaded))?;
     // The shards' trajectories (their names hold the run id, so they cannot clash).
     for dir in shards {
         let Ok(entries) = std::fs::read_dir(dir.join("trajectories")) else { continue };
@@ -553,6 +557,127 @@ pub fn merge_command(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
     }
     summary(&rows, 0.0, 0, rows.len() as u64, out);
     print!("{}", crate::analyze::write_aggregates(out, &rows, &loaded.scenario, &provenance(&loaded))?);
+    Ok(())
+}
+
+/// What one campaign directory (a whole campaign or one shard) holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CampaignStatus {
+    /// The directory.
+    pub dir: PathBuf,
+    /// Its shard.
+    pub shard: Shard,
+    /// Runs of the shard.
+    pub runs: u64,
+    /// Runs finished (in complete chunks on disk).
+    pub finished: u64,
+    /// Of those, failed.
+    pub failed: u64,
+    /// Whether runs.arrow holds every run of the shard.
+    pub complete: bool,
+    /// The scenario hash and seed (shards of one campaign share them).
+    pub campaign: (String, u64),
+}
+
+/// Reads the state of the campaign directory `dir` from its manifest and
+/// chunks (nothing is computed, nothing written).
+pub fn campaign_status(dir: &Path) -> Result<CampaignStatus, Failure> {
+    let manifest_path = dir.join("manifest.toml");
+    let text = std::fs::read_to_string(&manifest_path)
+        .map_err(|e| input(format!("{}: {e} (not a campaign directory?)", manifest_path.display())))?;
+    let m = Manifest::parse(&text)
+        .ok_or_else(|| input(format!("{}: not a despin manifest", manifest_path.display())))?;
+    let mine: u64 = (0..m.runs).filter(|i| i % m.shard.n == m.shard.k - 1).count() as u64;
+    let (mut finished, mut failed) = (0, 0);
+    for c in 0..m.runs.div_ceil(m.chunk.max(1)) {
+        let ids = chunk_ids(c, m.chunk, m.runs, m.shard);
+        if ids.is_empty() {
+            continue;
+        }
+        if let Ok((rows, _)) = read_runs(&chunk_path(dir, c))
+            && rows.iter().map(|r| r.run_id).eq(ids.iter().copied())
+        {
+            finished += rows.len() as u64;
+            failed += rows.iter().filter(|r| r.status != "ok").count() as u64;
+        }
+    }
+    let complete = read_runs(&dir.join("runs.arrow")).is_ok_and(|(rows, _)| rows.len() as u64 == mine);
+    Ok(CampaignStatus {
+        dir: dir.to_path_buf(),
+        shard: m.shard,
+        runs: mine,
+        finished,
+        failed,
+        complete,
+        campaign: (m.scenario_hash, m.seed),
+    })
+}
+
+/// `despin status DIR`: a campaign, a shard, or a Slurm campaign's
+/// directory (its shards under DIR/shards).
+pub fn status_command(dir: &Path) -> Result<(), Failure> {
+    let shards_dir = dir.join("shards");
+    let mut shard_dirs: Vec<PathBuf> = std::fs::read_dir(&shards_dir)
+        .map(|entries| {
+            entries.flatten().map(|e| e.path()).filter(|p| p.join("manifest.toml").is_file()).collect()
+        })
+        .unwrap_or_default();
+    if shard_dirs.is_empty() {
+        let s = campaign_status(dir)?;
+        println!(
+            "{}: shard {}/{}: {}/{} runs finished, {} failed{}",
+            dir.display(),
+            s.shard.k,
+            s.shard.n,
+            s.finished,
+            s.runs,
+            s.failed,
+            if s.complete { ", complete" } else { "" }
+        );
+        return Ok(());
+    }
+    let mut statuses = Vec::new();
+    for d in &shard_dirs {
+        statuses.push(campaign_status(d)?);
+    }
+    statuses.sort_by_key(|s| s.shard.k);
+    shard_dirs.clear();
+    let n = statuses[0].shard.n;
+    let (mut runs, mut finished, mut failed) = (0, 0, 0);
+    for s in &statuses {
+        println!(
+            "  shard {}/{}: {}/{} runs finished, {} failed, {}",
+            s.shard.k,
+            s.shard.n,
+            s.finished,
+            s.runs,
+            s.failed,
+            if s.complete { "complete" } else { "not complete" }
+        );
+        runs += s.runs;
+        finished += s.finished;
+        failed += s.failed;
+    }
+    let present: Vec<u64> = statuses.iter().map(|s| s.shard.k).collect();
+    let missing: Vec<u64> = (1..=n).filter(|k| !present.contains(k)).collect();
+    let same = statuses.iter().all(|s| s.campaign == statuses[0].campaign && s.shard.n == n);
+    let ready = missing.is_empty() && same && statuses.iter().all(|s| s.complete);
+    let merged = dir.join("runs.arrow").is_file();
+    println!(
+        "{}: {finished}/{runs} runs finished in {} of {n} shards, {failed} failed{}; {}",
+        dir.display(),
+        statuses.len(),
+        if missing.is_empty() { String::new() } else { format!(" (shards {missing:?} not started)") },
+        if merged {
+            "merged into runs.arrow".to_string()
+        } else if ready {
+            "every shard is complete: ready to merge".to_string()
+        } else if !same {
+            "the shards belong to different campaigns".to_string()
+        } else {
+            "not ready to merge".to_string()
+        }
+    );
     Ok(())
 }
 

@@ -7,6 +7,7 @@ mod analyze;
 mod campaign;
 mod sensitivity;
 mod simulate;
+mod slurm;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -88,6 +89,40 @@ enum Command {
         /// The campaign directory.
         dir: PathBuf,
     },
+    /// Writes (and with --submit, submits) a campaign as a Slurm array job plus a merge job.
+    Slurm {
+        /// A scenario file, or the name of an embedded scenario.
+        scenario: String,
+        /// The campaign directory (the merged result lands here).
+        #[arg(short = 'o', long = "output")]
+        output: PathBuf,
+        /// Array tasks: one shard each.
+        #[arg(long)]
+        tasks: u64,
+        /// Threads (CPUs) per task.
+        #[arg(long, default_value_t = 1)]
+        threads_per_task: u64,
+        /// Slurm partition.
+        #[arg(long)]
+        partition: Option<String>,
+        /// Time limit per task, in Slurm's format (e.g. 2-00:00:00).
+        #[arg(long)]
+        time: Option<String>,
+        /// Slurm account to charge.
+        #[arg(long)]
+        account: Option<String>,
+        /// Runs per chunk on disk (what a killed task can lose).
+        #[arg(long, default_value_t = campaign::DEFAULT_CHUNK)]
+        chunk: u64,
+        /// Submit both jobs with sbatch (else print the lines to run).
+        #[arg(long)]
+        submit: bool,
+    },
+    /// Runs finished per shard and in all, failures, and whether the shards are ready to merge.
+    Status {
+        /// A campaign directory (local, one shard, or written by `despin slurm`).
+        dir: PathBuf,
+    },
     /// Lists the embedded scenarios.
     Scenarios,
 }
@@ -167,6 +202,28 @@ fn main() -> ExitCode {
             sensitivity::sensitivity_command(&scenario, &output, threads, resume)
         }
         Command::Analyze { dir } => analyze::analyze_command(&dir),
+        Command::Slurm {
+            scenario,
+            output,
+            tasks,
+            threads_per_task,
+            partition,
+            time,
+            account,
+            chunk,
+            submit,
+        } => slurm::slurm_command(&slurm::SlurmArgs {
+            scenario,
+            out: output,
+            tasks,
+            threads_per_task,
+            partition,
+            time,
+            account,
+            chunk,
+            submit,
+        }),
+        Command::Status { dir } => campaign::status_command(&dir),
         Command::Scenarios => {
             list_scenarios();
             Ok(())

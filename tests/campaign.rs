@@ -49,6 +49,12 @@ fn runs_arrow_is_identical_across_threads_and_shards_and_records_failures() {
     ok(&despin(&["run", "s.toml", "-o", "two", "--threads", "2", "--chunk", "7"], &dir));
     let reference = bytes(dir.join("one/runs.arrow"));
     assert_eq!(reference, bytes(dir.join("two/runs.arrow")), "threads 1 and 2 differ");
+    // The chunk size is how work is saved, not what the result is.
+    ok(&despin(&["run", "s.toml", "-o", "chunked", "--threads", "2", "--chunk", "3"], &dir));
+    assert_eq!(reference, bytes(dir.join("chunked/runs.arrow")), "chunks of 3 and 7 differ");
+    for table in ["regimes.arrow", "regimes_over_time.arrow", "deceleration.arrow"] {
+        assert_eq!(bytes(dir.join("one").join(table)), bytes(dir.join("chunked").join(table)), "{table}");
+    }
 
     for k in 1..=3 {
         let shard = format!("{k}/3");
@@ -56,6 +62,9 @@ fn runs_arrow_is_identical_across_threads_and_shards_and_records_failures() {
     }
     ok(&despin(&["merge", "-o", "merged", "shard2", "shard1", "shard3"], &dir));
     assert_eq!(reference, bytes(dir.join("merged/runs.arrow")), "merged shards differ");
+    assert_eq!(bytes(dir.join("one/regimes.arrow")), bytes(dir.join("merged/regimes.arrow")));
+    // A shard writes no aggregates of its own (they would describe a part).
+    assert!(!dir.join("shard1/regimes.arrow").exists());
 
     // The runs the scenario's [output] names write their trajectories, the
     // same whatever the threads or shards; a failed run's stops where it failed.
