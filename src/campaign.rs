@@ -147,12 +147,13 @@ pub fn settings_of(scenario: &sampling::Scenario) -> Settings {
 /// `[output]` asks; a trajectory that cannot be written fails the run.
 pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Provenance)>) -> (RunRow, f64) {
     let wanted = dir.filter(|_| spec.write_trajectory);
-    let sample_interval_days = if wanted.is_some() { spec.config.sample_interval_days } else { None };
-    let config = engine::RunConfig { sample_interval_days, ..spec.config.clone() };
     let mut samples = Vec::new();
     let (mut row, wall) = row_of(spec, settings, || {
-        // The row needs only the statistics: move the samples out, not copy them.
-        let mut run = engine::simulate(&spec.params, &spec.initial_state, &config);
+        // The integration always steps onto the sample times, wanted or not,
+        // so that a run is the same steps (and, chaotic as it may be, the
+        // same trajectory) in a campaign and in `despin simulate`. The row
+        // needs only the statistics: move the samples out, not copy them.
+        let mut run = engine::simulate(&spec.params, &spec.initial_state, &spec.config);
         samples = std::mem::take(&mut run.samples);
         run
     });

@@ -41,6 +41,28 @@ fn bytes(path: PathBuf) -> Vec<u8> {
 }
 
 #[test]
+fn a_run_is_the_same_steps_with_or_without_its_trajectory_and_in_simulate() {
+    let dir = temp_dir("same-steps");
+    std::fs::write(dir.join("plain.toml"), scenario(3.0)).unwrap();
+    let text = format!("{}\n[output]\ntrajectories = [3]\n", scenario(3.0));
+    std::fs::write(dir.join("traj.toml"), text).unwrap();
+    ok(&despin(&["run", "plain.toml", "-o", "plain"], &dir));
+    ok(&despin(&["run", "traj.toml", "-o", "traj"], &dir));
+    let (plain, _) = analysis::runs::read_runs(&dir.join("plain/runs.arrow")).unwrap();
+    let (traj, _) = analysis::runs::read_runs(&dir.join("traj/runs.arrow")).unwrap();
+    assert_eq!(plain, traj, "writing a trajectory changed the runs");
+    let out = despin(&["simulate", "plain.toml", "--run", "3", "-o", "t.arrow"], &dir);
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!(": {} steps (", plain[3].steps)),
+        "campaign: {} steps; simulate: {err}",
+        plain[3].steps
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn runs_arrow_is_identical_across_threads_and_shards_and_records_failures() {
     let dir = temp_dir("identical");
     let text = format!("{}\n[output]\ntrajectories = [3, 25]\n", scenario(3.0));
