@@ -12,12 +12,13 @@ use sampling::Scenario;
 use crate::Failure;
 
 /// The aggregate files, in the order they are written.
-pub const FILES: [&str; 5] = [
+pub const FILES: [&str; 6] = [
     "regimes.arrow",
     "regimes_over_time.arrow",
     "deceleration.arrow",
     "final_regime_times.arrow",
     "cross_table.arrow",
+    "rank_correlations.arrow",
 ];
 
 /// Most (|m|, F, direction) cells per orbit for a cross table.
@@ -67,6 +68,32 @@ pub fn write_aggregates(
             );
         }
     }
+    // Rank correlations with the factors the scenario samples (re-expanded
+    // from its text: the runs' factor values are a function of it).
+    let specs = scenario.runs();
+    let names: Vec<String> =
+        specs.first().map(|s| s.factors.iter().map(|(k, _)| k.clone()).collect()).unwrap_or_default();
+    let factors: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| {
+            specs
+                .get(r.run_id as usize)
+                .map(|s| s.factors.iter().map(|(_, v)| *v).collect())
+                .unwrap_or_default()
+        })
+        .collect();
+    let ranks = if names.is_empty() || factors.iter().any(|f| f.len() != names.len()) {
+        vec![]
+    } else {
+        tables::rank_correlations(rows, &names, &factors)
+    };
+    if ranks.is_empty() {
+        let _ = std::fs::remove_file(out.join(FILES[5]));
+    } else {
+        write(out, FILES[5], tables::rank_columns(&ranks), provenance)?;
+        text.push('\n');
+        text.push_str(&report::rank_correlations(&ranks));
+    }
     Ok(text)
 }
 
@@ -95,6 +122,7 @@ pub fn analyze_command(dir: &Path) -> Result<(), Failure> {
     let provenance = Provenance { version: field("despin.version")?, scenario: text, seed, extra: vec![] };
     let report = write_aggregates(dir, &rows, &scenario, &provenance)?;
     print!("{report}");
-    eprintln!("despin: wrote {} in {}", FILES.join(", "), dir.display());
+    let written: Vec<&str> = FILES.iter().copied().filter(|f| dir.join(f).is_file()).collect();
+    eprintln!("despin: wrote {} in {}", written.join(", "), dir.display());
     Ok(())
 }

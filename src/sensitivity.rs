@@ -1,25 +1,23 @@
 //! `despin sensitivity`: runs a Saltelli campaign and estimates Sobol'
 //! indices of its outputs, written to DIR/sensitivity.arrow and printed.
 //!
-//! Outputs so far: `final_omega_mean` (omega/omega_0 over the final
-//! window). The regime indicators and the deceleration time join when the
-//! classifier lands. A base point with any failed run (A, B or a mix) is
-//! left out whole, since the estimators need all d + 2 rows of a point; the
-//! number of base points used is the `n` column.
+//! Outputs: those of [`analysis::outputs`] (final omega/omega_0, the
+//! deceleration time with runs still braking counted at the horizon, its
+//! e-folding time, and an indicator for every final regime that some but
+//! not all runs reach). A base point with any failed run (A, B or a mix)
+//! is left out whole, since the estimators need all d + 2 rows of a point;
+//! the number of base points used is the `n` column.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use analysis::io::{Provenance, SensitivityRow, sensitivity_batch, write_arrow_file};
-use analysis::runs::{RunRow, read_runs};
+use analysis::runs::read_runs;
 use analysis::sensitivity::{SaltelliOutputs, sobol_indices};
 use sampling::scenario::{Design, SaltelliRow};
 
 use crate::campaign::{DEFAULT_CHUNK, RunArgs, run_command};
 use crate::{Failure, load_scenario};
-
-/// An output of a run: its name and how to read it from the run's row.
-type Output = (&'static str, fn(&RunRow) -> Option<f64>);
 
 /// Bootstrap resamples for the intervals.
 pub const RESAMPLES: usize = 1000;
@@ -49,24 +47,29 @@ pub fn sensitivity_command(
     })?;
     let (rows, _) = read_runs(&out.join("runs.arrow")).map_err(Failure::Run)?;
     let specs = s.runs();
-    let outputs: [Output; 1] = [("final_omega_mean", |r| r.final_omega_mean)];
     let mut table = Vec::new();
-    // Group the runs of each base point: (A, B, [A_B^i]).
-    let mut blocks: BTreeMap<usize, Vec<(SaltelliRow, &RunRow)>> = BTreeMap::new();
-    for (spec, row) in specs.iter().zip(&rows) {
+    // Group the runs of each base point: (A, B, [A_B^i]), by row index.
+    let mut blocks: BTreeMap<usize, Vec<(SaltelliRow, usize)>> = BTreeMap::new();
+    for (i, spec) in specs.iter().enumerate() {
         let (base, which) = spec.saltelli.expect("a saltelli design");
-        blocks.entry(base).or_default().push((which, row));
+        blocks.entry(base).or_default().push((which, i));
     }
     let factors: Vec<String> = specs[0].factors.iter().map(|(k, _)| k.clone()).collect();
     let d = factors.len();
-    for (name, get) in outputs {
+    let censored = analysis::outputs::censored(&rows);
+    if censored > 0 {
+        eprintln!(
+            "despin: {censored} runs still braking at the horizon count with the horizon in deceleration_days"
+        );
+    }
+    for (name, values) in analysis::outputs::outputs(&rows) {
         let mut o = SaltelliOutputs { a: vec![], b: vec![], ab: vec![vec![]; d] };
         for block in blocks.values() {
             let mut a = None;
             let mut b = None;
             let mut ab = vec![None; d];
-            for (which, row) in block {
-                let value = if row.status == "ok" { get(row) } else { None };
+            for (which, i) in block {
+                let value = values[*i];
                 match which {
                     SaltelliRow::A => a = value,
                     SaltelliRow::B => b = value,
@@ -86,23 +89,34 @@ pub fn sensitivity_command(
             eprintln!("despin: {name}: fewer than two complete base points, no indices");
             continue;
         }
+        let all = o.a.iter().chain(&o.b).chain(o.ab.iter().flatten());
+        let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
+        if lo == hi {
+            eprintln!("despin: {name}: the same ({lo}) in every run, no variance to share");
+            continue;
+        }
         for (factor, index) in factors.iter().zip(sobol_indices(&o, RESAMPLES, 0.95, s.seed)) {
-            table.push(SensitivityRow { output: name.into(), factor: factor.clone(), index, n });
+            table.push(SensitivityRow { output: name.clone(), factor: factor.clone(), index, n });
         }
     }
     let provenance = Provenance {
         version: env!("CARGO_PKG_VERSION").into(),
         scenario: loaded.text.clone(),
         seed: s.seed,
-        extra: vec![("bootstrap_resamples".into(), RESAMPLES.to_string())],
+        extra: vec![
+            ("bootstrap_resamples".into(), RESAMPLES.to_string()),
+            ("censored_deceleration_runs".into(), censored.to_string()),
+        ],
     };
     let batch = sensitivity_batch(&table, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
     write_arrow_file(&out.join("sensitivity.arrow"), &[batch]).map_err(|e| Failure::Run(e.to_string()))?;
-    println!("{:<20} {:<44} {:>22} {:>22} {:>6}", "output", "factor", "S1 [95% CI]", "ST [95% CI]", "n");
+    let w = table.iter().map(|r| r.output.len()).max().unwrap_or(6).max(6);
+    let f = table.iter().map(|r| r.factor.len()).max().unwrap_or(6).max(6);
+    println!("{:<w$} {:<f$} {:>22} {:>22} {:>6}", "output", "factor", "S1 [95% CI]", "ST [95% CI]", "n");
     for r in &table {
         let i = &r.index;
         println!(
-            "{:<20} {:<44} {:>6.3} [{:>6.3},{:>6.3}] {:>6.3} [{:>6.3},{:>6.3}] {:>6}",
+            "{:<w$} {:<f$} {:>6.3} [{:>6.3},{:>6.3}] {:>6.3} [{:>6.3},{:>6.3}] {:>6}",
             r.output, r.factor, i.s1, i.s1_low, i.s1_high, i.st, i.st_low, i.st_high, r.n
         );
     }

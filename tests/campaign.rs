@@ -225,21 +225,33 @@ direction = { rho_deg = 20, sigma_deg = 40 }
     let batch = reader.into_iter().next().unwrap().unwrap();
     let names: Vec<String> = batch.schema().fields().iter().map(|f| f.name().clone()).collect();
     assert_eq!(names, ["output", "factor", "s1", "s1_low", "s1_high", "st", "st_low", "st_high", "n"]);
-    assert_eq!(batch.num_rows(), 3);
+    let output = batch.column(0).as_any().downcast_ref::<arrow::array::StringArray>().unwrap().clone();
     let col =
         |i: usize| batch.column(i).as_any().downcast_ref::<arrow::array::Float64Array>().unwrap().clone();
     let factor = batch.column(1).as_any().downcast_ref::<arrow::array::StringArray>().unwrap().clone();
-    let st = col(5);
-    let scale = (0..3).find(|&i| factor.value(i) == "body.magnetic_tensor.scale_s_m4").unwrap();
-    // Two days of braking: the tensor decides the final rate.
-    for i in 0..3 {
-        if i != scale {
-            assert!(st.value(scale) > st.value(i), "{table}");
+    let (s1, st) = (col(2), col(5));
+    // Two days: every run is still braking, so the deceleration time (the
+    // horizon for all) and the regime (decelerating for all) have no
+    // variance and no indices; omega and the e-folding time do.
+    let outputs: std::collections::BTreeSet<&str> = (0..batch.num_rows()).map(|i| output.value(i)).collect();
+    assert_eq!(
+        outputs.into_iter().collect::<Vec<_>>(),
+        ["deceleration_efold_days", "final_omega_mean"],
+        "{table}"
+    );
+    assert_eq!(batch.num_rows(), 6);
+    for name in ["final_omega_mean", "deceleration_efold_days"] {
+        let rows: Vec<usize> = (0..6).filter(|&i| output.value(i) == name).collect();
+        let scale = *rows.iter().find(|&&i| factor.value(i) == "body.magnetic_tensor.scale_s_m4").unwrap();
+        // The tensor decides the braking rate, so both outputs.
+        for &i in &rows {
+            if i != scale {
+                assert!(st.value(scale) > st.value(i), "{name}: {table}");
+            }
         }
+        assert!(st.value(scale) > 0.8, "{name}: {table}");
+        assert!(s1.value(scale) > 0.8 && s1.value(scale) < 1.1, "{name}: {table}");
     }
-    assert!(st.value(scale) > 0.8, "{table}");
-    let s1 = col(2);
-    assert!(s1.value(scale) > 0.8 && s1.value(scale) < 1.1, "{table}");
     // A design that is not saltelli is refused plainly.
     std::fs::write(dir.join("mc.toml"), text.replace("saltelli", "monte-carlo")).unwrap();
     let out = despin(&["sensitivity", "mc.toml", "-o", "mc"], &dir);

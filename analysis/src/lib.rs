@@ -15,6 +15,7 @@
 
 pub mod deceleration;
 pub mod io;
+pub mod outputs;
 pub mod regimes;
 pub mod report;
 pub mod runs;

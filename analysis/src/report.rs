@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use crate::regimes::Regime;
-use crate::tables::{ALL, CrossCell, RegimeCount, TimeSummary};
+use crate::tables::{ALL, CrossCell, RankCorrelation, RegimeCount, TimeSummary};
 
 /// A time with the precision that suits it: 1234, 12.3, 0.123.
 fn short(x: f64) -> String {
@@ -195,6 +195,23 @@ pub fn cross_tables(cells: &[CrossCell]) -> String {
             }
             s.push('\n');
         }
+    }
+    s
+}
+
+/// Spearman and partial rank correlations, output by output.
+pub fn rank_correlations(rows: &[RankCorrelation]) -> String {
+    let mut s = String::new();
+    let w = rows.iter().map(|r| r.output.len()).max().unwrap_or(6).max(6);
+    let f = rows.iter().map(|r| r.factor.len()).max().unwrap_or(6).max(6);
+    let _ = writeln!(
+        s,
+        "Rank correlations of the outputs with the sampled factors (Spearman; PRCC with the other factors removed):"
+    );
+    let _ = writeln!(s, "  {:<w$} {:<f$} {:>9} {:>9} {:>6}", "output", "factor", "spearman", "prcc", "n");
+    for r in rows {
+        let _ =
+            writeln!(s, "  {:<w$} {:<f$} {:>9.3} {:>9.3} {:>6}", r.output, r.factor, r.spearman, r.prcc, r.n);
     }
     s
 }

@@ -381,6 +381,66 @@ pub fn cross_columns(cells: &[CrossCell]) -> Vec<Column> {
     ]
 }
 
+/// One row of rank_correlations.arrow.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RankCorrelation {
+    /// The output (see [`crate::outputs`]).
+    pub output: String,
+    /// The factor.
+    pub factor: String,
+    /// Spearman's rank correlation.
+    pub spearman: f64,
+    /// The partial rank correlation (the other factors' ranks removed).
+    pub prcc: f64,
+    /// Runs used.
+    pub n: u64,
+}
+
+/// Spearman and partial rank correlations of every output with every
+/// factor, over the completed runs. `factors[k]` are the factor values of
+/// row k (names in `names`); a factor constant over the runs is left out,
+/// as is an output constant over them, and PRCC needs more runs than
+/// factors plus two (NaN otherwise).
+pub fn rank_correlations(rows: &[RunRow], names: &[String], factors: &[Vec<f64>]) -> Vec<RankCorrelation> {
+    let mut out = Vec::new();
+    for (output, values) in crate::outputs::outputs(rows) {
+        let used: Vec<usize> = (0..rows.len()).filter(|&i| values[i].is_some()).collect();
+        let y: Vec<f64> = used.iter().map(|&i| values[i].unwrap()).collect();
+        if y.iter().all(|v| *v == y[0]) || used.len() < 3 {
+            continue;
+        }
+        let columns: Vec<(usize, Vec<f64>)> = (0..names.len())
+            .map(|j| (j, used.iter().map(|&i| factors[i][j]).collect::<Vec<f64>>()))
+            .filter(|(_, x)| x.iter().any(|v| *v != x[0]))
+            .collect();
+        let x: Vec<Vec<f64>> = columns.iter().map(|(_, x)| x.clone()).collect();
+        let partial =
+            if used.len() > x.len() + 2 { crate::sensitivity::prcc(&x, &y) } else { vec![f64::NAN; x.len()] };
+        for ((j, xj), p) in columns.iter().zip(partial) {
+            out.push(RankCorrelation {
+                output: output.clone(),
+                factor: names[*j].clone(),
+                spearman: crate::sensitivity::spearman(xj, &y),
+                prcc: p,
+                n: used.len() as u64,
+            });
+        }
+    }
+    out
+}
+
+/// rank_correlations.arrow.
+pub fn rank_columns(rows: &[RankCorrelation]) -> Vec<Column> {
+    let finite = |x: f64| x.is_finite().then_some(x);
+    vec![
+        Column::Text("output", rows.iter().map(|r| r.output.clone()).collect()),
+        Column::Text("factor", rows.iter().map(|r| r.factor.clone()).collect()),
+        Column::Real("spearman", rows.iter().map(|r| finite(r.spearman)).collect()),
+        Column::Real("prcc", rows.iter().map(|r| finite(r.prcc)).collect()),
+        Column::Count("n", rows.iter().map(|r| r.n).collect()),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -432,6 +492,31 @@ mod tests {
         assert_eq!((b_decel.count, b_decel.runs, b_decel.failed, b_decel.probability), (1, 1, 1, 1.0));
         let all_chaos = t.iter().find(|c| c.group == ALL && c.regime == Regime::Chaos).unwrap();
         assert_eq!((all_chaos.count, all_chaos.runs), (1, 2));
+    }
+
+    #[test]
+    fn rank_correlations_see_a_monotone_factor_and_skip_constants() {
+        // deceleration grows with factor a, not with b (a scramble), c is constant.
+        let n = 40;
+        let rows: Vec<RunRow> = (0..n)
+            .map(|i| RunRow {
+                status: "ok".into(),
+                horizon_days: 1e6,
+                deceleration_days: Some(100.0 + (i as f64).powi(3)),
+                final_omega_mean: Some(1.8),
+                regime: Some("chaos".into()),
+                ..RunRow::default()
+            })
+            .collect();
+        let factors: Vec<Vec<f64>> = (0..n).map(|i| vec![i as f64, ((i * 17) % n) as f64, 5.0]).collect();
+        let names = vec!["a".to_string(), "b".to_string(), "c".to_string()];
+        let t = rank_correlations(&rows, &names, &factors);
+        // final_omega_mean and the indicator are constant: only deceleration_days.
+        assert!(t.iter().all(|r| r.output == "deceleration_days"), "{t:?}");
+        assert_eq!(t.iter().map(|r| r.factor.as_str()).collect::<Vec<_>>(), ["a", "b"]);
+        assert!((t[0].spearman - 1.0).abs() < 1e-12 && (t[0].prcc - 1.0).abs() < 1e-9, "{t:?}");
+        assert!(t[1].spearman.abs() < 0.35 && t[1].prcc.abs() < 0.35, "{t:?}");
+        assert_eq!(t[0].n, 40);
     }
 
     #[test]
