@@ -161,6 +161,12 @@ pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Pro
         let mut provenance = provenance.clone();
         provenance.extra.push(("run_id".into(), spec.run_id.to_string()));
         provenance.extra.push(("run_seed".into(), spec.seed.to_string()));
+        if let Some(regime) = &row.regime {
+            provenance.extra.push(("regime".into(), regime.clone()));
+        }
+        if let Some(d) = row.deceleration_days {
+            provenance.extra.push(("deceleration_days".into(), format!("{d}")));
+        }
         let path = out.join("trajectories").join(format!("run-{:06}.arrow", spec.run_id));
         let written = analysis::io::trajectory_batch(&samples, &provenance)
             .map_err(|e| e.to_string())

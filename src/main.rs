@@ -5,6 +5,7 @@
 
 mod analyze;
 mod campaign;
+mod plot;
 mod sensitivity;
 mod simulate;
 mod slurm;
@@ -40,6 +41,9 @@ enum Command {
         /// Also write the per-orbit statistics (Arrow IPC file).
         #[arg(long = "orbits")]
         orbits: Option<PathBuf>,
+        /// Also draw the run's figure (PNG and SVG beside the trajectory).
+        #[arg(long)]
+        plots: bool,
     },
     /// Runs every run of a scenario (or of one shard) in parallel; writes DIR/runs.arrow.
     Run {
@@ -61,6 +65,9 @@ enum Command {
         /// Runs per chunk on disk (a crash loses at most the chunk in flight).
         #[arg(long, default_value_t = campaign::DEFAULT_CHUNK)]
         chunk: u64,
+        /// Also draw the campaign's figures into DIR/figures.
+        #[arg(long)]
+        plots: bool,
     },
     /// Merges finished shard directories into DIR, as an unsharded run would have written it.
     Merge {
@@ -83,6 +90,9 @@ enum Command {
         /// Continue the campaign already in DIR.
         #[arg(long)]
         resume: bool,
+        /// Also draw the indices and the campaign's figures into DIR/figures.
+        #[arg(long)]
+        plots: bool,
     },
     /// Recomputes the aggregate tables of a campaign from DIR/runs.arrow alone.
     Analyze {
@@ -122,6 +132,17 @@ enum Command {
     Status {
         /// A campaign directory (local, one shard, or written by `despin slurm`).
         dir: PathBuf,
+    },
+    /// Draws figures (PNG, SVG) of a trajectory file or of a campaign directory.
+    Plot {
+        /// A trajectory file (from simulate) or a campaign directory (with runs.arrow).
+        input: PathBuf,
+        /// Where the figures go (default: beside the trajectory, or DIR/figures).
+        #[arg(short = 'o', long = "output")]
+        output: Option<PathBuf>,
+        /// Which files to write.
+        #[arg(long, value_enum, default_value = "both")]
+        format: plot::Format,
     },
     /// Lists the embedded scenarios.
     Scenarios,
@@ -191,15 +212,30 @@ fn list_scenarios() {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Simulate { scenario, run, output, orbits } => {
-            simulate::simulate_command(&scenario, run, &output, orbits.as_deref())
+        Command::Simulate { scenario, run, output, orbits, plots } => {
+            simulate::simulate_command(&scenario, run, &output, orbits.as_deref()).and_then(|_| {
+                if plots { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }
+            })
         }
-        Command::Run { scenario, output, threads, resume, shard, chunk } => {
-            campaign::run_command(&campaign::RunArgs { scenario, out: output, threads, resume, shard, chunk })
+        Command::Run { scenario, output, threads, resume, shard, chunk, plots } => {
+            let sharded = shard.is_some_and(|s| s.n > 1);
+            campaign::run_command(&campaign::RunArgs {
+                scenario,
+                out: output.clone(),
+                threads,
+                resume,
+                shard,
+                chunk,
+            })
+            .and_then(|_| {
+                if plots && !sharded { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }
+            })
         }
         Command::Merge { output, shards } => campaign::merge_command(&output, &shards),
-        Command::Sensitivity { scenario, output, threads, resume } => {
-            sensitivity::sensitivity_command(&scenario, &output, threads, resume)
+        Command::Sensitivity { scenario, output, threads, resume, plots } => {
+            sensitivity::sensitivity_command(&scenario, &output, threads, resume).and_then(|_| {
+                if plots { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }
+            })
         }
         Command::Analyze { dir } => analyze::analyze_command(&dir),
         Command::Slurm {
@@ -224,6 +260,7 @@ fn main() -> ExitCode {
             submit,
         }),
         Command::Status { dir } => campaign::status_command(&dir),
+        Command::Plot { input, output, format } => plot::plot_command(&input, output.as_deref(), format),
         Command::Scenarios => {
             list_scenarios();
             Ok(())

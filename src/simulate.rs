@@ -42,15 +42,30 @@ pub fn simulate_command(
     let result = engine::simulate(&spec.params, &spec.initial_state, &spec.config);
     let wall = start.elapsed().as_secs_f64();
     let status = result.outcome.reason().unwrap_or_else(|| "completed".into());
+    let mut extra = vec![
+        ("run_id".into(), run.to_string()),
+        ("run_seed".into(), spec.seed.to_string()),
+        ("outcome".into(), status.clone()),
+    ];
+    let mut classified = String::new();
+    if result.outcome.reason().is_none() {
+        let settings = crate::campaign::settings_of(scenario);
+        let c = analysis::regimes::classify_run(&result.per_orbit, spec.config.horizon_days, &settings);
+        extra.push(("regime".into(), c.regime.name().into()));
+        if let Some(d) = c.deceleration.end_days {
+            extra.push(("deceleration_days".into(), format!("{d}")));
+        }
+        classified = format!(
+            "; final regime {}, deceleration {}",
+            c.regime.name(),
+            c.deceleration.end_days.map_or("not ended".into(), |d| format!("ended at {d:.0} days"))
+        );
+    }
     let provenance = Provenance {
         version: env!("CARGO_PKG_VERSION").into(),
         scenario: loaded.text.clone(),
         seed: scenario.seed,
-        extra: vec![
-            ("run_id".into(), run.to_string()),
-            ("run_seed".into(), spec.seed.to_string()),
-            ("outcome".into(), status.clone()),
-        ],
+        extra,
     };
     let batch = trajectory_batch(&result.samples, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
     write_arrow_file(output, &[batch]).map_err(|e| Failure::Run(e.to_string()))?;
@@ -61,7 +76,7 @@ pub fn simulate_command(
     }
     let last = result.samples.last();
     eprintln!(
-        "despin: {status} in {wall:.2} s: {} steps ({} rejected), {} rhs evaluations; final omega/omega_0 {:.3}",
+        "despin: {status} in {wall:.2} s: {} steps ({} rejected), {} rhs evaluations; final omega/omega_0 {:.3}{classified}",
         result.stats.steps,
         result.stats.rejected,
         result.stats.rhs_evaluations,

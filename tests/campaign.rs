@@ -252,6 +252,12 @@ direction = { rho_deg = 20, sigma_deg = 40 }
         assert!(st.value(scale) > 0.8, "{name}: {table}");
         assert!(s1.value(scale) > 0.8 && s1.value(scale) < 1.1, "{name}: {table}");
     }
+    // The indices are drawn, one panel per output.
+    ok(&despin(&["plot", "sens", "--format", "svg"], &dir));
+    let svg = std::fs::read_to_string(dir.join("sens/figures/sensitivity.svg")).unwrap();
+    for text in ["final_omega_mean", "deceleration_efold_days", "body.magnetic_tensor.scale_s_m4", "Sobol"] {
+        assert!(svg.contains(text), "no {text} in the sensitivity figure");
+    }
     // A design that is not saltelli is refused plainly.
     std::fs::write(dir.join("mc.toml"), text.replace("saltelli", "monte-carlo")).unwrap();
     let out = despin(&["sensitivity", "mc.toml", "-o", "mc"], &dir);

@@ -1,0 +1,685 @@
+//! `despin plot`: figures from the Arrow files, as PNG and SVG, in pure Rust
+//! (plotters, text through ab_glyph with the bundled DejaVu Sans, so nothing
+//! is needed from the system).
+//!
+//! - a run (a trajectory file): omega/omega_0, rho, sigma, delta_m and
+//!   theta against time on shared axes, the end of the deceleration and the
+//!   final regime marked;
+//! - a campaign (a directory with runs.arrow): regime probabilities per
+//!   group with their intervals, the regimes' shares over the years, the
+//!   deceleration-time distribution per group (Kaplan-Meier, which is the
+//!   empirical CDF when no run is censored), and the final omega/omega_0 of
+//!   every run against the regimes' levels;
+//! - a sensitivity study (DIR/sensitivity.arrow): S1 and ST per factor with
+//!   their intervals, one panel per output.
+//!
+//! Every figure is written under a temporary name and renamed.
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+
+use analysis::regimes::Regime;
+use analysis::runs::{RunRow, read_runs};
+use analysis::stats::{Z95, kaplan_meier, wilson_interval};
+use analysis::tables::{self, groups, regime_at};
+use arrow::array::{Array, Float64Array, StringArray, UInt64Array};
+use arrow::ipc::reader::FileReader;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::Failure;
+
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+
+/// Which files to write.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// PNG only.
+    Png,
+    /// SVG only.
+    Svg,
+    /// Both.
+    Both,
+}
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        if plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_err() {
+            eprintln!("despin: the bundled font could not be read; figures will have no text");
+        }
+    });
+}
+
+type DrawResult = Result<(), String>;
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// The regimes' colours, fixed so figures compare.
+fn colour(r: Regime) -> RGBColor {
+    match r {
+        Regime::GravitationalStabilization => RGBColor(0x1b, 0x9e, 0x77),
+        Regime::MagneticRotation => RGBColor(0xd9, 0x5f, 0x02),
+        Regime::MagneticTumbling => RGBColor(0xe7, 0x29, 0x8a),
+        Regime::EddyCurrentRotation => RGBColor(0x75, 0x70, 0xb3),
+        Regime::Resonance19To10 => RGBColor(0x66, 0xa6, 0x1e),
+        Regime::Chaos => RGBColor(0x55, 0x55, 0x55),
+        Regime::Decelerating => RGBColor(0xe6, 0xab, 0x02),
+    }
+}
+
+/// A palette for groups.
+fn group_colour(i: usize) -> RGBColor {
+    const P: [RGBColor; 10] = [
+        RGBColor(0x1f, 0x77, 0xb4),
+        RGBColor(0xff, 0x7f, 0x0e),
+        RGBColor(0x2c, 0xa0, 0x2c),
+        RGBColor(0xd6, 0x27, 0x28),
+        RGBColor(0x94, 0x67, 0xbd),
+        RGBColor(0x8c, 0x56, 0x4b),
+        RGBColor(0xe3, 0x77, 0xc2),
+        RGBColor(0x7f, 0x7f, 0x7f),
+        RGBColor(0xbc, 0xbd, 0x22),
+        RGBColor(0x17, 0xbe, 0xcf),
+    ];
+    P[i % P.len()]
+}
+
+/// Renders `draw` into `stem.png` and/or `stem.svg` (temporary name, then
+/// renamed); returns the paths written.
+macro_rules! render {
+    ($stem:expr, $size:expr, $format:expr, $draw:ident, $($arg:expr),*) => {{
+        let stem: &Path = $stem;
+        let mut written: Vec<PathBuf> = Vec::new();
+        let formats: &[&str] = match $format {
+            Format::Png => &["png"],
+            Format::Svg => &["svg"],
+            Format::Both => &["png", "svg"],
+        };
+        for ext in formats {
+            let path = stem.with_extension(ext);
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            let tmp = path.with_file_name(format!(".{}.tmp-{}.{ext}", name, std::process::id()));
+            let result: DrawResult = if *ext == "png" {
+                let root = BitMapBackend::new(&tmp, $size).into_drawing_area();
+                root.fill(&WHITE).map_err(err).and_then(|_| $draw(&root, $($arg),*)).and_then(|_| root.present().map_err(err))
+            } else {
+                let root = SVGBackend::new(&tmp, $size).into_drawing_area();
+                root.fill(&WHITE).map_err(err).and_then(|_| $draw(&root, $($arg),*)).and_then(|_| root.present().map_err(err))
+            };
+            let result = result.and_then(|_| std::fs::rename(&tmp, &path).map_err(err));
+            if let Err(e) = result {
+                let _ = std::fs::remove_file(&tmp);
+                return Err(Failure::Run(format!("{}: {e}", path.display())));
+            }
+            written.push(path);
+        }
+        written
+    }};
+}
+
+// ---------------------------------------------------------------- one run
+
+/// A trajectory file's columns and what its metadata says of the run.
+pub struct Trajectory {
+    t: Vec<f64>,
+    columns: HashMap<String, Vec<Option<f64>>>,
+    meta: HashMap<String, String>,
+}
+
+fn read_trajectory(path: &Path) -> Result<Trajectory, Failure> {
+    let fail = |e: &dyn std::fmt::Display| Failure::Input(format!("{}: {e}", path.display()));
+    let reader = FileReader::try_new(File::open(path).map_err(|e| fail(&e))?, None).map_err(|e| fail(&e))?;
+    let meta: HashMap<String, String> = reader.schema().metadata().clone().into_iter().collect();
+    let mut columns: HashMap<String, Vec<Option<f64>>> = HashMap::new();
+    for batch in reader {
+        let b = batch.map_err(|e| fail(&e))?;
+        for (i, f) in b.schema().fields().iter().enumerate() {
+            if let Some(a) = b.column(i).as_any().downcast_ref::<Float64Array>() {
+                let c = columns.entry(f.name().clone()).or_default();
+                c.extend((0..a.len()).map(|k| (!a.is_null(k)).then(|| a.value(k))));
+            }
+        }
+    }
+    let t: Vec<f64> = columns
+        .remove("t_days")
+        .ok_or_else(|| fail(&"no t_days column: not a trajectory file"))?
+        .into_iter()
+        .map(|x| x.unwrap_or(f64::NAN))
+        .collect();
+    Ok(Trajectory { t, columns, meta })
+}
+
+fn draw_run<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, tr: &Trajectory) -> DrawResult {
+    let panels: Vec<(&str, &str)> = [
+        ("omega_ratio", "omega/omega_0"),
+        ("rho_deg", "rho (deg)"),
+        ("sigma_deg", "sigma (deg)"),
+        ("delta_m_deg", "delta_m (deg)"),
+        ("theta_deg", "theta (deg)"),
+    ]
+    .into_iter()
+    .filter(|(c, _)| tr.columns.get(*c).is_some_and(|v| v.iter().any(Option::is_some)))
+    .collect();
+    let regime = tr.meta.get("despin.regime").cloned().unwrap_or_else(|| "unclassified".into());
+    let decel: Option<f64> = tr.meta.get("despin.deceleration_days").and_then(|d| d.parse().ok());
+    let title = format!(
+        "run {} of {}: final regime {regime}{}",
+        tr.meta.get("despin.run_id").map_or("?", String::as_str),
+        tr.meta
+            .get("despin.scenario")
+            .and_then(|s| s.lines().find_map(|l| l.strip_prefix("name = ")))
+            .unwrap_or("?")
+            .trim_matches('"'),
+        decel.map_or(String::new(), |d| format!(", deceleration ended at {d:.0} days"))
+    );
+    let (top, body) = root.split_vertically(40);
+    top.titled(&title, ("sans-serif", 22)).map_err(err)?;
+    let t_max = tr.t.last().copied().unwrap_or(1.0).max(1e-9);
+    let areas = body.split_evenly((panels.len(), 1));
+    for (k, ((column, label), area)) in panels.iter().zip(&areas).enumerate() {
+        let values = &tr.columns[*column];
+        let (lo, hi) = if *column == "omega_ratio" {
+            let hi = values.iter().flatten().fold(0.0f64, |a, b| a.max(*b));
+            (0.0, (hi * 1.05).max(0.1))
+        } else if *column == "sigma_deg" {
+            (0.0, 360.0)
+        } else {
+            (0.0, 180.0)
+        };
+        let last = k + 1 == panels.len();
+        let mut chart = ChartBuilder::on(area)
+            .margin(6)
+            .x_label_area_size(if last { 40 } else { 12 })
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..t_max, lo..hi)
+            .map_err(err)?;
+        let day_label = |x: &f64| if t_max > 20.0 { format!("{x:.0}") } else { format!("{x}") };
+        let mut mesh = chart.configure_mesh();
+        mesh.y_desc(*label).label_style(("sans-serif", 14)).light_line_style(WHITE.mix(0.0));
+        if last {
+            mesh.x_desc("t (days)").x_label_formatter(&day_label);
+        } else {
+            mesh.x_label_formatter(&|_| String::new());
+        }
+        mesh.draw().map_err(err)?;
+        let points = tr.t.iter().zip(values).filter_map(|(t, v)| v.map(|v| (*t, v)));
+        if *column == "omega_ratio" {
+            chart.draw_series(LineSeries::new(points, BLUE.stroke_width(1))).map_err(err)?;
+            for level in [1.0, 1.8, 1.9, 2.0] {
+                if level < hi {
+                    chart
+                        .draw_series(LineSeries::new([(0.0, level), (t_max, level)], BLACK.mix(0.25)))
+                        .map_err(err)?;
+                }
+            }
+        } else {
+            chart.draw_series(points.map(|p| Circle::new(p, 1, BLUE.filled()))).map_err(err)?;
+        }
+        if let Some(d) = decel {
+            let line =
+                chart.draw_series(LineSeries::new([(d, lo), (d, hi)], RED.stroke_width(2))).map_err(err)?;
+            if k == 0 {
+                line.label("end of the deceleration stage")
+                    .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RED.stroke_width(2)));
+                chart
+                    .configure_series_labels()
+                    .label_font(("sans-serif", 14))
+                    .background_style(WHITE.mix(0.8))
+                    .border_style(BLACK)
+                    .draw()
+                    .map_err(err)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The figure of one trajectory file: FILE's stem + `.png` / `.svg`, in
+/// `out` or beside it.
+pub fn plot_run(path: &Path, out: Option<&Path>, format: Format) -> Result<Vec<PathBuf>, Failure> {
+    register_font();
+    let tr = read_trajectory(path)?;
+    if tr.t.is_empty() {
+        return Err(Failure::Input(format!("{}: an empty trajectory", path.display())));
+    }
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or("run".into());
+    let dir =
+        out.map(Path::to_path_buf).unwrap_or_else(|| path.parent().unwrap_or(Path::new(".")).to_path_buf());
+    std::fs::create_dir_all(&dir).map_err(|e| Failure::Input(format!("{}: {e}", dir.display())))?;
+    Ok(render!(&dir.join(stem), (1200, 1300), format, draw_run, &tr))
+}
+
+// ----------------------------------------------------------- a campaign
+
+struct Campaign {
+    rows: Vec<RunRow>,
+    window_days: f64,
+    name: String,
+}
+
+fn present_regimes(rows: &[RunRow]) -> Vec<Regime> {
+    Regime::ALL
+        .into_iter()
+        .filter(|r| rows.iter().any(|row| row.regime.as_deref() == Some(r.name())))
+        .collect()
+}
+
+fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign) -> DrawResult {
+    let groups = groups(&c.rows);
+    let regimes = present_regimes(&c.rows);
+    let n = groups.len();
+    let label_width = groups.iter().map(|(g, _)| g.len()).max().unwrap_or(4) as u32 * 8 + 20;
+    let mut chart = ChartBuilder::on(root)
+        .caption(format!("{}: final regimes per group (95% Wilson intervals)", c.name), ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(label_width.min(420))
+        .build_cartesian_2d(0.0..1.0, -0.5..(n as f64 - 0.5))
+        .map_err(err)?;
+    let names: Vec<String> = groups.iter().rev().map(|(g, _)| g.clone()).collect();
+    let label = |y: &f64| {
+        let k = y.round();
+        if (y - k).abs() < 1e-6 && k >= 0.0 {
+            names.get(k as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .light_line_style(WHITE)
+        .x_desc("probability")
+        .y_labels(n.max(2) * 4 + 1)
+        .y_label_formatter(&label)
+        .label_style(("sans-serif", 14))
+        .disable_y_mesh()
+        .draw()
+        .map_err(err)?;
+    let width = 0.7 / regimes.len().max(1) as f64;
+    for (j, regime) in regimes.iter().enumerate() {
+        let style = colour(*regime);
+        let mut points = Vec::new();
+        let mut bars = Vec::new();
+        for (i, (_, members)) in groups.iter().enumerate() {
+            let done: Vec<&&RunRow> = members.iter().filter(|r| r.status == "ok").collect();
+            let count = done.iter().filter(|r| r.regime.as_deref() == Some(regime.name())).count() as u64;
+            let runs = done.len() as u64;
+            if runs == 0 {
+                continue;
+            }
+            let (lo, hi) = wilson_interval(count, runs, Z95);
+            // The first group on top.
+            let y = (n - 1 - i) as f64 + 0.35 - width * (j as f64 + 0.5);
+            points.push((count as f64 / runs as f64, y));
+            bars.push([(lo, y), (hi, y)]);
+        }
+        chart
+            .draw_series(bars.into_iter().map(|b| PathElement::new(b, style.stroke_width(2))))
+            .map_err(err)?;
+        chart
+            .draw_series(points.into_iter().map(|p| Circle::new(p, 4, style.filled())))
+            .map_err(err)?
+            .label(regime.name())
+            .legend(move |(x, y)| Circle::new((x + 8, y), 4, style.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+fn draw_over_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign) -> DrawResult {
+    let horizon = c.rows.iter().map(|r| r.horizon_days).fold(0.0, f64::max);
+    let ends = analysis::regimes::window_ends(horizon, c.window_days);
+    let regimes: Vec<Regime> = Regime::ALL
+        .into_iter()
+        .filter(|r| c.rows.iter().any(|row| row.regime_windows.iter().any(|w| w == r.name())))
+        .collect();
+    let years = horizon / engine::constants::DAYS_PER_YEAR;
+    let mut chart = ChartBuilder::on(root)
+        .caption(
+            format!(
+                "{}: share of each regime over time, all runs (window ending at t; 95% Wilson band)",
+                c.name
+            ),
+            ("sans-serif", 20),
+        )
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..years.max(1e-9), 0.0..1.0)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .light_line_style(WHITE)
+        .x_desc("t (years)")
+        .y_desc("share of runs")
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    for regime in regimes {
+        let style = colour(regime);
+        let mut line = Vec::new();
+        let mut band = Vec::new();
+        for end in &ends {
+            let t = end / engine::constants::DAYS_PER_YEAR;
+            let at: Vec<Regime> = c.rows.iter().filter_map(|r| regime_at(r, t, c.window_days)).collect();
+            if at.is_empty() {
+                continue;
+            }
+            let count = at.iter().filter(|r| **r == regime).count() as u64;
+            let (lo, hi) = wilson_interval(count, at.len() as u64, Z95);
+            line.push((t, count as f64 / at.len() as f64));
+            band.push((t, lo, hi));
+        }
+        let polygon: Vec<(f64, f64)> = band
+            .iter()
+            .map(|(t, lo, _)| (*t, *lo))
+            .chain(band.iter().rev().map(|(t, _, hi)| (*t, *hi)))
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(polygon, style.mix(0.15)))).map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(line, style.stroke_width(2)))
+            .map_err(err)?
+            .label(regime.name())
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+fn draw_deceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign) -> DrawResult {
+    let year = engine::constants::DAYS_PER_YEAR;
+    let horizon = c.rows.iter().map(|r| r.horizon_days).fold(0.0, f64::max) / year;
+    let groups = groups(&c.rows);
+    let censored = analysis::outputs::censored(&c.rows);
+    let mut chart = ChartBuilder::on(root)
+        .caption(
+            format!(
+                "{}: end of the deceleration stage, per group (Kaplan-Meier; {censored} runs still braking at the horizon, censored)",
+                c.name
+            ),
+            ("sans-serif", 18),
+        )
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..horizon.max(1e-9), 0.0..1.0)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .light_line_style(WHITE)
+        .x_desc("deceleration time (years)")
+        .y_desc("fraction of runs whose braking ended")
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    let many = groups.len() > 11;
+    for (i, (group, members)) in groups.iter().enumerate() {
+        let data: Vec<(f64, bool)> = members
+            .iter()
+            .filter(|r| r.status == "ok")
+            .map(|r| r.deceleration_days.map_or((r.horizon_days / year, false), |d| (d / year, true)))
+            .collect();
+        let curve = kaplan_meier(&data);
+        let mut steps = vec![(0.0, 0.0)];
+        let mut last = 0.0;
+        for s in &curve {
+            steps.push((s.t, last));
+            last = 1.0 - s.survival;
+            steps.push((s.t, last));
+        }
+        steps.push((horizon, last));
+        let all = group == tables::ALL;
+        let style = if all { BLACK.stroke_width(3) } else { group_colour(i).stroke_width(1) };
+        let series = chart.draw_series(LineSeries::new(steps, style)).map_err(err)?;
+        if all || !many {
+            series.label(group.as_str()).legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .label_font(("sans-serif", 13))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+fn draw_final_omega<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign) -> DrawResult {
+    let ok: Vec<&RunRow> = c.rows.iter().filter(|r| r.final_omega_mean.is_some()).collect();
+    let hi = ok.iter().filter_map(|r| r.final_omega_mean).fold(2.5f64, f64::max) * 1.05;
+    let n = c.rows.iter().map(|r| r.run_id).max().unwrap_or(0) as f64 + 1.0;
+    let mut chart = ChartBuilder::on(root)
+        .caption(
+            format!("{}: final omega/omega_0 of every run (mean over the last window)", c.name),
+            ("sans-serif", 20),
+        )
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-0.5..n - 0.5, 0.0..hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .light_line_style(WHITE)
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .x_desc("run")
+        .y_desc("omega/omega_0")
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    for level in [1.0, 1.8, 1.9, 2.0] {
+        chart.draw_series(LineSeries::new([(-0.5, level), (n - 0.5, level)], BLACK.mix(0.3))).map_err(err)?;
+    }
+    for regime in present_regimes(&c.rows) {
+        let style = colour(regime);
+        let points: Vec<(f64, f64)> = ok
+            .iter()
+            .filter(|r| r.regime.as_deref() == Some(regime.name()))
+            .map(|r| (r.run_id as f64, r.final_omega_mean.unwrap()))
+            .collect();
+        chart
+            .draw_series(points.into_iter().map(|p| Circle::new(p, 3, style.filled())))
+            .map_err(err)?
+            .label(regime.name())
+            .legend(move |(x, y)| Circle::new((x + 8, y), 4, style.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+// ------------------------------------------------------------ sensitivity
+
+struct Index {
+    output: String,
+    factor: String,
+    values: [f64; 6],
+}
+
+fn read_sensitivity(path: &Path) -> Result<Vec<Index>, Failure> {
+    let fail = |e: &dyn std::fmt::Display| Failure::Input(format!("{}: {e}", path.display()));
+    let reader = FileReader::try_new(File::open(path).map_err(|e| fail(&e))?, None).map_err(|e| fail(&e))?;
+    let mut out = Vec::new();
+    for batch in reader {
+        let b = batch.map_err(|e| fail(&e))?;
+        let s = |n: &str| b.column_by_name(n).and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned());
+        let f =
+            |n: &str| b.column_by_name(n).and_then(|c| c.as_any().downcast_ref::<Float64Array>().cloned());
+        let (Some(output), Some(factor)) = (s("output"), s("factor")) else {
+            return Err(fail(&"no output/factor columns: not a sensitivity file"));
+        };
+        let cols: Vec<Float64Array> = ["s1", "s1_low", "s1_high", "st", "st_low", "st_high"]
+            .iter()
+            .map(|n| f(n).ok_or_else(|| fail(&format!("no column {n}"))))
+            .collect::<Result<_, _>>()?;
+        let _ = b.column_by_name("n").and_then(|c| c.as_any().downcast_ref::<UInt64Array>().cloned());
+        for i in 0..b.num_rows() {
+            out.push(Index {
+                output: output.value(i).into(),
+                factor: factor.value(i).into(),
+                values: std::array::from_fn(|k| cols[k].value(i)),
+            });
+        }
+    }
+    Ok(out)
+}
+
+fn draw_sensitivity<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[Index]) -> DrawResult {
+    let mut outputs: Vec<&str> = rows.iter().map(|r| r.output.as_str()).collect();
+    outputs.dedup();
+    let columns = outputs.len().min(3);
+    let lines = outputs.len().div_ceil(columns.max(1));
+    let (top, body) = root.split_vertically(40);
+    top.titled(
+        "Sobol' indices: first order S1 (blue) and total ST (red), 95% bootstrap intervals",
+        ("sans-serif", 20),
+    )
+    .map_err(err)?;
+    let areas = body.split_evenly((lines, columns));
+    for (output, area) in outputs.iter().zip(&areas) {
+        let here: Vec<&Index> = rows.iter().filter(|r| r.output == *output).collect();
+        let n = here.len();
+        let label_width = here.iter().map(|r| r.factor.len()).max().unwrap_or(4) as u32 * 7 + 10;
+        let mut chart = ChartBuilder::on(area)
+            .caption(*output, ("sans-serif", 16))
+            .margin(8)
+            .x_label_area_size(35)
+            .y_label_area_size(label_width.min(300))
+            .build_cartesian_2d(-0.2..1.2, -0.5..(n as f64 - 0.5))
+            .map_err(err)?;
+        let names: Vec<String> = here.iter().map(|r| r.factor.clone()).collect();
+        let label = |y: &f64| {
+            let k = y.round();
+            if (y - k).abs() < 1e-6 && k >= 0.0 {
+                names.get(k as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        };
+        chart
+            .configure_mesh()
+            .light_line_style(WHITE)
+            .x_desc("index")
+            .y_labels(n.max(2) * 4 + 1)
+            .y_label_formatter(&label)
+            .label_style(("sans-serif", 12))
+            .disable_y_mesh()
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series(LineSeries::new([(0.0, -0.5), (0.0, n as f64 - 0.5)], BLACK.mix(0.4)))
+            .map_err(err)?;
+        for (k, (style, offset)) in [(BLUE, -0.12), (RED, 0.12)].into_iter().enumerate() {
+            let clamp = |x: f64| x.clamp(-0.2, 1.2);
+            for (i, r) in here.iter().enumerate() {
+                let y = i as f64 + offset;
+                let [v, lo, hi] = [r.values[3 * k], r.values[3 * k + 1], r.values[3 * k + 2]];
+                if !(v.is_finite() && lo.is_finite() && hi.is_finite()) {
+                    continue;
+                }
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        [(clamp(lo), y), (clamp(hi), y)],
+                        style.stroke_width(2),
+                    )))
+                    .map_err(err)?;
+                chart
+                    .draw_series(std::iter::once(Circle::new((clamp(v), y), 4, style.filled())))
+                    .map_err(err)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The figures of the campaign in `dir` (and of its sensitivity study, if
+/// any), into `out` (default DIR/figures).
+pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<Vec<PathBuf>, Failure> {
+    register_font();
+    let path = dir.join("runs.arrow");
+    let (rows, meta) = read_runs(&path).map_err(Failure::Input)?;
+    let text = meta.get("despin.scenario").cloned().unwrap_or_default();
+    let scenario = sampling::Scenario::parse(&text, &format!("{} (despin.scenario)", path.display()))
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    let c = Campaign {
+        window_days: crate::campaign::settings_of(&scenario).window_days,
+        name: scenario.name.clone(),
+        rows,
+    };
+    let figures = out.map(Path::to_path_buf).unwrap_or_else(|| dir.join("figures"));
+    std::fs::create_dir_all(&figures).map_err(|e| Failure::Input(format!("{}: {e}", figures.display())))?;
+    let n_groups = groups(&c.rows).len();
+    let mut written = Vec::new();
+    written.extend(render!(
+        &figures.join("regimes"),
+        (1400, (160 + 28 * n_groups as u32 * 2).max(600)),
+        format,
+        draw_regimes,
+        &c
+    ));
+    written.extend(render!(&figures.join("regimes_over_time"), (1200, 700), format, draw_over_time, &c));
+    written.extend(render!(&figures.join("deceleration"), (1200, 700), format, draw_deceleration, &c));
+    written.extend(render!(&figures.join("final_omega"), (1200, 650), format, draw_final_omega, &c));
+    let sens = dir.join("sensitivity.arrow");
+    if sens.is_file() {
+        let rows = read_sensitivity(&sens)?;
+        let outputs = {
+            let mut o: Vec<&str> = rows.iter().map(|r| r.output.as_str()).collect();
+            o.dedup();
+            o.len()
+        };
+        let lines = outputs.div_ceil(3).max(1) as u32;
+        written.extend(render!(
+            &figures.join("sensitivity"),
+            (1500, 60 + 330 * lines),
+            format,
+            draw_sensitivity,
+            &rows
+        ));
+    }
+    Ok(written)
+}
+
+/// `despin plot INPUT`: a trajectory file or a campaign directory.
+pub fn plot_command(input: &Path, out: Option<&Path>, format: Format) -> Result<(), Failure> {
+    let written = if input.is_dir() {
+        if !input.join("runs.arrow").is_file() {
+            return Err(Failure::Input(format!("{}: no runs.arrow in this directory", input.display())));
+        }
+        plot_campaign(input, out, format)?
+    } else if input.is_file() {
+        plot_run(input, out, format)?
+    } else {
+        return Err(Failure::Input(format!("{}: no such file or directory", input.display())));
+    };
+    for p in written {
+        eprintln!("despin: wrote {}", p.display());
+    }
+    Ok(())
+}
