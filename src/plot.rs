@@ -26,6 +26,7 @@ use analysis::tables::{self, groups, regime_at};
 use arrow::array::{Array, Float64Array, StringArray, UInt64Array};
 use arrow::ipc::reader::FileReader;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::Failure;
@@ -119,6 +120,50 @@ macro_rules! render {
         }
         written
     }};
+}
+
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The legend of the series drawn so far, at `position`.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)
+}
+
+/// A y axis of categories at 0, 1, ...: the mesh with `names` as labels.
+fn category_axis<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    names: &[String],
+    x_desc: &str,
+    font_size: u32,
+) -> DrawResult {
+    let label = |y: &f64| {
+        let k = y.round();
+        if (y - k).abs() < 1e-6 && k >= 0.0 {
+            names.get(k as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .light_line_style(WHITE)
+        .x_desc(x_desc)
+        .y_labels(names.len().max(2) * 4 + 1)
+        .y_label_formatter(&label)
+        .label_style(("sans-serif", font_size))
+        .disable_y_mesh()
+        .draw()
+        .map_err(err)
 }
 
 // ---------------------------------------------------------------- one run
@@ -281,24 +326,7 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
         .build_cartesian_2d(0.0..1.0, -0.5..(n as f64 - 0.5))
         .map_err(err)?;
     let names: Vec<String> = groups.iter().rev().map(|(g, _)| g.clone()).collect();
-    let label = |y: &f64| {
-        let k = y.round();
-        if (y - k).abs() < 1e-6 && k >= 0.0 {
-            names.get(k as usize).cloned().unwrap_or_default()
-        } else {
-            String::new()
-        }
-    };
-    chart
-        .configure_mesh()
-        .light_line_style(WHITE)
-        .x_desc("probability")
-        .y_labels(n.max(2) * 4 + 1)
-        .y_label_formatter(&label)
-        .label_style(("sans-serif", 14))
-        .disable_y_mesh()
-        .draw()
-        .map_err(err)?;
+    category_axis(&mut chart, &names, "probability", 14)?;
     let width = 0.7 / regimes.len().max(1) as f64;
     for (j, regime) in regimes.iter().enumerate() {
         let style = colour(*regime);
@@ -326,14 +354,7 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
             .label(regime.name())
             .legend(move |(x, y)| Circle::new((x + 8, y), 4, style.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font(("sans-serif", 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }
 
@@ -393,14 +414,7 @@ fn draw_over_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaig
             .label(regime.name())
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .label_font(("sans-serif", 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 
@@ -453,14 +467,7 @@ fn draw_deceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Camp
             series.label(group.as_str()).legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .label_font(("sans-serif", 13))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     Ok(())
 }
 
@@ -503,14 +510,7 @@ fn draw_final_omega<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campa
             .label(regime.name())
             .legend(move |(x, y)| Circle::new((x + 8, y), 4, style.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font(("sans-serif", 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }
 
@@ -574,24 +574,7 @@ fn draw_sensitivity<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[I
             .build_cartesian_2d(-0.2..1.2, -0.5..(n as f64 - 0.5))
             .map_err(err)?;
         let names: Vec<String> = here.iter().map(|r| r.factor.clone()).collect();
-        let label = |y: &f64| {
-            let k = y.round();
-            if (y - k).abs() < 1e-6 && k >= 0.0 {
-                names.get(k as usize).cloned().unwrap_or_default()
-            } else {
-                String::new()
-            }
-        };
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .x_desc("index")
-            .y_labels(n.max(2) * 4 + 1)
-            .y_label_formatter(&label)
-            .label_style(("sans-serif", 12))
-            .disable_y_mesh()
-            .draw()
-            .map_err(err)?;
+        category_axis(&mut chart, &names, "index", 12)?;
         chart
             .draw_series(LineSeries::new([(0.0, -0.5), (0.0, n as f64 - 0.5)], BLACK.mix(0.4)))
             .map_err(err)?;
