@@ -1,17 +1,23 @@
 //! # despin analysis
 //!
-//! What turns runs into files and answers. So far:
-//! - [`io`]: Arrow IPC files with the schema metadata that makes every file
-//!   citable (trajectory and per-orbit tables), written to a temporary name
-//!   and renamed so that nothing half-written is ever left;
-//! - [`runs`]: the per-run table `runs.arrow`, written and read back;
-//! - [`stats`]: Wilson intervals, Kaplan-Meier, quantiles, for the
-//!   campaign tables;
+//! What turns runs into the answers users came for, and into files:
+//! - [`regimes`]: a run's motion classified window by window into the
+//!   final regimes of MODEL.md, from its per-orbit statistics (the rules and
+//!   the reasons for every threshold are there);
+//! - [`deceleration`]: when the exponential braking ends, and its e-folding
+//!   time;
+//! - [`tables`]: the campaign aggregates from the rows of runs.arrow alone
+//!   (regime probabilities with Wilson intervals, over time, deceleration
+//!   and settling summaries with Kaplan-Meier, the paper's cross tables,
+//!   rank correlations), and [`report`], the same as terminal text;
+//! - [`outputs`]: the per-run outputs sensitivity measures look at, and what
+//!   is done with failed and censored runs;
 //! - [`sensitivity`]: Sobol' indices (Saltelli 2010 first order, Jansen
-//!   total) with bootstrap intervals, Spearman and PRCC.
-//!
-//! Regime classification and the aggregate tables come with the analysis
-//! issue.
+//!   total) with bootstrap intervals, Spearman and PRCC;
+//! - [`stats`]: Wilson intervals, Kaplan-Meier, quantiles;
+//! - [`io`] and [`runs`]: Arrow IPC files with the schema metadata that makes
+//!   every file citable, written to a temporary name and renamed, and the
+//!   per-run table runs.arrow, written and read back.
 
 pub mod deceleration;
 pub mod io;
