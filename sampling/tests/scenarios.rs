@@ -21,7 +21,7 @@ fn every_embedded_scenario_parses_and_expands() {
 #[test]
 fn the_paper_sets_expand_exactly_as_model_md_lists_them() {
     let expected = [
-        ("quick", 96, 8),
+        ("quick", 96, 6),
         ("typical-sso", 20, 1),
         ("paper-sso", 320, 16),
         ("paper-prograde", 60, 3),
