@@ -629,6 +629,19 @@ pub fn status_command(dir: &Path) -> Result<(), Failure> {
             entries.flatten().map(|e| e.path()).filter(|p| p.join("manifest.toml").is_file()).collect()
         })
         .unwrap_or_default();
+    // A directory `despin slurm` wrote whose tasks have not started yet.
+    let tasks = std::fs::read_to_string(dir.join("array.sbatch")).ok().and_then(|script| {
+        script
+            .lines()
+            .find_map(|l| l.strip_prefix("#SBATCH --array=1-").and_then(|n| n.trim().parse::<u64>().ok()))
+    });
+    if shard_dirs.is_empty()
+        && let Some(n) = tasks
+        && !dir.join("manifest.toml").is_file()
+    {
+        println!("{}: 0 of {n} shards started (not submitted yet, or still queued)", dir.display());
+        return Ok(());
+    }
     if shard_dirs.is_empty() {
         let s = campaign_status(dir)?;
         println!(

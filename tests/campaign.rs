@@ -4,7 +4,7 @@
 
 mod common;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
@@ -263,5 +263,41 @@ direction = { rho_deg = 20, sigma_deg = 40 }
     let out = despin(&["sensitivity", "mc.toml", "-o", "mc"], &dir);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("saltelli"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn slurm_writes_scripts_and_status_follows_the_shards_to_the_merge() {
+    let dir = temp_dir("status");
+    std::fs::write(dir.join("s.toml"), scenario(1.0)).unwrap();
+    let out = despin(&["slurm", "s.toml", "-o", "c", "--tasks", "3"], &dir);
+    ok(&out);
+    let printed = String::from_utf8_lossy(&out.stdout);
+    assert!(printed.contains("sbatch --parsable") && printed.contains("--dependency=afterok:"), "{printed}");
+    assert_eq!(std::fs::read_to_string(dir.join("c/scenario.toml")).unwrap(), scenario(1.0));
+    let status = |dir: &Path| String::from_utf8_lossy(&despin(&["status", "c"], dir).stdout).into_owned();
+    assert!(status(&dir).contains("0 of 3 shards started"), "{}", status(&dir));
+    // Run the shards as the array tasks would (the scenario copy, --resume).
+    for k in 1..=2 {
+        let shard = format!("{k}/3");
+        let out_dir = format!("c/shards/shard-{k}");
+        ok(&despin(&["run", "c/scenario.toml", "-o", &out_dir, "--shard", &shard, "--resume"], &dir));
+    }
+    let s = status(&dir);
+    assert!(
+        s.contains("in 2 of 3 shards") && s.contains("shards [3] not started") && s.contains("not ready"),
+        "{s}"
+    );
+    // The starved cell's runs fail: status counts them.
+    assert!(!s.contains(", 0 failed;"), "{s}");
+    ok(&despin(&["run", "c/scenario.toml", "-o", "c/shards/shard-3", "--shard", "3/3", "--resume"], &dir));
+    assert!(status(&dir).contains("ready to merge"), "{}", status(&dir));
+    ok(&despin(&["merge", "-o", "c", "c/shards/shard-1", "c/shards/shard-2", "c/shards/shard-3"], &dir));
+    assert!(status(&dir).contains("merged into runs.arrow"), "{}", status(&dir));
+    // Another scenario into the same directory is refused.
+    std::fs::write(dir.join("other.toml"), scenario(2.0)).unwrap();
+    let out = despin(&["slurm", "other.toml", "-o", "c", "--tasks", "3"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("holds another scenario"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
