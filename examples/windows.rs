@@ -1,7 +1,7 @@
 //! Prints the classification of per-orbit files (`despin simulate --orbits
-//! FILE`), one line per run with its window codes (D decelerating, . chaos,
-//! G gravitational, M magnetic rotation, T magnetic tumbling, 9 the 9:5
-//! rotation, X 19:10) and the final window's features; with WINDOWS=1 in
+//! FILE`), one line per run with its windows' letters (the cross tables'
+//! G M T E R C D: gravitational, magnetic rotation, magnetic tumbling, 9:5,
+//! 19:10, chaos, decelerating) and the final window's features; with WINDOWS=1 in
 //! the environment, every window's features too. This is how the
 //! classifier's thresholds were chosen; run it as
 //! `cargo run --release --example windows -- run-*.orb.arrow`.
@@ -14,20 +14,7 @@ fn main() {
         let horizon = series.orbits.len() as f64 * series.period_s / 86400.0;
         let c = classify_run(&series, horizon.floor(), &settings);
         let f = c.features;
-        let codes: String = c
-            .windows
-            .iter()
-            .map(|r| match r.short() {
-                "decel" => 'D',
-                "chaos" => '.',
-                "grav" => 'G',
-                "mag-rot" => 'M',
-                "mag-tumb" => 'T',
-                "9:5" => '9',
-                "19:10" => 'X',
-                _ => '?',
-            })
-            .collect();
+        let codes: String = c.windows.iter().map(|r| r.letter()).collect();
         println!(
             "{:<40} {:<28} {codes} dec {:>6.0} tau {:>6.0} set {:>6.0} | {}",
             path.rsplit('/').next().unwrap(),

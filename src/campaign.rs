@@ -350,8 +350,8 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     // Final regimes so far, for the progress line.
     let mut tally = [0u64; 7];
     let count = |tally: &mut [u64; 7], row: &RunRow| {
-        if let Some(k) = row.regime.as_deref().and_then(|n| Regime::ALL.iter().position(|r| r.name() == n)) {
-            tally[k] += 1;
+        if let Some(r) = row.regime.as_deref().and_then(Regime::from_name) {
+            tally[r.index()] += 1;
         }
     };
 

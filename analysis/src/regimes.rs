@@ -89,6 +89,16 @@ impl Regime {
         }
     }
 
+    /// Its position in [`Regime::ALL`] (for per-regime count arrays).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// One letter for compact tables: G M T E R C D.
+    pub fn letter(self) -> char {
+        ['G', 'M', 'T', 'E', 'R', 'C', 'D'][self.index()]
+    }
+
     /// Whether it is a final, settled motion (not chaos, not decelerating).
     pub fn is_settled(self) -> bool {
         !matches!(self, Regime::Chaos | Regime::Decelerating)

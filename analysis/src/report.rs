@@ -153,9 +153,12 @@ pub fn settling(table: &[TimeSummary]) -> String {
 /// A cell's counts as `C12 E8`: the regimes' letters (legend printed
 /// with the table) and their counts.
 fn cell_text(counts: &[u64; 7]) -> String {
-    let letters = ['G', 'M', 'T', 'E', 'R', 'C', 'D'];
-    let parts: Vec<String> =
-        counts.iter().zip(letters).filter(|(n, _)| **n > 0).map(|(n, l)| format!("{l}{n}")).collect();
+    let parts: Vec<String> = Regime::ALL
+        .iter()
+        .zip(counts)
+        .filter(|(_, n)| **n > 0)
+        .map(|(r, n)| format!("{}{n}", r.letter()))
+        .collect();
     if parts.is_empty() { "-".into() } else { parts.join(" ") }
 }
 

@@ -345,8 +345,7 @@ pub fn cross_table(rows: &[RunRow], max_cells: usize) -> Option<Vec<CrossCell>> 
             mag.to_bits(),
             f.to_bits(),
         );
-        let k = Regime::ALL.iter().position(|x| *x == regime).unwrap();
-        cells.entry(key).or_default()[k] += 1;
+        cells.entry(key).or_default()[regime.index()] += 1;
     }
     let out: Vec<CrossCell> = cells
         .into_iter()

@@ -268,7 +268,10 @@ fn windows_end_every_window_length_and_at_the_horizon() {
 fn regime_names_round_trip() {
     for r in Regime::ALL {
         assert_eq!(Regime::from_name(r.name()), Some(r));
+        assert_eq!(Regime::ALL[r.index()], r);
     }
+    let letters: String = Regime::ALL.iter().map(|r| r.letter()).collect();
+    assert_eq!(letters, "GMTERCD");
     assert_eq!(Regime::from_name("spinning"), None);
     let names: Vec<&str> = Regime::ALL.iter().map(|r| r.name()).collect();
     assert_eq!(
