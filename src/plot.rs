@@ -21,8 +21,8 @@ use std::path::{Path, PathBuf};
 
 use analysis::regimes::Regime;
 use analysis::runs::{RunRow, read_runs};
-use analysis::stats::{Z95, kaplan_meier, wilson_interval};
-use analysis::tables::{self, groups, regime_at};
+use analysis::stats::kaplan_meier;
+use analysis::tables::{self, groups};
 use arrow::array::{Array, Float64Array, StringArray, UInt64Array};
 use arrow::ipc::reader::FileReader;
 use plotters::coord::Shift;
@@ -328,22 +328,22 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
     let names: Vec<String> = groups.iter().rev().map(|(g, _)| g.clone()).collect();
     category_axis(&mut chart, &names, "probability", 14)?;
     let width = 0.7 / regimes.len().max(1) as f64;
+    // The same counts and intervals as regimes.arrow: every regime of every
+    // group, in the groups' order.
+    let table = tables::final_regimes(&c.rows);
     for (j, regime) in regimes.iter().enumerate() {
         let style = colour(*regime);
         let mut points = Vec::new();
         let mut bars = Vec::new();
-        for (i, (_, members)) in groups.iter().enumerate() {
-            let done: Vec<&&RunRow> = members.iter().filter(|r| r.status == "ok").collect();
-            let count = done.iter().filter(|r| r.regime.as_deref() == Some(regime.name())).count() as u64;
-            let runs = done.len() as u64;
-            if runs == 0 {
+        for (i, per_group) in table.chunks(Regime::ALL.len()).enumerate() {
+            let row = &per_group[regime.index()];
+            if row.runs == 0 {
                 continue;
             }
-            let (lo, hi) = wilson_interval(count, runs, Z95);
             // The first group on top.
             let y = (n - 1 - i) as f64 + 0.35 - width * (j as f64 + 0.5);
-            points.push((count as f64 / runs as f64, y));
-            bars.push([(lo, y), (hi, y)]);
+            points.push((row.probability, y));
+            bars.push([(row.ci_low, y), (row.ci_high, y)]);
         }
         chart
             .draw_series(bars.into_iter().map(|b| PathElement::new(b, style.stroke_width(2))))
@@ -387,21 +387,15 @@ fn draw_over_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaig
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
+    // The same counts and intervals as regimes_over_time.arrow, at every
+    // window's end.
+    let times: Vec<f64> = ends.iter().map(|e| e / engine::constants::DAYS_PER_YEAR).collect();
+    let table = tables::regimes_over_time(&c.rows, c.window_days, &times);
     for regime in regimes {
         let style = colour(regime);
-        let mut line = Vec::new();
-        let mut band = Vec::new();
-        for end in &ends {
-            let t = end / engine::constants::DAYS_PER_YEAR;
-            let at: Vec<Regime> = c.rows.iter().filter_map(|r| regime_at(r, t, c.window_days)).collect();
-            if at.is_empty() {
-                continue;
-            }
-            let count = at.iter().filter(|r| **r == regime).count() as u64;
-            let (lo, hi) = wilson_interval(count, at.len() as u64, Z95);
-            line.push((t, count as f64 / at.len() as f64));
-            band.push((t, lo, hi));
-        }
+        let points = table.iter().filter(|r| r.group == tables::ALL && r.regime == regime && r.runs > 0);
+        let line: Vec<(f64, f64)> = points.clone().map(|r| (r.t_years, r.probability)).collect();
+        let band: Vec<(f64, f64, f64)> = points.map(|r| (r.t_years, r.ci_low, r.ci_high)).collect();
         let polygon: Vec<(f64, f64)> = band
             .iter()
             .map(|(t, lo, _)| (*t, *lo))
