@@ -97,8 +97,10 @@ pub fn write_aggregates(
     Ok(text)
 }
 
-/// `despin analyze DIR`.
-pub fn analyze_command(dir: &Path) -> Result<(), Failure> {
+/// A finished campaign read back from DIR/runs.arrow alone: its rows, the
+/// scenario parsed from the text in the file's metadata, and the file's
+/// provenance.
+pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, Scenario, Provenance), Failure> {
     let path = dir.join("runs.arrow");
     if !path.is_file() {
         return Err(Failure::Input(format!(
@@ -120,6 +122,12 @@ pub fn analyze_command(dir: &Path) -> Result<(), Failure> {
     let source = format!("{} (despin.scenario)", path.display());
     let scenario = Scenario::parse(&text, &source).map_err(|e| Failure::Input(e.to_string()))?;
     let provenance = Provenance { version: field("despin.version")?, scenario: text, seed, extra: vec![] };
+    Ok((rows, scenario, provenance))
+}
+
+/// `despin analyze DIR`.
+pub fn analyze_command(dir: &Path) -> Result<(), Failure> {
+    let (rows, scenario, provenance) = read_campaign(dir)?;
     let report = write_aggregates(dir, &rows, &scenario, &provenance)?;
     print!("{report}");
     let written: Vec<&str> = FILES.iter().copied().filter(|f| dir.join(f).is_file()).collect();

@@ -20,7 +20,7 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 
 use analysis::regimes::Regime;
-use analysis::runs::{RunRow, read_runs};
+use analysis::runs::RunRow;
 use analysis::stats::kaplan_meier;
 use analysis::tables::{self, groups};
 use arrow::array::{Array, Float64Array, StringArray, UInt64Array};
@@ -599,11 +599,7 @@ fn draw_sensitivity<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[I
 /// any), into `out` (default DIR/figures).
 pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<Vec<PathBuf>, Failure> {
     register_font();
-    let path = dir.join("runs.arrow");
-    let (rows, meta) = read_runs(&path).map_err(Failure::Input)?;
-    let text = meta.get("despin.scenario").cloned().unwrap_or_default();
-    let scenario = sampling::Scenario::parse(&text, &format!("{} (despin.scenario)", path.display()))
-        .map_err(|e| Failure::Input(e.to_string()))?;
+    let (rows, scenario, _) = crate::analyze::read_campaign(dir)?;
     let c = Campaign {
         window_days: crate::campaign::settings_of(&scenario).window_days,
         name: scenario.name.clone(),
@@ -646,9 +642,6 @@ pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<V
 /// `despin plot INPUT`: a trajectory file or a campaign directory.
 pub fn plot_command(input: &Path, out: Option<&Path>, format: Format) -> Result<(), Failure> {
     let written = if input.is_dir() {
-        if !input.join("runs.arrow").is_file() {
-            return Err(Failure::Input(format!("{}: no runs.arrow in this directory", input.display())));
-        }
         plot_campaign(input, out, format)?
     } else if input.is_file() {
         plot_run(input, out, format)?
