@@ -8,8 +8,9 @@
 //! - `chunks/chunk-NNNNNN.arrow`: the finished rows of run ids
 //!   `[c * chunk, (c + 1) * chunk)` that belong to this shard, each written
 //!   to a temporary name and renamed, so a chunk on disk is complete;
-//! - `runs.arrow`: every row in run-index order, in batches of `chunk` rows
-//!   (the same bytes whatever the threads, shards or interruptions);
+//! - `runs.arrow`: every row in run-index order, in batches of
+//!   [`RUNS_BATCH_ROWS`] rows (the same bytes whatever the threads, shards,
+//!   chunk size or interruptions);
 //! - `timings.csv`: wall time of each run (kept out of runs.arrow).
 
 use std::collections::BTreeMap;
@@ -275,11 +276,17 @@ fn write_runs(path: &Path, rows: &[RunRow], chunk: u64, provenance: &Provenance)
     write_arrow_file(path, &batches).map_err(|e| run_err(e.to_string()))
 }
 
-fn write_text(path: &Path, text: &str) -> Result<(), Failure> {
+/// Writes a small text file whole: to `path` with the extension `.tmp`,
+/// made executable if asked (job scripts), then renamed into place.
+pub(crate) fn write_text(path: &Path, text: &str, executable: bool) -> Result<(), Failure> {
     let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text)
-        .and_then(|_| std::fs::rename(&tmp, path))
-        .map_err(|e| run_err(format!("{}: {e}", path.display())))
+    std::fs::write(&tmp, text).map_err(|e| run_err(format!("{}: {e}", tmp.display())))?;
+    if executable {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&tmp, std::fs::Permissions::from_mode(0o755))
+            .map_err(|e| run_err(format!("{}: {e}", tmp.display())))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| run_err(format!("{}: {e}", path.display())))
 }
 
 /// `despin run`.
@@ -331,8 +338,8 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
             }
         }
         Err(_) => {
-            write_text(&out.join("scenario.toml"), &loaded.text)?;
-            write_text(&manifest_path, &manifest.text())?;
+            write_text(&out.join("scenario.toml"), &loaded.text, false)?;
+            write_text(&manifest_path, &manifest.text(), false)?;
         }
     }
     let mut pool = rayon::ThreadPoolBuilder::new();
@@ -459,7 +466,7 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     let previous = std::fs::read_to_string(&timings_path).unwrap_or_default();
     let merged =
         if previous.is_empty() { timings } else { previous + timings.trim_start_matches("run_id,wall_s\n") };
-    write_text(&timings_path, &merged)?;
+    write_text(&timings_path, &merged, false)?;
     summary(&rows, start.elapsed().as_secs_f64(), computed, skipped, out);
     if shard.n == 1 {
         print!("{}", crate::analyze::write_aggregates(out, &rows, scenario, &provenance)?);
@@ -546,9 +553,9 @@ pub fn merge_command(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
         source: "merge".into(),
         text: text.clone(),
     };
-    write_text(&out.join("scenario.toml"), &text)?;
+    write_text(&out.join("scenario.toml"), &text, false)?;
     let manifest = Manifest { shard: Shard { k: 1, n: 1 }, ..first.clone() };
-    write_text(&out.join("manifest.toml"), &manifest.text())?;
+    write_text(&out.join("manifest.toml"), &manifest.text(), false)?;
     write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance(&loaded))?;
     // The shards' trajectories (their names hold the run id, so they cannot clash).
     for dir in shards {
@@ -624,7 +631,7 @@ pub fn campaign_status(dir: &Path) -> Result<CampaignStatus, Failure> {
 /// directory (its shards under DIR/shards).
 pub fn status_command(dir: &Path) -> Result<(), Failure> {
     let shards_dir = dir.join("shards");
-    let mut shard_dirs: Vec<PathBuf> = std::fs::read_dir(&shards_dir)
+    let shard_dirs: Vec<PathBuf> = std::fs::read_dir(&shards_dir)
         .map(|entries| {
             entries.flatten().map(|e| e.path()).filter(|p| p.join("manifest.toml").is_file()).collect()
         })
@@ -661,7 +668,6 @@ pub fn status_command(dir: &Path) -> Result<(), Failure> {
         statuses.push(campaign_status(d)?);
     }
     statuses.sort_by_key(|s| s.shard.k);
-    shard_dirs.clear();
     let n = statuses[0].shard.n;
     let (mut runs, mut finished, mut failed) = (0, 0, 0);
     for s in &statuses {

@@ -125,17 +125,6 @@ fn input(msg: String) -> Failure {
     Failure::Input(msg)
 }
 
-fn write_file(path: &Path, text: &str, executable: bool) -> Result<(), Failure> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text).map_err(|e| Failure::Run(format!("{}: {e}", tmp.display())))?;
-    if executable {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&tmp, std::fs::Permissions::from_mode(0o755))
-            .map_err(|e| Failure::Run(format!("{}: {e}", tmp.display())))?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| Failure::Run(format!("{}: {e}", path.display())))
-}
-
 /// Runs sbatch with `args`; its job id (the --parsable output, without a
 /// cluster name).
 fn sbatch(args: &[String]) -> Result<String, Failure> {
@@ -184,14 +173,14 @@ pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
             )));
         }
         Ok(_) => {}
-        Err(_) => write_file(&scenario_path, &loaded.text, false)?,
+        Err(_) => crate::campaign::write_text(&scenario_path, &loaded.text, false)?,
     }
     let exe = std::env::current_exe()
         .and_then(std::fs::canonicalize)
         .map_err(|e| Failure::Run(format!("where is this despin binary? {e}")))?;
     let scripts = scripts(args, &dir, &exe, &loaded.scenario.name);
-    write_file(&dir.join("array.sbatch"), &scripts.array, true)?;
-    write_file(&dir.join("merge.sbatch"), &scripts.merge, true)?;
+    crate::campaign::write_text(&dir.join("array.sbatch"), &scripts.array, true)?;
+    crate::campaign::write_text(&dir.join("merge.sbatch"), &scripts.merge, true)?;
     eprintln!(
         "despin: {runs} runs of {} in {} array tasks of {} threads: wrote {} and {}",
         loaded.source,
