@@ -121,13 +121,34 @@ fn run_err(msg: String) -> Failure {
     Failure::Run(msg)
 }
 
-fn provenance(loaded: &LoadedScenario) -> Provenance {
+pub(crate) fn provenance(loaded: &LoadedScenario) -> Provenance {
     Provenance {
         version: env!("CARGO_PKG_VERSION").into(),
         scenario: loaded.text.clone(),
         seed: loaded.scenario.seed,
         extra: vec![],
     }
+}
+
+/// The provenance of one run's trajectory (from a campaign or `simulate`):
+/// the campaign's, plus the run's id and seed and, when it was classified,
+/// its regime and deceleration time.
+pub(crate) fn run_provenance(
+    base: &Provenance,
+    spec: &RunSpec,
+    regime: Option<&str>,
+    deceleration_days: Option<f64>,
+) -> Provenance {
+    let mut p = base.clone();
+    p.extra.push(("run_id".into(), spec.run_id.to_string()));
+    p.extra.push(("run_seed".into(), spec.seed.to_string()));
+    if let Some(regime) = regime {
+        p.extra.push(("regime".into(), regime.into()));
+    }
+    if let Some(d) = deceleration_days {
+        p.extra.push(("deceleration_days".into(), format!("{d}")));
+    }
+    p
 }
 
 /// The classification settings of a scenario's `[analysis]` section.
@@ -159,15 +180,7 @@ pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Pro
         run
     });
     if let Some((out, provenance)) = wanted {
-        let mut provenance = provenance.clone();
-        provenance.extra.push(("run_id".into(), spec.run_id.to_string()));
-        provenance.extra.push(("run_seed".into(), spec.seed.to_string()));
-        if let Some(regime) = &row.regime {
-            provenance.extra.push(("regime".into(), regime.clone()));
-        }
-        if let Some(d) = row.deceleration_days {
-            provenance.extra.push(("deceleration_days".into(), format!("{d}")));
-        }
+        let provenance = run_provenance(provenance, spec, row.regime.as_deref(), row.deceleration_days);
         let path = out.join("trajectories").join(format!("run-{:06}.arrow", spec.run_id));
         let written = analysis::io::trajectory_batch(&samples, &provenance)
             .map_err(|e| e.to_string())

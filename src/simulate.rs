@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use analysis::io::{Provenance, per_orbit_batch, trajectory_batch, write_arrow_file};
+use analysis::io::{per_orbit_batch, trajectory_batch, write_arrow_file};
 
 use crate::{Failure, load_scenario};
 
@@ -42,31 +42,24 @@ pub fn simulate_command(
     let result = engine::simulate(&spec.params, &spec.initial_state, &spec.config);
     let wall = start.elapsed().as_secs_f64();
     let status = result.outcome.reason().unwrap_or_else(|| "completed".into());
-    let mut extra = vec![
-        ("run_id".into(), run.to_string()),
-        ("run_seed".into(), spec.seed.to_string()),
-        ("outcome".into(), status.clone()),
-    ];
-    let mut classified = String::new();
-    if result.outcome.reason().is_none() {
+    let c = result.outcome.reason().is_none().then(|| {
         let settings = crate::campaign::settings_of(scenario);
-        let c = analysis::regimes::classify_run(&result.per_orbit, spec.config.horizon_days, &settings);
-        extra.push(("regime".into(), c.regime.name().into()));
-        if let Some(d) = c.deceleration.end_days {
-            extra.push(("deceleration_days".into(), format!("{d}")));
-        }
-        classified = format!(
+        analysis::regimes::classify_run(&result.per_orbit, spec.config.horizon_days, &settings)
+    });
+    let classified = c.as_ref().map_or(String::new(), |c| {
+        format!(
             "; final regime {}, deceleration {}",
             c.regime.name(),
             c.deceleration.end_days.map_or("not ended".into(), |d| format!("ended at {d:.0} days"))
-        );
-    }
-    let provenance = Provenance {
-        version: env!("CARGO_PKG_VERSION").into(),
-        scenario: loaded.text.clone(),
-        seed: scenario.seed,
-        extra,
-    };
+        )
+    });
+    let mut provenance = crate::campaign::run_provenance(
+        &crate::campaign::provenance(&loaded),
+        &spec,
+        c.as_ref().map(|c| c.regime.name()),
+        c.as_ref().and_then(|c| c.deceleration.end_days),
+    );
+    provenance.extra.push(("outcome".into(), status.clone()));
     let batch = trajectory_batch(&result.samples, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
     write_arrow_file(output, &[batch]).map_err(|e| Failure::Run(e.to_string()))?;
     if let Some(path) = orbits {
