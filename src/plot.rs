@@ -23,7 +23,7 @@ use analysis::regimes::Regime;
 use analysis::runs::RunRow;
 use analysis::stats::kaplan_meier;
 use analysis::tables::{self, groups};
-use arrow::array::{Array, Float64Array, StringArray, UInt64Array};
+use arrow::array::{Array, Float64Array, StringArray};
 use arrow::ipc::reader::FileReader;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -532,7 +532,6 @@ fn read_sensitivity(path: &Path) -> Result<Vec<Index>, Failure> {
             .iter()
             .map(|n| f(n).ok_or_else(|| fail(&format!("no column {n}"))))
             .collect::<Result<_, _>>()?;
-        let _ = b.column_by_name("n").and_then(|c| c.as_any().downcast_ref::<UInt64Array>().cloned());
         for i in 0..b.num_rows() {
             out.push(Index {
                 output: output.value(i).into(),

@@ -95,8 +95,9 @@ fn regime_of(r: &RunRow) -> Option<Regime> {
 pub fn final_regimes(rows: &[RunRow]) -> Vec<RegimeCount> {
     let mut out = Vec::new();
     for (group, members) in groups(rows) {
-        let done: Vec<Regime> = ok(&members).iter().filter_map(|r| regime_of(r)).collect();
-        let failed = (members.len() - ok(&members).len()) as u64;
+        let completed = ok(&members);
+        let done: Vec<Regime> = completed.iter().filter_map(|r| regime_of(r)).collect();
+        let failed = (members.len() - completed.len()) as u64;
         let horizon = members.iter().map(|r| r.horizon_days).fold(0.0, f64::max) / DAYS_PER_YEAR;
         out.extend(counts(&group, horizon, &done, failed));
     }
