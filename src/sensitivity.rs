@@ -6,7 +6,9 @@
 //! e-folding time, and an indicator for every final regime that some but
 //! not all runs reach). A base point with any failed run (A, B or a mix)
 //! is left out whole, since the estimators need all d + 2 rows of a point;
-//! the number of base points used is the `n` column.
+//! the number of base points used is the `n` column. The factors are the
+//! scenario's Saltelli inputs: each uncertain number, and each isotropic
+//! direction as one input.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -37,6 +39,12 @@ pub fn sensitivity_command(
             loaded.source, s.sampling.design
         )));
     }
+    if s.group_count() > 1 {
+        return Err(Failure::Input(format!(
+            "{}: cells: a Saltelli design's indices are those of one population; run each cell as a scenario of its own",
+            loaded.source
+        )));
+    }
     run_command(&RunArgs {
         scenario: scenario_arg.to_string(),
         out: out.to_path_buf(),
@@ -54,7 +62,7 @@ pub fn sensitivity_command(
         let (base, which) = spec.saltelli.expect("a saltelli design");
         blocks.entry(base).or_default().push((which, i));
     }
-    let factors: Vec<String> = specs[0].factors.iter().map(|(k, _)| k.clone()).collect();
+    let factors = s.saltelli_inputs();
     let d = factors.len();
     let censored = analysis::outputs::censored(&rows);
     if censored > 0 {

@@ -258,6 +258,38 @@ direction = { rho_deg = 20, sigma_deg = 40 }
     for text in ["final_omega_mean", "deceleration_efold_days", "body.magnetic_tensor.scale_s_m4", "Sobol"] {
         assert!(svg.contains(text), "no {text} in the sensitivity figure");
     }
+    // An isotropic moment direction is one input: its two coordinates move
+    // together, and the study names it as the direction.
+    std::fs::write(dir.join("iso.toml"), text.replace("direction = \"x\"", "direction = \"isotropic\""))
+        .unwrap();
+    let out = despin(&["sensitivity", "iso.toml", "-o", "iso"], &dir);
+    ok(&out);
+    let file = std::fs::File::open(dir.join("iso/sensitivity.arrow")).unwrap();
+    let batch = arrow::ipc::reader::FileReader::try_new(file, None).unwrap().next().unwrap().unwrap();
+    let factor = batch.column(1).as_any().downcast_ref::<arrow::array::StringArray>().unwrap();
+    let factors: std::collections::BTreeSet<&str> = (0..batch.num_rows()).map(|i| factor.value(i)).collect();
+    assert_eq!(
+        factors.into_iter().collect::<Vec<_>>(),
+        [
+            "body.magnetic_tensor.scale_s_m4",
+            "body.residual_moment.direction",
+            "body.residual_moment.magnitude_a_m2",
+            "orbit.inclination_deg"
+        ]
+    );
+    let (rows, _) = read_runs(&dir.join("iso/runs.arrow")).unwrap();
+    assert_eq!(rows.len(), 32 * 6);
+    // One population per study: cells are refused, before anything runs.
+    std::fs::write(
+        dir.join("cells.toml"),
+        format!("{text}\n[[cells]]\nlabel = \"a\"\n[[cells]]\nlabel = \"b\"\norbit.altitude_km = 800\n"),
+    )
+    .unwrap();
+    let out = despin(&["sensitivity", "cells.toml", "-o", "cells"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("cells.toml") && err.contains("cells") && err.contains("one population"), "{err}");
+    assert!(!dir.join("cells").exists());
     // A design that is not saltelli is refused plainly.
     std::fs::write(dir.join("mc.toml"), text.replace("saltelli", "monte-carlo")).unwrap();
     let out = despin(&["sensitivity", "mc.toml", "-o", "mc"], &dir);

@@ -116,25 +116,61 @@ fn sobol_points_are_a_net_in_every_projection() {
 fn saltelli_rows_are_a_b_and_their_mixes() {
     let n = 8;
     let s = Scenario::parse(&scenario("saltelli", n, "\"isotropic\""), "saltelli.toml").unwrap();
-    // d = altitude, scale, magnitude, and the two coordinates of K's direction.
-    let d = 5usize;
-    assert_eq!(s.run_count(), n * (d as u64 + 2));
+    // The inputs: altitude, scale, magnitude, and K's direction, which is one
+    // input of two coordinates (its polar angle and azimuth, the last two
+    // factors of a run).
+    let inputs = s.saltelli_inputs();
+    assert_eq!(
+        inputs,
+        [
+            "orbit.altitude_km",
+            "body.magnetic_tensor.scale_s_m4",
+            "body.residual_moment.magnitude_a_m2",
+            "initial.direction"
+        ]
+    );
+    let k = inputs.len();
+    let coords: [&[usize]; 4] = [&[0], &[1], &[2], &[3, 4]];
+    assert_eq!(s.run_count(), n * (k as u64 + 2));
     let runs = s.runs();
     for base in 0..n as usize {
-        let block = &runs[base * (d + 2)..(base + 1) * (d + 2)];
+        let block = &runs[base * (k + 2)..(base + 1) * (k + 2)];
         assert_eq!(block[0].saltelli, Some((base, SaltelliRow::A)));
         assert_eq!(block[1].saltelli, Some((base, SaltelliRow::B)));
         let (a, b) = (&block[0].factors, &block[1].factors);
-        assert_eq!(a.len(), d);
-        for i in 0..d {
+        assert_eq!(a.len(), 5);
+        for (i, from_b) in coords.iter().enumerate() {
             let mix = &block[2 + i];
             assert_eq!(mix.saltelli, Some((base, SaltelliRow::AB(i))));
-            for j in 0..d {
-                let expected = if j == i { &b[j] } else { &a[j] };
+            for j in 0..5 {
+                let expected = if from_b.contains(&j) { &b[j] } else { &a[j] };
                 assert_eq!(&mix.factors[j], expected, "base {base}, A_B^{i}, factor {j}");
             }
+            // And the run's K is B's where the direction is swapped.
+            let k_from = if i == 3 { &block[1] } else { &block[0] };
+            assert_eq!((mix.rho0_deg, mix.sigma0_deg), (k_from.rho0_deg, k_from.sigma0_deg));
         }
     }
+    // An isotropic moment direction is one input too, after the numbers.
+    let text = scenario("saltelli", 4, "{ rho_deg = 10, sigma_deg = 20 }").replace("\"x\"", "\"isotropic\"");
+    let s = Scenario::parse(&text, "m.toml").unwrap();
+    assert_eq!(s.saltelli_inputs().last().map(String::as_str), Some("body.residual_moment.direction"));
+    assert_eq!(s.run_count(), 4 * 6);
+    let runs = s.runs();
+    let mut checked = 0;
+    for block in runs.chunks(6) {
+        let moment = |i: usize| block[i].params.body.residual_moment;
+        let (a, b) = (moment(0), moment(1));
+        if a.norm() == 0.0 || b.norm() == 0.0 {
+            continue;
+        }
+        // A_B of the direction: A's magnitude along B's direction; of the
+        // magnitude: B's magnitude along A's direction.
+        assert!((moment(5) - b.normalize() * a.norm()).norm() < 1e-9 * a.norm());
+        assert!((moment(4) - a.normalize() * b.norm()).norm() < 1e-9 * b.norm());
+        checked += 1;
+    }
+    assert!(checked > 0);
     // A Saltelli design cannot cross a direction set.
     let err =
         Scenario::parse(&scenario("saltelli", 8, "\"dodecahedron\""), "s.toml").unwrap_err().to_string();

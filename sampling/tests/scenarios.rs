@@ -28,7 +28,7 @@ fn the_paper_sets_expand_exactly_as_model_md_lists_them() {
         ("paper-polar", 20, 1),
         ("paper-no-moment", 40, 2),
         ("population", 1000, 1),
-        ("sensitivity", 320, 1),
+        ("sensitivity", 1792, 1),
     ];
     assert_eq!(EMBEDDED.len(), expected.len());
     for (name, runs, groups) in expected {

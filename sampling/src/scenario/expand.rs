@@ -231,6 +231,35 @@ impl Scenario {
         numbers + moment + initial
     }
 
+    /// The inputs of a Saltelli design, in unit-coordinate order: each
+    /// uncertain number, the moment's direction and K's direction, with the
+    /// unit coordinates each takes. An isotropic direction is one input of
+    /// two coordinates (its A_B row takes both from B), since what a
+    /// sensitivity study asks is how much the direction matters, not its
+    /// polar angle and its azimuth separately, which mean nothing apart.
+    pub(super) fn inputs(&self) -> Vec<(String, std::ops::Range<usize>)> {
+        let mut inputs: Vec<(String, std::ops::Range<usize>)> = Vec::new();
+        let mut next = 0;
+        let mut push = |name: &str, width: usize| {
+            inputs.push((name.to_string(), next..next + width));
+            next += width;
+        };
+        for (slot, n) in self.numbers().iter().enumerate() {
+            if n.is_some_and(|n| !n.is_fixed()) {
+                push(FACTOR_KEYS[slot], 1);
+            }
+        }
+        match self.body.residual_moment.as_ref().map(|m| &m.direction) {
+            Some(Choice::Levels { .. }) => push(FACTOR_KEYS[13], 1),
+            Some(Choice::Fixed(d)) if d.is_isotropic() => push(FACTOR_KEYS[13], 2),
+            _ => {}
+        }
+        if self.isotropic_initial() {
+            push(FACTOR_KEYS[14], 2);
+        }
+        inputs
+    }
+
     pub(super) fn isotropic_initial(&self) -> bool {
         matches!(&self.initial.direction, Some(InitialDirection::Named(n)) if n == "isotropic")
     }
@@ -255,7 +284,7 @@ impl Scenario {
     pub(super) fn points(&self) -> usize {
         match self.sampling.design {
             Design::Factorial => self.combinations(),
-            Design::Saltelli => self.sampling.runs.unwrap_or(0) as usize * (self.dimension() + 2),
+            Design::Saltelli => self.sampling.runs.unwrap_or(0) as usize * (self.inputs().len() + 2),
             _ => self.sampling.runs.unwrap_or(0) as usize,
         }
     }
@@ -284,15 +313,16 @@ impl Scenario {
             }
             Design::Sobol => (0..n).map(|k| sobol_point(k, 0, d, scramble)).collect(),
             Design::Saltelli => {
-                let mut rows = Vec::with_capacity(n * (d + 2));
+                let inputs = self.inputs();
+                let mut rows = Vec::with_capacity(n * (inputs.len() + 2));
                 for k in 0..n {
                     let a = sobol_point(k, 0, d, scramble);
                     let b = sobol_point(k, d, d, scramble);
                     rows.push(a.clone());
                     rows.push(b.clone());
-                    for i in 0..d {
+                    for (_, coords) in &inputs {
                         let mut ab = a.clone();
-                        ab[i] = b[i];
+                        ab[coords.clone()].copy_from_slice(&b[coords.clone()]);
                         rows.push(ab);
                     }
                 }
@@ -403,6 +433,16 @@ impl Scenario {
         }
     }
 
+    /// The inputs of a Saltelli design (of its first cell), in the order of
+    /// [`SaltelliRow::AB`]: the dotted key of each uncertain number, and
+    /// `body.residual_moment.direction` and `initial.direction` for
+    /// directions (an isotropic direction is one input of two coordinates).
+    pub fn saltelli_inputs(&self) -> Vec<String> {
+        self.expanded
+            .first()
+            .map_or_else(Vec::new, |c| c.scenario.inputs().into_iter().map(|(k, _)| k).collect())
+    }
+
     /// How many runs the scenario expands to.
     pub fn run_count(&self) -> u64 {
         self.expanded.iter().map(Cell::run_count).sum()
@@ -468,7 +508,7 @@ impl Scenario {
             }
         };
         let saltelli = (s.sampling.design == Design::Saltelli).then(|| {
-            let d = s.dimension();
+            let d = s.inputs().len();
             let (base, row) = (point / (d + 2), point % (d + 2));
             (
                 base,

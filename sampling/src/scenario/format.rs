@@ -426,7 +426,8 @@ pub enum SaltelliRow {
     A,
     /// Matrix B.
     B,
-    /// A with column `i` taken from B (0-based factor index).
+    /// A with input `i` taken from B (0-based index into
+    /// [`Scenario::saltelli_inputs`]; both coordinates of a direction).
     AB(usize),
 }
 

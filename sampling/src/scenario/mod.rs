@@ -19,7 +19,11 @@
 //!   mapped through the distribution's quantile function;
 //! - `sobol`: `runs` Owen-scrambled Sobol' points, mapped likewise;
 //! - `saltelli`: the cross-design of Sobol' sensitivity, `runs` base points
-//!   each giving the rows A, B and A_B^i (i = 1..d) of Saltelli (2010).
+//!   each giving the rows A, B and A_B^i (i = 1..k) of Saltelli (2010), one
+//!   A_B^i per input of [`Scenario::saltelli_inputs`]: an isotropic
+//!   direction is one input (both its coordinates come from B), so a study
+//!   says how much the moment's direction matters, not its polar angle and
+//!   azimuth apart.
 //!
 //! Each design point is crossed with the initial-direction set (the 20
 //! dodecahedron vertices, a Fibonacci lattice, or one fixed direction);
