@@ -128,6 +128,40 @@ pub fn sensitivity_command(
             r.output, r.factor, i.s1, i.s1_low, i.s1_high, i.st, i.st_low, i.st_high, r.n
         );
     }
+    print!("{}", ranking(&table));
     eprintln!("despin: wrote {}", out.join("sensitivity.arrow").display());
     Ok(())
+}
+
+/// Per output, the inputs whose first-order interval lies above zero,
+/// largest S1 first, and the sum of the S1: what single inputs decide, and
+/// (1 - sum) the share left to interactions, which for a regime indicator
+/// is mostly the chaotic stage's sensitivity to everything at once (every
+/// input's ST is then large, so ST does not rank them; S1 does).
+fn ranking(table: &[SensitivityRow]) -> String {
+    let mut text = String::from(
+        "\nWhat decides each output (inputs whose S1 interval lies above 0, largest first; sum of S1, 1 - sum being left to interactions):\n",
+    );
+    let mut outputs: Vec<&str> = table.iter().map(|r| r.output.as_str()).collect();
+    outputs.dedup();
+    let w = outputs.iter().map(|o| o.len()).max().unwrap_or(6);
+    for output in outputs {
+        let rows: Vec<&SensitivityRow> = table.iter().filter(|r| r.output == output).collect();
+        let sum: f64 = rows.iter().map(|r| r.index.s1).sum();
+        let mut decisive: Vec<&&SensitivityRow> = rows.iter().filter(|r| r.index.s1_low > 0.0).collect();
+        decisive.sort_by(|a, b| b.index.s1.total_cmp(&a.index.s1));
+        let list = if decisive.is_empty() {
+            "no single input".to_string()
+        } else {
+            decisive
+                .iter()
+                .map(|r| {
+                    format!("{} {:.2} [{:.2}, {:.2}]", r.factor, r.index.s1, r.index.s1_low, r.index.s1_high)
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        text += &format!("  {output:<w$}  sum S1 {sum:>5.2}  {list}\n");
+    }
+    text
 }

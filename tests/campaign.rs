@@ -252,6 +252,14 @@ direction = { rho_deg = 20, sigma_deg = 40 }
         assert!(st.value(scale) > 0.8, "{name}: {table}");
         assert!(s1.value(scale) > 0.8 && s1.value(scale) < 1.1, "{name}: {table}");
     }
+    // The summary names what decides each output: the tensor, first.
+    let decides = table.split("What decides each output").nth(1).expect("a ranking");
+    for name in ["final_omega_mean", "deceleration_efold_days"] {
+        let line = decides.lines().find(|l| l.trim_start().starts_with(name)).unwrap();
+        let at = |factor: &str| line.find(factor).unwrap_or(usize::MAX);
+        let tensor = at("body.magnetic_tensor.scale_s_m4 0.9");
+        assert!(tensor < at("orbit.") && tensor < at("body.residual"), "{line}");
+    }
     // The indices are drawn, one panel per output.
     ok(&despin(&["plot", "sens", "--format", "svg"], &dir));
     let svg = std::fs::read_to_string(dir.join("sens/figures/sensitivity.svg")).unwrap();
