@@ -513,7 +513,9 @@ fn draw_final_omega<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campa
 struct Index {
     output: String,
     factor: String,
-    values: [f64; 6],
+    /// s1, s1_low, s1_high, st, st_low, st_high, then the given-data S1
+    /// and its interval (NaN in files written before it existed).
+    values: [f64; 9],
 }
 
 fn read_sensitivity(path: &Path) -> Result<Vec<Index>, Failure> {
@@ -532,11 +534,16 @@ fn read_sensitivity(path: &Path) -> Result<Vec<Index>, Failure> {
             .iter()
             .map(|n| f(n).ok_or_else(|| fail(&format!("no column {n}"))))
             .collect::<Result<_, _>>()?;
+        let given: Vec<Option<Float64Array>> =
+            ["s1_given", "s1_given_low", "s1_given_high"].iter().map(|n| f(n)).collect();
         for i in 0..b.num_rows() {
             out.push(Index {
                 output: output.value(i).into(),
                 factor: factor.value(i).into(),
-                values: std::array::from_fn(|k| cols[k].value(i)),
+                values: std::array::from_fn(|k| match k {
+                    0..6 => cols[k].value(i),
+                    _ => given[k - 6].as_ref().map_or(f64::NAN, |c| c.value(i)),
+                }),
             });
         }
     }
@@ -550,7 +557,7 @@ fn draw_sensitivity<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[I
     let lines = outputs.len().div_ceil(columns.max(1));
     let (top, body) = root.split_vertically(40);
     top.titled(
-        "Sobol' indices: first order S1 (blue) and total ST (red), 95% bootstrap intervals",
+        "Sobol' indices, 95% bootstrap intervals: S1 (blue: pick-freeze; green: from given data), ST (red)",
         ("sans-serif", 20),
     )
     .map_err(err)?;
@@ -571,7 +578,8 @@ fn draw_sensitivity<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[I
         chart
             .draw_series(LineSeries::new([(0.0, -0.5), (0.0, n as f64 - 0.5)], BLACK.mix(0.4)))
             .map_err(err)?;
-        for (k, (style, offset)) in [(BLUE, -0.12), (RED, 0.12)].into_iter().enumerate() {
+        let green = RGBColor(0, 140, 60);
+        for (k, style, offset) in [(0, BLUE, -0.2), (2, green, 0.0), (1, RED, 0.2)] {
             let clamp = |x: f64| x.clamp(-0.2, 1.2);
             for (i, r) in here.iter().enumerate() {
                 let y = i as f64 + offset;

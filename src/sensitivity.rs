@@ -15,7 +15,7 @@ use std::path::Path;
 
 use analysis::io::{Provenance, SensitivityRow, sensitivity_batch, write_arrow_file};
 use analysis::runs::read_runs;
-use analysis::sensitivity::{SaltelliOutputs, sobol_indices};
+use analysis::sensitivity::{SaltelliOutputs, first_order_given_data, input_bins, sobol_indices};
 use sampling::scenario::{Design, SaltelliRow};
 
 use crate::campaign::{DEFAULT_CHUNK, RunArgs, run_command};
@@ -62,8 +62,8 @@ pub fn sensitivity_command(
         let (base, which) = spec.saltelli.expect("a saltelli design");
         blocks.entry(base).or_default().push((which, i));
     }
-    let factors = s.saltelli_inputs();
-    let d = factors.len();
+    let inputs = s.saltelli_inputs();
+    let d = inputs.len();
     let censored = analysis::outputs::censored(&rows);
     if censored > 0 {
         eprintln!(
@@ -72,6 +72,9 @@ pub fn sensitivity_command(
     }
     for (name, values) in analysis::outputs::outputs(&rows) {
         let mut o = SaltelliOutputs { a: vec![], b: vec![], ab: vec![vec![]; d] };
+        // The A and B points of the complete base points, for the
+        // given-data estimate: their output, base point and run.
+        let mut points: Vec<(f64, usize, usize)> = Vec::new();
         for block in blocks.values() {
             let mut a = None;
             let mut b = None;
@@ -79,14 +82,16 @@ pub fn sensitivity_command(
             for (which, i) in block {
                 let value = values[*i];
                 match which {
-                    SaltelliRow::A => a = value,
-                    SaltelliRow::B => b = value,
+                    SaltelliRow::A => a = value.map(|v| (v, *i)),
+                    SaltelliRow::B => b = value.map(|v| (v, *i)),
                     SaltelliRow::AB(i) => ab[*i] = value,
                 }
             }
             if let (Some(a), Some(b), true) = (a, b, ab.iter().all(Option::is_some)) {
-                o.a.push(a);
-                o.b.push(b);
+                let base = o.a.len();
+                points.extend([(a.0, base, a.1), (b.0, base, b.1)]);
+                o.a.push(a.0);
+                o.b.push(b.0);
                 for (i, v) in ab.into_iter().enumerate() {
                     o.ab[i].push(v.unwrap());
                 }
@@ -103,8 +108,23 @@ pub fn sensitivity_command(
             eprintln!("despin: {name}: the same ({lo}) in every run, no variance to share");
             continue;
         }
-        for (factor, index) in factors.iter().zip(sobol_indices(&o, RESAMPLES, 0.95, s.seed)) {
-            table.push(SensitivityRow { output: name.clone(), factor: factor.clone(), index, n });
+        let y: Vec<f64> = points.iter().map(|p| p.0).collect();
+        let block: Vec<usize> = points.iter().map(|p| p.1).collect();
+        let bins: Vec<Vec<usize>> = inputs
+            .iter()
+            .map(|input| {
+                let coordinates: Vec<Vec<f64>> = input
+                    .coordinates
+                    .clone()
+                    .map(|c| points.iter().map(|p| specs[p.2].factors[c].1).collect())
+                    .collect();
+                input_bins(&coordinates.iter().map(Vec::as_slice).collect::<Vec<_>>())
+            })
+            .collect();
+        let given = first_order_given_data(&y, &bins, &block, RESAMPLES, 0.95, s.seed);
+        let indices = sobol_indices(&o, RESAMPLES, 0.95, s.seed);
+        for ((input, index), given) in inputs.iter().zip(indices).zip(given) {
+            table.push(SensitivityRow { output: name.clone(), factor: input.name.clone(), index, given, n });
         }
     }
     let provenance = Provenance {
@@ -120,12 +140,15 @@ pub fn sensitivity_command(
     write_arrow_file(&out.join("sensitivity.arrow"), &[batch]).map_err(|e| Failure::Run(e.to_string()))?;
     let w = table.iter().map(|r| r.output.len()).max().unwrap_or(6).max(6);
     let f = table.iter().map(|r| r.factor.len()).max().unwrap_or(6).max(6);
-    println!("{:<w$} {:<f$} {:>22} {:>22} {:>6}", "output", "factor", "S1 [95% CI]", "ST [95% CI]", "n");
+    println!(
+        "{:<w$} {:<f$} {:>22} {:>22} {:>22} {:>6}",
+        "output", "factor", "S1 [95% CI]", "ST [95% CI]", "S1 given data [CI]", "n"
+    );
     for r in &table {
-        let i = &r.index;
+        let (i, g) = (&r.index, &r.given);
         println!(
-            "{:<w$} {:<f$} {:>6.3} [{:>6.3},{:>6.3}] {:>6.3} [{:>6.3},{:>6.3}] {:>6}",
-            r.output, r.factor, i.s1, i.s1_low, i.s1_high, i.st, i.st_low, i.st_high, r.n
+            "{:<w$} {:<f$} {:>6.3} [{:>6.3},{:>6.3}] {:>6.3} [{:>6.3},{:>6.3}] {:>6.3} [{:>6.3},{:>6.3}] {:>6}",
+            r.output, r.factor, i.s1, i.s1_low, i.s1_high, i.st, i.st_low, i.st_high, g.0, g.1, g.2, r.n
         );
     }
     print!("{}", ranking(&table));
@@ -133,35 +156,51 @@ pub fn sensitivity_command(
     Ok(())
 }
 
+/// One first-order estimate of a row: (S1, low, high).
+type Estimate = fn(&SensitivityRow) -> (f64, f64, f64);
+
 /// Per output, the inputs whose first-order interval lies above zero,
 /// largest S1 first, and the sum of the S1: what single inputs decide, and
 /// (1 - sum) the share left to interactions, which for a regime indicator
 /// is mostly the chaotic stage's sensitivity to everything at once (every
-/// input's ST is then large, so ST does not rank them; S1 does).
+/// input's ST is then large, so ST does not rank them; S1 does). Of the two
+/// first-order estimates, the one with the narrower intervals (on average
+/// over the inputs) is used: from given data for noisy outputs, pick-freeze
+/// for smooth ones with few base points.
 fn ranking(table: &[SensitivityRow]) -> String {
     let mut text = String::from(
-        "\nWhat decides each output (inputs whose S1 interval lies above 0, largest first; sum of S1, 1 - sum being left to interactions):\n",
+        "\nWhat decides each output (inputs whose S1 interval lies above 0, largest first; the sum of S1, 1 - sum being left to interactions; S1 from the estimator with the narrower intervals):\n",
     );
     let mut outputs: Vec<&str> = table.iter().map(|r| r.output.as_str()).collect();
     outputs.dedup();
     let w = outputs.iter().map(|o| o.len()).max().unwrap_or(6);
     for output in outputs {
         let rows: Vec<&SensitivityRow> = table.iter().filter(|r| r.output == output).collect();
-        let sum: f64 = rows.iter().map(|r| r.index.s1).sum();
-        let mut decisive: Vec<&&SensitivityRow> = rows.iter().filter(|r| r.index.s1_low > 0.0).collect();
-        decisive.sort_by(|a, b| b.index.s1.total_cmp(&a.index.s1));
+        let width =
+            |f: fn(&SensitivityRow) -> (f64, f64, f64)| -> f64 { rows.iter().map(|r| f(r).2 - f(r).1).sum() };
+        let pick_freeze = |r: &SensitivityRow| (r.index.s1, r.index.s1_low, r.index.s1_high);
+        let given_data = |r: &SensitivityRow| r.given;
+        let (estimator, s1): (&str, Estimate) = if width(given_data) < width(pick_freeze) {
+            ("given data", given_data)
+        } else {
+            ("pick-freeze", pick_freeze)
+        };
+        let sum: f64 = rows.iter().map(|r| s1(r).0).sum();
+        let mut decisive: Vec<&&SensitivityRow> = rows.iter().filter(|r| s1(r).1 > 0.0).collect();
+        decisive.sort_by(|a, b| s1(b).0.total_cmp(&s1(a).0));
         let list = if decisive.is_empty() {
             "no single input".to_string()
         } else {
             decisive
                 .iter()
                 .map(|r| {
-                    format!("{} {:.2} [{:.2}, {:.2}]", r.factor, r.index.s1, r.index.s1_low, r.index.s1_high)
+                    let (v, lo, hi) = s1(r);
+                    format!("{} {v:.2} [{lo:.2}, {hi:.2}]", r.factor)
                 })
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        text += &format!("  {output:<w$}  sum S1 {sum:>5.2}  {list}\n");
+        text += &format!("  {output:<w$}  {estimator:<11}  sum S1 {sum:>5.2}  {list}\n");
     }
     text
 }

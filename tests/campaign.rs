@@ -224,7 +224,23 @@ direction = { rho_deg = 20, sigma_deg = 40 }
     assert_eq!(reader.schema().metadata()["despin.seed"], "8");
     let batch = reader.into_iter().next().unwrap().unwrap();
     let names: Vec<String> = batch.schema().fields().iter().map(|f| f.name().clone()).collect();
-    assert_eq!(names, ["output", "factor", "s1", "s1_low", "s1_high", "st", "st_low", "st_high", "n"]);
+    assert_eq!(
+        names,
+        [
+            "output",
+            "factor",
+            "s1",
+            "s1_low",
+            "s1_high",
+            "st",
+            "st_low",
+            "st_high",
+            "n",
+            "s1_given",
+            "s1_given_low",
+            "s1_given_high"
+        ]
+    );
     let output = batch.column(0).as_any().downcast_ref::<arrow::array::StringArray>().unwrap().clone();
     let col =
         |i: usize| batch.column(i).as_any().downcast_ref::<arrow::array::Float64Array>().unwrap().clone();
@@ -251,13 +267,17 @@ direction = { rho_deg = 20, sigma_deg = 40 }
         }
         assert!(st.value(scale) > 0.8, "{name}: {table}");
         assert!(s1.value(scale) > 0.8 && s1.value(scale) < 1.1, "{name}: {table}");
+        // From given data too, with an interval inside the pick-freeze one.
+        let (given, low, high) = (col(9).value(scale), col(10).value(scale), col(11).value(scale));
+        assert!(given > 0.8 && given < 1.05 && low <= given && given <= high, "{name}: {table}");
+        assert!(high - low < col(4).value(scale) - col(3).value(scale), "{name}: {table}");
     }
     // The summary names what decides each output: the tensor, first.
     let decides = table.split("What decides each output").nth(1).expect("a ranking");
     for name in ["final_omega_mean", "deceleration_efold_days"] {
         let line = decides.lines().find(|l| l.trim_start().starts_with(name)).unwrap();
         let at = |factor: &str| line.find(factor).unwrap_or(usize::MAX);
-        let tensor = at("body.magnetic_tensor.scale_s_m4 0.9");
+        let tensor = at("body.magnetic_tensor.scale_s_m4 0.");
         assert!(tensor < at("orbit.") && tensor < at("body.residual"), "{line}");
     }
     // The indices are drawn, one panel per output.

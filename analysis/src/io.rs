@@ -227,12 +227,16 @@ pub struct SensitivityRow {
     pub factor: String,
     /// The indices and their intervals.
     pub index: crate::sensitivity::SobolIndex,
+    /// The first-order index from given data and its interval
+    /// ([`crate::sensitivity::first_order_given_data`]).
+    pub given: (f64, f64, f64),
     /// Base points used.
     pub n: u64,
 }
 
 /// `sensitivity.arrow`: `output`, `factor`, `s1`, `s1_low`, `s1_high`, `st`,
-/// `st_low`, `st_high`, `n`.
+/// `st_low`, `st_high`, `n`, then `s1_given`, `s1_given_low`,
+/// `s1_given_high`.
 pub fn sensitivity_batch(
     rows: &[SensitivityRow],
     provenance: &Provenance,
@@ -250,6 +254,9 @@ pub fn sensitivity_batch(
         f(|r| r.index.st_low),
         f(|r| r.index.st_high),
         Arc::new(UInt64Array::from_iter_values(rows.iter().map(|r| r.n))),
+        f(|r| r.given.0),
+        f(|r| r.given.1),
+        f(|r| r.given.2),
     ];
     let mut fields =
         vec![Field::new("output", DataType::Utf8, false), Field::new("factor", DataType::Utf8, false)];
@@ -257,6 +264,9 @@ pub fn sensitivity_batch(
         fields.push(Field::new(name, DataType::Float64, false));
     }
     fields.push(Field::new("n", DataType::UInt64, false));
+    for name in ["s1_given", "s1_given_low", "s1_given_high"] {
+        fields.push(Field::new(name, DataType::Float64, false));
+    }
     RecordBatch::try_new(Arc::new(Schema::new(fields).with_metadata(provenance.metadata())), columns)
 }
 

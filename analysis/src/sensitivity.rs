@@ -106,6 +106,106 @@ pub fn sobol_indices(o: &SaltelliOutputs, resamples: usize, level: f64, seed: u6
         .collect()
 }
 
+/// The bin of every point for one input, from the values of its
+/// coordinates (one slice per coordinate, e.g. a direction's polar angle and
+/// azimuth): each coordinate is cut by rank into `floor(n^(1/(2 w)))` (at
+/// least 2) equal-count parts, w the number of coordinates, so a number gets
+/// about sqrt(n) bins and a direction a grid of about sqrt(n) cells (equal
+/// area for an isotropic one). Tied values share a bin.
+pub fn input_bins(coordinates: &[&[f64]]) -> Vec<usize> {
+    let n = coordinates.first().map_or(0, |c| c.len());
+    let w = coordinates.len().max(1) as f64;
+    let per = ((n as f64).powf(1.0 / (2.0 * w)).floor() as usize).max(2);
+    let mut bins = vec![0; n];
+    let mut stride = 1;
+    for values in coordinates {
+        let mut distinct: Vec<f64> = values.to_vec();
+        distinct.sort_by(f64::total_cmp);
+        distinct.dedup();
+        for (bin, v) in bins.iter_mut().zip(values.iter()) {
+            let position = distinct.partition_point(|d| d < v);
+            *bin += (position * per / distinct.len()).min(per - 1) * stride;
+        }
+        stride *= per;
+    }
+    bins
+}
+
+/// The share of the variance of `y` explained by its means over the bins,
+/// with `weight` per point (bootstrap multiplicities), corrected for the
+/// noise of the bin means: (SS_between - noise) / SS_total, the noise
+/// being s^2 (sum_b q_b - sum w^2 / n) with q_b = sum_(j in b) w_j^2 / n_b
+/// and s^2 = SS_within / (n - sum_b q_b) (with unit weights: M - 1 and
+/// n - M, Kelley's epsilon squared, unbiased for independent points; the
+/// weights keep a bootstrap resample's duplicates from biasing it).
+fn correlation_ratio(y: &[f64], bins: &[usize], weight: &[f64]) -> f64 {
+    let n: f64 = weight.iter().sum();
+    let mean = y.iter().zip(weight).map(|(y, w)| y * w).sum::<f64>() / n;
+    // Per bin: sum of weights, of weighted outputs, of squared weights.
+    let mut groups: std::collections::BTreeMap<usize, (f64, f64, f64)> = Default::default();
+    for ((&y, &b), &w) in y.iter().zip(bins).zip(weight) {
+        if w > 0.0 {
+            let g = groups.entry(b).or_default();
+            g.0 += w;
+            g.1 += w * y;
+            g.2 += w * w;
+        }
+    }
+    let total: f64 = y.iter().zip(weight).map(|(y, w)| w * (y - mean).powi(2)).sum();
+    let between: f64 = groups.values().map(|(nb, sb, _)| nb * (sb / nb - mean).powi(2)).sum();
+    let q: f64 = groups.values().map(|(nb, _, w2)| w2 / nb).sum();
+    let w2: f64 = weight.iter().map(|w| w * w).sum();
+    let s2 = (total - between) / (n - q);
+    (between - s2 * (q - w2 / n)) / total
+}
+
+/// First-order indices from given data: for each input, the correlation
+/// ratio of the outputs `y` of independent points over the input's bins
+/// (`bins[i]` from [`input_bins`]), bias-corrected. It estimates the same
+/// S_i = V(E[Y | X_i]) / V(Y) as the pick-freeze estimator, from every point
+/// rather than from differences of pairs, and so with a far smaller error
+/// when the output is noisy (a 0/1 regime indicator of a chaotic run: the
+/// error of the pick-freeze S_i is about 1.4 / sqrt(N) there, this one's a
+/// few times less). Points are grouped in `blocks` (`block[j]` of point j),
+/// which the seeded percentile bootstrap resamples whole. Returns (S_i, low,
+/// high) per input.
+pub fn first_order_given_data(
+    y: &[f64],
+    bins: &[Vec<usize>],
+    block: &[usize],
+    resamples: usize,
+    level: f64,
+    seed: u64,
+) -> Vec<(f64, f64, f64)> {
+    let blocks = block.iter().max().map_or(0, |b| b + 1);
+    let ones = vec![1.0; y.len()];
+    let point: Vec<f64> = bins.iter().map(|b| correlation_ratio(y, b, &ones)).collect();
+    let mut rng = ChaCha20Rng::seed_from_u64(seed);
+    let mut boot: Vec<Vec<f64>> = vec![Vec::with_capacity(resamples); bins.len()];
+    let mut count = vec![0.0; blocks];
+    for _ in 0..resamples {
+        count.iter_mut().for_each(|c| *c = 0.0);
+        for _ in 0..blocks {
+            count[(rng.next_u64() % blocks as u64) as usize] += 1.0;
+        }
+        let weight: Vec<f64> = block.iter().map(|&b| count[b]).collect();
+        for (i, b) in bins.iter().enumerate() {
+            boot[i].push(correlation_ratio(y, b, &weight));
+        }
+    }
+    let tail = (1.0 - level) / 2.0;
+    point
+        .into_iter()
+        .zip(boot)
+        .map(|(s, mut v)| {
+            v.retain(|x| x.is_finite());
+            v.sort_by(f64::total_cmp);
+            let q = |p| crate::stats::quantile_sorted(&v, p).unwrap_or(f64::NAN);
+            (s, q(tail), q(1.0 - tail))
+        })
+        .collect()
+}
+
 /// Ranks 1..n, ties given their mean rank.
 pub fn ranks(x: &[f64]) -> Vec<f64> {
     let mut order: Vec<usize> = (0..x.len()).collect();
@@ -264,6 +364,106 @@ mod tests {
         let rate = covered as f64 / total as f64;
         eprintln!("bootstrap coverage of 95% intervals: {rate:.3} over {total}");
         assert!((0.88..=1.0).contains(&rate), "coverage {rate}");
+    }
+
+    /// Given-data indices of `f` from the A and B points of `design`'s
+    /// sampling (the same uniforms), with bootstrap intervals.
+    fn given_data(f: impl Fn(&[f64]) -> f64, n: usize, d: usize, seed: u64) -> Vec<(f64, f64, f64)> {
+        let mut rng = ChaCha20Rng::seed_from_u64(seed);
+        let mut pts = uniforms(&mut rng, n, d);
+        pts.extend(uniforms(&mut rng, n, d));
+        let y: Vec<f64> = pts.iter().map(|x| f(x)).collect();
+        let cols: Vec<Vec<f64>> = (0..d).map(|i| pts.iter().map(|p| p[i]).collect()).collect();
+        let bins: Vec<Vec<usize>> = cols.iter().map(|c| input_bins(&[c])).collect();
+        let block: Vec<usize> = (0..2 * n).map(|j| j % n).collect();
+        first_order_given_data(&y, &bins, &block, 300, 0.95, seed)
+    }
+
+    #[test]
+    fn given_data_first_order_indices_match_ishigami_and_the_linear_model() {
+        let (s1, _) = ishigami_truth();
+        let idx = given_data(ishigami, 4096, 3, 5);
+        for i in 0..3 {
+            assert!((idx[i].0 - s1[i]).abs() < 0.02, "S{i} = {:?} vs {}", idx[i], s1[i]);
+            assert!(idx[i].1 <= idx[i].0 && idx[i].0 <= idx[i].2);
+        }
+        // X3 acts only with X1: no first-order effect, and the bias
+        // correction brings it to 0, not to (M - 1) / n.
+        assert!(idx[2].0.abs() < 0.01, "{:?}", idx[2]);
+        let a = [1.0, 2.0, 3.0, 0.0];
+        let total: f64 = a.iter().map(|x| x * x).sum();
+        let idx = given_data(|x| a.iter().zip(x).map(|(c, v)| c * v).sum(), 4096, 4, 6);
+        for i in 0..4 {
+            assert!((idx[i].0 - a[i] * a[i] / total).abs() < 0.02, "S{i} = {:?}", idx[i]);
+        }
+    }
+
+    /// A 0/1 outcome whose odds rise with x0 (from 0.2 to 0.8) and which is
+    /// otherwise decided "chaotically" by all the inputs at once: a hash of
+    /// every coordinate, as a chaotic run's regime depends on every input.
+    fn chaotic_outcome(x: &[f64]) -> f64 {
+        let h = (x.iter().enumerate().map(|(i, v)| v * [12.9898, 78.233, 37.719][i]).sum::<f64>().sin()
+            * 43758.5453)
+            .rem_euclid(1.0);
+        (h < 0.2 + 0.6 * x[0]) as u8 as f64
+    }
+
+    #[test]
+    fn on_a_chaotic_outcome_given_data_ranks_what_pick_freeze_cannot() {
+        // S_0 = V(p) / V(Y) = (0.36 / 12) / 0.25 = 0.12; x1 and x2 only act
+        // through the hash: S = 0, but ST of every input is large.
+        let truth = 0.12;
+        let n = 256;
+        let given = given_data(chaotic_outcome, n, 3, 11);
+        let pick = sobol_indices(&design(chaotic_outcome, n, 3, 11), 300, 0.95, 11);
+        eprintln!("given {given:?}\npick-freeze {pick:?}");
+        assert!(given[0].1 <= truth && truth <= given[0].2, "{:?}", given[0]);
+        for i in 1..3 {
+            assert!(given[i].0.abs() < 0.05, "S{i} = {:?}", given[i]);
+            // Every input flips the outcome: total indices near 1.
+            assert!(pick[i].st > 0.7, "ST{i} = {:?}", pick[i]);
+        }
+        // x0 is first and its interval clears the others'.
+        assert!(given[0].1 > given[1].2.max(given[2].2), "{given:?}");
+        // The pick-freeze intervals are two to five times as wide (4 to 25
+        // times the runs for the same width).
+        let width = |l: f64, h: f64| h - l;
+        for i in 0..3 {
+            assert!(width(pick[i].s1_low, pick[i].s1_high) > 2.0 * width(given[i].1, given[i].2), "{i}");
+        }
+    }
+
+    #[test]
+    fn given_data_intervals_cover_the_truth_at_about_the_stated_rate() {
+        let share = [0.2, 0.8];
+        let (mut covered, mut total) = (0, 0);
+        for seed in 0..60u64 {
+            for (i, s) in given_data(|x| x[0] + 2.0 * x[1], 256, 2, 200 + seed).iter().enumerate() {
+                total += 1;
+                covered += (s.1 <= share[i] && share[i] <= s.2) as usize;
+            }
+        }
+        let rate = covered as f64 / total as f64;
+        eprintln!("given-data coverage of 95% intervals: {rate:.3} over {total}");
+        assert!((0.85..=1.0).contains(&rate), "coverage {rate}");
+    }
+
+    #[test]
+    fn bins_cut_each_coordinate_by_rank_and_keep_ties_together() {
+        let x: Vec<f64> = (0..100).map(|i| (i * 37 % 100) as f64).collect();
+        let b = input_bins(&[&x]);
+        // 10 bins of 10 points each, in the order of the values.
+        for k in 0..10 {
+            assert_eq!(b.iter().filter(|&&v| v == k).count(), 10);
+        }
+        assert!(x.iter().zip(&b).all(|(v, &k)| k == (*v as usize) / 10));
+        // Two coordinates: a 3 x 3 grid (100^(1/4) = 3.16).
+        let y: Vec<f64> = x.iter().map(|v| 99.0 - v).collect();
+        let grid = input_bins(&[&x, &y]);
+        assert_eq!(*grid.iter().max().unwrap(), 6, "x's top third with y's bottom third: 2 + 3 * 0");
+        // Ties: a value repeated across a cut stays in one bin.
+        let t = input_bins(&[&[1.0, 1.0, 1.0, 2.0]]);
+        assert_eq!(t, vec![0, 0, 0, 1]);
     }
 
     #[test]

@@ -119,7 +119,9 @@ fn saltelli_rows_are_a_b_and_their_mixes() {
     // The inputs: altitude, scale, magnitude, and K's direction, which is one
     // input of two coordinates (its polar angle and azimuth, the last two
     // factors of a run).
-    let inputs = s.saltelli_inputs();
+    let inputs: Vec<String> = s.saltelli_inputs().into_iter().map(|i| i.name).collect();
+    let coordinates: Vec<_> = s.saltelli_inputs().into_iter().map(|i| i.coordinates).collect();
+    assert_eq!(coordinates, [0..1, 1..2, 2..3, 3..5]);
     assert_eq!(
         inputs,
         [
@@ -154,7 +156,7 @@ fn saltelli_rows_are_a_b_and_their_mixes() {
     // An isotropic moment direction is one input too, after the numbers.
     let text = scenario("saltelli", 4, "{ rho_deg = 10, sigma_deg = 20 }").replace("\"x\"", "\"isotropic\"");
     let s = Scenario::parse(&text, "m.toml").unwrap();
-    assert_eq!(s.saltelli_inputs().last().map(String::as_str), Some("body.residual_moment.direction"));
+    assert_eq!(s.saltelli_inputs().last().map(|i| i.name.as_str()), Some("body.residual_moment.direction"));
     assert_eq!(s.run_count(), 4 * 6);
     let runs = s.runs();
     let mut checked = 0;

@@ -437,10 +437,14 @@ impl Scenario {
     /// [`SaltelliRow::AB`]: the dotted key of each uncertain number, and
     /// `body.residual_moment.direction` and `initial.direction` for
     /// directions (an isotropic direction is one input of two coordinates).
-    pub fn saltelli_inputs(&self) -> Vec<String> {
-        self.expanded
-            .first()
-            .map_or_else(Vec::new, |c| c.scenario.inputs().into_iter().map(|(k, _)| k).collect())
+    pub fn saltelli_inputs(&self) -> Vec<SaltelliInput> {
+        self.expanded.first().map_or_else(Vec::new, |c| {
+            c.scenario
+                .inputs()
+                .into_iter()
+                .map(|(name, coordinates)| SaltelliInput { name, coordinates })
+                .collect()
+        })
     }
 
     /// How many runs the scenario expands to.

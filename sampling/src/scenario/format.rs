@@ -419,6 +419,17 @@ pub struct IntegratorSection {
     pub max_steps: Option<u64>,
 }
 
+/// One input of a Saltelli design.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SaltelliInput {
+    /// The dotted key (a direction: `body.residual_moment.direction` or
+    /// `initial.direction`).
+    pub name: String,
+    /// Its positions in a run's [`RunSpec::factors`] (two for an isotropic
+    /// direction: polar angle and azimuth).
+    pub coordinates: std::ops::Range<usize>,
+}
+
 /// Which row of Saltelli's cross-design a run is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SaltelliRow {
