@@ -8,6 +8,13 @@
 //!   the variance of all f(A) and f(B) together (f(B) centred on their
 //!   mean, which leaves the expectation and removes the mean's noise). Confidence intervals by
 //!   a seeded bootstrap over the base points (percentile method).
+//! - The same first-order index from given data (Pearson's correlation
+//!   ratio over bins of the input, as in Plischke, Borgonovo and Smith
+//!   2013, "Global sensitivity measures from given data"), on the 2N
+//!   independent points A and B, bias-corrected for the noise of the bin
+//!   means, with the same bootstrap over base points. Pick-freeze needs
+//!   differences of pairs, whose noise swamps a 0/1 chaotic output; the
+//!   correlation ratio uses every point's value.
 //! - Rank measures for any plain Monte Carlo or Latin hypercube sample:
 //!   Spearman's rank correlation and the partial rank correlation
 //!   coefficient (PRCC: the correlation of the ranks of factor and output
