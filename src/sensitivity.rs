@@ -163,24 +163,25 @@ type Estimate = fn(&SensitivityRow) -> (f64, f64, f64);
 /// largest S1 first, and the sum of the S1: what single inputs decide, and
 /// (1 - sum) the share left to interactions, which for a regime indicator
 /// is mostly the chaotic stage's sensitivity to everything at once (every
-/// input's ST is then large, so ST does not rank them; S1 does). Of the two
-/// first-order estimates, the one with the narrower intervals (on average
-/// over the inputs) is used: from given data for noisy outputs, pick-freeze
-/// for smooth ones with few base points.
+/// input's ST is then large, so ST does not rank them; S1 does). The S1 of
+/// a regime indicator is the given-data one (pick-freeze is swamped by the
+/// 0/1 noise); of a continuous output, pick-freeze (the given-data
+/// correction for the noise of the bin means assumes independent points,
+/// and on the balanced Sobol' points of a smooth output it over-subtracts:
+/// -0.1 for the moment's direction on the braking time of the embedded
+/// study).
 fn ranking(table: &[SensitivityRow]) -> String {
     let mut text = String::from(
-        "\nWhat decides each output (inputs whose S1 interval lies above 0, largest first; the sum of S1, 1 - sum being left to interactions; S1 from the estimator with the narrower intervals):\n",
+        "\nWhat decides each output (inputs whose S1 interval lies above 0, largest first; the sum of S1, 1 - sum being left to interactions; S1 from given data for the regime indicators, pick-freeze for the others):\n",
     );
     let mut outputs: Vec<&str> = table.iter().map(|r| r.output.as_str()).collect();
     outputs.dedup();
     let w = outputs.iter().map(|o| o.len()).max().unwrap_or(6);
     for output in outputs {
         let rows: Vec<&SensitivityRow> = table.iter().filter(|r| r.output == output).collect();
-        let width =
-            |f: fn(&SensitivityRow) -> (f64, f64, f64)| -> f64 { rows.iter().map(|r| f(r).2 - f(r).1).sum() };
         let pick_freeze = |r: &SensitivityRow| (r.index.s1, r.index.s1_low, r.index.s1_high);
         let given_data = |r: &SensitivityRow| r.given;
-        let (estimator, s1): (&str, Estimate) = if width(given_data) < width(pick_freeze) {
+        let (estimator, s1): (&str, Estimate) = if output.starts_with(analysis::outputs::REGIME_PREFIX) {
             ("given data", given_data)
         } else {
             ("pick-freeze", pick_freeze)

@@ -17,6 +17,9 @@
 use crate::regimes::Regime;
 use crate::runs::RunRow;
 
+/// The prefix of the regime indicators' names (`regime:chaos`, ...).
+pub const REGIME_PREFIX: &str = "regime:";
+
 /// An output's name and its value for every row (`None`: no value).
 pub type Output = (String, Vec<Option<f64>>);
 
@@ -42,7 +45,7 @@ pub fn outputs(rows: &[RunRow]) -> Vec<Output> {
         let ones = values.iter().flatten().filter(|v| **v == 1.0).count();
         let known = values.iter().flatten().count();
         if ones > 0 && ones < known {
-            out.push((format!("regime:{}", regime.name()), values));
+            out.push((format!("{REGIME_PREFIX}{}", regime.name()), values));
         }
     }
     out

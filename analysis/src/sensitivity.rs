@@ -115,14 +115,28 @@ pub fn sobol_indices(o: &SaltelliOutputs, resamples: usize, level: f64, seed: u6
 
 /// The bin of every point for one input, from the values of its
 /// coordinates (one slice per coordinate, e.g. a direction's polar angle and
-/// azimuth): each coordinate is cut by rank into `floor(n^(1/(2 w)))` (at
+/// azimuth): each coordinate is cut by rank into `floor(n^(1/(w + 1)))` (at
 /// least 2) equal-count parts, w the number of coordinates, so a number gets
-/// about sqrt(n) bins and a direction a grid of about sqrt(n) cells (equal
-/// area for an isotropic one). Tied values share a bin.
+/// about sqrt(n) bins of sqrt(n) points, and a direction a grid of
+/// n^(1/3) x n^(1/3) cells of about n^(1/3) points (equal area for an
+/// isotropic one). Coarser grids lose the variance of an effect that varies
+/// within a cell: with 4 x 4 cells of 512 points, the braking time's
+/// dependence on K's direction (through its angle to the orbit normal) came
+/// out at 0.11 where pick-freeze and finer cuts give 0.26-0.29. Tied values
+/// share a bin.
 pub fn input_bins(coordinates: &[&[f64]]) -> Vec<usize> {
     let n = coordinates.first().map_or(0, |c| c.len());
     let w = coordinates.len().max(1) as f64;
-    let per = ((n as f64).powf(1.0 / (2.0 * w)).floor() as usize).max(2);
+    // floor(n^(1/(w+1))) exactly (512^(1/3) is 7.999... in floating point).
+    let power = |p: usize| p.checked_pow(w as u32 + 1).unwrap_or(usize::MAX);
+    let mut per = (n as f64).powf(1.0 / (w + 1.0)).round() as usize;
+    while per > 0 && power(per) > n {
+        per -= 1;
+    }
+    while power(per + 1) <= n {
+        per += 1;
+    }
+    let per = per.max(2);
     let mut bins = vec![0; n];
     let mut stride = 1;
     for values in coordinates {
@@ -409,10 +423,13 @@ mod tests {
     /// otherwise decided "chaotically" by all the inputs at once: a hash of
     /// every coordinate, as a chaotic run's regime depends on every input.
     fn chaotic_outcome(x: &[f64]) -> f64 {
-        let h = (x.iter().enumerate().map(|(i, v)| v * [12.9898, 78.233, 37.719][i]).sum::<f64>().sin()
-            * 43758.5453)
-            .rem_euclid(1.0);
-        (h < 0.2 + 0.6 * x[0]) as u8 as f64
+        (hash01(x) < 0.2 + 0.6 * x[0]) as u8 as f64
+    }
+
+    /// A value in [0, 1) that jumps about with every coordinate of `x`.
+    fn hash01(x: &[f64]) -> f64 {
+        (x.iter().enumerate().map(|(i, v)| v * [12.9898, 78.233, 37.719][i]).sum::<f64>().sin() * 43758.5453)
+            .rem_euclid(1.0)
     }
 
     #[test]
@@ -441,6 +458,26 @@ mod tests {
     }
 
     #[test]
+    fn a_direction_s_effect_that_varies_within_coarse_cells_is_kept() {
+        // y = sin(2 pi u) + e, (u, v) one input of two coordinates, e a
+        // uniform "chaotic" term in [-1, 1]: S = (1/2) / (1/2 + 1/3) = 0.6.
+        // Cut 4 x 4 (the sqrt(n)-cell rule), the bin means keep
+        // sinc^2(pi/4) = 0.81 of the effect's variance: 0.49. Cut 8 x 8,
+        // 0.95 of it: 0.57.
+        let mut mean = 0.0;
+        for seed in 0..5u64 {
+            let mut rng = ChaCha20Rng::seed_from_u64(300 + seed);
+            let pts = uniforms(&mut rng, 512, 3);
+            let y: Vec<f64> =
+                pts.iter().map(|p| (std::f64::consts::TAU * p[0]).sin() + 2.0 * hash01(p) - 1.0).collect();
+            let (u, v): (Vec<f64>, Vec<f64>) = pts.iter().map(|p| (p[0], p[1])).unzip();
+            let block: Vec<usize> = (0..512).map(|j| j % 256).collect();
+            mean += first_order_given_data(&y, &[input_bins(&[&u, &v])], &block, 0, 0.95, seed)[0].0 / 5.0;
+        }
+        assert!((mean - 0.6).abs() < 0.05, "S = {mean}, not 0.6");
+    }
+
+    #[test]
     fn given_data_intervals_cover_the_truth_at_about_the_stated_rate() {
         let share = [0.2, 0.8];
         let (mut covered, mut total) = (0, 0);
@@ -464,10 +501,14 @@ mod tests {
             assert_eq!(b.iter().filter(|&&v| v == k).count(), 10);
         }
         assert!(x.iter().zip(&b).all(|(v, &k)| k == (*v as usize) / 10));
-        // Two coordinates: a 3 x 3 grid (100^(1/4) = 3.16).
+        // Two coordinates: a 4 x 4 grid (100^(1/3) = 4.64), and 512 points
+        // (512^(1/3) = 8 exactly, 7.99... in floating point) an 8 x 8 one.
         let y: Vec<f64> = x.iter().map(|v| 99.0 - v).collect();
         let grid = input_bins(&[&x, &y]);
-        assert_eq!(*grid.iter().max().unwrap(), 6, "x's top third with y's bottom third: 2 + 3 * 0");
+        assert_eq!(*grid.iter().max().unwrap(), 12, "x's bottom quarter with y's top quarter: 0 + 4 * 3");
+        let u: Vec<f64> = (0..512).map(|i| i as f64).collect();
+        let grid = input_bins(&[&u, &u]);
+        assert_eq!(*grid.iter().max().unwrap(), 7 + 8 * 7);
         // Ties: a value repeated across a cut stays in one bin.
         let t = input_bins(&[&[1.0, 1.0, 1.0, 2.0]]);
         assert_eq!(t, vec![0, 0, 0, 1]);
