@@ -341,6 +341,14 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
                     format!("seed {} (this scenario has seed {})", found.seed, manifest.seed)
                 } else if found.shard != manifest.shard {
                     format!("shard {}/{}", found.shard.k, found.shard.n)
+                } else if found.runs != manifest.runs {
+                    // The same text expanding to another design: a scenario
+                    // from an earlier despin (a saltelli design before a
+                    // direction became one input, say).
+                    format!(
+                        "{} runs (this despin expands the scenario into {}: a campaign of another version)",
+                        found.runs, manifest.runs
+                    )
                 } else {
                     format!("chunk size {}", found.chunk)
                 };

@@ -169,6 +169,17 @@ fn a_campaign_killed_mid_way_and_resumed_equals_an_uninterrupted_one() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("refusing to resume") && err.contains("different scenario"), "{err}");
+    // The same text expanding to another run count (a campaign of another
+    // despin version) is refused and said so.
+    let manifest = dir.join("killed/manifest.toml");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    let runs_line = text.lines().find(|l| l.starts_with("runs = ")).unwrap().to_string();
+    std::fs::write(&manifest, text.replace(&runs_line, "runs = 999")).unwrap();
+    let out = despin(&["run", "s.toml", "-o", "killed", "--chunk", "2", "--resume"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("started with 999 runs") && err.contains("another version"), "{err}");
+    std::fs::write(&manifest, text).unwrap();
 
     // A chunk damaged on disk is detected and redone.
     let first = chunks.join("chunk-000000.arrow");
