@@ -100,34 +100,7 @@ enum Command {
         dir: PathBuf,
     },
     /// Writes (and with --submit, submits) a campaign as a Slurm array job plus a merge job.
-    Slurm {
-        /// A scenario file, or the name of an embedded scenario.
-        scenario: String,
-        /// The campaign directory (the merged result lands here).
-        #[arg(short = 'o', long = "output")]
-        output: PathBuf,
-        /// Array tasks: one shard each.
-        #[arg(long)]
-        tasks: u64,
-        /// Threads (CPUs) per task.
-        #[arg(long, default_value_t = 1)]
-        threads_per_task: u64,
-        /// Slurm partition.
-        #[arg(long)]
-        partition: Option<String>,
-        /// Time limit per task, in Slurm's format (e.g. 2-00:00:00).
-        #[arg(long)]
-        time: Option<String>,
-        /// Slurm account to charge.
-        #[arg(long)]
-        account: Option<String>,
-        /// Runs per chunk on disk (what a killed task can lose).
-        #[arg(long, default_value_t = campaign::DEFAULT_CHUNK)]
-        chunk: u64,
-        /// Submit both jobs with sbatch (else print the lines to run).
-        #[arg(long)]
-        submit: bool,
-    },
+    Slurm(slurm::SlurmArgs),
     /// Runs finished per shard and in all, failures, and whether the shards are ready to merge.
     Status {
         /// A campaign directory (local, one shard, or written by `despin slurm`).
@@ -238,27 +211,7 @@ fn main() -> ExitCode {
             })
         }
         Command::Analyze { dir } => analyze::analyze_command(&dir),
-        Command::Slurm {
-            scenario,
-            output,
-            tasks,
-            threads_per_task,
-            partition,
-            time,
-            account,
-            chunk,
-            submit,
-        } => slurm::slurm_command(&slurm::SlurmArgs {
-            scenario,
-            out: output,
-            tasks,
-            threads_per_task,
-            partition,
-            time,
-            account,
-            chunk,
-            submit,
-        }),
+        Command::Slurm(args) => slurm::slurm_command(&args),
         Command::Status { dir } => campaign::status_command(&dir),
         Command::Plot { input, output, format } => plot::plot_command(&input, output.as_deref(), format),
         Command::Scenarios => {

@@ -14,26 +14,34 @@ use std::process::Command;
 
 use crate::{Failure, load_scenario};
 
-/// What `despin slurm` was asked.
-#[derive(Clone, Debug)]
+/// What `despin slurm` was asked (its command-line arguments).
+#[derive(Clone, Debug, clap::Args)]
 pub struct SlurmArgs {
-    /// Scenario path or embedded name.
+    /// A scenario file, or the name of an embedded scenario.
     pub scenario: String,
-    /// The campaign directory.
+    /// The campaign directory (the merged result lands here).
+    #[arg(short = 'o', long = "output", value_name = "OUTPUT")]
     pub out: PathBuf,
-    /// Array tasks (= shards).
+    /// Array tasks: one shard each.
+    #[arg(long)]
     pub tasks: u64,
-    /// Threads (and CPUs) per task.
+    /// Threads (CPUs) per task.
+    #[arg(long, default_value_t = 1)]
     pub threads_per_task: u64,
-    /// `--partition`.
+    /// Slurm partition.
+    #[arg(long)]
     pub partition: Option<String>,
-    /// `--time`.
+    /// Time limit per task, in Slurm's format (e.g. 2-00:00:00).
+    #[arg(long)]
     pub time: Option<String>,
-    /// `--account`.
+    /// Slurm account to charge.
+    #[arg(long)]
     pub account: Option<String>,
-    /// Runs per chunk in the shards.
+    /// Runs per chunk on disk (what a killed task can lose).
+    #[arg(long, default_value_t = crate::campaign::DEFAULT_CHUNK)]
     pub chunk: u64,
-    /// Submit through sbatch.
+    /// Submit both jobs with sbatch (else print the lines to run).
+    #[arg(long)]
     pub submit: bool,
 }
 
