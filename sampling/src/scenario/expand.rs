@@ -219,24 +219,19 @@ impl Scenario {
     }
 
     /// Dimension of the unit points: one per uncertain number, one for a
-    /// direction with levels, two per isotropic direction.
+    /// direction with levels, two per isotropic direction (the coordinates
+    /// of all [`Scenario::inputs`]).
     pub(super) fn dimension(&self) -> usize {
-        let numbers = self.numbers().iter().filter(|n| n.is_some_and(|n| !n.is_fixed())).count();
-        let moment = match self.body.residual_moment.as_ref().map(|m| &m.direction) {
-            Some(Choice::Levels { .. }) => 1,
-            Some(Choice::Fixed(d)) if d.is_isotropic() => 2,
-            _ => 0,
-        };
-        let initial = if self.isotropic_initial() { 2 } else { 0 };
-        numbers + moment + initial
+        self.inputs().last().map_or(0, |(_, coordinates)| coordinates.end)
     }
 
-    /// The inputs of a Saltelli design, in unit-coordinate order: each
-    /// uncertain number, the moment's direction and K's direction, with the
-    /// unit coordinates each takes. An isotropic direction is one input of
-    /// two coordinates (its A_B row takes both from B), since what a
-    /// sensitivity study asks is how much the direction matters, not its
-    /// polar angle and its azimuth separately, which mean nothing apart.
+    /// The uncertain inputs, in unit-coordinate order: each uncertain
+    /// number, the moment's direction and K's direction, with the unit
+    /// coordinates each takes. An isotropic direction is one input of two
+    /// coordinates (in a Saltelli design its A_B row takes both from B),
+    /// since what a sensitivity study asks is how much the direction
+    /// matters, not its polar angle and its azimuth separately, which mean
+    /// nothing apart.
     pub(super) fn inputs(&self) -> Vec<(String, std::ops::Range<usize>)> {
         let mut inputs: Vec<(String, std::ops::Range<usize>)> = Vec::new();
         let mut next = 0;
