@@ -77,31 +77,31 @@ fn estimate(o: &SaltelliOutputs, idx: &[usize]) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Sobol' indices with `level` (e.g. 0.95) percentile bootstrap intervals
-/// from `resamples` resamples of the base points, drawn from ChaCha20
-/// seeded with `seed` (so the intervals are reproducible).
-pub fn sobol_indices(o: &SaltelliOutputs, resamples: usize, level: f64, seed: u64) -> Vec<SobolIndex> {
-    let n = o.a.len();
-    let all: Vec<usize> = (0..n).collect();
-    let point = estimate(o, &all);
+/// `resamples` bootstrap resamples of `n` items: the indices of each drawn
+/// with replacement from ChaCha20 seeded with `seed` (so the intervals are
+/// reproducible, and both estimators resample the same base points).
+fn bootstrap(n: usize, resamples: usize, seed: u64) -> impl Iterator<Item = Vec<usize>> {
     let mut rng = ChaCha20Rng::seed_from_u64(seed);
-    let mut boot: Vec<Vec<(f64, f64)>> = Vec::with_capacity(resamples);
-    let mut idx = vec![0; n];
-    for _ in 0..resamples {
-        for x in idx.iter_mut() {
-            *x = (rng.next_u64() % n as u64) as usize;
-        }
-        boot.push(estimate(o, &idx));
-    }
+    (0..resamples).map(move |_| (0..n).map(|_| (rng.next_u64() % n as u64) as usize).collect())
+}
+
+/// The `level` percentile interval of the finite values of `v`.
+fn percentile_interval(mut v: Vec<f64>, level: f64) -> (f64, f64) {
     let tail = (1.0 - level) / 2.0;
-    let interval = |mut v: Vec<f64>| -> (f64, f64) {
-        v.retain(|x| x.is_finite());
-        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        (
-            crate::stats::quantile_sorted(&v, tail).unwrap_or(f64::NAN),
-            crate::stats::quantile_sorted(&v, 1.0 - tail).unwrap_or(f64::NAN),
-        )
-    };
+    v.retain(|x| x.is_finite());
+    v.sort_by(f64::total_cmp);
+    let q = |p| crate::stats::quantile_sorted(&v, p).unwrap_or(f64::NAN);
+    (q(tail), q(1.0 - tail))
+}
+
+/// Sobol' indices with `level` (e.g. 0.95) percentile bootstrap intervals
+/// from `resamples` resamples of the base points ([`bootstrap`]).
+pub fn sobol_indices(o: &SaltelliOutputs, resamples: usize, level: f64, seed: u64) -> Vec<SobolIndex> {
+    let all: Vec<usize> = (0..o.a.len()).collect();
+    let point = estimate(o, &all);
+    let boot: Vec<Vec<(f64, f64)>> =
+        bootstrap(o.a.len(), resamples, seed).map(|idx| estimate(o, &idx)).collect();
+    let interval = |v: Vec<f64>| percentile_interval(v, level);
     point
         .iter()
         .enumerate()
@@ -201,28 +201,21 @@ pub fn first_order_given_data(
     let blocks = block.iter().max().map_or(0, |b| b + 1);
     let ones = vec![1.0; y.len()];
     let point: Vec<f64> = bins.iter().map(|b| correlation_ratio(y, b, &ones)).collect();
-    let mut rng = ChaCha20Rng::seed_from_u64(seed);
     let mut boot: Vec<Vec<f64>> = vec![Vec::with_capacity(resamples); bins.len()];
-    let mut count = vec![0.0; blocks];
-    for _ in 0..resamples {
-        count.iter_mut().for_each(|c| *c = 0.0);
-        for _ in 0..blocks {
-            count[(rng.next_u64() % blocks as u64) as usize] += 1.0;
-        }
+    for idx in bootstrap(blocks, resamples, seed) {
+        let mut count = vec![0.0; blocks];
+        idx.iter().for_each(|&b| count[b] += 1.0);
         let weight: Vec<f64> = block.iter().map(|&b| count[b]).collect();
         for (i, b) in bins.iter().enumerate() {
             boot[i].push(correlation_ratio(y, b, &weight));
         }
     }
-    let tail = (1.0 - level) / 2.0;
     point
         .into_iter()
         .zip(boot)
-        .map(|(s, mut v)| {
-            v.retain(|x| x.is_finite());
-            v.sort_by(f64::total_cmp);
-            let q = |p| crate::stats::quantile_sorted(&v, p).unwrap_or(f64::NAN);
-            (s, q(tail), q(1.0 - tail))
+        .map(|(s, v)| {
+            let (low, high) = percentile_interval(v, level);
+            (s, low, high)
         })
         .collect()
 }
