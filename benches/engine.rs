@@ -8,7 +8,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use engine::integrator::{Dop853Options, OdeSystem};
+use engine::integrator::Dop853Options;
 use engine::{Params, RunConfig, initial::flat_spin, simulate};
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -35,11 +35,9 @@ fn bench_rhs(params: &Params) {
     let n = 2_000_000;
     let per_call = |p: &Params| {
         let (secs, _) = time(5, || {
-            let mut dy = [0.0; 7];
             let mut acc = 0.0;
             for i in 0..n {
-                p.rhs(black_box(i as f64 * 0.37), black_box(&y0), &mut dy);
-                acc += dy[0];
+                acc += p.derivative(black_box(i as f64 * 0.37), black_box(&y0))[0];
             }
             black_box(acc)
         });
@@ -111,8 +109,7 @@ fn bench_full(params: &Params, rtol: f64, repeats: usize) {
 struct Wrapped<'a>(&'a Params);
 impl ode_solvers::System<f64, ode_solvers::SVector<f64, 7>> for Wrapped<'_> {
     fn system(&self, t: f64, y: &ode_solvers::SVector<f64, 7>, dy: &mut ode_solvers::SVector<f64, 7>) {
-        let mut out = [0.0; 7];
-        self.0.rhs(t, &[y[0], y[1], y[2], y[3], y[4], y[5], y[6]], &mut out);
+        let out = self.0.derivative(t, &[y[0], y[1], y[2], y[3], y[4], y[5], y[6]]);
         dy.copy_from_slice(&out);
     }
 }

@@ -70,6 +70,9 @@ pub struct RunArgs {
     pub shard: Option<Shard>,
     /// Runs per chunk.
     pub chunk: u64,
+    /// Runs integrated side by side per thread (a matter of speed only:
+    /// every width gives the same bytes).
+    pub lanes: engine::LaneWidth,
 }
 
 /// The manifest: what a campaign directory holds.
@@ -161,24 +164,102 @@ pub fn settings_of(scenario: &sampling::Scenario) -> Settings {
     }
 }
 
-/// Integrates one run, classifies it with `settings` and makes its row; a
-/// panic or a numerical failure becomes a `failed` row with its reason.
+/// Integrates one run on the scalar path, classifies it with `settings`
+/// and makes its row; a panic or a numerical failure becomes a `failed` row
+/// with its reason. The same row as the run gets in a batch
+/// ([`compute_rows_batched`]): the lanes give every run the scalar bits.
 ///
 /// With a campaign directory and provenance, it also writes the run's
 /// trajectory into `trajectories/run-NNNNNN.arrow` when the scenario's
 /// `[output]` asks; a trajectory that cannot be written fails the run.
 pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Provenance)>) -> (RunRow, f64) {
-    let wanted = dir.filter(|_| spec.write_trajectory);
-    let mut samples = Vec::new();
-    let (mut row, wall) = row_of(spec, settings, || {
+    let start = Instant::now();
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         // The integration always steps onto the sample times, wanted or not,
         // so that a run is the same steps (and, chaotic as it may be, the
-        // same trajectory) in a campaign and in `despin simulate`. The row
-        // needs only the statistics: move the samples out, not copy them.
-        let mut run = engine::simulate(&spec.params, &spec.initial_state, &spec.config);
+        // same trajectory) in a campaign and in `despin simulate`.
+        engine::simulate(&spec.params, &spec.initial_state, &spec.config)
+    }));
+    finish_row(spec, settings, result, start, dir)
+}
+
+/// Integrates the runs `ids[next..]` (taking each index from the shared
+/// counter `next` when a lane frees up) in batches of `width` lanes, and
+/// sends each run's row to `tx` as soon as it ends. A panic inside a batch
+/// (none is known) loses no run: the runs then in flight are redone one by
+/// one on the scalar path, which gives the same rows, and a new batch goes
+/// on with the rest.
+pub fn compute_rows_batched(
+    width: engine::LaneWidth,
+    scenario: &Scenario,
+    ids: &[u64],
+    next: &std::sync::atomic::AtomicUsize,
+    settings: &Settings,
+    dir: Option<(&Path, &Provenance)>,
+    tx: &std::sync::mpsc::Sender<(RunRow, f64)>,
+) {
+    use std::cell::RefCell;
+    use std::sync::atomic::Ordering;
+    let in_flight: RefCell<BTreeMap<u64, (RunSpec, Instant)>> = RefCell::new(BTreeMap::new());
+    let stopped = std::cell::Cell::new(false);
+    loop {
+        let batch = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            engine::run_batch(
+                width,
+                &mut || {
+                    if stopped.get() {
+                        return None;
+                    }
+                    let id = *ids.get(next.fetch_add(1, Ordering::Relaxed))?;
+                    let spec = scenario.run(id).expect("in range");
+                    let input = engine::RunInput {
+                        params: spec.params.clone(),
+                        initial_state: spec.initial_state,
+                        config: spec.config.clone(),
+                    };
+                    in_flight.borrow_mut().insert(id, (spec, Instant::now()));
+                    Some((id, input))
+                },
+                &mut |id, result| {
+                    let (spec, start) = in_flight.borrow_mut().remove(&id).expect("in flight");
+                    if tx.send(finish_row(&spec, settings, Ok(result), start, dir)).is_err() {
+                        stopped.set(true);
+                    }
+                },
+            )
+        }));
+        if batch.is_ok() {
+            return;
+        }
+        for (_, (spec, _)) in std::mem::take(&mut *in_flight.borrow_mut()) {
+            if tx.send(compute_row(&spec, settings, dir)).is_err() {
+                return;
+            }
+        }
+        if stopped.get() {
+            return;
+        }
+    }
+}
+
+/// The row of `spec` from its integration `result` (a caught panic is
+/// recorded as a failure), classified with `settings`, and its wall time
+/// since `start`; writes its trajectory when asked (see [`compute_row`]).
+fn finish_row(
+    spec: &RunSpec,
+    settings: &Settings,
+    result: std::thread::Result<engine::RunResult>,
+    start: Instant,
+    dir: Option<(&Path, &Provenance)>,
+) -> (RunRow, f64) {
+    let wanted = dir.filter(|_| spec.write_trajectory);
+    let mut samples = Vec::new();
+    let result = result.map(|mut run| {
+        // The row needs only the statistics: move the samples out, not copy them.
         samples = std::mem::take(&mut run.samples);
         run
     });
+    let mut row = row_of(spec, settings, result);
     if let Some((out, provenance)) = wanted {
         let provenance = run_provenance(provenance, spec, row.regime.as_deref(), row.deceleration_days);
         let path = out.join("trajectories").join(format!("run-{:06}.arrow", spec.run_id));
@@ -190,18 +271,13 @@ pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Pro
             row.error = Some(format!("trajectory not written: {e}"));
         }
     }
-    (row, wall)
+    (row, start.elapsed().as_secs_f64())
 }
 
-/// The row of `spec` from the integration `integrate`, which may panic: a
-/// panic is caught and recorded as a failure, never propagated.
-fn row_of(
-    spec: &RunSpec,
-    settings: &Settings,
-    integrate: impl FnOnce() -> engine::RunResult,
-) -> (RunRow, f64) {
-    let start = Instant::now();
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(integrate));
+/// The row of `spec` from its integration `result`; a caught panic (in the
+/// integration or in the classification) is recorded as a failure, never
+/// propagated.
+fn row_of(spec: &RunSpec, settings: &Settings, result: std::thread::Result<engine::RunResult>) -> RunRow {
     let f = spec.params.body.magnetic_tensor;
     let m = spec.params.body.residual_moment;
     let j = spec.params.body.inertia;
@@ -221,15 +297,17 @@ fn row_of(
         status: "ok".into(),
         ..RunRow::default()
     };
+    let why = |panic: Box<dyn std::any::Any + Send>| {
+        panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into())
+    };
     match result {
         Err(panic) => {
-            let why = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
             row.status = "failed".into();
-            row.error = Some(format!("internal error: {why}"));
+            row.error = Some(format!("internal error: {}", why(panic)));
         }
         Ok(run) => {
             row.steps = run.stats.steps;
@@ -238,14 +316,20 @@ fn row_of(
                 row.status = "failed".into();
                 row.error = Some(reason);
             } else {
-                fill_classification(
-                    &mut row,
-                    &classify_run(&run.per_orbit, spec.config.horizon_days, settings),
-                );
+                let horizon = spec.config.horizon_days;
+                match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    classify_run(&run.per_orbit, horizon, settings)
+                })) {
+                    Ok(c) => fill_classification(&mut row, &c),
+                    Err(panic) => {
+                        row.status = "failed".into();
+                        row.error = Some(format!("internal error: {}", why(panic)));
+                    }
+                }
             }
         }
     }
-    (row, start.elapsed().as_secs_f64())
+    row
 }
 
 /// Copies a run's classification into its row (NaN features become nulls).
@@ -421,18 +505,14 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     let (tx, rx) = std::sync::mpsc::channel::<(RunRow, f64)>();
     let dir = std::sync::Arc::new((out.to_path_buf(), provenance.clone()));
     let settings = settings_of(scenario);
+    // Each worker integrates its runs in SIMD lanes, refilling a lane
+    // with the next run as soon as its run ends.
+    let width = args.lanes;
     for _ in 0..pool.current_num_threads() {
-        let (todo, next, shared, tx, dir) =
-            (todo.clone(), next.clone(), shared.clone(), tx.clone(), dir.clone());
+        let (todo, next, shared, tx, dir, settings) =
+            (todo.clone(), next.clone(), shared.clone(), tx.clone(), dir.clone(), settings);
         pool.spawn(move || {
-            loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(&id) = todo.get(i) else { break };
-                let spec = shared.run(id).expect("in range");
-                if tx.send(compute_row(&spec, &settings, Some((&dir.0, &dir.1)))).is_err() {
-                    break;
-                }
-            }
+            compute_rows_batched(width, &shared, &todo, &next, &settings, Some((&dir.0, &dir.1)), &tx);
         });
     }
     drop(tx);
@@ -740,7 +820,8 @@ mod tests {
     #[test]
     fn a_panicking_run_becomes_a_failed_row_with_its_reason() {
         let spec = spec();
-        let (row, _) = row_of(&spec, &Settings::default(), || panic!("the integrator fell over"));
+        let caught = std::panic::catch_unwind(|| -> engine::RunResult { panic!("the integrator fell over") });
+        let row = row_of(&spec, &Settings::default(), caught);
         assert_eq!(row.status, "failed");
         assert_eq!(row.error.as_deref(), Some("internal error: the integrator fell over"));
         assert_eq!((row.run_id, row.regime.as_deref(), row.final_omega_mean), (3, None, None));

@@ -68,6 +68,11 @@ enum Command {
         /// Also draw the campaign's figures into DIR/figures.
         #[arg(long)]
         plots: bool,
+        /// Runs integrated side by side in SIMD lanes per thread: auto (the
+        /// widest this CPU has), 1, 4 (AVX2) or 8 (AVX-512). Speed only:
+        /// every width writes the same bytes.
+        #[arg(long, default_value = "auto")]
+        lanes: engine::LaneWidth,
     },
     /// Merges finished shard directories into DIR, as an unsharded run would have written it.
     Merge {
@@ -190,7 +195,7 @@ fn main() -> ExitCode {
                 if plots { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }
             })
         }
-        Command::Run { scenario, output, threads, resume, shard, chunk, plots } => {
+        Command::Run { scenario, output, threads, resume, shard, chunk, plots, lanes } => {
             let sharded = shard.is_some_and(|s| s.n > 1);
             campaign::run_command(&campaign::RunArgs {
                 scenario,
@@ -199,6 +204,7 @@ fn main() -> ExitCode {
                 resume,
                 shard,
                 chunk,
+                lanes,
             })
             .and_then(|_| {
                 if plots && !sharded { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }

@@ -52,6 +52,7 @@ pub fn sensitivity_command(
         resume,
         shard: None,
         chunk: DEFAULT_CHUNK,
+        lanes: engine::LaneWidth::detect(),
     })?;
     let (rows, _) = read_runs(&out.join("runs.arrow")).map_err(Failure::Run)?;
     let specs = s.runs();

@@ -3,44 +3,57 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::lanes::{M3, Real, V3};
+
 /// A quaternion as `[w, x, y, z]`.
 pub type Quat = [f64; 4];
 
-/// The rotation matrix `A(q)` with `x_I = A x_B`.
+/// The rotation matrix `A(q)` with `x_I = A x_B`: [`attitude_matrix`] on one lane.
 ///
 /// It is divided by `|q|^2`, so it is exactly orthogonal even for a quaternion
 /// that has drifted from unit length inside a step; the equations of motion
 /// then do not depend on `|q|`, and renormalising at step ends is exact.
-#[inline(always)]
+#[inline]
 pub fn rotation_matrix(q: &Quat) -> Matrix3<f64> {
-    let [w, x, y, z] = *q;
-    let s = 2.0 / (w * w + x * x + y * y + z * z);
+    let [a, b, c] = attitude_matrix(*q).rows;
+    Matrix3::new(a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z)
+}
+
+/// `A(q)` lane by lane, by rows, divided by `|q|^2` (see [`rotation_matrix`]).
+#[inline(always)]
+pub fn attitude_matrix<R: Real>(q: [R; 4]) -> M3<R> {
+    let [w, x, y, z] = q;
+    let s = R::splat(2.0) / (w * w + x * x + y * y + z * z);
     let (xx, yy, zz) = (s * x * x, s * y * y, s * z * z);
     let (xy, xz, yz) = (s * x * y, s * x * z, s * y * z);
     let (wx, wy, wz) = (s * w * x, s * w * y, s * w * z);
-    Matrix3::new(
-        1.0 - yy - zz,
-        xy - wz,
-        xz + wy,
-        xy + wz,
-        1.0 - xx - zz,
-        yz - wx,
-        xz - wy,
-        yz + wx,
-        1.0 - xx - yy,
-    )
+    let one = R::splat(1.0);
+    M3 {
+        rows: [
+            V3::new(one - yy - zz, xy - wz, xz + wy),
+            V3::new(xy + wz, one - xx - zz, yz - wx),
+            V3::new(xz - wy, yz + wx, one - xx - yy),
+        ],
+    }
 }
 
 /// `dq/dt = (1/2) q o (0, omega)`, omega in body axes.
-#[inline(always)]
+#[inline]
 pub fn quaternion_rate(q: &Quat, omega: &Vector3<f64>) -> Quat {
-    let [w, x, y, z] = *q;
+    quaternion_rate_lanes(*q, V3::new(omega.x, omega.y, omega.z))
+}
+
+/// [`quaternion_rate`] lane by lane.
+#[inline(always)]
+pub fn quaternion_rate_lanes<R: Real>(q: [R; 4], omega: V3<R>) -> [R; 4] {
+    let [w, x, y, z] = q;
     let (p, r, s) = (omega.x, omega.y, omega.z);
+    let half = R::splat(0.5);
     [
-        0.5 * (-x * p - y * r - z * s),
-        0.5 * (w * p + y * s - z * r),
-        0.5 * (w * r + z * p - x * s),
-        0.5 * (w * s + x * r - y * p),
+        half * (-x * p - y * r - z * s),
+        half * (w * p + y * s - z * r),
+        half * (w * r + z * p - x * s),
+        half * (w * s + x * r - y * p),
     ]
 }
 

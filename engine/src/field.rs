@@ -9,7 +9,9 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::constants::{DIPOLE_CONSTANT, DIPOLE_TILT_DEG, EARTH_ROTATION_RAD_S};
+use crate::lanes::{Real, V3};
 use crate::orbit::OrbitState;
+use crate::trig::sin_cos;
 
 /// Which dipole: along the rotation axis, or tilted and turning with the Earth.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -50,7 +52,7 @@ impl DipoleField {
             DipoleKind::Tilted => {
                 let (st, ct) = DIPOLE_TILT_DEG.to_radians().sin_cos();
                 let lon = self.tilt_longitude_deg.to_radians() + EARTH_ROTATION_RAD_S * t;
-                let (sl, cl) = lon.sin_cos();
+                let (sl, cl) = sin_cos(lon);
                 let k = self.sign * Vector3::new(st * cl, st * sl, ct);
                 let k_rate = EARTH_ROTATION_RAD_S * Vector3::new(-k.y, k.x, 0.0);
                 (k, k_rate)
@@ -116,17 +118,96 @@ pub struct FieldSample {
 
 impl DipoleField {
     /// The field at the orbit state `s` at time `t`, with its rate when
-    /// `with_rate`; `scale` is `C / |R|^3` and `radius` is `|R|`.
-    #[inline(always)]
+    /// `with_rate`; `scale` is `C / |R|^3` and `radius` is `|R|`: the
+    /// lanes' [`DipoleLanes::sample`] on one lane.
+    #[inline]
     pub fn sample(&self, t: f64, s: &OrbitState, scale: f64, radius: f64, with_rate: bool) -> FieldSample {
-        let (k, k_rate) = self.direction(t);
-        let field = dipole_field_at(&k, &s.radial, scale);
-        let rate = if with_rate {
-            field_rate_along_orbit_at(&k, &k_rate, &s.radial, &s.velocity, scale, radius)
-        } else {
-            Vector3::zeros()
-        };
-        FieldSample { field, rate }
+        let lanes = DipoleLanes::<f64>::from_field(self, scale, radius);
+        let v3 = |v: &Vector3<f64>| V3::new(v.x, v.y, v.z);
+        let (b, rate) = lanes.sample(t, v3(&s.radial), v3(&s.velocity), with_rate);
+        let v = |v: V3<f64>| Vector3::new(v.x, v.y, v.z);
+        FieldSample { field: v(b), rate: v(rate) }
+    }
+}
+
+/// The dipole, lane by lane: the form the right-hand side uses. The kind is
+/// the same in every lane (it is a scenario's model, not a sampled factor).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DipoleLanes<R> {
+    /// Aligned or tilted, for every lane.
+    pub kind: DipoleKind,
+    /// -1 or +1.
+    pub sign: R,
+    /// Tilted dipole: the longitude of its axis at t = 0, rad.
+    pub longitude0: R,
+    /// Tilted dipole: sin and cos of its colatitude.
+    pub tilt: (R, R),
+    /// `C / R_O^3`, T.
+    pub scale: R,
+    /// `3 C / R_O^4`, T/m.
+    pub rate_scale: R,
+}
+
+impl DipoleLanes<f64> {
+    /// The dipole of `field` on an orbit of radius `radius` (m), where its
+    /// scale is `scale = C / radius^3`.
+    pub fn from_field(field: &DipoleField, scale: f64, radius: f64) -> Self {
+        Self {
+            kind: field.kind,
+            sign: field.sign,
+            longitude0: field.tilt_longitude_deg.to_radians(),
+            tilt: DIPOLE_TILT_DEG.to_radians().sin_cos(),
+            scale,
+            rate_scale: 3.0 * scale / radius,
+        }
+    }
+}
+
+impl<R: Real> DipoleLanes<R> {
+    /// The field `B` and, when `with_rate`, its rate `dB/dt` along the
+    /// orbit (else zero), inertial axes, at time `t` for the unit vertical
+    /// `r` and the velocity `v`:
+    /// `B = scale [3 r (k . r) - k]`,
+    /// `dB/dt = rate_scale [v (k . r) + r (k . v)] + scale [3 r (k' . r) - k']`.
+    /// The aligned dipole (`k = sign Z`, `k' = 0`) is the same formula with
+    /// its zero terms left out.
+    #[inline(always)]
+    pub fn sample(&self, t: R, r: V3<R>, v: V3<R>, with_rate: bool) -> (V3<R>, V3<R>) {
+        let three = R::splat(3.0);
+        let zero = V3::splat([0.0; 3]);
+        match self.kind {
+            DipoleKind::Aligned => {
+                let kr = self.sign * r.z;
+                let tk = three * kr;
+                let b = V3::new(
+                    self.scale * (tk * r.x),
+                    self.scale * (tk * r.y),
+                    self.scale * (tk * r.z - self.sign),
+                );
+                let rate = if with_rate {
+                    let kv = self.sign * v.z;
+                    v.scale(kr).plus(r.scale(kv)).scale(self.rate_scale)
+                } else {
+                    zero
+                };
+                (b, rate)
+            }
+            DipoleKind::Tilted => {
+                let (st, ct) = self.tilt;
+                let (sl, cl) = sin_cos(self.longitude0 + R::splat(EARTH_ROTATION_RAD_S) * t);
+                let k = V3::new(st * cl, st * sl, ct).scale(self.sign);
+                let kr = k.dot(r);
+                let b = r.scale(three * kr).minus(k).scale(self.scale);
+                let rate = if with_rate {
+                    let k_rate = V3::new(-k.y, k.x, R::splat(0.0)).scale(R::splat(EARTH_ROTATION_RAD_S));
+                    let turning = r.scale(three * k_rate.dot(r)).minus(k_rate).scale(self.scale);
+                    v.scale(kr).plus(r.scale(k.dot(v))).scale(self.rate_scale).plus(turning)
+                } else {
+                    zero
+                };
+                (b, rate)
+            }
+        }
     }
 }
 
@@ -180,6 +261,25 @@ mod tests {
             let dt = 0.05;
             let fd = (field_at(t + dt) - field_at(t - dt)) / (2.0 * dt);
             assert!((rate - fd).norm() < 1e-7 * rate.norm(), "t {t}: {rate:?} vs {fd:?}");
+        }
+    }
+
+    #[test]
+    fn the_aligned_formula_is_the_general_one_with_its_zero_terms_left_out() {
+        // A tilted dipole at colatitude 0 is the aligned one: compare the
+        // general formula, with k = sign Z by hand, to the aligned branch.
+        let orbit = Orbit::new(&OrbitElements::default());
+        let lanes = DipoleLanes::<f64>::from_field(&DipoleField::default(), b0(), R);
+        for t in [0.0, 900.0, 4.0e6] {
+            let s = orbit.at(t);
+            let r = V3::new(s.radial.x, s.radial.y, s.radial.z);
+            let v = V3::new(s.velocity.x, s.velocity.y, s.velocity.z);
+            let (b, rate) = lanes.sample(t, r, v, true);
+            let k = Vector3::new(0.0, 0.0, -1.0);
+            let b_ref = dipole_field_at(&k, &s.radial, b0());
+            let rate_ref = field_rate_along_orbit_at(&k, &Vector3::zeros(), &s.radial, &s.velocity, b0(), R);
+            assert!((Vector3::new(b.x, b.y, b.z) - b_ref).norm() < 1e-15 * b0());
+            assert!((Vector3::new(rate.x, rate.y, rate.z) - rate_ref).norm() < 1e-15 * rate_ref.norm());
         }
     }
 

@@ -31,12 +31,15 @@
 //! ```
 
 pub mod attitude;
+pub mod batch;
 pub mod body;
 pub mod constants;
 pub mod dynamics;
 pub mod field;
 pub mod initial;
 pub mod integrator;
+pub mod kernel;
+pub mod lanes;
 pub mod model;
 pub mod observables;
 pub mod orbit;
@@ -45,9 +48,10 @@ pub mod stats;
 pub mod torques;
 pub mod trig;
 
+pub use batch::{LaneWidth, run_batch};
 pub use body::Body;
 pub use dynamics::{Params, ParamsError, StateVector};
 pub use field::{DipoleField, DipoleKind};
 pub use model::ModelSwitches;
 pub use orbit::{Orbit, OrbitElements};
-pub use simulate::{Outcome, RunConfig, RunResult, simulate, simulate_observed};
+pub use simulate::{Outcome, RunConfig, RunInput, RunResult, simulate, simulate_observed};

@@ -8,8 +8,11 @@
 
 use nalgebra::Vector3;
 
-use crate::attitude::rotation_matrix;
-use crate::dynamics::{Params, StateVector, omega_of, quaternion_of};
+use crate::attitude::attitude_matrix;
+use crate::dynamics::{Params, STATE_DIM, StateVector};
+use crate::kernel::ModelLanes;
+use crate::lanes::{Real, V3};
+use crate::trig::atan2;
 
 /// The observables at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,34 +63,97 @@ pub fn smallest_axis(inertia: &Vector3<f64>) -> usize {
     best
 }
 
-/// The observables of state `y` at time `t` (s).
+/// The observables of state `y` at time `t` (s): [`observe_lanes`] on one lane.
 pub fn observe(params: &Params, t: f64, y: &StateVector) -> Observables {
-    let omega = omega_of(y);
-    let a = rotation_matrix(&quaternion_of(y));
-    let orbit = params.orbit.at(t);
-    let inertia = &params.body.inertia;
-    let momentum_body = inertia.component_mul(&omega);
-    let momentum = a * momentum_body;
-    let axis = Vector3::ith(smallest_axis(inertia), 1.0);
-    let vertical_body = a.transpose() * orbit.radial;
-    let moment = &params.body.residual_moment;
-    let delta_m_deg = if *moment == Vector3::zeros() {
-        None
+    let o = observe_lanes(&ModelLanes::from_params(params), t, y, true);
+    o.lane(0, t)
+}
+
+/// The observables lane by lane (see [`Observables`]); `delta_m_deg` is NaN
+/// where the moment is zero, `sigma_deg` is NaN unless asked for.
+#[derive(Clone, Copy, Debug)]
+pub struct ObservablesLanes<R> {
+    /// |omega| / omega_0.
+    pub omega_ratio: R,
+    /// rho, deg.
+    pub rho_deg: R,
+    /// sigma, deg.
+    pub sigma_deg: R,
+    /// theta, deg.
+    pub theta_deg: R,
+    /// delta, deg.
+    pub delta_deg: R,
+    /// delta_m, deg.
+    pub delta_m_deg: R,
+    /// Kinetic energy, J.
+    pub kinetic_energy_j: R,
+    /// |K|, N m s.
+    pub angular_momentum_nms: R,
+}
+
+impl<R: Real> ObservablesLanes<R> {
+    /// Lane `i`, at time `t` (s).
+    pub fn lane(&self, i: usize, t: f64) -> Observables {
+        let delta_m = self.delta_m_deg.lane(i);
+        Observables {
+            t_days: t / crate::constants::SECONDS_PER_DAY,
+            omega_ratio: self.omega_ratio.lane(i),
+            rho_deg: self.rho_deg.lane(i),
+            sigma_deg: self.sigma_deg.lane(i),
+            theta_deg: self.theta_deg.lane(i),
+            delta_deg: self.delta_deg.lane(i),
+            delta_m_deg: (!delta_m.is_nan()).then_some(delta_m),
+            kinetic_energy_j: self.kinetic_energy_j.lane(i),
+            angular_momentum_nms: self.angular_momentum_nms.lane(i),
+        }
+    }
+}
+
+/// The angle between two vectors, rad, lane by lane: `atan2(|a x b|, a . b)`,
+/// accurate near 0 and pi.
+#[inline(always)]
+pub fn angle_between_lanes<R: Real>(a: V3<R>, b: V3<R>) -> R {
+    let c = a.cross(b);
+    atan2(c.dot(c).sqrt(), a.dot(b))
+}
+
+/// The observables of every lane's state `y` at its time `t` (s), with
+/// despin's own trigonometry, so that a lane gives the scalar bits.
+#[inline(always)]
+pub fn observe_lanes<R: Real>(
+    m: &ModelLanes<R>,
+    t: R,
+    y: &[R; STATE_DIM],
+    with_sigma: bool,
+) -> ObservablesLanes<R> {
+    let degrees = R::splat(180.0 / std::f64::consts::PI);
+    let omega = V3::new(y[0], y[1], y[2]);
+    let a = attitude_matrix([y[3], y[4], y[5], y[6]]);
+    let p = m.orbit.point(m.orbit.node_angle(t), t);
+    let momentum_body = m.inertia.component_mul(omega);
+    let momentum = a.apply(momentum_body);
+    let vertical_body = a.apply_transpose(p.radial);
+    let (field, _) = m.dipole.sample(t, p.radial, p.velocity, false);
+    let field_body = a.apply_transpose(field);
+    let no_moment = m.moment.dot(m.moment).le_bits(R::splat(0.0));
+    let delta_m = angle_between_lanes(field_body, m.moment) * degrees;
+    let sigma_deg = if with_sigma {
+        // Wrapped into [0, 360) (a tiny negative angle becomes 0, never 360).
+        let sigma = atan2(momentum.dot(p.along), momentum.dot(p.node)) * degrees;
+        let wrapped = R::blend(sigma.lt_bits(R::splat(0.0)), sigma, sigma + R::splat(360.0));
+        R::blend(R::splat(360.0).le_bits(wrapped), wrapped, R::splat(0.0))
     } else {
-        let field_body = a.transpose() * params.field_at(t, &orbit, false).field;
-        Some(angle_between(&field_body, moment).to_degrees())
+        R::splat(f64::NAN)
     };
-    let sigma = momentum.dot(&orbit.along).atan2(momentum.dot(&orbit.node));
-    Observables {
-        t_days: t / crate::constants::SECONDS_PER_DAY,
-        omega_ratio: omega.norm() / params.orbit.mean_motion,
-        rho_deg: angle_between(&momentum, &orbit.normal).to_degrees(),
-        sigma_deg: wrap_degrees(sigma.to_degrees()),
-        theta_deg: angle_between(&axis, &momentum_body).to_degrees(),
-        delta_deg: angle_between(&axis, &vertical_body).to_degrees(),
-        delta_m_deg,
-        kinetic_energy_j: 0.5 * omega.dot(&momentum_body),
-        angular_momentum_nms: momentum_body.norm(),
+    ObservablesLanes {
+        omega_ratio: omega.dot(omega).sqrt() / m.mean_motion,
+        rho_deg: angle_between_lanes(momentum, p.normal) * degrees,
+        sigma_deg,
+        theta_deg: angle_between_lanes(m.smallest_axis, momentum_body) * degrees,
+        delta_deg: angle_between_lanes(m.smallest_axis, vertical_body) * degrees,
+        delta_m_deg: R::blend(no_moment, delta_m, R::splat(f64::NAN)),
+        kinetic_energy_j: R::splat(0.5) * omega.dot(momentum_body),
+        angular_momentum_nms: momentum_body.dot(momentum_body).sqrt(),
     }
 }
 

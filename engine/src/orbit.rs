@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::constants::{EARTH_RADIUS_M, J2, MU_EARTH};
+use crate::lanes::{Real, V3};
 use crate::trig::sin_cos;
 
 /// A circular orbit, as the user gives it (edges in km and degrees).
@@ -97,26 +98,129 @@ impl Orbit {
     }
 
     /// The semi-orbital frame (N, P, h) at time `t` (s), without the position.
-    #[inline(always)]
+    #[inline]
     pub fn frame(&self, t: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        let (so, co) = sin_cos(self.raan0 + self.nodal_rate * t);
-        let node = Vector3::new(co, so, 0.0);
-        let along = Vector3::new(-self.cos_i * so, self.cos_i * co, self.sin_i);
-        let normal = Vector3::new(self.sin_i * so, -self.sin_i * co, self.cos_i);
-        (node, along, normal)
+        let s = self.at(t);
+        (s.node, s.along, s.normal)
     }
 
-    /// Position, velocity and frame at time `t` (s).
-    #[inline(always)]
+    /// Position, velocity and frame at time `t` (s): [`OrbitLanes::point`]
+    /// on one lane, the node's angle computed directly at `t`.
+    #[inline]
     pub fn at(&self, t: f64) -> OrbitState {
-        let (node, along, normal) = self.frame(t);
+        let lanes = OrbitLanes::<f64>::from_orbit(self);
+        let p = lanes.point(lanes.node_angle(t), t);
+        let v = |v: V3<f64>| Vector3::new(v.x, v.y, v.z);
+        OrbitState {
+            position: self.radius_m * v(p.radial),
+            radial: v(p.radial),
+            velocity: v(p.velocity),
+            node: v(p.node),
+            along: v(p.along),
+            normal: v(p.normal),
+        }
+    }
+}
+
+/// The orbit's constants, lane by lane: the form the right-hand side uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrbitLanes<R> {
+    /// R_O, m.
+    pub radius: R,
+    /// omega_D, rad/s.
+    pub draconic_rate: R,
+    /// n_Omega, rad/s.
+    pub nodal_rate: R,
+    /// R_O omega_D, m/s: the speed along the orbit.
+    pub along_speed: R,
+    /// R_O n_Omega, m/s.
+    pub nodal_speed: R,
+    /// u0, rad.
+    pub u0: R,
+    /// Omega0, rad.
+    pub raan0: R,
+    /// cos i.
+    pub cos_i: R,
+    /// sin i.
+    pub sin_i: R,
+}
+
+/// Where the satellite is, lane by lane: the unit vertical, the velocity
+/// and the semi-orbital frame (inertial axes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrbitPoint<R> {
+    /// Unit vector along R.
+    pub radial: V3<R>,
+    /// v, m/s, including the node's motion.
+    pub velocity: V3<R>,
+    /// N.
+    pub node: V3<R>,
+    /// P = h x N.
+    pub along: V3<R>,
+    /// h.
+    pub normal: V3<R>,
+}
+
+impl OrbitLanes<f64> {
+    /// The constants of one orbit.
+    pub fn from_orbit(o: &Orbit) -> Self {
+        Self {
+            radius: o.radius_m,
+            draconic_rate: o.draconic_rate,
+            nodal_rate: o.nodal_rate,
+            along_speed: o.radius_m * o.draconic_rate,
+            nodal_speed: o.radius_m * o.nodal_rate,
+            u0: o.u0,
+            raan0: o.raan0,
+            cos_i: o.cos_i,
+            sin_i: o.sin_i,
+        }
+    }
+}
+
+impl<R: Real> OrbitLanes<R> {
+    /// `(sin, cos)` of the node's longitude Omega(t).
+    #[inline(always)]
+    pub fn node_angle(&self, t: R) -> (R, R) {
+        sin_cos(self.raan0 + self.nodal_rate * t)
+    }
+
+    /// `(sin, cos)` of Omega(t + dt) from those of Omega(t) (`node`), by the
+    /// angle-addition formulas with the Taylor series of sin and cos of
+    /// `n_Omega dt`. Within a step |n_Omega dt| < 2e-2 (a step never spans
+    /// more than an orbit), where the series below are exact to 1e-20: one
+    /// sine and cosine per step instead of one per stage.
+    #[inline(always)]
+    pub fn node_angle_after(&self, node: (R, R), dt: R) -> (R, R) {
+        let d = self.nodal_rate * dt;
+        let d2 = d * d;
+        let sd =
+            d + d * d2 * (R::splat(-1.0 / 6.0) + d2 * (R::splat(1.0 / 120.0) + d2 * R::splat(-1.0 / 5040.0)));
+        let cd =
+            R::splat(1.0) + d2 * (R::splat(-0.5) + d2 * (R::splat(1.0 / 24.0) + d2 * R::splat(-1.0 / 720.0)));
+        let (s0, c0) = node;
+        (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
+    }
+
+    /// The orbit point at time `t` (s) for the node's `(sin, cos)` at `t`.
+    #[inline(always)]
+    pub fn point(&self, node: (R, R), t: R) -> OrbitPoint<R> {
+        let (so, co) = node;
         let (su, cu) = sin_cos(self.u0 + self.draconic_rate * t);
-        let radial = cu * node + su * along;
-        let position = self.radius_m * radial;
-        // v = R_O omega_D (-sin u N + cos u P) + n_Omega Z x R, with Z x R = (-R_y, R_x, 0).
-        let velocity = self.radius_m * self.draconic_rate * (cu * along - su * node)
-            + self.nodal_rate * Vector3::new(-position.y, position.x, 0.0);
-        OrbitState { position, radial, velocity, node, along, normal }
+        let zero = R::splat(0.0);
+        let (ci, si) = (self.cos_i, self.sin_i);
+        let node = V3::new(co, so, zero);
+        let along = V3::new(-(ci * so), ci * co, si);
+        let normal = V3::new(si * so, -(si * co), ci);
+        let radial = V3::new(cu * co + su * along.x, cu * so + su * along.y, su * si);
+        // v = R_O omega_D (cos u P - sin u N) + n_Omega Z x R, Z x R = R_O (-r_y, r_x, 0).
+        let (vs, ws) = (self.along_speed, self.nodal_speed);
+        let velocity = V3::new(
+            vs * (cu * along.x - su * co) - ws * radial.y,
+            vs * (cu * along.y - su * so) + ws * radial.x,
+            vs * (cu * si),
+        );
+        OrbitPoint { radial, velocity, node, along, normal }
     }
 }
 
@@ -163,6 +267,20 @@ mod tests {
         let fd = (orbit.at(t + dt).position - orbit.at(t - dt).position) / (2.0 * dt);
         let v = orbit.at(t).velocity;
         assert!((fd - v).norm() < 1e-6 * v.norm(), "fd {fd:?} v {v:?}");
+    }
+
+    #[test]
+    fn the_node_turned_within_a_step_matches_the_node_at_the_later_time() {
+        // A low, equatorial orbit precesses fastest: 300 km, i = 0.
+        let orbit =
+            Orbit::new(&OrbitElements { altitude_km: 300.0, inclination_deg: 0.0, ..Default::default() });
+        let lanes = OrbitLanes::from_orbit(&orbit);
+        let t = 5.0e4;
+        for dt in [0.0, 1.0, 600.0, orbit.draconic_period()] {
+            let (s, c) = lanes.node_angle_after(lanes.node_angle(t), dt);
+            let (s1, c1) = lanes.node_angle(t + dt);
+            assert!((s - s1).abs() < 2e-15 && (c - c1).abs() < 2e-15, "dt {dt}: {s} {c} vs {s1} {c1}");
+        }
     }
 
     #[test]

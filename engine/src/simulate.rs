@@ -7,9 +7,13 @@
 use serde::{Deserialize, Serialize};
 
 use crate::constants::SECONDS_PER_DAY;
-use crate::dynamics::{Params, StateVector};
-use crate::integrator::{Dop853, Dop853Options, StepError, StepStats};
-use crate::observables::{Observables, observe};
+use crate::dynamics::{Params, STATE_DIM, StateVector};
+use crate::integrator::{
+    Attempt, Controller, Dop853Options, OdeSystem, StepError, StepStats, Verdict, attempt,
+};
+use crate::kernel::ModelLanes;
+use crate::lanes::Real;
+use crate::observables::{Observables, observe, observe_lanes};
 use crate::stats::{OrbitAccumulator, PerOrbitSeries};
 
 /// The per-orbit statistics use every accepted step, but no two observations
@@ -112,7 +116,20 @@ pub struct RunResult {
     pub final_t_s: f64,
 }
 
-/// Integrates one run. Pure: the same inputs give the same bits.
+/// One run to integrate: its parameters, initial state and settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunInput {
+    /// The model's parameters.
+    pub params: Params,
+    /// The state at t = 0.
+    pub initial_state: StateVector,
+    /// How to run it.
+    pub config: RunConfig,
+}
+
+/// Integrates one run on the scalar path. Pure: the same inputs give the
+/// same bits, and the same bits as the run gets in any lane of a batch
+/// ([`crate::batch`]).
 pub fn simulate(params: &Params, y0: &StateVector, config: &RunConfig) -> RunResult {
     simulate_observed(params, y0, config, |_, _| {})
 }
@@ -125,73 +142,324 @@ pub fn simulate_observed(
     config: &RunConfig,
     mut on_step: impl FnMut(f64, &StateVector),
 ) -> RunResult {
-    let horizon = config.horizon_days * SECONDS_PER_DAY;
-    let sample_dt = config.sample_interval_days.map(|d| d * SECONDS_PER_DAY);
-    let period = params.orbit.draconic_period();
+    let mut input = Some(RunInput { params: params.clone(), initial_state: *y0, config: config.clone() });
+    let mut result = None;
+    let mut observer = |_: u64, t: f64, y: &StateVector| on_step(t, y);
+    run_lanes::<f64>(&mut || input.take().map(|i| (0, i)), &mut |_, r| result = Some(r), Some(&mut observer));
+    result.expect("the run was integrated")
+}
 
-    let mut t = 0.0;
-    let mut y = *y0;
-    let mut stepper = Dop853::<7>::new(config.integrator.clone());
-    stepper.start(params, t, &y);
-    on_step(t, &y);
+/// The next run for a batch: its token (returned with its result) and input.
+pub type NextRun<'a> = dyn FnMut() -> Option<(u64, RunInput)> + 'a;
+/// Where a batch delivers each finished run, with its token.
+pub type RunDone<'a> = dyn FnMut(u64, RunResult) + 'a;
+/// Called after every accepted step of every run: token, time (s), state.
+pub type StepObserver<'a> = dyn FnMut(u64, f64, &StateVector) + 'a;
 
-    let first = observe(params, t, &y);
-    let mut samples = Vec::new();
-    let mut next_sample = 0u64;
-    if sample_dt.is_some() {
-        samples.push(first);
-        next_sample = 1;
+/// One run in a lane: everything but the state and the stages, which live
+/// in the batch's lanes.
+struct LaneRun {
+    token: u64,
+    controller: Controller,
+    t: f64,
+    horizon: f64,
+    sample_dt: Option<f64>,
+    next_sample: u64,
+    period: f64,
+    next_orbit: u64,
+    min_spacing: f64,
+    last_observed: f64,
+    max_steps: u64,
+    samples: Vec<Observables>,
+    per_orbit: PerOrbitSeries,
+    orbit: OrbitAccumulator,
+    /// The sample and orbit-boundary times of the step being attempted.
+    stops: (f64, f64),
+}
+
+impl LaneRun {
+    /// The run at t = 0, its model and its derivative there.
+    fn start(token: u64, input: RunInput) -> (Self, ModelLanes<f64>, StateVector) {
+        let RunInput { params, initial_state: y, config } = input;
+        let model = ModelLanes::from_params(&params);
+        let t = 0.0;
+        let f0 = model.rhs(&model.base(t), t, 0.0, &y);
+        let controller = Controller::start(&model, &config.integrator, t, &y, &f0);
+        let horizon = config.horizon_days * SECONDS_PER_DAY;
+        let sample_dt = config.sample_interval_days.map(|d| d * SECONDS_PER_DAY);
+        let period = params.orbit.draconic_period();
+        let first = observe(&params, t, &y);
+        let mut samples = Vec::new();
+        let mut next_sample = 0u64;
+        if sample_dt.is_some() {
+            samples.push(first);
+            next_sample = 1;
+        }
+        // Reserve for the whole run, within reason (a huge horizon just grows).
+        let capacity = ((horizon / period).ceil() as usize).saturating_add(1).min(1 << 22);
+        let run = Self {
+            token,
+            controller,
+            t,
+            horizon,
+            sample_dt,
+            next_sample,
+            period,
+            next_orbit: 1,
+            min_spacing: period / OBSERVATIONS_PER_ORBIT,
+            last_observed: t,
+            max_steps: config.max_steps,
+            samples,
+            per_orbit: PerOrbitSeries { period_s: period, orbits: Vec::with_capacity(capacity) },
+            orbit: OrbitAccumulator::new(t, &first),
+            stops: (f64::INFINITY, f64::INFINITY),
+        };
+        (run, model, f0)
     }
-    // Reserve for the whole run, within reason (a huge horizon just grows).
-    let capacity = ((horizon / period).ceil() as usize).saturating_add(1).min(1 << 22);
-    let mut per_orbit = PerOrbitSeries { period_s: period, orbits: Vec::with_capacity(capacity) };
-    let mut orbit = OrbitAccumulator::new(t, &first);
-    let mut next_orbit = 1u64;
-    let min_spacing = period / OBSERVATIONS_PER_ORBIT;
-    let mut last_observed = t;
 
-    let outcome = loop {
-        if t >= horizon {
-            break Outcome::Completed;
+    /// The next attempt, stepping exactly onto the next sample time, orbit
+    /// boundary or the horizon; or how the run ended.
+    #[inline]
+    fn propose(&mut self) -> Result<Attempt, Outcome> {
+        let t = self.t;
+        if t >= self.horizon {
+            return Err(Outcome::Completed);
         }
-        if stepper.stats().steps >= config.max_steps {
-            break Outcome::StepLimit { t_days: t / SECONDS_PER_DAY };
+        if self.controller.stats().steps >= self.max_steps {
+            return Err(Outcome::StepLimit { t_days: t / SECONDS_PER_DAY });
         }
-        let t_sample = sample_dt.map_or(f64::INFINITY, |dt| next_sample as f64 * dt);
-        let t_orbit = next_orbit as f64 * period;
-        let t_stop = horizon.min(t_sample).min(t_orbit);
-        if let Err(e) = stepper.step(params, &mut t, &mut y, t_stop) {
-            break match e {
-                StepError::NonFinite { t } => Outcome::NonFinite { t_days: t / SECONDS_PER_DAY },
-                StepError::StepSizeCollapse { t, .. } => {
-                    Outcome::StepSizeCollapse { t_days: t / SECONDS_PER_DAY }
-                }
-            };
-        }
-        on_step(t, &y);
+        let t_sample = self.sample_dt.map_or(f64::INFINITY, |dt| self.next_sample as f64 * dt);
+        let t_orbit = self.next_orbit as f64 * self.period;
+        self.stops = (t_sample, t_orbit);
+        self.controller.propose(t, self.horizon.min(t_sample).min(t_orbit)).map_err(|e| match e {
+            StepError::NonFinite { t } => Outcome::NonFinite { t_days: t / SECONDS_PER_DAY },
+            StepError::StepSizeCollapse { t, .. } => {
+                Outcome::StepSizeCollapse { t_days: t / SECONDS_PER_DAY }
+            }
+        })
+    }
+
+    /// Whether the accepted step that ended at `self.t` is observed: at a
+    /// sample time, an orbit's end, or at least `min_spacing` after the
+    /// last observation (in the fast phase there are hundreds of steps per
+    /// orbit; the statistics need no more than OBSERVATIONS_PER_ORBIT).
+    #[inline]
+    fn observes(&self) -> bool {
+        let t = self.t;
+        t == self.stops.0 || t == self.stops.1 || t - self.last_observed >= self.min_spacing
+    }
+
+    /// Whether the accepted step that ended at `self.t` is at a sample time.
+    #[inline]
+    fn at_sample(&self) -> bool {
+        self.t == self.stops.0
+    }
+
+    /// Records the observation `obs` of the accepted step that ended at
+    /// `self.t` (called when [`LaneRun::observes`]).
+    #[inline]
+    fn record(&mut self, obs: Observables) {
+        let t = self.t;
+        let (t_sample, t_orbit) = self.stops;
         let at_sample = t == t_sample;
         let at_orbit_end = t == t_orbit;
-        // In the fast phase there are hundreds of steps per orbit; the
-        // statistics need no more than OBSERVATIONS_PER_ORBIT of them.
-        if !(at_sample || at_orbit_end || t - last_observed >= min_spacing) {
-            continue;
-        }
-        last_observed = t;
-        let obs = observe(params, t, &y);
-        orbit.add(t, &obs);
+        self.last_observed = t;
+        self.orbit.add(t, &obs);
         if at_sample {
-            samples.push(obs);
-            next_sample += 1;
+            self.samples.push(obs);
+            self.next_sample += 1;
         }
         if at_orbit_end {
-            let (stats, next) = orbit.finish();
-            per_orbit.orbits.push(stats);
-            orbit = next;
-            next_orbit += 1;
+            let (stats, next) = self.orbit.finish();
+            self.per_orbit.orbits.push(stats);
+            self.orbit = next;
+            self.next_orbit += 1;
         }
-    };
-    if !orbit.is_empty() {
-        per_orbit.orbits.push(orbit.finish().0);
     }
-    RunResult { outcome, samples, per_orbit, stats: stepper.stats(), final_state: y, final_t_s: t }
+
+    fn finish(mut self, outcome: Outcome, y: StateVector) -> RunResult {
+        if !self.orbit.is_empty() {
+            self.per_orbit.orbits.push(self.orbit.finish().0);
+        }
+        RunResult {
+            outcome,
+            samples: self.samples,
+            per_orbit: self.per_orbit,
+            stats: self.controller.stats(),
+            final_state: y,
+            final_t_s: self.t,
+        }
+    }
+}
+
+/// The widest batch (scratch arrays are this long).
+const MAX_LANES: usize = 16;
+
+fn state_lane<R: Real>(y: &[R; STATE_DIM], i: usize) -> StateVector {
+    std::array::from_fn(|c| y[c].lane(i))
+}
+
+fn set_state_lane<R: Real>(y: &mut [R; STATE_DIM], i: usize, v: &StateVector) {
+    for c in 0..STATE_DIM {
+        y[c].set_lane(i, v[c]);
+    }
+}
+
+/// Integrates every run that `next` hands out, `R::LANES` at a time, and
+/// gives each result to `done` as soon as it ends; a lane whose run ends is
+/// refilled with the next run at once. Every lane steps on its own (its own
+/// time, step size, acceptance, stops and outcome); the lanes only share
+/// the arithmetic. All runs must share one model kind
+/// ([`ModelLanes::same_kind`]).
+#[inline(always)]
+pub(crate) fn run_lanes<R: Real>(
+    next: &mut NextRun<'_>,
+    done: &mut RunDone<'_>,
+    mut on_step: Option<&mut StepObserver<'_>>,
+) {
+    let w = R::LANES;
+    let mut runs: Vec<Option<LaneRun>> = (0..w).map(|_| None).collect();
+    let mut models: Vec<Option<ModelLanes<f64>>> = vec![None; w];
+    let mut model: Option<ModelLanes<R>> = None;
+    let mut attempts: Vec<Option<Attempt>> = vec![None; w];
+    assert!(w <= MAX_LANES);
+    let mut y = [R::splat(0.0); STATE_DIM];
+    let mut k = [[R::splat(0.0); STATE_DIM]; 12];
+    let (mut rtol, mut atol) = (R::splat(0.0), R::splat(0.0));
+    let (mut t_lanes, mut h_lanes) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
+    let mut exhausted = false;
+    loop {
+        // Refill the empty lanes.
+        let mut refilled = false;
+        for i in 0..w {
+            if runs[i].is_some() || exhausted {
+                continue;
+            }
+            let Some((token, input)) = next() else {
+                exhausted = true;
+                break;
+            };
+            let (rtol_i, atol_i) = (input.config.integrator.rtol, input.config.integrator.atol);
+            let y0 = input.initial_state;
+            let (run, run_model, f0) = LaneRun::start(token, input);
+            if let Some(observer) = on_step.as_deref_mut() {
+                observer(token, 0.0, &y0);
+            }
+            set_state_lane(&mut y, i, &y0);
+            set_state_lane(&mut k[0], i, &f0);
+            rtol.set_lane(i, rtol_i);
+            atol.set_lane(i, atol_i);
+            models[i] = Some(run_model);
+            runs[i] = Some(run);
+            refilled = true;
+        }
+        if refilled {
+            // A lane that has never had a run computes a copy of a live one.
+            let live = models.iter().flatten().next().expect("a lane was just filled").clone();
+            let all: Vec<ModelLanes<f64>> =
+                models.iter().map(|m| m.clone().unwrap_or_else(|| live.clone())).collect();
+            model = Some(ModelLanes::gather(&all));
+        }
+        let Some(model) = model.as_ref() else { return };
+
+        // Every live lane proposes its attempt, or ends.
+        let mut any = false;
+        for i in 0..w {
+            attempts[i] = None;
+            let Some(run) = runs[i].as_mut() else { continue };
+            match run.propose() {
+                Ok(a) => {
+                    t_lanes[i] = run.t;
+                    h_lanes[i] = a.h;
+                    attempts[i] = Some(a);
+                    any = true;
+                }
+                Err(outcome) => {
+                    let run = runs[i].take().expect("live");
+                    done(run.token, run.finish(outcome, state_lane(&y, i)));
+                }
+            }
+        }
+        if !any {
+            if exhausted && runs.iter().all(Option::is_none) {
+                return;
+            }
+            continue;
+        }
+
+        let trial = attempt(model, &mut k, R::load(&t_lanes), &y, R::load(&h_lanes), rtol, atol);
+
+        // Every lane accepts or rejects its own attempt. The derivative is
+        // finite where f - f is 0 in every component (NaN otherwise).
+        let mut err = [0.0; MAX_LANES];
+        trial.err.store(&mut err);
+        let mut probe = R::splat(0.0);
+        #[allow(clippy::eq_op)] // f - f is the finiteness test
+        for c in 0..STATE_DIM {
+            probe = probe + (trial.f_new[c] - trial.f_new[c]);
+        }
+        let mut finite = [0.0; MAX_LANES];
+        probe.store(&mut finite);
+        let mut accepted = 0u32;
+        for i in 0..w {
+            let Some(a) = attempts[i] else { continue };
+            let run = runs[i].as_mut().expect("live");
+            match run.controller.conclude(&a, err[i], finite[i] == 0.0, &mut run.t) {
+                Verdict::Accepted => accepted |= 1 << i,
+                Verdict::Rejected => {}
+                Verdict::Failed(e) => {
+                    let outcome = match e {
+                        StepError::NonFinite { t } => Outcome::NonFinite { t_days: t / SECONDS_PER_DAY },
+                        StepError::StepSizeCollapse { t, .. } => {
+                            Outcome::StepSizeCollapse { t_days: t / SECONDS_PER_DAY }
+                        }
+                    };
+                    let run = runs[i].take().expect("live");
+                    done(run.token, run.finish(outcome, state_lane(&y, i)));
+                }
+            }
+        }
+        if accepted == 0 {
+            continue;
+        }
+        for c in 0..STATE_DIM {
+            y[c] = R::blend(accepted, y[c], trial.y_kept[c]);
+            k[0][c] = R::blend(accepted, k[0][c], trial.f_kept[c]);
+        }
+        // The observations of the accepted lanes that need one, all lanes at once.
+        let mut observing = 0u32;
+        let mut with_sigma = false;
+        for i in 0..w {
+            if accepted >> i & 1 != 0 {
+                let run = runs[i].as_ref().expect("live");
+                if run.observes() {
+                    observing |= 1 << i;
+                    with_sigma |= run.at_sample();
+                }
+                t_lanes[i] = run.t;
+            }
+        }
+        if observing == 0 && on_step.is_none() {
+            continue;
+        }
+        let observed = (observing != 0).then(|| observe_lanes(model, R::load(&t_lanes), &y, with_sigma));
+        let mut states = [[0.0; MAX_LANES]; STATE_DIM];
+        if on_step.is_some() {
+            for c in 0..STATE_DIM {
+                y[c].store(&mut states[c]);
+            }
+        }
+        for i in 0..w {
+            if accepted >> i & 1 == 0 {
+                continue;
+            }
+            let run = runs[i].as_mut().expect("live");
+            if let Some(observer) = on_step.as_deref_mut() {
+                observer(run.token, run.t, &std::array::from_fn(|c| states[c][i]));
+            }
+            if let Some(o) = observed.as_ref().filter(|_| observing >> i & 1 != 0) {
+                run.record(o.lane(i, run.t));
+            }
+        }
+    }
 }

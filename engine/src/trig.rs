@@ -12,6 +12,8 @@
 
 #![allow(clippy::excessive_precision)] // fdlibm's digits, kept as published
 
+use crate::lanes::Real;
+
 // fdlibm's __kernel_sin and __kernel_cos coefficients (Sun Microsystems, 1993).
 const S1: f64 = -1.666_666_666_666_663_243_48e-1;
 const S2: f64 = 8.333_333_333_322_489_461_24e-3;
@@ -38,38 +40,122 @@ const PIO2_LO: f64 = 6.077_100_506_506_192_249_32e-11;
 const ROUND: f64 = 6_755_399_441_055_744.0;
 
 #[inline(always)]
-fn kernel_sin(x: f64) -> f64 {
+fn kernel_sin<R: Real>(x: R) -> R {
     let z = x * x;
-    let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-    x + z * x * (S1 + z * r)
+    let r = R::splat(S2) + z * (R::splat(S3) + z * (R::splat(S4) + z * (R::splat(S5) + z * R::splat(S6))));
+    x + z * x * (R::splat(S1) + z * r)
 }
 
 #[inline(always)]
-fn kernel_cos(x: f64) -> f64 {
+fn kernel_cos<R: Real>(x: R) -> R {
     let z = x * x;
     let w = z * z;
-    let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-    let hz = 0.5 * z;
-    let one_minus = 1.0 - hz;
-    one_minus + (((1.0 - one_minus) - hz) + z * r)
+    let r = z * (R::splat(C1) + z * (R::splat(C2) + z * R::splat(C3)))
+        + w * w * (R::splat(C4) + z * (R::splat(C5) + z * R::splat(C6)));
+    let hz = R::splat(0.5) * z;
+    let one_minus = R::splat(1.0) - hz;
+    one_minus + (((R::splat(1.0) - one_minus) - hz) + z * r)
 }
 
-/// `(sin x, cos x)`.
-#[inline]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    // Also catches NaN, which fails every comparison.
-    if x.abs() >= FAST_LIMIT || x.is_nan() {
-        return x.sin_cos();
-    }
-    let n = (x * INV_PIO2 + ROUND) - ROUND;
-    let r = (x - n * PIO2_HI) - n * PIO2_LO;
+/// `(sin x, cos x)`, lane by lane: the same bits for a lane as for the
+/// scalar `f64` (the quadrant is read from the exact integer that the
+/// rounding constant leaves in the low mantissa bits; no branch but the
+/// rare large-argument fallback).
+#[inline(always)]
+pub fn sin_cos<R: Real>(x: R) -> (R, R) {
+    let shifted = x * R::splat(INV_PIO2) + R::splat(ROUND);
+    let n = shifted - R::splat(ROUND);
+    let r = (x - n * R::splat(PIO2_HI)) - n * R::splat(PIO2_LO);
     let (s, c) = (kernel_sin(r), kernel_cos(r));
-    match (n as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
+    // shifted = 1.5 2^52 + n exactly, so its low two bits are n mod 4.
+    let (mut sin, mut cos) = R::quadrant(shifted, s, c);
+    // Also catches NaN, which fails every comparison.
+    if x.any_abs_not_below(FAST_LIMIT) {
+        for i in 0..R::LANES {
+            let xi = x.lane(i);
+            if xi.is_nan() || xi.abs() >= FAST_LIMIT {
+                let (a, b) = large_sin_cos(xi);
+                sin.set_lane(i, a);
+                cos.set_lane(i, b);
+            }
+        }
     }
+    (sin, cos)
+}
+
+// fdlibm's atan polynomial (s_atan.c), for |t| < 7/16.
+const AT: [f64; 11] = [
+    3.333_333_333_333_293_180_27e-1,
+    -1.999_999_999_987_648_324_76e-1,
+    1.428_571_427_250_346_637_11e-1,
+    -1.111_111_040_546_235_578_80e-1,
+    9.090_887_133_436_506_561_96e-2,
+    -7.691_876_205_044_829_994_95e-2,
+    6.661_073_137_387_531_206_69e-2,
+    -5.833_570_133_790_573_486_45e-2,
+    4.976_877_994_615_932_360_17e-2,
+    -3.653_157_274_421_691_552_70e-2,
+    1.628_582_011_536_578_236_23e-2,
+];
+/// tan(pi/8) = sqrt 2 - 1: the octant reduction leaves |t| below it.
+const TAN_PI_8: f64 = 0.414_213_562_373_095_048_80;
+/// k pi/4 for k = 1..4, in high and low parts (fdlibm's).
+#[allow(clippy::approx_constant)] // the high parts of a two-part constant
+const QUARTER_PI: [(f64, f64); 4] = [
+    (7.853_981_633_974_482_789_99e-1, 3.061_616_997_868_383_017_93e-17),
+    (1.570_796_326_794_896_558_00e0, 6.123_233_995_736_766_035_87e-17),
+    (2.356_194_490_192_344_836_998e0, 9.184_850_993_605_148_898_7e-17),
+    (3.141_592_653_589_793_116_00e0, 1.224_646_799_147_353_177_2e-16),
+];
+
+/// `atan2(y, x)` lane by lane, within 2 ulp of the true angle, in
+/// (-pi, pi]; `atan2(0, 0) = 0`.
+///
+/// The point (x, |y|) is turned to the nearest multiple c of pi/4 (0, pi/4,
+/// pi/2, 3pi/4, pi), which leaves `t = tan(angle - c)` in [-tan(pi/8),
+/// tan(pi/8)] after one division; then `angle = c + atan(t)` by fdlibm's
+/// polynomial, with c in two parts. No branch: every lane computes the same
+/// operations, and the scalar path is the same code on one lane.
+#[inline(always)]
+pub fn atan2<R: Real>(y: R, x: R) -> R {
+    let zero = R::splat(0.0);
+    let (u, a) = (y.abs(), x.abs());
+    let tau = R::splat(TAN_PI_8);
+    let near_axis = u.le_bits(tau * a);
+    let near_normal = a.le_bits(tau * u) & !near_axis;
+    let negative_x = x.lt_bits(zero);
+    let both_zero = (u + a).le_bits(zero);
+    // Middle octants: t = +-(u - a)/(u + a); the axis: +-u/a; the normal: -x/u.
+    let num = R::blend(near_normal, R::blend(near_axis, u - a, u), -x);
+    let den = R::blend(both_zero, R::blend(near_normal, R::blend(near_axis, u + a, a), u), R::splat(1.0));
+    let t0 = num / den;
+    let t = R::blend(negative_x & !near_normal, t0, -t0);
+    let pick = |k_axis: usize, k_middle: usize, part: fn(&(f64, f64)) -> f64| {
+        let value = |k: usize| R::splat(if k == 0 { 0.0 } else { part(&QUARTER_PI[k - 1]) });
+        let positive = R::blend(near_normal, R::blend(near_axis, value(k_middle), value(k_axis)), value(2));
+        let negative =
+            R::blend(near_normal, R::blend(near_axis, value(4 - k_middle), value(4 - k_axis)), value(2));
+        R::blend(negative_x, positive, negative)
+    };
+    let (c_hi, c_lo) = (pick(0, 1, |c| c.0), pick(0, 1, |c| c.1));
+    let z = t * t;
+    let w = z * z;
+    let s1 = z
+        * (R::splat(AT[0])
+            + w * (R::splat(AT[2])
+                + w * (R::splat(AT[4])
+                    + w * (R::splat(AT[6]) + w * (R::splat(AT[8]) + w * R::splat(AT[10]))))));
+    let s2 = w
+        * (R::splat(AT[1])
+            + w * (R::splat(AT[3]) + w * (R::splat(AT[5]) + w * (R::splat(AT[7]) + w * R::splat(AT[9])))));
+    let angle = c_hi - ((t * (s1 + s2) - c_lo) - t);
+    R::blend(y.lt_bits(zero), angle, -angle)
+}
+
+#[cold]
+#[inline(never)]
+fn large_sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
 }
 
 #[cfg(test)]
@@ -77,7 +163,7 @@ mod tests {
     use super::*;
 
     fn check(x: f64) {
-        let (s, c) = sin_cos(x);
+        let (s, c) = sin_cos::<f64>(x);
         let (s0, c0) = x.sin_cos();
         // Absolute error: the argument itself carries ulp(x) of uncertainty.
         let tol = 4.5e-16;
@@ -102,5 +188,59 @@ mod tests {
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
         assert_eq!(sin_cos(2e6), 2e6f64.sin_cos());
         assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    #[test]
+    fn atan2_agrees_with_the_standard_library_within_two_ulp_everywhere() {
+        let mut x = 0.271_828_182_845_904_5f64;
+        let mut worst = 0.0f64;
+        for i in 0..400_000 {
+            x = (x * 1.618_033_988_749_895 + 0.577_215_664_901_532_9).fract();
+            let angle = (x - 0.5) * std::f64::consts::TAU;
+            let r = [1e-300, 1e-9, 1.0, 3.7e4, 1e300][i % 5];
+            let (s, c) = angle.sin_cos();
+            let (yy, xx) = (r * s, r * c);
+            let ours = atan2(yy, xx);
+            let theirs = yy.atan2(xx);
+            let ulp = f64::EPSILON * theirs.abs().max(f64::MIN_POSITIVE);
+            worst = worst.max((ours - theirs).abs() / ulp);
+            assert!((ours - theirs).abs() <= 2.0 * ulp, "atan2({yy:e}, {xx:e}) = {ours} vs {theirs}");
+        }
+        assert!(worst > 0.0, "the comparison ran");
+        // The octant edges, the axes and signed zeros.
+        for (yy, xx) in
+            [(0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (1.0, 1.0), (1.0, -1.0), (-1.0, -1.0), (-0.0, 1.0)]
+        {
+            assert!((atan2(yy, xx) - f64::atan2(yy, xx)).abs() <= 4.5e-16, "atan2({yy}, {xx})");
+        }
+        let edge = TAN_PI_8;
+        for (yy, xx) in [(edge, 1.0), (1.0, edge), (edge, -1.0), (1.0, -edge), (-1.0, -edge)] {
+            assert!((atan2(yy, xx) - f64::atan2(yy, xx)).abs() <= 4.5e-16, "atan2({yy}, {xx})");
+        }
+        assert_eq!(atan2(0.0, 0.0), 0.0);
+        assert_eq!(atan2(0.0, -0.0), 0.0);
+        assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn atan2_lanes_give_the_scalar_bits() {
+        use crate::lanes::Lanes;
+        let ys = [0.3, -2.0, 0.0, 1e-9, 5.0, -1e4, 0.41, 3.0];
+        let xs = [1.0, -0.5, -3.0, 0.0, 5.0, 2.0, -1.0, 1e-12];
+        let out = atan2(Lanes(ys), Lanes(xs));
+        for i in 0..8 {
+            assert_eq!(out.0[i].to_bits(), atan2(ys[i], xs[i]).to_bits(), "lane {i}");
+        }
+    }
+
+    #[test]
+    fn lanes_give_the_scalar_bits_in_every_quadrant_and_beyond_the_fast_range() {
+        use crate::lanes::Lanes;
+        let xs = [-1e-9, 0.7, 2.0, -3.5, 5.0, 1.3e6, -1.59e6, 2.5e6];
+        let (s, c) = sin_cos(Lanes(xs));
+        for (i, &x) in xs.iter().enumerate() {
+            let (s0, c0) = sin_cos(x);
+            assert_eq!((s.0[i].to_bits(), c.0[i].to_bits()), (s0.to_bits(), c0.to_bits()), "x = {x}");
+        }
     }
 }

@@ -249,10 +249,11 @@ fn gravity_gradient_equilibrium_holds_and_pitch_librates_at_the_analytic_frequen
         let vertical = s.position.normalize();
         let body_y = a * Vector3::y();
         let pitch = body_y.dot(&s.normal.cross(&vertical)).atan2(body_y.dot(&vertical));
-        if let Some((t0, p0)) = last {
-            if p0 > 0.0 && pitch <= 0.0 {
-                crossings.push(t0 + (t - t0) * p0 / (p0 - pitch));
-            }
+        if let Some((t0, p0)) = last
+            && p0 > 0.0
+            && pitch <= 0.0
+        {
+            crossings.push(t0 + (t - t0) * p0 / (p0 - pitch));
         }
         last = Some((t, pitch));
     });

@@ -3,14 +3,14 @@
 //! side, integrated by both at tight tolerances, must give the same state.
 
 use differential_equations::prelude::*;
-use engine::integrator::{Dop853Options, OdeSystem};
+use engine::integrator::Dop853Options;
 use engine::{Params, RunConfig, StateVector, initial::flat_spin, simulate};
 
 struct Model<'a>(&'a Params);
 
 impl ODE<f64, [f64; 7]> for Model<'_> {
     fn diff(&self, t: f64, y: &[f64; 7], dydt: &mut [f64; 7]) {
-        self.0.rhs(t, y, dydt);
+        *dydt = self.0.derivative(t, y);
     }
 }
 

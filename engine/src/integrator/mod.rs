@@ -2,28 +2,44 @@
 //!
 //! The integrator advances a state it is handed and knows nothing of the
 //! physics or of output: the run loop ([`crate::simulate`]) owns sampling,
-//! observers and stopping. [`Dop853`] is Dormand and Prince's 8(5,3) pair
-//! with Hairer's step-size control, fixed-size and allocation-free.
+//! observers and stopping. DOP853 is Dormand and Prince's 8(5,3) pair with
+//! Hairer's step-size control, fixed-size and allocation-free, in two parts:
+//! [`attempt`], the stages and the error estimate of one step for every lane
+//! at once, and [`Controller`], one lane's step-size control, which accepts
+//! or rejects that lane's attempt. [`Dop853`] puts them together for one
+//! system on one lane.
 
 mod dop853;
 pub mod tableau;
 
-pub use dop853::{Dop853, Dop853Options};
+pub use dop853::{Attempt, Controller, Dop853, Dop853Options, Trial, Verdict, attempt, initial_step};
+
+use crate::lanes::Real;
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// A first-order system `dy/dt = f(t, y)` of fixed dimension `N`.
-pub trait OdeSystem<const N: usize> {
-    /// Writes `f(t, y)` into `dy`.
-    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+/// A first-order system `dy/dt = f(t, y)` of fixed dimension `N`, lane by
+/// lane: each lane of `R` is an independent copy of the system (its own
+/// parameters, time and state).
+pub trait OdeSystem<R: Real, const N: usize> {
+    /// What a step computes once at its start time and shares with its
+    /// stages (the model's node angle, for example). `()` for most systems.
+    type Base: Copy;
 
-    /// Called on every accepted step's end state `y` and its derivative `dy`
-    /// (the next step's first stage), after the error control: a place to
+    /// The shared part at a step's start time `t`.
+    fn base(&self, t: R) -> Self::Base;
+
+    /// `f(t + dt, y)` for a step that starts at `t` with the shared part
+    /// `base`; `t_stage` is `t + dt` as the stepper computes it.
+    fn rhs(&self, base: &Self::Base, t_stage: R, dt: R, y: &[R; N]) -> [R; N];
+
+    /// Called on every step's end state `y` and its derivative `dy` (the
+    /// next step's first stage), after the error control: a place to
     /// project onto a constraint (the unit quaternion), invisible to the
     /// error estimate. Default: nothing.
-    #[inline]
-    fn project(&self, _y: &mut [f64; N], _dy: &mut [f64; N]) {}
+    #[inline(always)]
+    fn project(&self, _y: &mut [R; N], _dy: &mut [R; N]) {}
 
     /// The magnitudes the relative tolerance applies to, component by
     /// component, for a step from `y` to `y_new`: the error of component i
@@ -31,8 +47,8 @@ pub trait OdeSystem<const N: usize> {
     /// `max(|y_i|, |y_new_i|)`. A system whose components are parts of
     /// vectors (which pass through zero as the vector turns) does better
     /// with the vector's norm.
-    #[inline]
-    fn tolerance_scale(&self, y: &[f64; N], y_new: &[f64; N]) -> [f64; N] {
+    #[inline(always)]
+    fn tolerance_scale(&self, y: &[R; N], y_new: &[R; N]) -> [R; N] {
         std::array::from_fn(|i| y[i].abs().max(y_new[i].abs()))
     }
 }

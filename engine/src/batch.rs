@@ -1,0 +1,131 @@
+//! Batches: many runs integrated side by side in SIMD lanes, with the lane
+//! width chosen at run time from the CPU, so that one portable binary uses
+//! AVX-512 where the machine has it, AVX2 where it has that, and the scalar
+//! path elsewhere.
+//!
+//! The hot loop ([`crate::simulate`]'s lane loop over the model of
+//! [`crate::kernel`]) is generic over [`crate::lanes::Real`]; here it is
+//! compiled once per instruction set, each copy inside a function with that
+//! set's target features, where the element-wise loops of
+//! [`crate::lanes::Lanes`] become vector instructions. Since every
+//! operation is correctly rounded lane by lane and none is fused, every
+//! width gives every run the same bits as the scalar path: the width is a
+//! matter of speed only.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::simulate::{NextRun, RunDone, run_lanes};
+
+/// How many runs a batch integrates side by side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LaneWidth {
+    /// One run at a time, plain `f64` (any CPU).
+    Scalar,
+    /// 4 lanes of AVX2 (x86-64 with AVX2).
+    Avx2x4,
+    /// 8 lanes of AVX-512 (x86-64 with AVX-512F and DQ).
+    Avx512x8,
+}
+
+impl LaneWidth {
+    /// The widest batch this CPU runs well: AVX-512 with 8 lanes, else AVX2
+    /// with 4, else scalar.
+    pub fn detect() -> Self {
+        *Self::supported().last().expect("scalar is always supported")
+    }
+
+    /// Every width this CPU can run, narrowest first.
+    pub fn supported() -> Vec<Self> {
+        let mut out = vec![LaneWidth::Scalar];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                out.push(LaneWidth::Avx2x4);
+            }
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+            {
+                out.push(LaneWidth::Avx512x8);
+            }
+        }
+        out
+    }
+
+    /// Runs per batch.
+    pub fn lanes(self) -> usize {
+        match self {
+            LaneWidth::Scalar => 1,
+            LaneWidth::Avx2x4 => 4,
+            LaneWidth::Avx512x8 => 8,
+        }
+    }
+
+    /// Whether this CPU can run it.
+    pub fn is_supported(self) -> bool {
+        Self::supported().contains(&self)
+    }
+}
+
+impl fmt::Display for LaneWidth {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            LaneWidth::Scalar => "scalar",
+            LaneWidth::Avx2x4 => "avx2x4",
+            LaneWidth::Avx512x8 => "avx512x8",
+        })
+    }
+}
+
+impl FromStr for LaneWidth {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let width = match s {
+            "auto" => LaneWidth::detect(),
+            "1" | "scalar" => LaneWidth::Scalar,
+            "4" | "avx2x4" => LaneWidth::Avx2x4,
+            "8" | "avx512x8" => LaneWidth::Avx512x8,
+            _ => return Err(format!("unknown lane width {s:?} (auto, 1, 4 or 8)")),
+        };
+        if !width.is_supported() {
+            return Err(format!("this CPU cannot run {width} lanes (it runs {})", LaneWidth::detect()));
+        }
+        Ok(width)
+    }
+}
+
+/// Integrates every run that `next` hands out, `width.lanes()` at a time,
+/// and gives each result to `done` as soon as it ends (in the order runs
+/// end, not the order they came in). Each run's result is bit for bit the
+/// one [`crate::simulate`] gives it. All runs must share one model kind (the
+/// same switches and dipole kind); a width the CPU cannot run panics.
+pub fn run_batch(width: LaneWidth, next: &mut NextRun<'_>, done: &mut RunDone<'_>) {
+    assert!(width.is_supported(), "this CPU cannot run {width} lanes");
+    match width {
+        LaneWidth::Scalar => run_lanes::<f64>(next, done, None),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the CPU has the features (checked above).
+        LaneWidth::Avx2x4 => unsafe { x86::run_avx2x4(next, done) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        LaneWidth::Avx512x8 => unsafe { x86::run_avx512x8(next, done) },
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => unreachable!("only the scalar width is supported here"),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use super::*;
+    use crate::lanes::x86::{F64x4, F64x8};
+
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn run_avx2x4(next: &mut NextRun<'_>, done: &mut RunDone<'_>) {
+        run_lanes::<F64x4>(next, done, None)
+    }
+
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    pub(super) unsafe fn run_avx512x8(next: &mut NextRun<'_>, done: &mut RunDone<'_>) {
+        run_lanes::<F64x8>(next, done, None)
+    }
+}

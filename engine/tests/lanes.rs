@@ -1,0 +1,130 @@
+//! The batch path gives every run the bits of the scalar path, whatever the
+//! lane width, the order runs come in, or what the other lanes do.
+//!
+//! Runs are compared through their `Debug` text, which prints every float
+//! in its shortest round-trip form (so equal text is equal bits, NaN and the
+//! sign of zero included): the samples, the per-orbit statistics, the step
+//! counts, the outcome and the final state.
+
+use engine::integrator::Dop853Options;
+use engine::{
+    DipoleField, DipoleKind, LaneWidth, ModelSwitches, OrbitElements, Outcome, Params, RunConfig, RunInput,
+    RunResult, initial::flat_spin, run_batch, simulate,
+};
+use nalgebra::Vector3;
+
+fn bits(r: &RunResult) -> String {
+    format!("{r:?}")
+}
+
+fn input(params: Params, rho: f64, sigma: f64, omega_deg_s: f64, config: RunConfig) -> RunInput {
+    RunInput { initial_state: flat_spin(&params.orbit, rho, sigma, omega_deg_s), params, config }
+}
+
+/// A dozen runs of one model kind that end differently and at different
+/// times: the fast braking phase, the slow chaotic phase, a run that stops
+/// early (a short horizon), a step limit, a collapsing step size, runs on
+/// other orbits and bodies, and samples at other intervals.
+fn mixed_runs(field: DipoleField, switches: ModelSwitches) -> Vec<RunInput> {
+    let params = |altitude_km: f64, inclination_deg: f64, moment: [f64; 3], scale: f64| {
+        let mut body = engine::Body { residual_moment: Vector3::from(moment), ..Default::default() };
+        body.magnetic_tensor *= scale;
+        let elements = OrbitElements { altitude_km, inclination_deg, raan0_deg: 15.0, u0_deg: 40.0 };
+        Params::new(&elements, body, field.clone(), switches.clone()).expect("valid")
+    };
+    let days = |d: f64| RunConfig { horizon_days: d, ..RunConfig::default() };
+    let typical = || params(770.0, 98.3, [10.0, 0.0, 0.0], 1.0);
+    let two_omega0 = 2.0 * typical().orbit.mean_motion.to_degrees();
+    vec![
+        // The fast phase, braking hard (100 F0) so it decelerates within days.
+        input(params(770.0, 98.3, [0.0, 20.0, 0.0], 100.0), 30.0, 120.0, 2.0, days(3.0)),
+        // The slow phase, chaotic: lanes must agree step for step for weeks.
+        input(typical(), 60.0, 10.0, two_omega0, days(40.0)),
+        // Ends early, so its lane is refilled while the others go on.
+        input(typical(), 100.0, 250.0, 2.0, days(0.3)),
+        // A step limit: failed mid-run.
+        input(typical(), 10.0, 0.0, 2.0, RunConfig { max_steps: 700, ..days(2.0) }),
+        // An impossible tolerance: the step size collapses at once.
+        input(
+            typical(),
+            45.0,
+            45.0,
+            1.0,
+            RunConfig {
+                integrator: Dop853Options { rtol: 1e-40, atol: 0.0, ..Dop853Options::default() },
+                ..days(1.0)
+            },
+        ),
+        // Other orbits and bodies in the neighbouring lanes.
+        input(params(400.0, 51.6, [3.0, -4.0, 12.0], 2.0), 150.0, 300.0, 1.0, days(4.0)),
+        input(params(1200.0, 0.0, [0.0, 0.0, 0.0], 0.5), 90.0, 90.0, 0.5, days(6.0)),
+        input(params(600.0, 180.0, [5.0, 5.0, 5.0], 10.0), 20.0, 200.0, 3.0, days(2.5)),
+        // Samples every 0.1 day, and none at all.
+        input(typical(), 70.0, 200.0, 2.0, RunConfig { sample_interval_days: Some(0.1), ..days(1.5) }),
+        input(typical(), 80.0, 30.0, 0.3, RunConfig { sample_interval_days: None, ..days(5.0) }),
+        input(params(770.0, 81.7, [0.0, 10.0, 0.0], 2.0), 5.0, 5.0, two_omega0, days(20.0)),
+        input(typical(), 175.0, 123.0, 2.0, days(1.0)),
+    ]
+}
+
+fn check_every_width(inputs: &[RunInput]) {
+    let scalar: Vec<String> =
+        inputs.iter().map(|i| bits(&simulate(&i.params, &i.initial_state, &i.config))).collect();
+    for width in LaneWidth::supported() {
+        // In order, and in reverse (other neighbours in every lane).
+        for reversed in [false, true] {
+            let mut order: Vec<usize> = (0..inputs.len()).collect();
+            if reversed {
+                order.reverse();
+            }
+            let mut queue = order.into_iter();
+            let mut results: Vec<Option<RunResult>> = vec![None; inputs.len()];
+            run_batch(width, &mut || queue.next().map(|i| (i as u64, inputs[i].clone())), &mut |i, r| {
+                assert!(results[i as usize].is_none(), "run {i} delivered twice");
+                results[i as usize] = Some(r);
+            });
+            for (i, r) in results.iter().enumerate() {
+                let r = r.as_ref().unwrap_or_else(|| panic!("{width}: run {i} never delivered"));
+                assert!(
+                    bits(r) == scalar[i],
+                    "{width} (reversed {reversed}): run {i} differs from the scalar path"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn every_lane_width_gives_every_run_the_scalar_bits() {
+    let inputs = mixed_runs(DipoleField::default(), ModelSwitches::default());
+    // The mix really covers what it claims.
+    let outcomes: Vec<Outcome> =
+        inputs.iter().map(|i| simulate(&i.params, &i.initial_state, &i.config).outcome).collect();
+    assert!(matches!(outcomes[3], Outcome::StepLimit { .. }), "{:?}", outcomes[3]);
+    assert!(matches!(outcomes[4], Outcome::StepSizeCollapse { .. }), "{:?}", outcomes[4]);
+    assert_eq!(outcomes.iter().filter(|o| o.is_completed()).count(), inputs.len() - 2);
+    let fast = simulate(&inputs[0].params, &inputs[0].initial_state, &inputs[0].config);
+    let first = fast.samples.first().unwrap().omega_ratio;
+    let last = fast.samples.last().unwrap().omega_ratio;
+    assert!(last < 0.8 * first, "the fast run brakes: {first} -> {last}");
+    check_every_width(&inputs);
+}
+
+#[test]
+fn the_tilted_dipole_and_switched_off_terms_give_the_scalar_bits_too() {
+    let tilted = DipoleField { kind: DipoleKind::Tilted, sign: 1.0, tilt_longitude_deg: 70.0 };
+    let switches =
+        ModelSwitches { gravity_gradient: false, eddy_orbital_terms: false, ..ModelSwitches::default() };
+    check_every_width(&mixed_runs(tilted, switches));
+}
+
+#[test]
+fn the_detected_width_is_supported_and_parses_back() {
+    let width = LaneWidth::detect();
+    assert!(width.is_supported());
+    assert_eq!(width.to_string().parse::<LaneWidth>(), Ok(width));
+    assert_eq!("auto".parse::<LaneWidth>(), Ok(width));
+    assert_eq!("1".parse::<LaneWidth>(), Ok(LaneWidth::Scalar));
+    let err = "3".parse::<LaneWidth>().unwrap_err();
+    assert!(err.contains("unknown lane width \"3\""), "{err}");
+}
