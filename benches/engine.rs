@@ -1,15 +1,25 @@
 //! Engine benchmarks (own harness: `cargo bench --bench engine [-- --quick]`).
 //!
-//! Reports medians over repeats of: one right-hand-side evaluation; steps and
-//! wall time per simulated day in the fast phase (2 deg/s) and the slow phase
-//! (omega near 2 omega_0); a full 40-year run of the typical satellite in SSO;
-//! and the same fast-phase problem through ode_solvers' DOP853 for comparison.
+//! Reports medians over repeats, every width this CPU runs (scalar, AVX2 x4,
+//! AVX-512 x8) side by side in one process, so the ratios are taken under
+//! the same machine noise:
+//! - one right-hand side per lane, full and with parts switched off, the
+//!   orbit point alone and one observation: where a step's time goes;
+//! - steps per second per core in the fast phase (2 deg/s) and the slow
+//!   phase (2 omega_0), the cost of a lane-attempt, and the share of the
+//!   observations in it;
+//! - a 40-year run of the typical satellite in SSO, scalar (what `despin
+//!   simulate` does) and 8 directions at once in lanes (what a campaign does);
+//! - the same fast-phase problem through ode_solvers' DOP853.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use engine::integrator::Dop853Options;
-use engine::{Params, RunConfig, initial::flat_spin, simulate};
+use engine::{
+    Kernel, LaneWidth, ModelSwitches, Params, RunConfig, RunInput, RunResult, initial::flat_spin, run_batch,
+    simulate, time_kernel,
+};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.partial_cmp(b).unwrap());
@@ -28,79 +38,127 @@ fn time<R>(repeats: usize, mut f: impl FnMut() -> R) -> (f64, R) {
     (median(times), last.unwrap())
 }
 
-/// The cost of one right-hand side, full and with parts switched off, and
-/// of the orbit alone: where the time of an evaluation goes.
-fn bench_rhs(params: &Params) {
-    let y0 = flat_spin(&params.orbit, 40.0, 100.0, 2.0);
-    let n = 2_000_000;
-    let per_call = |p: &Params| {
-        let (secs, _) = time(5, || {
-            let mut acc = 0.0;
-            for i in 0..n {
-                acc += p.derivative(black_box(i as f64 * 0.37), black_box(&y0))[0];
-            }
-            black_box(acc)
-        });
-        secs / n as f64 * 1e9
+/// Inputs of the typical satellite, `n` directions, at `omega_deg_s`.
+fn inputs(params: &Params, n: usize, omega_deg_s: f64, config: &RunConfig) -> Vec<RunInput> {
+    (0..n)
+        .map(|i| RunInput {
+            params: params.clone(),
+            initial_state: flat_spin(&params.orbit, 10.0 + 10.0 * i as f64, 37.0 * i as f64, omega_deg_s),
+            config: config.clone(),
+        })
+        .collect()
+}
+
+/// Nanoseconds per lane of `kernel` at `width`.
+fn kernel_ns(width: LaneWidth, inputs: &[RunInput], kernel: Kernel) -> f64 {
+    let n = 400_000u64;
+    let (secs, _) = time(5, || black_box(time_kernel(width, inputs, kernel, n)));
+    secs / (n * width.lanes() as u64) as f64 * 1e9
+}
+
+fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
+    let config = RunConfig::default();
+    let with = |switches: ModelSwitches| {
+        let mut p = params.clone();
+        p.switches = switches;
+        inputs(&p, 8, 2.0, &config)
     };
-    let off = engine::ModelSwitches {
+    let off = ModelSwitches {
         gravity_gradient: false,
         residual_moment: false,
         eddy_currents: false,
         eddy_orbital_terms: false,
     };
-    let with = |switches: engine::ModelSwitches| {
-        let mut p = params.clone();
-        p.switches = switches;
-        p
-    };
-    let (orbit_s, _) = time(5, || {
-        let mut acc = 0.0;
-        for i in 0..n {
-            acc += params.orbit.at(black_box(i as f64 * 0.37)).position.x;
-        }
-        black_box(acc)
+    let cases = [
+        ("rhs, full model", with(ModelSwitches::default()), Kernel::Rhs),
+        ("rhs, kinematics and orbit only", with(off.clone()), Kernel::Rhs),
+        (
+            "rhs, + gravity gradient",
+            with(ModelSwitches { gravity_gradient: true, ..off.clone() }),
+            Kernel::Rhs,
+        ),
+        ("rhs, + residual moment", with(ModelSwitches { residual_moment: true, ..off.clone() }), Kernel::Rhs),
+        (
+            "rhs, + eddy currents with dB/dt",
+            with(ModelSwitches { eddy_currents: true, eddy_orbital_terms: true, ..off.clone() }),
+            Kernel::Rhs,
+        ),
+        ("orbit point alone", with(ModelSwitches::default()), Kernel::OrbitPoint),
+        ("one observation", with(ModelSwitches::default()), Kernel::Observation),
+    ];
+    println!("ns per lane (median of 5):");
+    println!("  {:<34}{}", "", widths.iter().map(|w| format!("{w:>12}")).collect::<String>());
+    for (name, inputs, kernel) in cases {
+        let ns: Vec<f64> = widths.iter().map(|&w| kernel_ns(w, &inputs, kernel)).collect();
+        println!(
+            "  {name:<34}{}   ({:.1}x scalar at the widest)",
+            ns.iter().map(|x| format!("{x:>12.2}")).collect::<String>(),
+            ns[0] / ns[ns.len() - 1]
+        );
+    }
+}
+
+/// Runs `inputs` in batches of `width`; returns (seconds, results in order).
+fn batch(width: LaneWidth, inputs: &[RunInput]) -> (f64, Vec<RunResult>) {
+    let start = Instant::now();
+    let mut queue = inputs.iter().cloned().enumerate();
+    let mut results: Vec<Option<RunResult>> = vec![None; inputs.len()];
+    run_batch(width, &mut || queue.next().map(|(i, r)| (i as u64, r)), &mut |i, r| {
+        results[i as usize] = Some(r)
     });
-    println!(
-        "rhs evaluation: full model {:.1} ns; kinematics only {:.1} ns; + gravity gradient {:.1} ns; + eddy currents {:.1} ns; orbit position alone {:.1} ns",
-        per_call(params),
-        per_call(&with(off.clone())),
-        per_call(&with(engine::ModelSwitches { gravity_gradient: true, ..off.clone() })),
-        per_call(&with(engine::ModelSwitches { eddy_currents: true, eddy_orbital_terms: true, ..off })),
-        orbit_s / n as f64 * 1e9
-    );
+    (start.elapsed().as_secs_f64(), results.into_iter().map(|r| r.expect("delivered")).collect())
 }
 
-fn bench_phase(name: &str, params: &Params, omega_deg_s: f64, days: f64, rtol: f64) {
-    let y0 = flat_spin(&params.orbit, 40.0, 100.0, omega_deg_s);
+fn bench_phase(name: &str, params: &Params, omega_deg_s: f64, days: f64, widths: &[LaneWidth]) {
+    let config = RunConfig { horizon_days: days, ..RunConfig::default() };
+    let runs = inputs(params, 16, omega_deg_s, &config);
+    let observation_ns: Vec<f64> = widths.iter().map(|&w| kernel_ns(w, &runs, Kernel::Observation)).collect();
+    let mut scalar_rate = 0.0;
+    for (&width, obs_ns) in widths.iter().zip(observation_ns) {
+        let (secs, (_, results)) = time(3, || batch(width, &runs));
+        let steps: u64 = results.iter().map(|r| r.stats.steps).sum();
+        let attempts: u64 = results.iter().map(|r| r.stats.steps + r.stats.rejected).sum();
+        let observations: u64 = results.iter().map(|r| r.observations).sum();
+        let rate = steps as f64 / secs;
+        if width == LaneWidth::Scalar {
+            scalar_rate = rate;
+        }
+        println!(
+            "{name} phase, {width}: {:.2} M steps/s per core ({:.1}x scalar), {:.0} ns per lane-attempt, {:.0} steps/day, observations {:.1}% of the time",
+            rate / 1e6,
+            rate / scalar_rate,
+            secs / attempts as f64 * 1e9,
+            steps as f64 / runs.len() as f64 / days,
+            100.0 * observations as f64 * obs_ns * 1e-9 / secs
+        );
+    }
+}
+
+fn bench_full(params: &Params, rtol: f64, widths: &[LaneWidth]) {
     let config = RunConfig {
-        horizon_days: days,
-        sample_interval_days: Some(1.0),
         integrator: Dop853Options { rtol, ..RunConfig::default().integrator },
         ..RunConfig::default()
     };
-    let (secs, run) = time(5, || simulate(params, &y0, &config));
-    println!(
-        "{name} phase, rtol {rtol:.0e}: {:.0} steps/day ({} rejected in all), {:.2} ms per simulated day, {:.0} ns/step",
-        run.stats.steps as f64 / days,
-        run.stats.rejected,
-        secs / days * 1e3,
-        secs / run.stats.steps as f64 * 1e9
-    );
-}
-
-fn bench_full(params: &Params, rtol: f64, repeats: usize) {
     let y0 = flat_spin(&params.orbit, 40.0, 100.0, 2.0);
-    let config = RunConfig {
-        integrator: Dop853Options { rtol, ..RunConfig::default().integrator },
-        ..RunConfig::default()
-    };
-    let (secs, run) = time(repeats, || simulate(params, &y0, &config));
-    let last = run.per_orbit.orbits.last().unwrap();
+    let (secs, run) = time(1, || simulate(params, &y0, &config));
     println!(
-        "40-year SSO run, rtol {rtol:.0e}: {:.2} s (median of {repeats}), {} steps, {} rejected, {} rhs evaluations, final omega/omega_0 {:.3}",
-        secs, run.stats.steps, run.stats.rejected, run.stats.rhs_evaluations, last.omega_ratio.mean
+        "40-year SSO run, rtol {rtol:.0e}, scalar (despin simulate): {secs:.2} s, {} steps, {} rejected, final omega/omega_0 {:.3}",
+        run.stats.steps,
+        run.stats.rejected,
+        run.per_orbit.orbits.last().unwrap().omega_ratio.mean
     );
+    let widest = *widths.last().unwrap();
+    if widest != LaneWidth::Scalar {
+        let runs = inputs(params, widest.lanes(), 2.0, &config);
+        let (secs, (_, results)) = time(1, || batch(widest, &runs));
+        let steps: u64 = results.iter().map(|r| r.stats.steps).sum();
+        println!(
+            "40-year SSO runs, rtol {rtol:.0e}, {} directions in {widest} lanes: {:.2} core-seconds per run, {:.1} M steps per run",
+            runs.len(),
+            secs / runs.len() as f64,
+            steps as f64 / runs.len() as f64 / 1e6
+        );
+    }
 }
 
 /// The same model through ode_solvers 0.6's DOP853. Its nodes c12 and c13
@@ -119,7 +177,12 @@ fn bench_against_ode_solvers(params: &Params) {
     let t_end = days * 86_400.0;
     let y0 = flat_spin(&params.orbit, 40.0, 100.0, 2.0);
     let rtol = 1e-9;
-    let config = RunConfig { horizon_days: days, sample_interval_days: None, ..RunConfig::default() };
+    let config = RunConfig {
+        horizon_days: days,
+        sample_interval_days: None,
+        integrator: Dop853Options { rtol, atol: 1e-12, ..Dop853Options::default() },
+        ..RunConfig::default()
+    };
     let (ours_s, ours) = time(5, || simulate(params, &y0, &config));
     let reference = simulate(
         params,
@@ -156,7 +219,7 @@ fn bench_against_ode_solvers(params: &Params) {
     });
     let err = |y: &[f64]| (0..3).map(|i| (y[i] - reference.final_state[i]).abs()).fold(0.0, f64::max) / y0[2];
     println!(
-        "2 fast days, rtol {rtol:.0e}: despin DOP853 {:.1} ms, {} steps, omega error {:.1e}; ode_solvers DOP853 {:.1} ms, {} steps, omega error {:.1e} (ratio {:.2})",
+        "2 fast days, rtol {rtol:.0e}: despin DOP853 (scalar) {:.1} ms, {} steps, omega error {:.1e}; ode_solvers DOP853 {:.1} ms, {} steps, omega error {:.1e} (ratio {:.1})",
         ours_s * 1e3,
         ours.stats.steps,
         err(&ours.final_state),
@@ -170,18 +233,16 @@ fn bench_against_ode_solvers(params: &Params) {
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let params = Params::typical();
-    bench_rhs(&params);
-    for rtol in [1e-9, 1e-8] {
-        bench_phase("fast", &params, 2.0, if quick { 1.0 } else { 5.0 }, rtol);
-    }
+    let widths = LaneWidth::supported();
+    println!("lane widths on this CPU: {:?} (campaigns use {})", widths, LaneWidth::detect());
+    bench_kernels(&params, &widths);
+    bench_phase("fast", &params, 2.0, if quick { 0.5 } else { 3.0 }, &widths);
     let two_omega0 = 2.0 * params.orbit.mean_motion.to_degrees();
-    for rtol in [1e-9, 1e-8] {
-        bench_phase("slow", &params, two_omega0, if quick { 5.0 } else { 30.0 }, rtol);
-    }
+    bench_phase("slow", &params, two_omega0, if quick { 5.0 } else { 30.0 }, &widths);
     bench_against_ode_solvers(&params);
     if !quick {
-        for rtol in [1e-9, 1e-8, 1e-7] {
-            bench_full(&params, rtol, 3);
+        for rtol in [1e-8, 1e-7] {
+            bench_full(&params, rtol, &widths);
         }
     }
 }

@@ -130,6 +130,44 @@ fn runs_arrow_is_identical_across_threads_and_shards_and_records_failures() {
 }
 
 #[test]
+fn runs_arrow_and_trajectories_are_identical_whatever_the_lane_width() {
+    let dir = temp_dir("lanes");
+    let text = format!("{}\n[output]\ntrajectories = [3, 25]\n", scenario(3.0));
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+    ok(&despin(&["run", "s.toml", "-o", "scalar", "--lanes", "1", "--threads", "1"], &dir));
+    let reference = bytes(dir.join("scalar/runs.arrow"));
+    let widths = engine::LaneWidth::supported();
+    for width in &widths {
+        let name = width.to_string();
+        let lanes = width.lanes().to_string();
+        for threads in ["1", "2"] {
+            let out = format!("{name}-{threads}");
+            ok(&despin(&["run", "s.toml", "-o", &out, "--lanes", &lanes, "--threads", threads], &dir));
+            assert_eq!(
+                reference,
+                bytes(dir.join(&out).join("runs.arrow")),
+                "{name} lanes, {threads} threads"
+            );
+            for t in ["run-000003.arrow", "run-000025.arrow"] {
+                let (a, b) =
+                    (dir.join("scalar/trajectories").join(t), dir.join(&out).join("trajectories").join(t));
+                assert_eq!(bytes(a), bytes(b), "{name}: {t}");
+            }
+        }
+    }
+    // The campaign's failures are there, whatever the width.
+    let (rows, _) = read_runs(&dir.join("scalar/runs.arrow")).unwrap();
+    assert_eq!(rows.iter().filter(|r| r.status == "failed").count(), 20);
+    // A width that is not one is refused before anything runs.
+    let out = despin(&["run", "s.toml", "-o", "bad", "--lanes", "3"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("unknown lane width \"3\""), "{err}");
+    assert!(!dir.join("bad").exists(), "nothing is written for a bad option");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn a_campaign_killed_mid_way_and_resumed_equals_an_uninterrupted_one() {
     let dir = temp_dir("kill");
     std::fs::write(dir.join("s.toml"), scenario(40.0)).unwrap();

@@ -15,7 +15,12 @@
 use std::fmt;
 use std::str::FromStr;
 
-use crate::simulate::{NextRun, RunDone, run_lanes};
+use crate::dynamics::STATE_DIM;
+use crate::integrator::OdeSystem;
+use crate::kernel::ModelLanes;
+use crate::lanes::Real;
+use crate::observables::observe_lanes;
+use crate::simulate::{NextRun, RunDone, RunInput, run_lanes};
 
 /// How many runs a batch integrates side by side.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -114,6 +119,65 @@ pub fn run_batch(width: LaneWidth, next: &mut NextRun<'_>, done: &mut RunDone<'_
     }
 }
 
+/// A piece of the hot loop, for benchmarks ([`time_kernel`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kernel {
+    /// One right-hand side of the full model (as the runs' switches say).
+    Rhs,
+    /// The orbit point alone (the node and argument-of-latitude angles,
+    /// the vertical and the velocity).
+    OrbitPoint,
+    /// One observation (the per-orbit statistics' angles, without sigma).
+    Observation,
+}
+
+/// Evaluates `kernel` `evaluations` times on `width` lanes, lane `i` with
+/// the model and initial state of `inputs[i % inputs.len()]` (at times that
+/// move on each evaluation), under the instruction set of `width`, and
+/// returns a checksum (so that nothing is optimised away). For
+/// benchmarks: time it and divide by `evaluations * width.lanes()`.
+pub fn time_kernel(width: LaneWidth, inputs: &[RunInput], kernel: Kernel, evaluations: u64) -> f64 {
+    assert!(width.is_supported(), "this CPU cannot run {width} lanes");
+    assert!(!inputs.is_empty());
+    let lanes: Vec<&RunInput> = (0..width.lanes()).map(|i| &inputs[i % inputs.len()]).collect();
+    match width {
+        LaneWidth::Scalar => kernel_loop::<f64>(&lanes, kernel, evaluations),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the CPU has the features (checked above).
+        LaneWidth::Avx2x4 => unsafe { x86::kernel_avx2x4(&lanes, kernel, evaluations) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        LaneWidth::Avx512x8 => unsafe { x86::kernel_avx512x8(&lanes, kernel, evaluations) },
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => unreachable!("only the scalar width is supported here"),
+    }
+}
+
+#[inline(always)]
+fn kernel_loop<R: Real>(inputs: &[&RunInput], kernel: Kernel, evaluations: u64) -> f64 {
+    let models: Vec<ModelLanes<f64>> = inputs.iter().map(|i| ModelLanes::from_params(&i.params)).collect();
+    let model = ModelLanes::<R>::gather(&models);
+    let mut y = [R::splat(0.0); STATE_DIM];
+    for (i, input) in inputs.iter().enumerate() {
+        for (yc, &v) in y.iter_mut().zip(&input.initial_state) {
+            yc.set_lane(i, v);
+        }
+    }
+    let (mut t, dt) = (R::splat(0.0), R::splat(0.37));
+    let mut sum = R::splat(0.0);
+    for _ in 0..evaluations {
+        let out = match kernel {
+            Kernel::Rhs => model.rhs(&model.base(t), t + dt, dt, &y)[0],
+            Kernel::OrbitPoint => model.orbit.point(model.orbit.node_angle(t), t).velocity.x,
+            Kernel::Observation => observe_lanes(&model, t, &y, false).rho_deg,
+        };
+        sum = sum + out;
+        t = t + dt;
+        y[0] = y[0] + out * R::splat(1e-30);
+    }
+    (0..R::LANES).map(|i| sum.lane(i)).sum()
+}
+
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     use super::*;
@@ -127,5 +191,15 @@ mod x86 {
     #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
     pub(super) unsafe fn run_avx512x8(next: &mut NextRun<'_>, done: &mut RunDone<'_>) {
         run_lanes::<F64x8>(next, done, None)
+    }
+
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn kernel_avx2x4(inputs: &[&RunInput], kernel: Kernel, n: u64) -> f64 {
+        kernel_loop::<F64x4>(inputs, kernel, n)
+    }
+
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    pub(super) unsafe fn kernel_avx512x8(inputs: &[&RunInput], kernel: Kernel, n: u64) -> f64 {
+        kernel_loop::<F64x8>(inputs, kernel, n)
     }
 }

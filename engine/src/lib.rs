@@ -48,7 +48,7 @@ pub mod stats;
 pub mod torques;
 pub mod trig;
 
-pub use batch::{LaneWidth, run_batch};
+pub use batch::{Kernel, LaneWidth, run_batch, time_kernel};
 pub use body::Body;
 pub use dynamics::{Params, ParamsError, StateVector};
 pub use field::{DipoleField, DipoleKind};

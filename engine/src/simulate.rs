@@ -13,7 +13,7 @@ use crate::integrator::{
 };
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
-use crate::observables::{Observables, observe, observe_lanes};
+use crate::observables::{Observables, ObservablesLanes, observe, observe_lanes};
 use crate::stats::{OrbitAccumulator, PerOrbitSeries};
 
 /// The per-orbit statistics use every accepted step, but no two observations
@@ -110,6 +110,8 @@ pub struct RunResult {
     pub per_orbit: PerOrbitSeries,
     /// Integrator work.
     pub stats: StepStats,
+    /// Observations taken for the per-orbit statistics and samples.
+    pub observations: u64,
     /// The state at the end, and its time (s).
     pub final_state: StateVector,
     /// Time reached, s.
@@ -172,14 +174,14 @@ struct LaneRun {
     max_steps: u64,
     samples: Vec<Observables>,
     per_orbit: PerOrbitSeries,
-    orbit: OrbitAccumulator,
     /// The sample and orbit-boundary times of the step being attempted.
     stops: (f64, f64),
+    observations: u64,
 }
 
 impl LaneRun {
-    /// The run at t = 0, its model and its derivative there.
-    fn start(token: u64, input: RunInput) -> (Self, ModelLanes<f64>, StateVector) {
+    /// The run at t = 0, its model, its derivative and its observation there.
+    fn start(token: u64, input: RunInput) -> (Self, ModelLanes<f64>, StateVector, Observables) {
         let RunInput { params, initial_state: y, config } = input;
         let model = ModelLanes::from_params(&params);
         let t = 0.0;
@@ -211,10 +213,10 @@ impl LaneRun {
             max_steps: config.max_steps,
             samples,
             per_orbit: PerOrbitSeries { period_s: period, orbits: Vec::with_capacity(capacity) },
-            orbit: OrbitAccumulator::new(t, &first),
             stops: (f64::INFINITY, f64::INFINITY),
+            observations: 1,
         };
-        (run, model, f0)
+        (run, model, f0, first)
     }
 
     /// The next attempt, stepping exactly onto the next sample time, orbit
@@ -255,37 +257,42 @@ impl LaneRun {
         self.t == self.stops.0
     }
 
-    /// Records the observation `obs` of the accepted step that ended at
-    /// `self.t` (called when [`LaneRun::observes`]).
+    /// Records lane `i`'s observation of the accepted step that ended at
+    /// `self.t` (called when [`LaneRun::observes`], after the observation
+    /// went into the accumulator `acc`): a sample at a sample time, the
+    /// orbit's statistics at its end.
     #[inline]
-    fn record(&mut self, obs: Observables) {
+    fn record<R: Real>(&mut self, i: usize, acc: &mut OrbitAccumulator<R>, obs: &ObservablesLanes<R>) {
         let t = self.t;
         let (t_sample, t_orbit) = self.stops;
-        let at_sample = t == t_sample;
-        let at_orbit_end = t == t_orbit;
         self.last_observed = t;
-        self.orbit.add(t, &obs);
-        if at_sample {
-            self.samples.push(obs);
+        self.observations += 1;
+        if t == t_sample {
+            self.samples.push(obs.lane(i, t));
             self.next_sample += 1;
         }
-        if at_orbit_end {
-            let (stats, next) = self.orbit.finish();
-            self.per_orbit.orbits.push(stats);
-            self.orbit = next;
+        if t == t_orbit {
+            self.per_orbit.orbits.push(acc.finish_lane(i));
             self.next_orbit += 1;
         }
     }
 
-    fn finish(mut self, outcome: Outcome, y: StateVector) -> RunResult {
-        if !self.orbit.is_empty() {
-            self.per_orbit.orbits.push(self.orbit.finish().0);
+    fn finish<R: Real>(
+        mut self,
+        outcome: Outcome,
+        y: StateVector,
+        i: usize,
+        acc: &mut OrbitAccumulator<R>,
+    ) -> RunResult {
+        if !acc.lane_is_empty(i) {
+            self.per_orbit.orbits.push(acc.finish_lane(i));
         }
         RunResult {
             outcome,
             samples: self.samples,
             per_orbit: self.per_orbit,
             stats: self.controller.stats(),
+            observations: self.observations,
             final_state: y,
             final_t_s: self.t,
         }
@@ -327,6 +334,7 @@ pub(crate) fn run_lanes<R: Real>(
     let mut k = [[R::splat(0.0); STATE_DIM]; 12];
     let (mut rtol, mut atol) = (R::splat(0.0), R::splat(0.0));
     let (mut t_lanes, mut h_lanes) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
+    let mut acc = OrbitAccumulator::<R>::new();
     let mut exhausted = false;
     loop {
         // Refill the empty lanes.
@@ -341,7 +349,8 @@ pub(crate) fn run_lanes<R: Real>(
             };
             let (rtol_i, atol_i) = (input.config.integrator.rtol, input.config.integrator.atol);
             let y0 = input.initial_state;
-            let (run, run_model, f0) = LaneRun::start(token, input);
+            let (run, run_model, f0, first) = LaneRun::start(token, input);
+            acc.start_lane(i, 0.0, &first);
             if let Some(observer) = on_step.as_deref_mut() {
                 observer(token, 0.0, &y0);
             }
@@ -376,7 +385,7 @@ pub(crate) fn run_lanes<R: Real>(
                 }
                 Err(outcome) => {
                     let run = runs[i].take().expect("live");
-                    done(run.token, run.finish(outcome, state_lane(&y, i)));
+                    done(run.token, run.finish(outcome, state_lane(&y, i), i, &mut acc));
                 }
             }
         }
@@ -415,7 +424,7 @@ pub(crate) fn run_lanes<R: Real>(
                         }
                     };
                     let run = runs[i].take().expect("live");
-                    done(run.token, run.finish(outcome, state_lane(&y, i)));
+                    done(run.token, run.finish(outcome, state_lane(&y, i), i, &mut acc));
                 }
             }
         }
@@ -442,7 +451,11 @@ pub(crate) fn run_lanes<R: Real>(
         if observing == 0 && on_step.is_none() {
             continue;
         }
-        let observed = (observing != 0).then(|| observe_lanes(model, R::load(&t_lanes), &y, with_sigma));
+        let t_now = R::load(&t_lanes);
+        let observed = (observing != 0).then(|| observe_lanes(model, t_now, &y, with_sigma));
+        if let Some(o) = observed.as_ref() {
+            acc.add(observing, t_now, o);
+        }
         let mut states = [[0.0; MAX_LANES]; STATE_DIM];
         if on_step.is_some() {
             for c in 0..STATE_DIM {
@@ -458,7 +471,7 @@ pub(crate) fn run_lanes<R: Real>(
                 observer(run.token, run.t, &std::array::from_fn(|c| states[c][i]));
             }
             if let Some(o) = observed.as_ref().filter(|_| observing >> i & 1 != 0) {
-                run.record(o.lane(i, run.t));
+                run.record(i, &mut acc, o);
             }
         }
     }

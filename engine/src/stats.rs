@@ -4,7 +4,8 @@
 //! regimes; these statistics do not, and a 40-year run (about 210,000 orbits)
 //! needs about 13 MB of them in `f32`.
 
-use crate::observables::Observables;
+use crate::lanes::Real;
+use crate::observables::{Observables, ObservablesLanes};
 
 /// Mean, minimum and maximum of one observable over one orbit.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,50 +53,79 @@ impl PerOrbitSeries {
 
 const N_FIELDS: usize = 5;
 
-fn fields(o: &Observables) -> [f64; N_FIELDS] {
-    [o.omega_ratio, o.rho_deg, o.theta_deg, o.delta_deg, o.delta_m_deg.unwrap_or(f64::NAN)]
-}
-
-/// Accumulates the statistics of the current orbit from step-end values.
+/// Accumulates the statistics of each lane's current orbit from step-end
+/// observations, lane by lane (every lane has its own orbit and times).
 #[derive(Clone, Debug)]
-pub(crate) struct OrbitAccumulator {
-    t_start: f64,
-    last_t: f64,
-    last: [f64; N_FIELDS],
-    integral: [f64; N_FIELDS],
-    min: [f64; N_FIELDS],
-    max: [f64; N_FIELDS],
+pub(crate) struct OrbitAccumulator<R> {
+    t_start: R,
+    last_t: R,
+    last: [R; N_FIELDS],
+    integral: [R; N_FIELDS],
+    min: [R; N_FIELDS],
+    max: [R; N_FIELDS],
 }
 
-impl OrbitAccumulator {
-    /// Starts an orbit at time `t` (s) with the observables there.
-    pub(crate) fn new(t: f64, first: &Observables) -> Self {
-        let v = fields(first);
-        Self { t_start: t, last_t: t, last: v, integral: [0.0; N_FIELDS], min: v, max: v }
+fn fields<R: Real>(o: &ObservablesLanes<R>) -> [R; N_FIELDS] {
+    [o.omega_ratio, o.rho_deg, o.theta_deg, o.delta_deg, o.delta_m_deg]
+}
+
+impl<R: Real> OrbitAccumulator<R> {
+    /// Nothing accumulated yet (every lane is started by [`Self::start_lane`]).
+    pub(crate) fn new() -> Self {
+        let z = [R::splat(0.0); N_FIELDS];
+        Self { t_start: R::splat(0.0), last_t: R::splat(0.0), last: z, integral: z, min: z, max: z }
     }
 
-    /// Adds the step ending at `t` (s).
+    /// Starts lane `i`'s orbit at time `t` (s) with the observation there.
     #[allow(clippy::needless_range_loop)] // one index over five arrays reads best
-    pub(crate) fn add(&mut self, t: f64, obs: &Observables) {
+    pub(crate) fn start_lane(&mut self, i: usize, t: f64, first: &Observables) {
+        let v = [
+            first.omega_ratio,
+            first.rho_deg,
+            first.theta_deg,
+            first.delta_deg,
+            first.delta_m_deg.unwrap_or(f64::NAN),
+        ];
+        self.t_start.set_lane(i, t);
+        self.last_t.set_lane(i, t);
+        for f in 0..N_FIELDS {
+            self.last[f].set_lane(i, v[f]);
+            self.integral[f].set_lane(i, 0.0);
+            self.min[f].set_lane(i, v[f]);
+            self.max[f].set_lane(i, v[f]);
+        }
+    }
+
+    /// Adds the steps ending at `t` (s) with the observations `obs` in the
+    /// lanes whose bit is set in `mask`: the trapezoid since the last one,
+    /// and the minimum and maximum.
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // one index over five arrays reads best
+    pub(crate) fn add(&mut self, mask: u32, t: R, obs: &ObservablesLanes<R>) {
         let v = fields(obs);
         let dt = t - self.last_t;
-        for i in 0..N_FIELDS {
-            self.integral[i] += 0.5 * (self.last[i] + v[i]) * dt;
-            self.min[i] = self.min[i].min(v[i]);
-            self.max[i] = self.max[i].max(v[i]);
+        for f in 0..N_FIELDS {
+            let integral = self.integral[f] + R::splat(0.5) * (self.last[f] + v[f]) * dt;
+            self.integral[f] = R::blend(mask, self.integral[f], integral);
+            self.min[f] = R::blend(mask & v[f].lt_bits(self.min[f]), self.min[f], v[f]);
+            self.max[f] = R::blend(mask & self.max[f].lt_bits(v[f]), self.max[f], v[f]);
+            self.last[f] = R::blend(mask, self.last[f], v[f]);
         }
-        self.last = v;
-        self.last_t = t;
+        self.last_t = R::blend(mask, self.last_t, t);
     }
 
-    /// Closes the orbit at the last added time; the returned accumulator
-    /// starts the next orbit there.
-    pub(crate) fn finish(&self) -> (OrbitStats, Self) {
-        let span = self.last_t - self.t_start;
-        let summary = |i: usize| Summary {
-            mean: if span > 0.0 { (self.integral[i] / span) as f32 } else { self.last[i] as f32 },
-            min: self.min[i] as f32,
-            max: self.max[i] as f32,
+    /// Closes lane `i`'s orbit at its last added time and starts the next
+    /// one there; returns the closed orbit's statistics.
+    pub(crate) fn finish_lane(&mut self, i: usize) -> OrbitStats {
+        let span = self.last_t.lane(i) - self.t_start.lane(i);
+        let summary = |f: usize| Summary {
+            mean: if span > 0.0 {
+                (self.integral[f].lane(i) / span) as f32
+            } else {
+                self.last[f].lane(i) as f32
+            },
+            min: self.min[f].lane(i) as f32,
+            max: self.max[f].lane(i) as f32,
         };
         let stats = OrbitStats {
             omega_ratio: summary(0),
@@ -104,19 +134,19 @@ impl OrbitAccumulator {
             delta_deg: summary(3),
             delta_m_deg: summary(4),
         };
-        let next = Self {
-            t_start: self.last_t,
-            last_t: self.last_t,
-            last: self.last,
-            integral: [0.0; N_FIELDS],
-            min: self.last,
-            max: self.last,
-        };
-        (stats, next)
+        let t = self.last_t.lane(i);
+        self.t_start.set_lane(i, t);
+        for f in 0..N_FIELDS {
+            let last = self.last[f].lane(i);
+            self.integral[f].set_lane(i, 0.0);
+            self.min[f].set_lane(i, last);
+            self.max[f].set_lane(i, last);
+        }
+        stats
     }
 
-    /// Whether any step was added since the orbit started.
-    pub(crate) fn is_empty(&self) -> bool {
-        self.last_t == self.t_start
+    /// Whether lane `i` added any step since its orbit started.
+    pub(crate) fn lane_is_empty(&self, i: usize) -> bool {
+        self.last_t.lane(i) == self.t_start.lane(i)
     }
 }
