@@ -1,7 +1,13 @@
-//! Campaign benchmarks (`cargo bench --bench campaign [-- --quick]`):
-//! throughput of `despin run` on 1 and 2 threads, and peak memory for
-//! 10,000 short runs. Runs the real binary; reports medians of repeats and
-//! the peak resident set size from `wait4`.
+//! Campaign benchmarks (`cargo bench --bench campaign [-- --quick | --paper]`):
+//! - core-seconds per 40-year run in a campaign of 64 paper-sso runs (every
+//!   fifth run: all 16 cells), on 1 and 2 threads, and a 40-year
+//!   `despin simulate` of the typical satellite;
+//! - throughput of `despin run` on 1 and 2 threads for short runs, and peak
+//!   memory for 10,000 short runs;
+//! - with `--paper`, the wall time of the paper's four scenarios (440 runs
+//!   of 40 years) on two threads.
+//!
+//! Runs the real binary; CPU time and peak resident set size from `wait4`.
 
 use std::path::Path;
 use std::process::Command;
@@ -37,6 +43,12 @@ direction = "isotropic"
 
 /// Runs despin, returning (wall seconds, peak RSS in MB of the child).
 fn run(dir: &Path, args: &[&str]) -> (f64, f64) {
+    let (wall, _, rss) = run_timed(dir, args);
+    (wall, rss)
+}
+
+/// Runs despin, returning (wall seconds, CPU seconds, peak RSS in MB).
+fn run_timed(dir: &Path, args: &[&str]) -> (f64, f64, f64) {
     let start = Instant::now();
     let mut child = Command::new(env!("CARGO_BIN_EXE_despin")).args(args).current_dir(dir).spawn().unwrap();
     let pid = child.id() as libc::pid_t;
@@ -47,7 +59,43 @@ fn run(dir: &Path, args: &[&str]) -> (f64, f64) {
     assert_eq!(r, pid, "wait4");
     let _ = child.try_wait();
     assert!(libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0, "despin failed");
-    (start.elapsed().as_secs_f64(), usage.ru_maxrss as f64 / 1024.0)
+    let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    let cpu = seconds(usage.ru_utime) + seconds(usage.ru_stime);
+    (start.elapsed().as_secs_f64(), cpu, usage.ru_maxrss as f64 / 1024.0)
+}
+
+/// 64 runs of paper-sso (shard 1/5: every fifth run) on 1 and 2 threads.
+fn bench_paper_sso_64(dir: &Path) {
+    let mut one = 0.0;
+    for threads in ["1", "2"] {
+        let out = format!("sso64-{threads}");
+        let (wall, cpu, _) =
+            run_timed(dir, &["run", "paper-sso", "-o", &out, "--shard", "1/5", "--threads", threads]);
+        if threads == "1" {
+            one = wall;
+        }
+        println!(
+            "64 paper-sso runs of 40 years, {threads} thread(s): {wall:.1} s wall, {:.2} core-seconds per run (CPU time / 64), {:.2}x one thread",
+            cpu / 64.0,
+            one / wall
+        );
+    }
+    let (wall, _, _) = run_timed(dir, &["simulate", "typical-sso", "--run", "0", "-o", "typical.arrow"]);
+    println!("despin simulate typical-sso --run 0 (40 years, one run, scalar): {wall:.2} s");
+}
+
+/// The paper's four scenarios on two threads.
+fn bench_paper(dir: &Path) {
+    let mut total = 0.0;
+    for name in ["paper-sso", "paper-prograde", "paper-polar", "paper-no-moment"] {
+        let (wall, cpu, _) = run_timed(dir, &["run", name, "-o", name, "--threads", "2"]);
+        println!("{name}: {wall:.1} s wall, {cpu:.1} CPU-s");
+        total += wall;
+    }
+    println!(
+        "the paper's four scenarios (440 runs of 40 years), 2 threads: {total:.1} s = {:.2} min wall",
+        total / 60.0
+    );
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -59,6 +107,14 @@ fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let dir = std::env::temp_dir().join(format!("despin-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    if std::env::args().any(|a| a == "--paper") {
+        bench_paper(&dir);
+        std::fs::remove_dir_all(&dir).unwrap();
+        return;
+    }
+    if !quick {
+        bench_paper_sso_64(&dir);
+    }
     let (runs, days) = if quick { (16, 20.0) } else { (64, 60.0) };
     std::fs::write(dir.join("t.toml"), scenario(runs, days)).unwrap();
     let repeats = if quick { 1 } else { 3 };

@@ -36,15 +36,21 @@ pub struct RunConfig {
     pub max_steps: u64,
 }
 
-/// The default tolerances: rtol 1e-8, atol 1e-11 (in the state's units,
-/// rad/s and quaternion components), chosen by the convergence study of
-/// `benches/convergence.rs` (README): in the regular fast phase a 30-day run
-/// agrees with one at 1/100 of the tolerances to 2e-5 in omega/omega_0 and
-/// 5e-5 deg in rho, with 25% fewer steps than at 1e-9; in the chaotic slow
-/// phase single trajectories part within weeks at every tolerance, and only
-/// campaign statistics can converge (MODEL.md).
+/// The default tolerances: rtol 1e-7, atol 1e-11 (in the state's units,
+/// rad/s and quaternion components); [`Dop853Options::default`] is this one
+/// default.
+///
+/// Chosen by two studies (README): the convergence study of
+/// `benches/convergence.rs` (in the regular fast phase a 30-day run at 1e-7
+/// agrees with one at 1/100 of the tolerances to 4e-4 in omega/omega_0; in
+/// the chaotic slow phase single trajectories part within days at every
+/// tolerance, so only campaign statistics can converge), and the
+/// paper-sso campaign (320 runs of 40 years) at rtol 1e-7 and 1e-8, which
+/// agree within their binomial noise on the final regimes and the regimes
+/// at 5, 10, 25 and 40 years, and within 1-4% on the deceleration quantiles
+/// of each F, with 1.29x fewer steps at 1e-7.
 pub fn default_integrator() -> Dop853Options {
-    Dop853Options { rtol: 1e-8, atol: 1e-11, ..Dop853Options::default() }
+    Dop853Options::default()
 }
 
 impl Default for RunConfig {

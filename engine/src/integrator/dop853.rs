@@ -17,9 +17,10 @@ use crate::lanes::Real;
 /// Tolerances and controller settings of DOP853.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Dop853Options {
-    /// Relative tolerance. Default: 1e-9.
+    /// Relative tolerance. Default: 1e-7 (see
+    /// [`crate::simulate::default_integrator`] for why).
     pub rtol: f64,
-    /// Absolute tolerance, in the state's units. Default: 1e-12.
+    /// Absolute tolerance, in the state's units. Default: 1e-11.
     pub atol: f64,
     /// Largest step, in the time unit of the system. Default: unlimited.
     pub h_max: f64,
@@ -38,8 +39,8 @@ pub struct Dop853Options {
 impl Default for Dop853Options {
     fn default() -> Self {
         Self {
-            rtol: 1e-9,
-            atol: 1e-12,
+            rtol: 1e-7,
+            atol: 1e-11,
             h_max: f64::INFINITY,
             h_initial: None,
             safety: 0.9,
