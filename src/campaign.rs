@@ -23,6 +23,7 @@ use analysis::regimes::{Regime, RunClassification, Settings, classify_run};
 use analysis::runs::{RunRow, read_runs, runs_batch};
 use sampling::{RunSpec, Scenario};
 
+use crate::schedule::Schedule;
 use crate::{Failure, LoadedScenario, load_scenario};
 
 /// Runs per chunk unless told otherwise.
@@ -167,7 +168,7 @@ pub fn settings_of(scenario: &sampling::Scenario) -> Settings {
 /// Integrates one run on the scalar path, classifies it with `settings`
 /// and makes its row; a panic or a numerical failure becomes a `failed` row
 /// with its reason. The same row as the run gets in a batch
-/// ([`compute_rows_batched`]): the lanes give every run the scalar bits.
+/// ([`crate::schedule`]): the lanes give every run the scalar bits.
 ///
 /// With a campaign directory and provenance, it also writes the run's
 /// trajectory into `trajectories/run-NNNNNN.arrow` when the scenario's
@@ -183,69 +184,10 @@ pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Pro
     finish_row(spec, settings, result, start, dir)
 }
 
-/// Integrates the runs `ids[next..]` (taking each index from the shared
-/// counter `next` when a lane frees up) in batches of `width` lanes, and
-/// sends each run's row to `tx` as soon as it ends. A panic inside a batch
-/// (none is known) loses no run: the runs then in flight are redone one by
-/// one on the scalar path, which gives the same rows, and a new batch goes
-/// on with the rest.
-pub fn compute_rows_batched(
-    width: engine::LaneWidth,
-    scenario: &Scenario,
-    ids: &[u64],
-    next: &std::sync::atomic::AtomicUsize,
-    settings: &Settings,
-    dir: Option<(&Path, &Provenance)>,
-    tx: &std::sync::mpsc::Sender<(RunRow, f64)>,
-) {
-    use std::cell::RefCell;
-    use std::sync::atomic::Ordering;
-    let in_flight: RefCell<BTreeMap<u64, (RunSpec, Instant)>> = RefCell::new(BTreeMap::new());
-    let stopped = std::cell::Cell::new(false);
-    loop {
-        let batch = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            engine::run_batch(
-                width,
-                &mut || {
-                    if stopped.get() {
-                        return None;
-                    }
-                    let id = *ids.get(next.fetch_add(1, Ordering::Relaxed))?;
-                    let spec = scenario.run(id).expect("in range");
-                    let input = engine::RunInput {
-                        params: spec.params.clone(),
-                        initial_state: spec.initial_state,
-                        config: spec.config.clone(),
-                    };
-                    in_flight.borrow_mut().insert(id, (spec, Instant::now()));
-                    Some((id, input))
-                },
-                &mut |id, result| {
-                    let (spec, start) = in_flight.borrow_mut().remove(&id).expect("in flight");
-                    if tx.send(finish_row(&spec, settings, Ok(result), start, dir)).is_err() {
-                        stopped.set(true);
-                    }
-                },
-            )
-        }));
-        if batch.is_ok() {
-            return;
-        }
-        for (_, (spec, _)) in std::mem::take(&mut *in_flight.borrow_mut()) {
-            if tx.send(compute_row(&spec, settings, dir)).is_err() {
-                return;
-            }
-        }
-        if stopped.get() {
-            return;
-        }
-    }
-}
-
 /// The row of `spec` from its integration `result` (a caught panic is
 /// recorded as a failure), classified with `settings`, and its wall time
 /// since `start`; writes its trajectory when asked (see [`compute_row`]).
-fn finish_row(
+pub(crate) fn finish_row(
     spec: &RunSpec,
     settings: &Settings,
     result: std::thread::Result<engine::RunResult>,
@@ -500,20 +442,18 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     // finished out of order, and no thread waits at a chunk's end.
     let todo: std::sync::Arc<Vec<u64>> =
         std::sync::Arc::new(pending.iter().flat_map(|(_, ids)| ids.clone()).collect());
-    let next = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
     let shared = std::sync::Arc::new(scenario.clone());
     let (tx, rx) = std::sync::mpsc::channel::<(RunRow, f64)>();
     let dir = std::sync::Arc::new((out.to_path_buf(), provenance.clone()));
     let settings = settings_of(scenario);
-    // Each worker integrates its runs in SIMD lanes, refilling a lane
-    // with the next run as soon as its run ends.
-    let width = args.lanes;
-    for _ in 0..pool.current_num_threads() {
-        let (todo, next, shared, tx, dir, settings) =
-            (todo.clone(), next.clone(), shared.clone(), tx.clone(), dir.clone(), settings);
-        pool.spawn(move || {
-            compute_rows_batched(width, &shared, &todo, &next, &settings, Some((&dir.0, &dir.1)), &tx);
-        });
+    // Each worker integrates its runs in SIMD lanes, refilling a lane with
+    // the next run as soon as its run ends, and sharing the last runs out
+    // (crate::schedule).
+    let threads = pool.current_num_threads();
+    let schedule = std::sync::Arc::new(Schedule::new(shared, todo, args.lanes, threads));
+    for _ in 0..threads {
+        let (schedule, tx, dir) = (schedule.clone(), tx.clone(), dir.clone());
+        pool.spawn(move || schedule.work(&settings, Some((&dir.0, &dir.1)), &tx));
     }
     drop(tx);
     let mut finished: BTreeMap<u64, RunRow> = BTreeMap::new();

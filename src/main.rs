@@ -6,6 +6,7 @@
 mod analyze;
 mod campaign;
 mod plot;
+mod schedule;
 mod sensitivity;
 mod simulate;
 mod slurm;

@@ -20,7 +20,7 @@ use crate::integrator::OdeSystem;
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
 use crate::observables::observe_lanes;
-use crate::simulate::{NextRun, RunDone, RunInput, run_lanes};
+use crate::simulate::{NextRun, NextWork, Park, RunDone, RunInput, ShouldPark, Work, run_lanes};
 
 /// How many runs a batch integrates side by side.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -105,15 +105,33 @@ impl FromStr for LaneWidth {
 /// one [`crate::simulate`] gives it. All runs must share one model kind (the
 /// same switches and dipole kind); a width the CPU cannot run panics.
 pub fn run_batch(width: LaneWidth, next: &mut NextRun<'_>, done: &mut RunDone<'_>) {
+    let mut work = || next().map(|(token, input)| Work::Start(token, input));
+    run_batch_parking(width, &mut work, done, &mut |_| false, &mut |_| unreachable!("nothing parks"));
+}
+
+/// [`run_batch`] over work that may include parked runs, and that parks
+/// its own: the batch asks `should_park` (with its number of live runs)
+/// after every step, and on `true` hands every live run to `park` and
+/// returns. A parked run goes on, in any batch of any
+/// width, exactly as it would have in its first lane. This is how a
+/// campaign keeps both cores busy to its last run (an idle thread takes
+/// half of another's runs) and moves its last few runs to narrower lanes.
+pub fn run_batch_parking(
+    width: LaneWidth,
+    next: &mut NextWork<'_>,
+    done: &mut RunDone<'_>,
+    should_park: &mut ShouldPark<'_>,
+    park: &mut Park<'_>,
+) {
     assert!(width.is_supported(), "this CPU cannot run {width} lanes");
     match width {
-        LaneWidth::Scalar => run_lanes::<f64>(next, done, None),
+        LaneWidth::Scalar => run_lanes::<f64>(next, done, None, should_park, park),
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the CPU has the features (checked above).
-        LaneWidth::Avx2x4 => unsafe { x86::run_avx2x4(next, done) },
+        LaneWidth::Avx2x4 => unsafe { x86::run_avx2x4(next, done, should_park, park) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above.
-        LaneWidth::Avx512x8 => unsafe { x86::run_avx512x8(next, done) },
+        LaneWidth::Avx512x8 => unsafe { x86::run_avx512x8(next, done, should_park, park) },
         #[cfg(not(target_arch = "x86_64"))]
         _ => unreachable!("only the scalar width is supported here"),
     }
@@ -184,13 +202,23 @@ mod x86 {
     use crate::lanes::x86::{F64x4, F64x8};
 
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn run_avx2x4(next: &mut NextRun<'_>, done: &mut RunDone<'_>) {
-        run_lanes::<F64x4>(next, done, None)
+    pub(super) unsafe fn run_avx2x4(
+        next: &mut NextWork<'_>,
+        done: &mut RunDone<'_>,
+        should_park: &mut ShouldPark<'_>,
+        park: &mut Park<'_>,
+    ) {
+        run_lanes::<F64x4>(next, done, None, should_park, park)
     }
 
     #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
-    pub(super) unsafe fn run_avx512x8(next: &mut NextRun<'_>, done: &mut RunDone<'_>) {
-        run_lanes::<F64x8>(next, done, None)
+    pub(super) unsafe fn run_avx512x8(
+        next: &mut NextWork<'_>,
+        done: &mut RunDone<'_>,
+        should_park: &mut ShouldPark<'_>,
+        park: &mut Park<'_>,
+    ) {
+        run_lanes::<F64x8>(next, done, None, should_park, park)
     }
 
     #[target_feature(enable = "avx2")]

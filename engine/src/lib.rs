@@ -48,10 +48,10 @@ pub mod stats;
 pub mod torques;
 pub mod trig;
 
-pub use batch::{Kernel, LaneWidth, run_batch, time_kernel};
+pub use batch::{Kernel, LaneWidth, run_batch, run_batch_parking, time_kernel};
 pub use body::Body;
 pub use dynamics::{Params, ParamsError, StateVector};
 pub use field::{DipoleField, DipoleKind};
 pub use model::ModelSwitches;
 pub use orbit::{Orbit, OrbitElements};
-pub use simulate::{Outcome, RunConfig, RunInput, RunResult, simulate, simulate_observed};
+pub use simulate::{Outcome, ParkedRun, RunConfig, RunInput, RunResult, Work, simulate, simulate_observed};

@@ -14,7 +14,7 @@ use crate::integrator::{
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
 use crate::observables::{Observables, ObservablesLanes, observe, observe_lanes};
-use crate::stats::{OrbitAccumulator, PerOrbitSeries};
+use crate::stats::{AccumulatorLane, OrbitAccumulator, PerOrbitSeries};
 
 /// The per-orbit statistics use every accepted step, but no two observations
 /// closer than 1/128 of an orbit: in the slow phase (tens of steps per orbit)
@@ -153,12 +153,55 @@ pub fn simulate_observed(
     let mut input = Some(RunInput { params: params.clone(), initial_state: *y0, config: config.clone() });
     let mut result = None;
     let mut observer = |_: u64, t: f64, y: &StateVector| on_step(t, y);
-    run_lanes::<f64>(&mut || input.take().map(|i| (0, i)), &mut |_, r| result = Some(r), Some(&mut observer));
+    run_lanes::<f64>(
+        &mut || input.take().map(|i| Work::Start(0, i)),
+        &mut |_, r| result = Some(r),
+        Some(&mut observer),
+        &mut |_| false,
+        &mut |_| unreachable!("nothing parks"),
+    );
     result.expect("the run was integrated")
 }
 
 /// The next run for a batch: its token (returned with its result) and input.
 pub type NextRun<'a> = dyn FnMut() -> Option<(u64, RunInput)> + 'a;
+/// The next work for a batch: a run to start, or a parked run to go on with.
+pub type NextWork<'a> = dyn FnMut() -> Option<Work> + 'a;
+/// Asked after every step with the batch's number of live runs: should it
+/// park them all and return?
+pub type ShouldPark<'a> = dyn FnMut(usize) -> bool + 'a;
+/// Where a batch puts the runs it parks.
+pub type Park<'a> = dyn FnMut(Box<ParkedRun>) + 'a;
+
+/// Work for a batch.
+#[allow(clippy::large_enum_variant)] // one per run handed out: its size does not matter
+pub enum Work {
+    /// A run from its start: its token (returned with its result) and input.
+    Start(u64, RunInput),
+    /// A run parked by a batch, to go on where it was.
+    Resume(Box<ParkedRun>),
+}
+
+/// A run taken out of its lane mid-way to go on in another batch (of any
+/// width, on any thread): every bit of its state (the run loop's, the
+/// controller's, the lane's state, first stage, tolerances and per-orbit
+/// accumulator), so that it goes on exactly as if it had stayed.
+pub struct ParkedRun {
+    run: LaneRun,
+    model: ModelLanes<f64>,
+    y: StateVector,
+    f0: StateVector,
+    rtol: f64,
+    atol: f64,
+    accumulator: AccumulatorLane,
+}
+
+impl ParkedRun {
+    /// The run's token.
+    pub fn token(&self) -> u64 {
+        self.run.token
+    }
+}
 /// Where a batch delivers each finished run, with its token.
 pub type RunDone<'a> = dyn FnMut(u64, RunResult) + 'a;
 /// Called after every accepted step of every run: token, time (s), state.
@@ -326,9 +369,11 @@ fn set_state_lane<R: Real>(y: &mut [R; STATE_DIM], i: usize, v: &StateVector) {
 /// ([`ModelLanes::same_kind`]).
 #[inline(always)]
 pub(crate) fn run_lanes<R: Real>(
-    next: &mut NextRun<'_>,
+    next: &mut NextWork<'_>,
     done: &mut RunDone<'_>,
     mut on_step: Option<&mut StepObserver<'_>>,
+    should_park: &mut ShouldPark<'_>,
+    park: &mut Park<'_>,
 ) {
     let w = R::LANES;
     let mut runs: Vec<Option<LaneRun>> = (0..w).map(|_| None).collect();
@@ -349,17 +394,28 @@ pub(crate) fn run_lanes<R: Real>(
             if runs[i].is_some() || exhausted {
                 continue;
             }
-            let Some((token, input)) = next() else {
+            let Some(work) = next() else {
                 exhausted = true;
                 break;
             };
-            let (rtol_i, atol_i) = (input.config.integrator.rtol, input.config.integrator.atol);
-            let y0 = input.initial_state;
-            let (run, run_model, f0, first) = LaneRun::start(token, input);
-            acc.start_lane(i, 0.0, &first);
-            if let Some(observer) = on_step.as_deref_mut() {
-                observer(token, 0.0, &y0);
-            }
+            let (run, run_model, lane) = match work {
+                Work::Start(token, input) => {
+                    let (rtol_i, atol_i) = (input.config.integrator.rtol, input.config.integrator.atol);
+                    let y0 = input.initial_state;
+                    let (run, run_model, f0, first) = LaneRun::start(token, input);
+                    acc.start_lane(i, 0.0, &first);
+                    if let Some(observer) = on_step.as_deref_mut() {
+                        observer(token, 0.0, &y0);
+                    }
+                    (run, run_model, (y0, f0, rtol_i, atol_i))
+                }
+                Work::Resume(parked) => {
+                    let ParkedRun { run, model, y, f0, rtol, atol, accumulator } = *parked;
+                    acc.put_lane(i, &accumulator);
+                    (run, model, (y, f0, rtol, atol))
+                }
+            };
+            let (y0, f0, rtol_i, atol_i) = lane;
             set_state_lane(&mut y, i, &y0);
             set_state_lane(&mut k[0], i, &f0);
             rtol.set_lane(i, rtol_i);
@@ -367,6 +423,26 @@ pub(crate) fn run_lanes<R: Real>(
             models[i] = Some(run_model);
             runs[i] = Some(run);
             refilled = true;
+        }
+        // The caller may want the runs in flight elsewhere (when it has
+        // nothing left to start and another thread is idle, or fewer lanes
+        // would do).
+        let live = runs.iter().filter(|r| r.is_some()).count();
+        if live > 0 && should_park(live) {
+            for i in 0..w {
+                if let Some(run) = runs[i].take() {
+                    park(Box::new(ParkedRun {
+                        run,
+                        model: models[i].clone().expect("a live lane has its model"),
+                        y: state_lane(&y, i),
+                        f0: state_lane(&k[0], i),
+                        rtol: rtol.lane(i),
+                        atol: atol.lane(i),
+                        accumulator: acc.take_lane(i),
+                    }));
+                }
+            }
+            return;
         }
         if refilled {
             // A lane that has never had a run computes a copy of a live one.

@@ -9,7 +9,7 @@
 use engine::integrator::Dop853Options;
 use engine::{
     DipoleField, DipoleKind, LaneWidth, ModelSwitches, OrbitElements, Outcome, Params, RunConfig, RunInput,
-    RunResult, initial::flat_spin, run_batch, simulate,
+    RunResult, Work, initial::flat_spin, run_batch, run_batch_parking, simulate,
 };
 use nalgebra::Vector3;
 
@@ -116,6 +116,63 @@ fn the_tilted_dipole_and_switched_off_terms_give_the_scalar_bits_too() {
     let switches =
         ModelSwitches { gravity_gradient: false, eddy_orbital_terms: false, ..ModelSwitches::default() };
     check_every_width(&mixed_runs(tilted, switches));
+}
+
+#[test]
+fn runs_parked_mid_way_and_resumed_in_other_lanes_give_the_scalar_bits() {
+    let inputs = mixed_runs(DipoleField::default(), ModelSwitches::default());
+    let scalar: Vec<String> =
+        inputs.iter().map(|i| bits(&simulate(&i.params, &i.initial_state, &i.config))).collect();
+    let widths = LaneWidth::supported();
+    for (k, &first) in widths.iter().enumerate() {
+        let mut results: Vec<Option<RunResult>> = vec![None; inputs.len()];
+        let mut parked = Vec::new();
+        let mut queue = 0..inputs.len();
+        let mut asked = 0u64;
+        run_batch_parking(
+            first,
+            &mut || queue.next().map(|i| Work::Start(i as u64, inputs[i].clone())),
+            &mut |i, r| results[i as usize] = Some(r),
+            &mut |_| {
+                asked += 1;
+                asked == 300
+            },
+            &mut |p| parked.push(p),
+        );
+        assert!(!parked.is_empty(), "{first}: the batch parked its runs");
+        // Resume them in every other width in turn (with the runs not yet
+        // started), parking again now and then, until every run is done.
+        let mut queue = queue.peekable();
+        let mut round = 0;
+        while !parked.is_empty() || queue.peek().is_some() {
+            let width = widths[(k + 1 + round) % widths.len()];
+            round += 1;
+            let mut asked = 0u64;
+            let mut pool = std::mem::take(&mut parked);
+            let mut again = Vec::new();
+            run_batch_parking(
+                width,
+                &mut || {
+                    pool.pop()
+                        .map(Work::Resume)
+                        .or_else(|| queue.next().map(|i| Work::Start(i as u64, inputs[i].clone())))
+                },
+                &mut |i, r| results[i as usize] = Some(r),
+                &mut |_| {
+                    asked += 1;
+                    asked.is_multiple_of(2000)
+                },
+                &mut |p| again.push(p),
+            );
+            parked = pool;
+            parked.extend(again);
+        }
+        assert!(round >= 2, "{first}: parked more than once");
+        for (i, r) in results.iter().enumerate() {
+            let r = r.as_ref().unwrap_or_else(|| panic!("{first}: run {i} never delivered"));
+            assert!(bits(r) == scalar[i], "{first} then others: run {i} differs from the scalar path");
+        }
+    }
 }
 
 #[test]

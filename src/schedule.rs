@@ -1,0 +1,187 @@
+//! Scheduling a campaign's runs over the worker threads, in SIMD lanes.
+//!
+//! Every worker integrates a batch of runs side by side
+//! ([`engine::run_batch_parking`]), taking the next run of the campaign as
+//! soon as one of its lanes frees up. When the campaign has no run left to
+//! start, two things would waste the machine: a thread whose batch has
+//! emptied idles while another still has several runs in flight, and a
+//! batch with few live runs pays for all its lanes. So, once the queue is
+//! empty, a batch parks its runs mid-way (every bit of their state) into a
+//! shared pool when another thread is idle and it holds two runs or more,
+//! or when a narrower batch would hold them; the threads then share the
+//! pool out in batches no wider than their share. A parked run goes on
+//! exactly as if it had stayed, so none of this changes a single bit of
+//! any result: it only keeps both cores busy to the campaign's last run.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use analysis::io::Provenance;
+use analysis::regimes::Settings;
+use analysis::runs::RunRow;
+use engine::{LaneWidth, ParkedRun, RunInput, Work};
+use sampling::{RunSpec, Scenario};
+
+use crate::campaign::{compute_row, finish_row};
+
+/// The runs of a campaign still to integrate, shared by its workers.
+pub struct Schedule {
+    scenario: Arc<Scenario>,
+    ids: Arc<Vec<u64>>,
+    widest: LaneWidth,
+    threads: usize,
+    /// The index in `ids` of the next run to start.
+    next: AtomicUsize,
+    /// Runs parked mid-way, waiting for a batch.
+    #[allow(clippy::vec_box)] // they come and go as boxes
+    pool: Mutex<Vec<Box<ParkedRun>>>,
+    pool_len: AtomicUsize,
+    /// Runs in some batch (started or resumed, not yet done or parked).
+    live: AtomicUsize,
+    /// Workers with nothing to do.
+    waiting: AtomicUsize,
+    /// The spec and start time of every run started and not yet done.
+    specs: Mutex<BTreeMap<u64, (RunSpec, Instant)>>,
+}
+
+impl Schedule {
+    /// The runs `ids` of `scenario`, for `threads` workers using at most
+    /// `widest` lanes.
+    pub fn new(scenario: Arc<Scenario>, ids: Arc<Vec<u64>>, widest: LaneWidth, threads: usize) -> Self {
+        Self {
+            scenario,
+            ids,
+            widest,
+            threads: threads.max(1),
+            next: AtomicUsize::new(0),
+            pool: Mutex::new(Vec::new()),
+            pool_len: AtomicUsize::new(0),
+            live: AtomicUsize::new(0),
+            waiting: AtomicUsize::new(0),
+            specs: Mutex::new(BTreeMap::new()),
+        }
+    }
+
+    fn queued(&self) -> usize {
+        self.ids.len().saturating_sub(self.next.load(Ordering::SeqCst))
+    }
+
+    /// The supported widths up to the widest allowed, narrowest first.
+    fn widths(&self) -> Vec<LaneWidth> {
+        LaneWidth::supported().into_iter().filter(|w| w.lanes() <= self.widest.lanes()).collect()
+    }
+
+    /// One worker: integrates runs until none is left anywhere, sending each
+    /// run's row to `tx` as soon as it ends. A panic inside a batch (none is
+    /// known) loses no run: the runs then in it are redone one by one on the
+    /// scalar path, which gives the same rows.
+    pub fn work(
+        &self,
+        settings: &Settings,
+        dir: Option<(&Path, &Provenance)>,
+        tx: &std::sync::mpsc::Sender<(RunRow, f64)>,
+    ) {
+        let widths = self.widths();
+        let stopped = std::sync::atomic::AtomicBool::new(false);
+        loop {
+            if stopped.load(Ordering::SeqCst) {
+                return;
+            }
+            let (queued, pooled) = (self.queued(), self.pool_len.load(Ordering::SeqCst));
+            if queued == 0 && pooled == 0 {
+                if self.live.load(Ordering::SeqCst) == 0 {
+                    return;
+                }
+                self.waiting.fetch_add(1, Ordering::SeqCst);
+                std::thread::sleep(Duration::from_micros(500));
+                self.waiting.fetch_sub(1, Ordering::SeqCst);
+                continue;
+            }
+            // With runs still to start, the widest lanes; with only parked
+            // runs, this worker's share of them in the narrowest lanes that
+            // hold it.
+            let (width, quota) = if queued > 0 {
+                (self.widest, usize::MAX)
+            } else {
+                let share = pooled.div_ceil(self.threads);
+                (*widths.iter().find(|w| w.lanes() >= share).unwrap_or(&self.widest), share)
+            };
+            let narrower = widths.iter().rev().find(|w| w.lanes() < width.lanes()).map_or(0, |w| w.lanes());
+            let mut in_batch: BTreeSet<u64> = BTreeSet::new();
+            let batch = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                let in_batch = std::cell::RefCell::new(&mut in_batch);
+                let mut resumed = 0usize;
+                engine::run_batch_parking(
+                    width,
+                    &mut || {
+                        if stopped.load(Ordering::SeqCst) {
+                            return None;
+                        }
+                        if resumed < quota {
+                            let mut pool = self.pool.lock().expect("pool");
+                            if let Some(p) = pool.pop() {
+                                // Counted live before it leaves the pool: no
+                                // moment where a run is in neither.
+                                self.live.fetch_add(1, Ordering::SeqCst);
+                                self.pool_len.fetch_sub(1, Ordering::SeqCst);
+                                resumed += 1;
+                                in_batch.borrow_mut().insert(p.token());
+                                return Some(Work::Resume(p));
+                            }
+                        }
+                        self.live.fetch_add(1, Ordering::SeqCst);
+                        let Some(&id) = self.ids.get(self.next.fetch_add(1, Ordering::SeqCst)) else {
+                            self.live.fetch_sub(1, Ordering::SeqCst);
+                            return None;
+                        };
+                        let spec = self.scenario.run(id).expect("in range");
+                        let input = RunInput {
+                            params: spec.params.clone(),
+                            initial_state: spec.initial_state,
+                            config: spec.config.clone(),
+                        };
+                        self.specs.lock().expect("specs").insert(id, (spec, Instant::now()));
+                        in_batch.borrow_mut().insert(id);
+                        Some(Work::Start(id, input))
+                    },
+                    &mut |id, result| {
+                        in_batch.borrow_mut().remove(&id);
+                        let (spec, start) = self.specs.lock().expect("specs").remove(&id).expect("started");
+                        let row = finish_row(&spec, settings, Ok(result), start, dir);
+                        self.live.fetch_sub(1, Ordering::SeqCst);
+                        if tx.send(row).is_err() {
+                            stopped.store(true, Ordering::SeqCst);
+                        }
+                    },
+                    &mut |live| {
+                        if self.queued() > 0 || self.pool_len.load(Ordering::SeqCst) > 0 {
+                            return false;
+                        }
+                        let idle_thread = self.waiting.load(Ordering::SeqCst) > 0 && live >= 2;
+                        idle_thread || live <= narrower
+                    },
+                    &mut |parked| {
+                        in_batch.borrow_mut().remove(&parked.token());
+                        let mut pool = self.pool.lock().expect("pool");
+                        pool.push(parked);
+                        self.pool_len.fetch_add(1, Ordering::SeqCst);
+                        self.live.fetch_sub(1, Ordering::SeqCst);
+                    },
+                );
+            }));
+            if batch.is_err() {
+                for id in std::mem::take(&mut in_batch) {
+                    let (spec, _) = self.specs.lock().expect("specs").remove(&id).expect("started");
+                    let row = compute_row(&spec, settings, dir);
+                    self.live.fetch_sub(1, Ordering::SeqCst);
+                    if tx.send(row).is_err() {
+                        stopped.store(true, Ordering::SeqCst);
+                    }
+                }
+            }
+        }
+    }
+}
