@@ -3,7 +3,7 @@
 //! AVX-512 where the machine has it, AVX2 where it has that, and the scalar
 //! path elsewhere.
 //!
-//! The hot loop ([`crate::simulate`]'s lane loop over the model of
+//! The hot loop ([`mod@crate::simulate`]'s lane loop over the model of
 //! [`crate::kernel`]) is generic over [`crate::lanes::Real`]; here it is
 //! compiled once per instruction set, each copy inside a function with that
 //! set's target features, where the element-wise loops of
@@ -102,7 +102,7 @@ impl FromStr for LaneWidth {
 /// Integrates every run that `next` hands out, `width.lanes()` at a time,
 /// and gives each result to `done` as soon as it ends (in the order runs
 /// end, not the order they came in). Each run's result is bit for bit the
-/// one [`crate::simulate`] gives it. All runs must share one model kind (the
+/// one [`crate::simulate()`] gives it. All runs must share one model kind (the
 /// same switches and dipole kind); a width the CPU cannot run panics.
 pub fn run_batch(width: LaneWidth, next: &mut NextRun<'_>, done: &mut RunDone<'_>) {
     let mut work = || next().map(|(token, input)| Work::Start(token, input));

@@ -1,5 +1,7 @@
-//! The equations of motion: Euler's equations with the three torques, and the
-//! quaternion kinematics, as one right-hand side `dy/dt = f(t, y)`.
+//! The parameters of a run and its state vector. The equations of motion
+//! (Euler's equations with the three torques, and the quaternion
+//! kinematics) are the right-hand side of [`crate::kernel`];
+//! [`Params::derivative`] evaluates it for one state.
 //!
 //! The state is `y = [omega_x, omega_y, omega_z, q_w, q_x, q_y, q_z]`: the
 //! absolute angular velocity in body axes (rad/s) and the attitude quaternion

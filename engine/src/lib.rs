@@ -4,11 +4,18 @@
 //! in a circular low Earth orbit, under the gravity-gradient, residual-dipole
 //! and eddy-current torques, carried over decades by an adaptive DOP853.
 //!
-//! The engine is pure computation: [`simulate`] takes validated [`Params`]
+//! The engine is pure computation: [`simulate()`] takes validated [`Params`]
 //! (fixed), an initial [`StateVector`] and a [`RunConfig`], and returns a
 //! [`RunResult`] (samples, per-orbit statistics, step counts and an
 //! [`Outcome`]). No I/O, no global state, no randomness: the same inputs give
 //! the same bits.
+//!
+//! For many runs, [`run_batch`] integrates them side by side in SIMD lanes
+//! (8 with AVX-512, 4 with AVX2, chosen at run time: [`LaneWidth`]), each
+//! lane with its own time, steps and outcome, refilled as soon as its run
+//! ends. The model, the stepper's arithmetic and the observables are
+//! written once over [`lanes::Real`], so every lane computes exactly the
+//! bits [`simulate()`] computes for its run.
 //!
 //! Brief overview of the modules:
 //! - [`orbit`]: circular orbit, J2 nodal precession, draconic rate;
@@ -18,7 +25,11 @@
 //! - [`integrator`]: DOP853 with step-size control;
 //! - [`initial`]: flat-spin initial states and the dodecahedron directions;
 //! - [`observables`], [`stats`]: what a run records;
-//! - [`simulate`]: the run loop.
+//! - [`lanes`]: the number type of the hot loop (one `f64`, or lanes of them);
+//! - [`kernel`]: the whole right-hand side in lanes;
+//! - [`trig`]: despin's own sine, cosine and arc tangent, in lanes;
+//! - [`mod@simulate`]: the run loop, over lanes;
+//! - [`batch`]: lane widths, run-time dispatch, batches of runs.
 //!
 //! ```
 //! use engine::{Params, RunConfig, initial::flat_spin, simulate};

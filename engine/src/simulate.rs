@@ -482,8 +482,9 @@ pub(crate) fn run_lanes<R: Real>(
 
         // Every lane accepts or rejects its own attempt. The derivative is
         // finite where f - f is 0 in every component (NaN otherwise).
-        let mut err = [0.0; MAX_LANES];
+        let (mut err, mut root8) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
         trial.err.store(&mut err);
+        trial.err.sqrt().sqrt().sqrt().store(&mut root8);
         let mut probe = R::splat(0.0);
         #[allow(clippy::eq_op)] // f - f is the finiteness test
         for c in 0..STATE_DIM {
@@ -495,7 +496,7 @@ pub(crate) fn run_lanes<R: Real>(
         for i in 0..w {
             let Some(a) = attempts[i] else { continue };
             let run = runs[i].as_mut().expect("live");
-            match run.controller.conclude(&a, err[i], finite[i] == 0.0, &mut run.t) {
+            match run.controller.conclude(&a, err[i], root8[i], finite[i] == 0.0, &mut run.t) {
                 Verdict::Accepted => accepted |= 1 << i,
                 Verdict::Rejected => {}
                 Verdict::Failed(e) => {

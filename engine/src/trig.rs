@@ -1,4 +1,7 @@
-//! A fast, portable `sin_cos` for the orbit's angles.
+//! despin's own trigonometry: a fast, portable `sin_cos` for the orbit's
+//! angles and `atan2` for the observed angles, both over lanes
+//! ([`crate::lanes::Real`]), without a branch, so that a lane of a batch
+//! computes the scalar path's bits.
 //!
 //! The two sine-cosine pairs of the orbit (node and argument of latitude)
 //! were a quarter of the right-hand side's time through the system libm.
@@ -8,7 +11,11 @@
 //! kernels on [-pi/4, pi/4] with plain multiplications and additions: within
 //! an ulp or two of libm, several times faster, and bit-identical on every
 //! platform (no libm, no fused multiply-add), which the determinism contract
-//! likes. Larger arguments fall back to the standard library.
+//! likes. Larger arguments fall back to the standard library, lane by lane.
+//!
+//! [`atan2`] turns the point to the nearest multiple of pi/4 with one
+//! division and evaluates fdlibm's arc-tangent polynomial: within 2 ulp of
+//! libm (tested), and the same bits in every lane.
 
 #![allow(clippy::excessive_precision)] // fdlibm's digits, kept as published
 

@@ -268,10 +268,18 @@ impl Controller {
     }
 
     /// Accepts or rejects `attempt` from time `t`, whose error norm is
-    /// `err` and whose derivative at the new point is finite or not; on
-    /// acceptance advances `t`.
+    /// `err` (and `root8` = err^(1/8) as three square roots, which a batch
+    /// takes for all its lanes at once) and whose derivative at the new
+    /// point is finite or not; on acceptance advances `t`.
     #[inline]
-    pub fn conclude(&mut self, attempt: &Attempt, err: f64, f_new_finite: bool, t: &mut f64) -> Verdict {
+    pub fn conclude(
+        &mut self,
+        attempt: &Attempt,
+        err: f64,
+        root8: f64,
+        f_new_finite: bool,
+        t: &mut f64,
+    ) -> Verdict {
         let o = &self.options;
         let h = attempt.h;
         let (facc1, facc2) = (1.0 / o.fac_min, 1.0 / o.fac_max);
@@ -284,7 +292,7 @@ impl Controller {
             return Verdict::Rejected;
         }
         // err^(1/8) by three square roots when beta = 0 (pow is slow).
-        let fac11 = if o.beta == 0.0 { err.sqrt().sqrt().sqrt() } else { err.powf(1.0 / 8.0 - o.beta * 0.2) };
+        let fac11 = if o.beta == 0.0 { root8 } else { err.powf(1.0 / 8.0 - o.beta * 0.2) };
         if err <= 1.0 {
             let fac = (fac11 / if o.beta == 0.0 { 1.0 } else { self.facold.powf(o.beta) } / o.safety)
                 .clamp(facc2, facc1);
@@ -379,7 +387,8 @@ impl<const N: usize> Dop853<N> {
             let trial = attempt(system, &mut self.k, *t, y, proposal.h, rtol, atol);
             let finite = trial.f_new.iter().all(|x| x.is_finite());
             let controller = self.controller.as_mut().expect("started");
-            match controller.conclude(&proposal, trial.err, finite, t) {
+            let root8 = trial.err.sqrt().sqrt().sqrt();
+            match controller.conclude(&proposal, trial.err, root8, finite, t) {
                 Verdict::Accepted => {
                     *y = trial.y_kept;
                     self.k[0] = trial.f_kept;

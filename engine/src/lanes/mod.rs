@@ -11,7 +11,7 @@
 //!
 //! Three kinds of lanes: [`Lanes<W>`], a plain array whose operations are
 //! element-wise loops (portable, the reference in tests), and on x86-64
-//! [`x86::F64x4`] (AVX2) and [`x86::F64x8`] (AVX-512), whose operations are
+//! `x86::F64x4` (AVX2) and `x86::F64x8` (AVX-512; crate-private, made only where the CPU has them), whose operations are
 //! single vector instructions. [`crate::batch`] compiles the hot loop once
 //! per instruction set and picks one at run time.
 
