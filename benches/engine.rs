@@ -63,12 +63,7 @@ fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
         p.switches = switches;
         inputs(&p, 8, 2.0, &config)
     };
-    let off = ModelSwitches {
-        gravity_gradient: false,
-        residual_moment: false,
-        eddy_currents: false,
-        eddy_orbital_terms: false,
-    };
+    let off = ModelSwitches::NONE;
     let cases = [
         ("rhs, full model", with(ModelSwitches::default()), Kernel::Rhs),
         ("rhs, kinematics and orbit only", with(off.clone()), Kernel::Rhs),

@@ -131,12 +131,7 @@ mod tests {
     #[test]
     fn a_body_spinning_about_a_principal_axis_with_no_torque_keeps_its_spin() {
         let mut params = Params::typical();
-        params.switches = ModelSwitches {
-            gravity_gradient: false,
-            residual_moment: false,
-            eddy_currents: false,
-            eddy_orbital_terms: false,
-        };
+        params.switches = ModelSwitches::NONE;
         let dy = params.derivative(0.0, &[0.0, 0.0, 0.03, 1.0, 0.0, 0.0, 0.0]);
         assert_eq!(&dy[..3], &[0.0, 0.0, 0.0]);
         assert_eq!(dy[6], 0.015);
@@ -148,12 +143,7 @@ mod tests {
         // (1,1,0) x (2750, 2570, 0) = (0, 0, 2570 - 2750); so
         // domega_z/dt = 180 / 4070.
         let mut params = Params::typical();
-        params.switches = ModelSwitches {
-            gravity_gradient: false,
-            residual_moment: false,
-            eddy_currents: false,
-            eddy_orbital_terms: false,
-        };
+        params.switches = ModelSwitches::NONE;
         let dy = params.derivative(0.0, &[1.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
         assert!((Vector3::new(dy[0], dy[1], dy[2]) - Vector3::new(0.0, 0.0, 180.0 / 4070.0)).norm() < 1e-15);
     }

@@ -17,6 +17,16 @@ pub struct ModelSwitches {
     pub eddy_orbital_terms: bool,
 }
 
+impl ModelSwitches {
+    /// Every torque and term off: torque-free motion (for studies and tests).
+    pub const NONE: ModelSwitches = ModelSwitches {
+        gravity_gradient: false,
+        residual_moment: false,
+        eddy_currents: false,
+        eddy_orbital_terms: false,
+    };
+}
+
 impl Default for ModelSwitches {
     fn default() -> Self {
         Self { gravity_gradient: true, residual_moment: true, eddy_currents: true, eddy_orbital_terms: true }

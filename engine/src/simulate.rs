@@ -14,7 +14,7 @@ use crate::integrator::{
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
 use crate::observables::{Observables, ObservablesLanes, observe, observe_lanes};
-use crate::stats::{AccumulatorLane, OrbitAccumulator, PerOrbitSeries};
+use crate::stats::{OrbitAccumulator, PerOrbitSeries};
 
 /// The per-orbit statistics use every accepted step, but no two observations
 /// closer than 1/128 of an orbit: in the slow phase (tens of steps per orbit)
@@ -193,7 +193,7 @@ pub struct ParkedRun {
     f0: StateVector,
     rtol: f64,
     atol: f64,
-    accumulator: AccumulatorLane,
+    accumulator: OrbitAccumulator<f64>,
 }
 
 impl ParkedRun {

@@ -65,17 +65,6 @@ pub(crate) struct OrbitAccumulator<R> {
     max: [R; N_FIELDS],
 }
 
-/// One lane of an [`OrbitAccumulator`], taken out to move a run elsewhere.
-#[derive(Clone, Debug)]
-pub(crate) struct AccumulatorLane {
-    t_start: f64,
-    last_t: f64,
-    last: [f64; N_FIELDS],
-    integral: [f64; N_FIELDS],
-    min: [f64; N_FIELDS],
-    max: [f64; N_FIELDS],
-}
-
 fn fields<R: Real>(o: &ObservablesLanes<R>) -> [R; N_FIELDS] {
     [o.omega_ratio, o.rho_deg, o.theta_deg, o.delta_deg, o.delta_m_deg]
 }
@@ -156,10 +145,11 @@ impl<R: Real> OrbitAccumulator<R> {
         stats
     }
 
-    /// Lane `i`'s state, to go on in another accumulator ([`Self::put_lane`]).
-    pub(crate) fn take_lane(&self, i: usize) -> AccumulatorLane {
+    /// Lane `i`'s state as a one-lane accumulator, to go on in another
+    /// ([`Self::put_lane`]).
+    pub(crate) fn take_lane(&self, i: usize) -> OrbitAccumulator<f64> {
         let f = |a: &[R; N_FIELDS]| std::array::from_fn(|k| a[k].lane(i));
-        AccumulatorLane {
+        OrbitAccumulator {
             t_start: self.t_start.lane(i),
             last_t: self.last_t.lane(i),
             last: f(&self.last),
@@ -170,7 +160,7 @@ impl<R: Real> OrbitAccumulator<R> {
     }
 
     /// Sets lane `i` to a state taken from another accumulator.
-    pub(crate) fn put_lane(&mut self, i: usize, s: &AccumulatorLane) {
+    pub(crate) fn put_lane(&mut self, i: usize, s: &OrbitAccumulator<f64>) {
         self.t_start.set_lane(i, s.t_start);
         self.last_t.set_lane(i, s.last_t);
         for k in 0..N_FIELDS {

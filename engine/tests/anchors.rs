@@ -10,12 +10,7 @@ use engine::{
 };
 use nalgebra::{Matrix3, Vector3};
 
-const OFF: ModelSwitches = ModelSwitches {
-    gravity_gradient: false,
-    residual_moment: false,
-    eddy_currents: false,
-    eddy_orbital_terms: false,
-};
+const OFF: ModelSwitches = ModelSwitches::NONE;
 
 fn polar() -> OrbitElements {
     OrbitElements { inclination_deg: 90.0, ..OrbitElements::default() }
