@@ -51,7 +51,7 @@ fn inputs(params: &Params, n: usize, omega_deg_s: f64, config: &RunConfig) -> Ve
 
 /// Nanoseconds per lane of `kernel` at `width`.
 fn kernel_ns(width: LaneWidth, inputs: &[RunInput], kernel: Kernel) -> f64 {
-    let n = 400_000u64;
+    let n = if kernel == Kernel::Attempt { 40_000u64 } else { 400_000 };
     let (secs, _) = time(5, || black_box(time_kernel(width, inputs, kernel, n)));
     secs / (n * width.lanes() as u64) as f64 * 1e9
 }
@@ -80,13 +80,14 @@ fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
         ),
         ("orbit point alone", with(ModelSwitches::default()), Kernel::OrbitPoint),
         ("one observation", with(ModelSwitches::default()), Kernel::Observation),
+        ("one attempt's arithmetic (13 rhs, sums, error)", with(ModelSwitches::default()), Kernel::Attempt),
     ];
     println!("ns per lane (median of 5):");
-    println!("  {:<34}{}", "", widths.iter().map(|w| format!("{w:>12}")).collect::<String>());
+    println!("  {:<48}{}", "", widths.iter().map(|w| format!("{w:>12}")).collect::<String>());
     for (name, inputs, kernel) in cases {
         let ns: Vec<f64> = widths.iter().map(|&w| kernel_ns(w, &inputs, kernel)).collect();
         println!(
-            "  {name:<34}{}   ({:.1}x scalar at the widest)",
+            "  {name:<48}{}   ({:.1}x scalar at the widest)",
             ns.iter().map(|x| format!("{x:>12.2}")).collect::<String>(),
             ns[0] / ns[ns.len() - 1]
         );

@@ -16,7 +16,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::dynamics::STATE_DIM;
-use crate::integrator::OdeSystem;
+use crate::integrator::{OdeSystem, attempt};
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
 use crate::observables::observe_lanes;
@@ -147,6 +147,9 @@ pub enum Kernel {
     OrbitPoint,
     /// One observation (the per-orbit statistics' angles, without sigma).
     Observation,
+    /// One DOP853 attempt's arithmetic: 12 right-hand sides, the stage
+    /// sums, the solution, the error norm and the projection (no control).
+    Attempt,
 }
 
 /// Evaluates `kernel` `evaluations` times on `width` lanes, lane `i` with
@@ -183,11 +186,15 @@ fn kernel_loop<R: Real>(inputs: &[&RunInput], kernel: Kernel, evaluations: u64) 
     }
     let (mut t, dt) = (R::splat(0.0), R::splat(0.37));
     let mut sum = R::splat(0.0);
+    let mut k = [[R::splat(0.0); STATE_DIM]; 12];
+    k[0] = model.rhs(&model.base(t), t, R::splat(0.0), &y);
+    let (rtol, atol) = (R::splat(1e-7), R::splat(1e-11));
     for _ in 0..evaluations {
         let out = match kernel {
             Kernel::Rhs => model.rhs(&model.base(t), t + dt, dt, &y)[0],
             Kernel::OrbitPoint => model.orbit.point(model.orbit.node_angle(t), t).velocity.x,
             Kernel::Observation => observe_lanes(&model, t, &y, false).rho_deg,
+            Kernel::Attempt => attempt(&model, &mut k, t, &y, R::splat(10.0), rtol, atol).err,
         };
         sum = sum + out;
         t = t + dt;
