@@ -93,6 +93,7 @@ pub struct ObservablesLanes<R> {
 
 impl<R: Real> ObservablesLanes<R> {
     /// Lane `i`, at time `t` (s).
+    #[inline(always)]
     pub fn lane(&self, i: usize, t: f64) -> Observables {
         let delta_m = self.delta_m_deg.lane(i);
         Observables {

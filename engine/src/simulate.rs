@@ -310,7 +310,7 @@ impl LaneRun {
     /// `self.t` (called when [`LaneRun::observes`], after the observation
     /// went into the accumulator `acc`): a sample at a sample time, the
     /// orbit's statistics at its end.
-    #[inline]
+    #[inline(always)]
     fn record<R: Real>(&mut self, i: usize, acc: &mut OrbitAccumulator<R>, obs: &ObservablesLanes<R>) {
         let t = self.t;
         let (t_sample, t_orbit) = self.stops;
@@ -326,6 +326,7 @@ impl LaneRun {
         }
     }
 
+    #[inline(always)]
     fn finish<R: Real>(
         mut self,
         outcome: Outcome,

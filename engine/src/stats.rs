@@ -71,6 +71,7 @@ fn fields<R: Real>(o: &ObservablesLanes<R>) -> [R; N_FIELDS] {
 
 impl<R: Real> OrbitAccumulator<R> {
     /// Nothing accumulated yet (every lane is started by [`Self::start_lane`]).
+    #[inline(always)]
     pub(crate) fn new() -> Self {
         let z = [R::splat(0.0); N_FIELDS];
         Self { t_start: R::splat(0.0), last_t: R::splat(0.0), last: z, integral: z, min: z, max: z }
@@ -78,6 +79,7 @@ impl<R: Real> OrbitAccumulator<R> {
 
     /// Starts lane `i`'s orbit at time `t` (s) with the observation there.
     #[allow(clippy::needless_range_loop)] // one index over five arrays reads best
+    #[inline(always)]
     pub(crate) fn start_lane(&mut self, i: usize, t: f64, first: &Observables) {
         let v = [
             first.omega_ratio,
@@ -116,6 +118,7 @@ impl<R: Real> OrbitAccumulator<R> {
 
     /// Closes lane `i`'s orbit at its last added time and starts the next
     /// one there; returns the closed orbit's statistics.
+    #[inline(always)]
     pub(crate) fn finish_lane(&mut self, i: usize) -> OrbitStats {
         let span = self.last_t.lane(i) - self.t_start.lane(i);
         let summary = |f: usize| Summary {
@@ -147,6 +150,7 @@ impl<R: Real> OrbitAccumulator<R> {
 
     /// Lane `i`'s state as a one-lane accumulator, to go on in another
     /// ([`Self::put_lane`]).
+    #[inline(always)]
     pub(crate) fn take_lane(&self, i: usize) -> OrbitAccumulator<f64> {
         let f = |a: &[R; N_FIELDS]| std::array::from_fn(|k| a[k].lane(i));
         OrbitAccumulator {
@@ -160,6 +164,7 @@ impl<R: Real> OrbitAccumulator<R> {
     }
 
     /// Sets lane `i` to a state taken from another accumulator.
+    #[inline(always)]
     pub(crate) fn put_lane(&mut self, i: usize, s: &OrbitAccumulator<f64>) {
         self.t_start.set_lane(i, s.t_start);
         self.last_t.set_lane(i, s.last_t);
@@ -172,6 +177,7 @@ impl<R: Real> OrbitAccumulator<R> {
     }
 
     /// Whether lane `i` added any step since its orbit started.
+    #[inline(always)]
     pub(crate) fn lane_is_empty(&self, i: usize) -> bool {
         self.last_t.lane(i) == self.t_start.lane(i)
     }

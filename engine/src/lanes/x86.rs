@@ -90,10 +90,8 @@ impl Real for F64x4 {
     }
     #[inline(always)]
     fn set_lane(&mut self, i: usize, x: f64) {
-        // SAFETY: as above.
-        let mut a = unsafe { std::mem::transmute::<__m256d, [f64; 4]>(self.0) };
-        a[i] = x;
-        self.0 = unsafe { std::mem::transmute::<[f64; 4], __m256d>(a) };
+        // One blend, not a round trip through memory.
+        *self = Self::blend(1 << i, *self, Self::splat(x));
     }
     #[inline(always)]
     fn load(src: &[f64]) -> Self {
@@ -187,10 +185,8 @@ impl Real for F64x8 {
     }
     #[inline(always)]
     fn set_lane(&mut self, i: usize, x: f64) {
-        // SAFETY: as above.
-        let mut a = unsafe { std::mem::transmute::<__m512d, [f64; 8]>(self.0) };
-        a[i] = x;
-        self.0 = unsafe { std::mem::transmute::<[f64; 8], __m512d>(a) };
+        // One blend, not a round trip through memory.
+        *self = Self::blend(1 << i, *self, Self::splat(x));
     }
     #[inline(always)]
     fn load(src: &[f64]) -> Self {
