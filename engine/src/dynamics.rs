@@ -12,12 +12,11 @@ use thiserror::Error;
 
 use crate::attitude::Quat;
 use crate::body::{Body, BodyError};
-use crate::constants::DIPOLE_CONSTANT;
-use crate::field::{DipoleField, FieldSample};
+use crate::field::DipoleField;
 use crate::integrator::OdeSystem;
 use crate::kernel::ModelLanes;
 use crate::model::ModelSwitches;
-use crate::orbit::{Orbit, OrbitElements, OrbitState};
+use crate::orbit::{Orbit, OrbitElements};
 
 /// Dimension of the state vector.
 pub const STATE_DIM: usize = 7;
@@ -39,7 +38,9 @@ pub enum ParamsError {
 }
 
 /// Everything fixed during one run: the model's parameters (SI inside).
+/// Only [`Params::new`], which validates them, makes one.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Params {
     /// The orbit and its rates.
     pub orbit: Orbit,
@@ -49,8 +50,6 @@ pub struct Params {
     pub field: DipoleField,
     /// Which torques and terms are on.
     pub switches: ModelSwitches,
-    /// C / R_O^3, T: the field scale on the orbit.
-    field_scale: f64,
 }
 
 impl Params {
@@ -81,9 +80,7 @@ impl Params {
         if field.sign != 1.0 && field.sign != -1.0 {
             return Err(ParamsError::DipoleSign(field.sign));
         }
-        let orbit = Orbit::new(elements);
-        let field_scale = DIPOLE_CONSTANT / orbit.radius_m.powi(3);
-        Ok(Self { orbit, body, field, switches, field_scale })
+        Ok(Self { orbit: Orbit::new(elements), body, field, switches })
     }
 
     /// The typical satellite of MODEL.md in the sun-synchronous orbit, full model.
@@ -95,13 +92,6 @@ impl Params {
             ModelSwitches::default(),
         )
         .expect("the typical satellite is valid")
-    }
-
-    /// The field (and, if asked, its rate along the orbit) at time `t` on the
-    /// orbit state `orbit`, inertial axes.
-    #[inline]
-    pub fn field_at(&self, t: f64, orbit: &OrbitState, with_rate: bool) -> FieldSample {
-        self.field.sample(t, orbit, self.field_scale, self.orbit.radius_m, with_rate)
     }
 
     /// `dy/dt` at time `t` (s) and state `y`: the right-hand side of

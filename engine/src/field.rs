@@ -10,7 +10,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::constants::{DIPOLE_CONSTANT, DIPOLE_TILT_DEG, EARTH_ROTATION_RAD_S};
 use crate::lanes::{Real, V3};
-use crate::orbit::OrbitState;
 use crate::trig::sin_cos;
 
 /// Which dipole: along the rotation axis, or tilted and turning with the Earth.
@@ -105,29 +104,6 @@ pub fn field_rate_along_orbit_at(
     radius: f64,
 ) -> Vector3<f64> {
     3.0 * scale / radius * (k.dot(r_hat) * v + k.dot(v) * r_hat) + dipole_field_at(k_rate, r_hat, scale)
-}
-
-/// The field and its rate along the orbit at one instant, inertial axes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FieldSample {
-    /// B, T.
-    pub field: Vector3<f64>,
-    /// dB/dt along the trajectory, T/s.
-    pub rate: Vector3<f64>,
-}
-
-impl DipoleField {
-    /// The field at the orbit state `s` at time `t`, with its rate when
-    /// `with_rate`; `scale` is `C / |R|^3` and `radius` is `|R|`: the
-    /// lanes' [`DipoleLanes::sample`] on one lane.
-    #[inline]
-    pub fn sample(&self, t: f64, s: &OrbitState, scale: f64, radius: f64, with_rate: bool) -> FieldSample {
-        let lanes = DipoleLanes::<f64>::from_field(self, scale, radius);
-        let v3 = |v: &Vector3<f64>| V3::new(v.x, v.y, v.z);
-        let (b, rate) = lanes.sample(t, v3(&s.radial), v3(&s.velocity), with_rate);
-        let v = |v: V3<f64>| Vector3::new(v.x, v.y, v.z);
-        FieldSample { field: v(b), rate: v(rate) }
-    }
 }
 
 /// The dipole, lane by lane: the form the right-hand side uses. The kind is
