@@ -43,21 +43,21 @@ impl Default for DipoleField {
 }
 
 impl DipoleField {
-    /// The unit dipole direction `k` and its rate `k' = omega_E Z x k` at `t` (s).
-    #[inline(always)]
+    /// The unit dipole direction `k` and its rate `k' = omega_E Z x k` at `t`
+    /// (s): [`DipoleLanes::direction`] on one lane.
     pub fn direction(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
-        match self.kind {
-            DipoleKind::Aligned => (Vector3::new(0.0, 0.0, self.sign), Vector3::zeros()),
-            DipoleKind::Tilted => {
-                let (st, ct) = DIPOLE_TILT_DEG.to_radians().sin_cos();
-                let lon = self.tilt_longitude_deg.to_radians() + EARTH_ROTATION_RAD_S * t;
-                let (sl, cl) = sin_cos(lon);
-                let k = self.sign * Vector3::new(st * cl, st * sl, ct);
-                let k_rate = EARTH_ROTATION_RAD_S * Vector3::new(-k.y, k.x, 0.0);
-                (k, k_rate)
-            }
-        }
+        // The scale does not enter the direction.
+        let (k, k_rate) = DipoleLanes::from_field(self, 1.0, 1.0).direction(t);
+        (nalgebra_of(k), nalgebra_of(k_rate))
     }
+}
+
+fn lanes_of(v: &Vector3<f64>) -> V3<f64> {
+    V3::new(v.x, v.y, v.z)
+}
+
+fn nalgebra_of(v: V3<f64>) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
 }
 
 /// The dipole field `B(R)`, tesla, for the unit direction `k` at position `r` (m).
@@ -68,11 +68,32 @@ pub fn dipole_field(k: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
 }
 
 /// The dipole field for the unit direction `r_hat` of the position and the
-/// field scale `C / |R|^3` (T): `scale [3 r_hat (k . r_hat) - k]`. The form
-/// the run loop uses, with the scale of the circular orbit computed once.
-#[inline(always)]
+/// field scale `C / |R|^3` (T): [`dipole_field_lanes`] on one lane.
 pub fn dipole_field_at(k: &Vector3<f64>, r_hat: &Vector3<f64>, scale: f64) -> Vector3<f64> {
-    scale * (3.0 * k.dot(r_hat) * r_hat - k)
+    nalgebra_of(dipole_field_lanes(lanes_of(k), lanes_of(r_hat), scale))
+}
+
+/// `scale [3 r (k . r) - k]`, lane by lane, for the unit dipole direction
+/// `k`, the unit position `r` and `scale = C / |R|^3`: the one place the
+/// dipole's field is computed.
+#[inline(always)]
+pub fn dipole_field_lanes<R: Real>(k: V3<R>, r: V3<R>, scale: R) -> V3<R> {
+    r.scale(R::splat(3.0) * k.dot(r)).minus(k).scale(scale)
+}
+
+/// `(v . grad) B + dB/dt|_R` along a circular trajectory (`r . v = 0`),
+/// lane by lane: `rate_scale [v (k . r) + r (k . v)] + scale [3 r (k' . r) - k']`
+/// with `rate_scale = 3 C / |R|^4` and the dipole's own turning `k_rate`.
+#[inline(always)]
+pub fn field_rate_lanes<R: Real>(
+    k: V3<R>,
+    k_rate: V3<R>,
+    r: V3<R>,
+    v: V3<R>,
+    scale: R,
+    rate_scale: R,
+) -> V3<R> {
+    v.scale(k.dot(r)).plus(r.scale(k.dot(v))).scale(rate_scale).plus(dipole_field_lanes(k_rate, r, scale))
 }
 
 /// The field's rate of change along a circular trajectory, T/s:
@@ -92,9 +113,7 @@ pub fn field_rate_along_orbit(
 }
 
 /// [`field_rate_along_orbit`] for the unit position `r_hat`, the field scale
-/// `C / |R|^3` and the radius `|R|` (m):
-/// `3 scale / |R| [v (k . r_hat) + r_hat (k . v)] + scale [3 r_hat (k' . r_hat) - k']`.
-#[inline(always)]
+/// `C / |R|^3` and the radius `|R|` (m): [`field_rate_lanes`] on one lane.
 pub fn field_rate_along_orbit_at(
     k: &Vector3<f64>,
     k_rate: &Vector3<f64>,
@@ -103,7 +122,8 @@ pub fn field_rate_along_orbit_at(
     scale: f64,
     radius: f64,
 ) -> Vector3<f64> {
-    3.0 * scale / radius * (k.dot(r_hat) * v + k.dot(v) * r_hat) + dipole_field_at(k_rate, r_hat, scale)
+    let (k, k_rate, r, v) = (lanes_of(k), lanes_of(k_rate), lanes_of(r_hat), lanes_of(v));
+    nalgebra_of(field_rate_lanes(k, k_rate, r, v, scale, 3.0 * scale / radius))
 }
 
 /// The dipole, lane by lane: the form the right-hand side uses. The kind is
@@ -169,19 +189,32 @@ impl<R: Real> DipoleLanes<R> {
                 (b, rate)
             }
             DipoleKind::Tilted => {
-                let (st, ct) = self.tilt;
-                let (sl, cl) = sin_cos(self.longitude0 + R::splat(EARTH_ROTATION_RAD_S) * t);
-                let k = V3::new(st * cl, st * sl, ct).scale(self.sign);
-                let kr = k.dot(r);
-                let b = r.scale(three * kr).minus(k).scale(self.scale);
+                let (k, k_rate) = self.direction(t);
+                let b = dipole_field_lanes(k, r, self.scale);
                 let rate = if with_rate {
-                    let k_rate = V3::new(-k.y, k.x, R::splat(0.0)).scale(R::splat(EARTH_ROTATION_RAD_S));
-                    let turning = r.scale(three * k_rate.dot(r)).minus(k_rate).scale(self.scale);
-                    v.scale(kr).plus(r.scale(k.dot(v))).scale(self.rate_scale).plus(turning)
+                    field_rate_lanes(k, k_rate, r, v, self.scale, self.rate_scale)
                 } else {
                     zero
                 };
                 (b, rate)
+            }
+        }
+    }
+
+    /// The unit dipole direction `k` and its rate `k' = omega_E Z x k` at
+    /// time `t` (s): `sign Z` and 0 for the aligned dipole; for the tilted
+    /// one, at its colatitude from `sign Z`, turning about Z at omega_E.
+    #[inline(always)]
+    pub fn direction(&self, t: R) -> (V3<R>, V3<R>) {
+        let zero = R::splat(0.0);
+        match self.kind {
+            DipoleKind::Aligned => (V3::new(zero, zero, self.sign), V3::new(zero, zero, zero)),
+            DipoleKind::Tilted => {
+                let (st, ct) = self.tilt;
+                let (sl, cl) = sin_cos(self.longitude0 + R::splat(EARTH_ROTATION_RAD_S) * t);
+                let k = V3::new(st * cl, st * sl, ct).scale(self.sign);
+                let k_rate = V3::new(-k.y, k.x, zero).scale(R::splat(EARTH_ROTATION_RAD_S));
+                (k, k_rate)
             }
         }
     }
