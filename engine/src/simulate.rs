@@ -13,7 +13,7 @@ use crate::integrator::{
 };
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
-use crate::observables::{Observables, ObservablesLanes, observe, observe_lanes};
+use crate::observables::{Observables, ObservablesLanes, observe_lanes};
 use crate::stats::{OrbitAccumulator, PerOrbitSeries};
 
 /// The per-orbit statistics use every accepted step, but no two observations
@@ -87,6 +87,16 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// How a run ends when the integrator cannot go on.
+    fn of_step_error(e: StepError) -> Self {
+        match e {
+            StepError::NonFinite { t } => Outcome::NonFinite { t_days: t / SECONDS_PER_DAY },
+            StepError::StepSizeCollapse { t, .. } => {
+                Outcome::StepSizeCollapse { t_days: t / SECONDS_PER_DAY }
+            }
+        }
+    }
+
     /// Whether the run reached its horizon.
     pub fn is_completed(&self) -> bool {
         matches!(self, Outcome::Completed)
@@ -201,6 +211,17 @@ impl ParkedRun {
     pub fn token(&self) -> u64 {
         self.run.token
     }
+
+    /// A run at its start, as if parked before its first step: t = 0, its
+    /// derivative, first step size and first observation in place.
+    fn start(token: u64, input: RunInput) -> Self {
+        let (rtol, atol) = (input.config.integrator.rtol, input.config.integrator.atol);
+        let y = input.initial_state;
+        let (run, model, f0, first) = LaneRun::start(token, input);
+        let mut accumulator = OrbitAccumulator::new();
+        accumulator.start_lane(0, 0.0, &first);
+        Self { run, model, y, f0, rtol, atol, accumulator }
+    }
 }
 /// Where a batch delivers each finished run, with its token.
 pub type RunDone<'a> = dyn FnMut(u64, RunResult) + 'a;
@@ -239,7 +260,7 @@ impl LaneRun {
         let horizon = config.horizon_days * SECONDS_PER_DAY;
         let sample_dt = config.sample_interval_days.map(|d| d * SECONDS_PER_DAY);
         let period = params.orbit.draconic_period();
-        let first = observe(&params, t, &y);
+        let first = observe_lanes(&model, t, &y, true).lane(0, t);
         let mut samples = Vec::new();
         let mut next_sample = 0u64;
         if sample_dt.is_some() {
@@ -282,12 +303,7 @@ impl LaneRun {
         let t_sample = self.sample_dt.map_or(f64::INFINITY, |dt| self.next_sample as f64 * dt);
         let t_orbit = self.next_orbit as f64 * self.period;
         self.stops = (t_sample, t_orbit);
-        self.controller.propose(t, self.horizon.min(t_sample).min(t_orbit)).map_err(|e| match e {
-            StepError::NonFinite { t } => Outcome::NonFinite { t_days: t / SECONDS_PER_DAY },
-            StepError::StepSizeCollapse { t, .. } => {
-                Outcome::StepSizeCollapse { t_days: t / SECONDS_PER_DAY }
-            }
-        })
+        self.controller.propose(t, self.horizon.min(t_sample).min(t_orbit)).map_err(Outcome::of_step_error)
     }
 
     /// Whether the accepted step that ended at `self.t` is observed: at a
@@ -399,25 +415,20 @@ pub(crate) fn run_lanes<R: Real>(
                 exhausted = true;
                 break;
             };
-            let (run, run_model, lane) = match work {
+            let parked = match work {
                 Work::Start(token, input) => {
-                    let (rtol_i, atol_i) = (input.config.integrator.rtol, input.config.integrator.atol);
-                    let y0 = input.initial_state;
-                    let (run, run_model, f0, first) = LaneRun::start(token, input);
-                    acc.start_lane(i, 0.0, &first);
+                    let parked = ParkedRun::start(token, input);
                     if let Some(observer) = on_step.as_deref_mut() {
-                        observer(token, 0.0, &y0);
+                        observer(token, 0.0, &parked.y);
                     }
-                    (run, run_model, (y0, f0, rtol_i, atol_i))
+                    parked
                 }
-                Work::Resume(parked) => {
-                    let ParkedRun { run, model, y, f0, rtol, atol, accumulator } = *parked;
-                    acc.put_lane(i, &accumulator);
-                    (run, model, (y, f0, rtol, atol))
-                }
+                Work::Resume(parked) => *parked,
             };
-            let (y0, f0, rtol_i, atol_i) = lane;
-            set_state_lane(&mut y, i, &y0);
+            let ParkedRun { run, model: run_model, y: y_i, f0, rtol: rtol_i, atol: atol_i, accumulator } =
+                parked;
+            acc.put_lane(i, &accumulator);
+            set_state_lane(&mut y, i, &y_i);
             set_state_lane(&mut k[0], i, &f0);
             rtol.set_lane(i, rtol_i);
             atol.set_lane(i, atol_i);
@@ -501,14 +512,8 @@ pub(crate) fn run_lanes<R: Real>(
                 Verdict::Accepted => accepted |= 1 << i,
                 Verdict::Rejected => {}
                 Verdict::Failed(e) => {
-                    let outcome = match e {
-                        StepError::NonFinite { t } => Outcome::NonFinite { t_days: t / SECONDS_PER_DAY },
-                        StepError::StepSizeCollapse { t, .. } => {
-                            Outcome::StepSizeCollapse { t_days: t / SECONDS_PER_DAY }
-                        }
-                    };
                     let run = runs[i].take().expect("live");
-                    done(run.token, run.finish(outcome, state_lane(&y, i), i, &mut acc));
+                    done(run.token, run.finish(Outcome::of_step_error(e), state_lane(&y, i), i, &mut acc));
                 }
             }
         }
