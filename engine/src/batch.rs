@@ -20,7 +20,9 @@ use crate::integrator::{OdeSystem, attempt};
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
 use crate::observables::observe_lanes;
-use crate::simulate::{NextRun, NextWork, Park, RunDone, RunInput, ShouldPark, Work, run_lanes};
+use crate::simulate::{
+    NextRun, NextWork, Park, RunDone, RunInput, ShouldPark, Work, run_lanes, set_state_lane,
+};
 
 /// How many runs a batch integrates side by side.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -180,9 +182,7 @@ fn kernel_loop<R: Real>(inputs: &[&RunInput], kernel: Kernel, evaluations: u64) 
     let model = ModelLanes::<R>::gather(&models);
     let mut y = [R::splat(0.0); STATE_DIM];
     for (i, input) in inputs.iter().enumerate() {
-        for (yc, &v) in y.iter_mut().zip(&input.initial_state) {
-            yc.set_lane(i, v);
-        }
+        set_state_lane(&mut y, i, &input.initial_state);
     }
     let (mut t, dt) = (R::splat(0.0), R::splat(0.37));
     let mut sum = R::splat(0.0);

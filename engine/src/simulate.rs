@@ -372,7 +372,8 @@ fn state_lane<R: Real>(y: &[R; STATE_DIM], i: usize) -> StateVector {
     std::array::from_fn(|c| y[c].lane(i))
 }
 
-fn set_state_lane<R: Real>(y: &mut [R; STATE_DIM], i: usize, v: &StateVector) {
+/// Sets lane `i` of the state `y` to `v`.
+pub(crate) fn set_state_lane<R: Real>(y: &mut [R; STATE_DIM], i: usize, v: &StateVector) {
     for c in 0..STATE_DIM {
         y[c].set_lane(i, v[c]);
     }
