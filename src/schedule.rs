@@ -38,6 +38,8 @@ pub struct Schedule {
     /// Runs parked mid-way, waiting for a batch.
     #[allow(clippy::vec_box)] // they come and go as boxes
     pool: Mutex<Vec<Box<ParkedRun>>>,
+    /// `pool.len()`, kept beside it so that the question every batch asks
+    /// after every step (is anything parked?) takes no lock.
     pool_len: AtomicUsize,
     /// Runs in some batch (started or resumed, not yet done or parked).
     live: AtomicUsize,
