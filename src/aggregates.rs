@@ -6,13 +6,14 @@
 
 use std::path::Path;
 
-use analysis::io::{Column, Provenance, table_batch, write_arrow_file};
+use analysis::io::{Column, Provenance, TableFormat, table_batch, write_table};
 use analysis::runs::{CampaignInfo, RunRow, campaign_info, factor_columns, read_runs};
 use analysis::{report, tables};
 
 use crate::Failure;
 
-/// The aggregate files, in the order they are written.
+/// The aggregate files (by their Arrow names: with `--format parquet`
+/// each is NAME.parquet), in the order they are written.
 pub const FILES: [&str; 6] = [
     "regimes.arrow",
     "regimes_over_time.arrow",
@@ -25,19 +26,54 @@ pub const FILES: [&str; 6] = [
 /// Most (|m|, F, direction) cells per orbit for a cross table.
 const MAX_CROSS_CELLS: usize = 64;
 
-fn write(out: &Path, name: &str, columns: Vec<Column>, provenance: &Provenance) -> Result<(), Failure> {
-    let batch = table_batch(columns, provenance).map_err(|e| Failure::Run(format!("{name}: {e}")))?;
-    write_arrow_file(&out.join(name), &[batch]).map_err(|e| Failure::Run(e.to_string()))
+/// The tables written at once, with the provenance and format of them all.
+struct Writer<'a> {
+    out: &'a Path,
+    provenance: &'a Provenance,
+    format: TableFormat,
 }
 
-/// Computes every aggregate of `rows`, writes the files into `out` and
-/// returns the report to print.
+impl Writer<'_> {
+    fn write(&self, name: &str, columns: Vec<Column>) -> Result<(), Failure> {
+        let batch =
+            table_batch(columns, self.provenance).map_err(|e| Failure::Run(format!("{name}: {e}")))?;
+        write_table(&self.out.join(name), &[batch], self.format).map_err(|e| Failure::Run(e.to_string()))?;
+        Ok(())
+    }
+
+    /// Removes a table that this campaign no longer has, in every format
+    /// (so that no stale table is left).
+    fn remove(&self, name: &str) {
+        for ext in ["arrow", "parquet"] {
+            let _ = std::fs::remove_file(self.out.join(name).with_extension(ext));
+        }
+    }
+}
+
+/// The table files of `names` that `dir` holds (in either format).
+pub fn written<'a>(dir: &Path, names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    let mut found = Vec::new();
+    for name in names {
+        for ext in ["arrow", "parquet"] {
+            let file = Path::new(name).with_extension(ext);
+            if dir.join(&file).is_file() {
+                found.push(file.display().to_string());
+            }
+        }
+    }
+    found
+}
+
+/// Computes every aggregate of `rows`, writes the files into `out` in
+/// `format` and returns the report to print.
 pub fn write_aggregates(
     out: &Path,
     rows: &[RunRow],
     info: &CampaignInfo,
     provenance: &Provenance,
+    format: TableFormat,
 ) -> Result<String, Failure> {
+    let w = Writer { out, provenance, format };
     let finals = tables::final_regimes(rows);
     let over_time = tables::regimes_over_time(rows, info.window_days, &info.report_years);
     let decel = tables::time_summaries(rows, |r| r.deceleration_days, |r| r.deceleration_efold_days);
@@ -47,10 +83,10 @@ pub fn write_aggregates(
     // table can be plotted against them without parsing labels.
     let defining = tables::group_factors(rows);
     let grouped = |columns| tables::with_group_columns(columns, &defining);
-    write(out, FILES[0], grouped(tables::regime_columns(&finals, false)), provenance)?;
-    write(out, FILES[1], grouped(tables::regime_columns(&over_time, true)), provenance)?;
-    write(out, FILES[2], grouped(tables::deceleration_columns(&decel)), provenance)?;
-    write(out, FILES[3], grouped(tables::settling_columns(&settled)), provenance)?;
+    w.write(FILES[0], grouped(tables::regime_columns(&finals, false)))?;
+    w.write(FILES[1], grouped(tables::regime_columns(&over_time, true)))?;
+    w.write(FILES[2], grouped(tables::deceleration_columns(&decel)))?;
+    w.write(FILES[3], grouped(tables::settling_columns(&settled)))?;
     let mut text = [
         report::final_regimes(&finals),
         report::regimes_over_time(&over_time),
@@ -60,15 +96,15 @@ pub fn write_aggregates(
     .join("\n");
     match cross {
         Some(cells) => {
-            write(out, FILES[4], tables::cross_columns(&cells), provenance)?;
+            w.write(FILES[4], tables::cross_columns(&cells))?;
             text.push('\n');
             text.push_str(&report::cross_tables(&cells));
         }
         None => {
             // Not a factorial design: no cross table, and no stale one left.
-            let _ = std::fs::remove_file(out.join(FILES[4]));
+            w.remove(FILES[4]);
             text.push_str(
-                "\n(no cross table: the residual moments are not a factorial set of named directions)\n",
+                "\n(no cross table: it needs named moment directions, and the orbit, |m| and F as levels or fixed, not drawn)\n",
             );
         }
     }
@@ -81,9 +117,9 @@ pub fn write_aggregates(
         rows.iter().map(|r| names.iter().map(|c| r.factor(c).expect("every run has it")).collect()).collect();
     let ranks = if names.is_empty() { vec![] } else { tables::rank_correlations(rows, &names, &factors) };
     if ranks.is_empty() {
-        let _ = std::fs::remove_file(out.join(FILES[5]));
+        w.remove(FILES[5]);
     } else {
-        write(out, FILES[5], tables::rank_columns(&ranks), provenance)?;
+        w.write(FILES[5], tables::rank_columns(&ranks))?;
         text.push('\n');
         text.push_str(&report::rank_correlations(&ranks));
     }
@@ -118,20 +154,19 @@ pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenanc
     Ok((rows, info, provenance))
 }
 
-/// `despin analyze DIR`.
-pub fn analyze_command(dir: &Path) -> Result<(), Failure> {
+/// `despin analyze DIR`, writing the tables in `format`.
+pub fn analyze_command(dir: &Path, format: TableFormat) -> Result<(), Failure> {
     let (rows, info, provenance) = read_campaign(dir)?;
-    let report = write_aggregates(dir, &rows, &info, &provenance)?;
+    let report = write_aggregates(dir, &rows, &info, &provenance, format)?;
     print!("{report}");
     if crate::sensitivity::is_saltelli(&rows) {
         // A Saltelli campaign's indices, from the same rows alone.
         print!(
             "\n{}",
-            crate::sensitivity::write_sensitivity(dir, &rows, &provenance.scenario, provenance.seed)?
+            crate::sensitivity::write_sensitivity(dir, &rows, &provenance.scenario, provenance.seed, format)?
         );
     }
-    let written: Vec<&str> =
-        FILES.iter().chain(&["sensitivity.arrow"]).copied().filter(|f| dir.join(f).is_file()).collect();
+    let written = written(dir, FILES.iter().chain(&["sensitivity.arrow"]).copied());
     eprintln!("despin: wrote {} in {}", written.join(", "), dir.display());
     Ok(())
 }

@@ -17,7 +17,6 @@
 //! writer (`analysis::io::write_file`).
 
 use std::collections::HashMap;
-use std::fs::File;
 use std::path::{Path, PathBuf};
 
 use analysis::regimes::Regime;
@@ -25,7 +24,6 @@ use analysis::runs::RunRow;
 use analysis::stats::kaplan_meier;
 use analysis::tables::{self, groups};
 use arrow::array::{Array, Float64Array, StringArray};
-use arrow::ipc::reader::FileReader;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -60,34 +58,124 @@ fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
+// The Okabe-Ito palette (Okabe and Ito 2008), which stays distinct under
+// the common colour-vision deficiencies; its yellow is left out (too pale
+// on white).
+const ORANGE: RGBColor = RGBColor(0xe6, 0x9f, 0x00);
+const SKY_BLUE: RGBColor = RGBColor(0x56, 0xb4, 0xe9);
+const GREEN: RGBColor = RGBColor(0x00, 0x9e, 0x73);
+const BLUE: RGBColor = RGBColor(0x00, 0x72, 0xb2);
+const VERMILLION: RGBColor = RGBColor(0xd5, 0x5e, 0x00);
+const PURPLE: RGBColor = RGBColor(0xcc, 0x79, 0xa7);
+const GREY: RGBColor = RGBColor(0x59, 0x59, 0x59);
+
 /// The regimes' colours, fixed so figures compare.
 fn colour(r: Regime) -> RGBColor {
     match r {
-        Regime::GravitationalStabilization => RGBColor(0x1b, 0x9e, 0x77),
-        Regime::MagneticRotation => RGBColor(0xd9, 0x5f, 0x02),
-        Regime::MagneticTumbling => RGBColor(0xe7, 0x29, 0x8a),
-        Regime::EddyCurrentRotation => RGBColor(0x75, 0x70, 0xb3),
-        Regime::Resonance19To10 => RGBColor(0x66, 0xa6, 0x1e),
-        Regime::Chaos => RGBColor(0x55, 0x55, 0x55),
-        Regime::Decelerating => RGBColor(0xe6, 0xab, 0x02),
+        Regime::GravitationalStabilization => GREEN,
+        Regime::MagneticRotation => BLUE,
+        Regime::MagneticTumbling => PURPLE,
+        Regime::EddyCurrentRotation => VERMILLION,
+        Regime::Resonance19To10 => ORANGE,
+        Regime::Chaos => GREY,
+        Regime::Decelerating => SKY_BLUE,
     }
 }
 
-/// A palette for groups.
-fn group_colour(i: usize) -> RGBColor {
-    const P: [RGBColor; 10] = [
-        RGBColor(0x1f, 0x77, 0xb4),
-        RGBColor(0xff, 0x7f, 0x0e),
-        RGBColor(0x2c, 0xa0, 0x2c),
-        RGBColor(0xd6, 0x27, 0x28),
-        RGBColor(0x94, 0x67, 0xbd),
-        RGBColor(0x8c, 0x56, 0x4b),
-        RGBColor(0xe3, 0x77, 0xc2),
-        RGBColor(0x7f, 0x7f, 0x7f),
-        RGBColor(0xbc, 0xbd, 0x22),
-        RGBColor(0x17, 0xbe, 0xcf),
-    ];
-    P[i % P.len()]
+/// The line of group `i`: six colours, solid for the first six groups and
+/// dashed for the next six, so that twelve groups stay apart.
+#[derive(Clone, Copy)]
+struct GroupLine {
+    colour: RGBColor,
+    dashed: bool,
+}
+
+fn group_line(i: usize) -> GroupLine {
+    const P: [RGBColor; 6] = [BLUE, VERMILLION, GREEN, PURPLE, ORANGE, SKY_BLUE];
+    GroupLine { colour: P[i % P.len()], dashed: (i / P.len()) % 2 == 1 }
+}
+
+/// A tick label without trailing zeros: 35, 0.25, 1.9, 1e-4.
+fn tick(x: &f64) -> String {
+    let v = *x;
+    if v == 0.0 || !v.is_finite() {
+        return if v == 0.0 { "0".into() } else { String::new() };
+    }
+    if v.abs() < 1e-3 {
+        return format!("{v:.0e}");
+    }
+    let s = format!("{v:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.into() }
+}
+
+/// `x` as a multiple of a unit named `unit`: "F0" for 1, "2 F0", "1.5 F0".
+fn multiple(x: f64, unit: &str) -> String {
+    let k = tick(&x);
+    if k == "1" { unit.into() } else { format!("{k} {unit}") }
+}
+
+/// How a figure names a group: "all runs", or [`display_group`].
+fn group_name(group: &str, campaign: &str) -> String {
+    if group == tables::ALL { "all runs".into() } else { display_group(group, campaign) }
+}
+
+/// A group's label in the scenario's terms, for a figure: the campaign's
+/// name left out (the title has it), the tensor scale as a multiple of
+/// F0 = 62.5e3 S m^4 and the residual moment's magnitude of mu_S = 10 A m^2
+/// (the paper's units), a direction as "along x", and the units written
+/// out. What the labels do not recognise (a cell's own label) is kept.
+fn display_group(label: &str, campaign: &str) -> String {
+    const F0: f64 = 62.5e3;
+    const MU_S: f64 = 10.0;
+    let rest = label.strip_prefix(campaign).map(str::trim_start).unwrap_or(label);
+    if rest.is_empty() {
+        return label.into();
+    }
+    // Phrases: a run of plain words (a cell's label) is one.
+    let mut words: Vec<String> = Vec::new();
+    let mut plain = false;
+    for token in rest.split(' ').filter(|t| !t.is_empty()) {
+        let Some((key, value)) = token.split_once('=') else {
+            match words.last_mut() {
+                Some(last) if plain => *last = format!("{last} {token}"),
+                _ => words.push(token.into()),
+            }
+            plain = true;
+            continue;
+        };
+        plain = false;
+        let number = value.parse::<f64>().ok();
+        let axis = |k: &str| match k.trim_end_matches(']').rsplit('[').next() {
+            Some("0") => "x",
+            Some("1") => "y",
+            _ => "z",
+        };
+        let word = match (key, number) {
+            ("scale_s_m4", Some(v)) => format!("F = {}", multiple(v / F0, "F\u{2080}")),
+            ("magnitude_a_m2", Some(v)) => format!("|m| = {}", multiple(v / MU_S, "\u{3bc}\u{209b}")),
+            ("direction", _) if words.last().is_some_and(|w| w.starts_with("|m|")) => {
+                let m = words.pop().unwrap_or_default();
+                format!("{m} along {value}")
+            }
+            ("direction", _) => format!("m along {value}"),
+            ("altitude_km", Some(v)) => format!("h = {} km", tick(&v)),
+            ("inclination_deg", Some(v)) => format!("i = {}\u{b0}", tick(&v)),
+            ("raan_deg", Some(v)) => format!("\u{3a9} = {}\u{b0}", tick(&v)),
+            ("u0_deg", Some(v)) => format!("u\u{2080} = {}\u{b0}", tick(&v)),
+            ("omega_deg_s", Some(v)) => format!("\u{3c9}\u{2080} = {} \u{b0}/s", tick(&v)),
+            (k, Some(v)) if k.starts_with("diagonal_s_m4") => {
+                let a = axis(k);
+                format!("F{a}{a} = {}", multiple(v / F0, "F\u{2080}"))
+            }
+            (k, Some(v)) if k.starts_with("inertia_kg_m2") => {
+                format!("I{} = {} kg m\u{b2}", axis(k), tick(&v))
+            }
+            _ => token.into(),
+        };
+        words.push(word);
+    }
+    words.join(", ")
 }
 
 /// A drawn RGB buffer as the bytes of a PNG file.
@@ -146,8 +234,8 @@ macro_rules! render {
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// The legend of the series drawn so far, at `position`.
-fn legend<'a, DB: DrawingBackend + 'a>(
-    chart: &mut Chart<'a, DB>,
+fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,
 ) -> DrawResult {
     chart
@@ -179,6 +267,7 @@ fn category_axis<'a, DB: DrawingBackend + 'a>(
         .configure_mesh()
         .light_line_style(WHITE)
         .x_desc(x_desc)
+        .x_label_formatter(&tick)
         .y_labels(names.len().max(2) * 4 + 1)
         .y_label_formatter(&label)
         .label_style(("sans-serif", font_size))
@@ -198,11 +287,10 @@ pub struct Trajectory {
 
 fn read_trajectory(path: &Path) -> Result<Trajectory, Failure> {
     let fail = |e: &dyn std::fmt::Display| Failure::Input(format!("{}: {e}", path.display()));
-    let reader = FileReader::try_new(File::open(path).map_err(|e| fail(&e))?, None).map_err(|e| fail(&e))?;
-    let meta: HashMap<String, String> = reader.schema().metadata().clone().into_iter().collect();
+    let (schema, batches) = analysis::io::read_table(path).map_err(Failure::Input)?;
+    let meta: HashMap<String, String> = schema.metadata().clone().into_iter().collect();
     let mut columns: HashMap<String, Vec<Option<f64>>> = HashMap::new();
-    for batch in reader {
-        let b = batch.map_err(|e| fail(&e))?;
+    for b in batches {
         for (i, f) in b.schema().fields().iter().enumerate() {
             if let Some(a) = b.column(i).as_any().downcast_ref::<Float64Array>() {
                 let c = columns.entry(f.name().clone()).or_default();
@@ -219,13 +307,63 @@ fn read_trajectory(path: &Path) -> Result<Trajectory, Failure> {
     Ok(Trajectory { t, columns, meta })
 }
 
+/// The steady levels of omega/omega_0 in the final regimes (docs/model.md),
+/// each with its regime: drawn across the omega panels.
+const LEVELS: [(f64, Regime); 4] = [
+    (1.0, Regime::GravitationalStabilization),
+    (1.8, Regime::EddyCurrentRotation),
+    (1.9, Regime::Resonance19To10),
+    (2.0, Regime::MagneticRotation),
+];
+
+/// The range of a log omega/omega_0 axis: the levels and every value.
+fn omega_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold((0.8f64, 2.5f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    (lo / 1.15, hi * 1.15)
+}
+
+/// The ticks of a log axis over `lo..hi`: 1, 2 and 5 times the powers of
+/// ten, and on an axis of less than a decade 1.5, 3 and 7 too.
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let mut ticks = Vec::new();
+    let mantissas: &[f64] = if hi / lo < 10.0 { &[1.0, 1.5, 2.0, 3.0, 5.0, 7.0] } else { &[1.0, 2.0, 5.0] };
+    for p in (lo.log10().floor() as i32)..=(hi.log10().ceil() as i32) {
+        for m in mantissas {
+            let v = m * 10f64.powi(p);
+            if (lo..=hi).contains(&v) {
+                ticks.push(v);
+            }
+        }
+    }
+    ticks
+}
+
+/// The levels as dashed lines across `0..t_max`, in their regimes' colours,
+/// labelled in the legend.
+fn draw_levels<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64>>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, Y>>,
+    (x0, x1): (f64, f64),
+) -> DrawResult {
+    for (level, regime) in LEVELS {
+        let style = colour(regime).stroke_width(2);
+        chart
+            .draw_series(DashedLineSeries::new([(x0, level), (x1, level)], 10, 6, style))
+            .map_err(err)?
+            .label(format!("{}: {}", tick(&level), regime.name()))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], style));
+    }
+    Ok(())
+}
+
 fn draw_run<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, tr: &Trajectory) -> DrawResult {
     let panels: Vec<(&str, &str)> = [
-        ("omega_ratio", "omega/omega_0"),
-        ("rho_deg", "rho (deg)"),
-        ("sigma_deg", "sigma (deg)"),
-        ("delta_m_deg", "delta_m (deg)"),
-        ("theta_deg", "theta (deg)"),
+        ("omega_ratio", "\u{3c9}/\u{3c9}\u{2080} (log scale)"),
+        ("rho_deg", "\u{3c1} (deg)"),
+        ("sigma_deg", "\u{3c3} (deg)"),
+        ("delta_m_deg", "\u{3b4}m (deg)"),
+        ("theta_deg", "\u{3b8} (deg)"),
     ]
     .into_iter()
     .filter(|(c, _)| tr.columns.get(*c).is_some_and(|v| v.iter().any(Option::is_some)))
@@ -240,65 +378,86 @@ fn draw_run<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, tr: &Trajectory) 
             .and_then(|s| s.lines().find_map(|l| l.strip_prefix("name = ")))
             .unwrap_or("?")
             .trim_matches('"'),
-        decel.map_or(String::new(), |d| format!(", deceleration ended at {d:.0} days"))
+        decel.map_or(String::new(), |d| {
+            let days = format!("{d:.0}");
+            format!(", deceleration ended at {days} day{}", if days == "1" { "" } else { "s" })
+        })
     );
     let (top, body) = root.split_vertically(40);
     top.titled(&title, ("sans-serif", 22)).map_err(err)?;
     let t_max = tr.t.last().copied().unwrap_or(1.0).max(1e-9);
-    let areas = body.split_evenly((panels.len(), 1));
-    for (k, ((column, label), area)) in panels.iter().zip(&areas).enumerate() {
-        let values = &tr.columns[*column];
-        let (lo, hi) = if *column == "omega_ratio" {
-            let hi = values.iter().flatten().fold(0.0f64, |a, b| a.max(*b));
-            (0.0, (hi * 1.05).max(0.1))
-        } else if *column == "sigma_deg" {
-            (0.0, 360.0)
+    // omega/omega_0 gets twice the height of an angle.
+    let (_, height) = body.dim_in_pixel();
+    let share = height as f64 / (panels.len() as f64 + 1.0);
+    let omega_first = panels.first().is_some_and(|(c, _)| *c == "omega_ratio");
+    let (omega_area, rest) = if omega_first {
+        let (a, b) = body.split_vertically((2.0 * share) as i32);
+        (Some(a), b)
+    } else {
+        (None, body)
+    };
+    let angle_panels = &panels[usize::from(omega_first)..];
+    let areas = rest.split_evenly((angle_panels.len().max(1), 1));
+    let decel_style = BLACK.stroke_width(2);
+    let x_desc = "t (days)";
+    if let Some(area) = omega_area {
+        let last = angle_panels.is_empty();
+        let values = &tr.columns["omega_ratio"];
+        let (lo, hi) = omega_range(values.iter().flatten().copied());
+        let mut chart = ChartBuilder::on(&area)
+            .margin(6)
+            .x_label_area_size(if last { 40 } else { 12 })
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..t_max, (lo..hi).log_scale().with_key_points(log_ticks(lo, hi)))
+            .map_err(err)?;
+        let mut mesh = chart.configure_mesh();
+        mesh.y_desc(panels[0].1).y_label_formatter(&tick).label_style(("sans-serif", 14));
+        mesh.light_line_style(WHITE.mix(0.0));
+        if last {
+            mesh.x_desc(x_desc).x_label_formatter(&tick);
         } else {
-            (0.0, 180.0)
-        };
-        let last = k + 1 == panels.len();
+            mesh.x_label_formatter(&|_| String::new());
+        }
+        mesh.draw().map_err(err)?;
+        draw_levels(&mut chart, (0.0, t_max))?;
+        let points = tr.t.iter().zip(values).filter_map(|(t, v)| v.filter(|v| *v > 0.0).map(|v| (*t, v)));
+        chart
+            .draw_series(LineSeries::new(points, BLACK.stroke_width(1)))
+            .map_err(err)?
+            .label("\u{3c9}/\u{3c9}\u{2080}")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 24, y)], BLACK.stroke_width(1)));
+        if let Some(d) = decel {
+            chart
+                .draw_series(LineSeries::new([(d, lo), (d, hi)], decel_style))
+                .map_err(err)?
+                .label("end of the deceleration stage")
+                .legend(move |(x, y)| PathElement::new([(x + 12, y - 6), (x + 12, y + 6)], decel_style));
+        }
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    }
+    for (k, ((column, label), area)) in angle_panels.iter().zip(&areas).enumerate() {
+        let values = &tr.columns[*column];
+        let hi = if *column == "sigma_deg" { 360.0 } else { 180.0 };
+        let last = k + 1 == angle_panels.len();
         let mut chart = ChartBuilder::on(area)
             .margin(6)
             .x_label_area_size(if last { 40 } else { 12 })
             .y_label_area_size(70)
-            .build_cartesian_2d(0.0..t_max, lo..hi)
+            .build_cartesian_2d(0.0..t_max, 0.0..hi)
             .map_err(err)?;
-        let day_label = |x: &f64| if t_max > 20.0 { format!("{x:.0}") } else { format!("{x}") };
         let mut mesh = chart.configure_mesh();
-        mesh.y_desc(*label).label_style(("sans-serif", 14)).light_line_style(WHITE.mix(0.0));
+        mesh.y_desc(*label).y_labels(5).y_label_formatter(&tick).label_style(("sans-serif", 14));
+        mesh.light_line_style(WHITE.mix(0.0));
         if last {
-            mesh.x_desc("t (days)").x_label_formatter(&day_label);
+            mesh.x_desc(x_desc).x_label_formatter(&tick);
         } else {
             mesh.x_label_formatter(&|_| String::new());
         }
         mesh.draw().map_err(err)?;
         let points = tr.t.iter().zip(values).filter_map(|(t, v)| v.map(|v| (*t, v)));
-        if *column == "omega_ratio" {
-            chart.draw_series(LineSeries::new(points, BLUE.stroke_width(1))).map_err(err)?;
-            for level in [1.0, 1.8, 1.9, 2.0] {
-                if level < hi {
-                    chart
-                        .draw_series(LineSeries::new([(0.0, level), (t_max, level)], BLACK.mix(0.25)))
-                        .map_err(err)?;
-                }
-            }
-        } else {
-            chart.draw_series(points.map(|p| Circle::new(p, 1, BLUE.filled()))).map_err(err)?;
-        }
+        chart.draw_series(points.map(|p| Circle::new(p, 1, BLUE.filled()))).map_err(err)?;
         if let Some(d) = decel {
-            let line =
-                chart.draw_series(LineSeries::new([(d, lo), (d, hi)], RED.stroke_width(2))).map_err(err)?;
-            if k == 0 {
-                line.label("end of the deceleration stage")
-                    .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RED.stroke_width(2)));
-                chart
-                    .configure_series_labels()
-                    .label_font(("sans-serif", 14))
-                    .background_style(WHITE.mix(0.8))
-                    .border_style(BLACK)
-                    .draw()
-                    .map_err(err)?;
-            }
+            chart.draw_series(LineSeries::new([(d, 0.0), (d, hi)], decel_style)).map_err(err)?;
         }
     }
     Ok(())
@@ -335,7 +494,8 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
     let groups = groups(&c.rows);
     let regimes = present_regimes(&c.rows);
     let n = groups.len();
-    let label_width = groups.iter().map(|(g, _)| g.len()).max().unwrap_or(4) as u32 * 8 + 20;
+    let names: Vec<String> = groups.iter().rev().map(|(g, _)| group_name(g, &c.name)).collect();
+    let label_width = names.iter().map(|g| g.chars().count()).max().unwrap_or(4) as u32 * 8 + 20;
     let mut chart = ChartBuilder::on(root)
         .caption(format!("{}: final regimes per group (95% Wilson intervals)", c.name), ("sans-serif", 22))
         .margin(15)
@@ -343,7 +503,6 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
         .y_label_area_size(label_width.min(420))
         .build_cartesian_2d(0.0..1.0, -0.5..(n as f64 - 0.5))
         .map_err(err)?;
-    let names: Vec<String> = groups.iter().rev().map(|(g, _)| g.clone()).collect();
     category_axis(&mut chart, &names, "probability", 14)?;
     let width = 0.7 / regimes.len().max(1) as f64;
     // The same counts and intervals as regimes.arrow: every regime of every
@@ -400,6 +559,8 @@ fn draw_over_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaig
         .light_line_style(WHITE)
         .x_desc("t (years)")
         .y_desc("share of runs")
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
@@ -418,6 +579,7 @@ fn draw_over_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaig
             .chain(band.iter().rev().map(|(t, _, hi)| (*t, *hi)))
             .collect();
         chart.draw_series(std::iter::once(Polygon::new(polygon, style.mix(0.15)))).map_err(err)?;
+        chart.draw_series(line.iter().map(|p| Circle::new(*p, 3, style.filled()))).map_err(err)?;
         chart
             .draw_series(LineSeries::new(line, style.stroke_width(2)))
             .map_err(err)?
@@ -429,8 +591,9 @@ fn draw_over_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaig
 }
 
 fn draw_deceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign) -> DrawResult {
+    // In days, as deceleration.arrow; the years on the top axis.
     let year = engine::constants::DAYS_PER_YEAR;
-    let horizon = c.rows.iter().map(|r| r.horizon_days).fold(0.0, f64::max) / year;
+    let horizon = c.rows.iter().map(|r| r.horizon_days).fold(0.0, f64::max);
     let groups = groups(&c.rows);
     let censored = analysis::outputs::censored(&c.rows);
     let mut chart = ChartBuilder::on(root)
@@ -443,23 +606,35 @@ fn draw_deceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Camp
         )
         .margin(15)
         .x_label_area_size(45)
+        .top_x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(0.0..horizon.max(1e-9), 0.0..1.0)
-        .map_err(err)?;
+        .map_err(err)?
+        .set_secondary_coord(0.0..(horizon / year).max(1e-9), 0.0..1.0);
     chart
         .configure_mesh()
         .light_line_style(WHITE)
-        .x_desc("deceleration time (years)")
+        .x_desc("deceleration time (days)")
         .y_desc("fraction of runs whose braking ended")
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
-    let many = groups.len() > 11;
+    chart
+        .configure_secondary_axes()
+        .x_desc("years")
+        .x_label_formatter(&tick)
+        .y_label_formatter(&|_| String::new())
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    let many = groups.len() > 12;
     for (i, (group, members)) in groups.iter().enumerate() {
         let data: Vec<(f64, bool)> = members
             .iter()
             .filter(|r| r.is_ok())
-            .map(|r| r.deceleration_days.map_or((r.horizon_days / year, false), |d| (d / year, true)))
+            .map(|r| r.deceleration_days.map_or((r.horizon_days, false), |d| (d, true)))
             .collect();
         let curve = kaplan_meier(&data);
         let mut steps = vec![(0.0, 0.0)];
@@ -471,10 +646,35 @@ fn draw_deceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Camp
         }
         steps.push((horizon, last));
         let all = group == tables::ALL;
-        let style = if all { BLACK.stroke_width(3) } else { group_colour(i).stroke_width(1) };
-        let series = chart.draw_series(LineSeries::new(steps, style)).map_err(err)?;
-        if all || !many {
-            series.label(group.as_str()).legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+        let line = group_line(i);
+        let label = group_name(group, &c.name);
+        if all {
+            let style = BLACK.stroke_width(3);
+            chart
+                .draw_series(LineSeries::new(steps, style))
+                .map_err(err)?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], style));
+        } else {
+            let style = line.colour.stroke_width(2);
+            let series = if line.dashed {
+                chart.draw_series(DashedLineSeries::new(steps, 8, 5, style)).map_err(err)?
+            } else {
+                chart.draw_series(LineSeries::new(steps, style)).map_err(err)?
+            };
+            if !many {
+                // Coordinates relative to the legend entry's anchor.
+                series.label(label).legend(move |(x, y)| {
+                    let (first, second) = if line.dashed {
+                        ([(0, 0), (9, 0)], [(15, 0), (24, 0)])
+                    } else {
+                        ([(0, 0), (24, 0)], [(0, 0); 2])
+                    };
+                    EmptyElement::at((x, y))
+                        + PathElement::new(first, style)
+                        + PathElement::new(second, style)
+                });
+            }
         }
     }
     legend(&mut chart, SeriesLabelPosition::LowerRight)?;
@@ -482,30 +682,37 @@ fn draw_deceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Camp
 }
 
 fn draw_final_omega<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign) -> DrawResult {
-    let ok: Vec<&RunRow> = c.rows.iter().filter(|r| r.final_omega_mean.is_some()).collect();
-    let hi = ok.iter().filter_map(|r| r.final_omega_mean).fold(2.5f64, f64::max) * 1.05;
+    let ok: Vec<&RunRow> = c.rows.iter().filter(|r| r.final_omega_mean.is_some_and(|w| w > 0.0)).collect();
+    let (lo, hi) = omega_range(ok.iter().filter_map(|r| r.final_omega_mean));
     let n = c.rows.iter().map(|r| r.run_id).max().unwrap_or(0) as f64 + 1.0;
     let mut chart = ChartBuilder::on(root)
         .caption(
-            format!("{}: final omega/omega_0 of every run (mean over the last window)", c.name),
+            format!(
+                "{}: final \u{3c9}/\u{3c9}\u{2080} of every run (mean over the last window; dashed: the regimes' levels)",
+                c.name
+            ),
             ("sans-serif", 20),
         )
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
-        .build_cartesian_2d(-0.5..n - 0.5, 0.0..hi)
+        .build_cartesian_2d(-0.5..n - 0.5, (lo..hi).log_scale().with_key_points(log_ticks(lo, hi)))
         .map_err(err)?;
     chart
         .configure_mesh()
         .light_line_style(WHITE)
-        .x_label_formatter(&|x| format!("{x:.0}"))
+        .x_label_formatter(&|x| if x.fract() == 0.0 { tick(x) } else { String::new() })
+        .y_label_formatter(&tick)
         .x_desc("run")
-        .y_desc("omega/omega_0")
+        .y_desc("\u{3c9}/\u{3c9}\u{2080} (log scale)")
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
-    for level in [1.0, 1.8, 1.9, 2.0] {
-        chart.draw_series(LineSeries::new([(-0.5, level), (n - 0.5, level)], BLACK.mix(0.3))).map_err(err)?;
+    for (level, regime) in LEVELS {
+        let style = colour(regime).mix(0.6).stroke_width(1);
+        chart
+            .draw_series(DashedLineSeries::new([(-0.5, level), (n - 0.5, level)], 10, 6, style))
+            .map_err(err)?;
     }
     for regime in present_regimes(&c.rows) {
         let style = colour(regime);
@@ -536,10 +743,9 @@ struct Index {
 
 fn read_sensitivity(path: &Path) -> Result<Vec<Index>, Failure> {
     let fail = |e: &dyn std::fmt::Display| Failure::Input(format!("{}: {e}", path.display()));
-    let reader = FileReader::try_new(File::open(path).map_err(|e| fail(&e))?, None).map_err(|e| fail(&e))?;
+    let (_, batches) = analysis::io::read_table(path).map_err(Failure::Input)?;
     let mut out = Vec::new();
-    for batch in reader {
-        let b = batch.map_err(|e| fail(&e))?;
+    for b in batches {
         let s = |n: &str| b.column_by_name(n).and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned());
         let f =
             |n: &str| b.column_by_name(n).and_then(|c| c.as_any().downcast_ref::<Float64Array>().cloned());
@@ -638,9 +844,9 @@ pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<V
     written.extend(render!(&figures.join("regimes_over_time"), (1200, 700), format, draw_over_time, &c));
     written.extend(render!(&figures.join("deceleration"), (1200, 700), format, draw_deceleration, &c));
     written.extend(render!(&figures.join("final_omega"), (1200, 650), format, draw_final_omega, &c));
-    let sens = dir.join("sensitivity.arrow");
-    if sens.is_file() {
-        let rows = read_sensitivity(&sens)?;
+    let sens = ["arrow", "parquet"].map(|ext| dir.join("sensitivity").with_extension(ext));
+    if let Some(sens) = sens.iter().find(|p| p.is_file()) {
+        let rows = read_sensitivity(sens)?;
         let outputs = {
             let mut o: Vec<&str> = rows.iter().map(|r| r.output.as_str()).collect();
             o.dedup();
@@ -662,7 +868,7 @@ pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<V
 pub fn plot_command(input: &Path, out: Option<&Path>, format: Format) -> Result<(), Failure> {
     let written = if input.is_dir() {
         plot_campaign(input, out, format)?
-    } else if input.is_file() && input.file_name().is_some_and(|n| n == "runs.arrow") {
+    } else if input.is_file() && input.file_name().is_some_and(|n| n == "runs.arrow" || n == "runs.parquet") {
         // Not a trajectory: the campaign it belongs to.
         let dir = input.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
         return Err(Failure::Input(format!(
@@ -679,4 +885,45 @@ pub fn plot_command(input: &Path, out: Option<&Path>, format: Format) -> Result<
         eprintln!("despin: wrote {}", p.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_have_no_trailing_zeros() {
+        let labels: Vec<String> = [35.0, 0.25, 1.9, 2000.0, 0.0, -1.5, 1e-4].iter().map(tick).collect();
+        assert_eq!(labels, ["35", "0.25", "1.9", "2000", "0", "-1.5", "1e-4"]);
+        let ticks = |lo, hi| log_ticks(lo, hi).iter().map(tick).collect::<Vec<_>>();
+        assert_eq!(ticks(0.7, 40.0), ["1", "2", "5", "10", "20"]);
+        assert_eq!(ticks(0.65, 2.9), ["0.7", "1", "1.5", "2"]);
+    }
+
+    #[test]
+    fn groups_are_named_in_the_papers_units() {
+        let label = "paper-sso scale_s_m4=125000 magnitude_a_m2=10 direction=x";
+        assert_eq!(display_group(label, "paper-sso"), "F = 2 F\u{2080}, |m| = \u{3bc}\u{209b} along x");
+        assert_eq!(display_group("s scale_s_m4=62500", "s"), "F = F\u{2080}");
+        // A cell's own label is kept as one phrase; numbers get their units.
+        assert_eq!(
+            display_group("20 A m^2 along x altitude_km=700 inclination_deg=98.5", "quick"),
+            "20 A m^2 along x, h = 700 km, i = 98.5\u{b0}"
+        );
+        assert_eq!(display_group("quick", "quick"), "quick");
+        assert_eq!(group_name(tables::ALL, "quick"), "all runs");
+    }
+
+    #[test]
+    fn twelve_groups_have_twelve_different_lines() {
+        let lines: std::collections::BTreeSet<(u8, u8, u8, bool)> = (0..12)
+            .map(|i| {
+                let l = group_line(i);
+                (l.colour.0, l.colour.1, l.colour.2, l.dashed)
+            })
+            .collect();
+        assert_eq!(lines.len(), 12);
+        // None is the black of `all`.
+        assert!(lines.iter().all(|(r, g, b, _)| (*r, *g, *b) != (0, 0, 0)));
+    }
 }

@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use analysis::io::TableFormat;
 use clap::{Parser, Subcommand};
 use despin::figures as plot;
 use despin::{aggregates, campaign, sensitivity, simulate, slurm};
@@ -30,12 +31,17 @@ enum Command {
         /// The run's index in the scenario's design (0-based).
         #[arg(long = "run", default_value_t = 0)]
         run: u64,
-        /// Where to write the trajectory (Arrow IPC file).
+        /// Where to write the trajectory (an Arrow IPC file; a name ending
+        /// in .parquet writes Parquet).
         #[arg(short = 'o', long = "output", default_value = "trajectory.arrow")]
         output: PathBuf,
-        /// Also write the per-orbit statistics (Arrow IPC file).
+        /// Also write the per-orbit statistics (in the trajectory's format).
         #[arg(long = "orbits")]
         orbits: Option<PathBuf>,
+        /// The files' format: arrow, parquet or both (default: as the
+        /// output's extension says); the extension becomes .arrow/.parquet.
+        #[arg(long, value_name = "arrow|parquet|both")]
+        format: Option<TableFormat>,
         /// Also draw the run's figure (PNG and SVG beside the trajectory).
         #[arg(long)]
         plots: bool,
@@ -68,6 +74,10 @@ enum Command {
         /// every width writes the same bytes.
         #[arg(long, default_value = "auto")]
         lanes: engine::LaneWidth,
+        /// Table files: arrow (Arrow IPC), parquet, or both (the same
+        /// columns and provenance). runs.arrow is always written.
+        #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
+        format: TableFormat,
     },
     /// Merges finished shard directories into DIR, as an unsharded run would have written it.
     Merge {
@@ -76,6 +86,10 @@ enum Command {
         output: PathBuf,
         /// The shard directories (all N of them).
         shards: Vec<PathBuf>,
+        /// Table files: arrow (Arrow IPC), parquet, or both (the same
+        /// columns and provenance). runs.arrow is always written.
+        #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
+        format: TableFormat,
     },
     /// Runs a Saltelli scenario and writes Sobol' indices to DIR/sensitivity.arrow.
     Sensitivity {
@@ -93,11 +107,19 @@ enum Command {
         /// Also draw the indices and the campaign's figures into DIR/figures.
         #[arg(long)]
         plots: bool,
+        /// Table files: arrow (Arrow IPC), parquet, or both (the same
+        /// columns and provenance). runs.arrow is always written.
+        #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
+        format: TableFormat,
     },
     /// Recomputes the aggregate tables of a campaign from DIR/runs.arrow alone.
     Analyze {
         /// The campaign directory.
         dir: PathBuf,
+        /// Table files: arrow (Arrow IPC), parquet, or both (the same
+        /// columns and provenance). runs.arrow is always written.
+        #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
+        format: TableFormat,
     },
     /// Writes (and with --submit, submits) a campaign as a Slurm array job plus a merge job.
     Slurm(slurm::SlurmArgs),
@@ -135,12 +157,14 @@ fn list_scenarios() {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Simulate { scenario, run, output, orbits, plots } => {
-            simulate::simulate_command(&scenario, run, &output, orbits.as_deref()).and_then(|_| {
-                if plots { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }
-            })
+        Command::Simulate { scenario, run, output, orbits, format, plots } => {
+            simulate::simulate_command(&scenario, run, &output, orbits.as_deref(), format).and_then(
+                |written| {
+                    if plots { plot::plot_command(&written[0], None, plot::Format::Both) } else { Ok(()) }
+                },
+            )
         }
-        Command::Run { scenario, output, threads, resume, shard, chunk, plots, lanes } => {
+        Command::Run { scenario, output, threads, resume, shard, chunk, plots, lanes, format } => {
             let sharded = shard.is_some_and(|s| s.n > 1);
             campaign::run_command(&campaign::RunArgs {
                 scenario,
@@ -150,18 +174,19 @@ fn main() -> ExitCode {
                 shard,
                 chunk,
                 lanes,
+                format,
             })
             .and_then(|_| {
                 if plots && !sharded { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }
             })
         }
-        Command::Merge { output, shards } => campaign::merge::merge_command(&output, &shards),
-        Command::Sensitivity { scenario, output, threads, resume, plots } => {
-            sensitivity::sensitivity_command(&scenario, &output, threads, resume).and_then(|_| {
+        Command::Merge { output, shards, format } => campaign::merge::merge_command(&output, &shards, format),
+        Command::Sensitivity { scenario, output, threads, resume, plots, format } => {
+            sensitivity::sensitivity_command(&scenario, &output, threads, resume, format).and_then(|_| {
                 if plots { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }
             })
         }
-        Command::Analyze { dir } => aggregates::analyze_command(&dir),
+        Command::Analyze { dir, format } => aggregates::analyze_command(&dir, format),
         Command::Slurm(args) => slurm::slurm_command(&args),
         Command::Status { dir } => campaign::status::status_command(&dir),
         Command::Plot { input, output, format } => plot::plot_command(&input, output.as_deref(), format),

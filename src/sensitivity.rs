@@ -13,7 +13,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use analysis::io::{Provenance, SensitivityRow, sensitivity_batch, write_arrow_file};
+use analysis::io::{Provenance, SensitivityRow, TableFormat, sensitivity_batch, write_table};
 use analysis::runs::{DesignRow, RunRow, read_runs};
 use analysis::sensitivity::{SaltelliOutputs, first_order_given_data, input_bins, sobol_indices};
 use sampling::scenario::Design;
@@ -30,6 +30,7 @@ pub fn sensitivity_command(
     out: &Path,
     threads: Option<usize>,
     resume: bool,
+    format: TableFormat,
 ) -> Result<(), Failure> {
     let loaded = load_scenario(scenario_arg)?;
     let s = &loaded.scenario;
@@ -53,11 +54,16 @@ pub fn sensitivity_command(
         shard: None,
         chunk: DEFAULT_CHUNK,
         lanes: engine::LaneWidth::detect(),
+        format,
     })?;
     let (rows, _) = read_runs(&out.join("runs.arrow")).map_err(Failure::Run)?;
-    let text = write_sensitivity(out, &rows, &loaded.text, s.seed)?;
+    let text = write_sensitivity(out, &rows, &loaded.text, s.seed, format)?;
     print!("{text}");
-    eprintln!("despin: wrote {}", out.join("sensitivity.arrow").display());
+    eprintln!(
+        "despin: wrote {} in {}",
+        crate::aggregates::written(out, ["sensitivity.arrow"]).join(", "),
+        out.display()
+    );
     Ok(())
 }
 
@@ -69,13 +75,14 @@ pub fn is_saltelli(rows: &[RunRow]) -> bool {
 
 /// Estimates the Sobol' indices of the Saltelli campaign `rows` (their
 /// factor values and design positions alone), writes them to
-/// DIR/sensitivity.arrow with the campaign's scenario text and seed, and
-/// returns the table and ranking to print.
+/// DIR/sensitivity.arrow (in `format`) with the campaign's scenario text
+/// and seed, and returns the table and ranking to print.
 pub fn write_sensitivity(
     out: &Path,
     rows: &[RunRow],
     scenario_text: &str,
     seed: u64,
+    format: TableFormat,
 ) -> Result<String, Failure> {
     let table = indices(rows, seed)?;
     let censored = analysis::outputs::censored(rows);
@@ -94,7 +101,7 @@ pub fn write_sensitivity(
         ],
     };
     let batch = sensitivity_batch(&table, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
-    write_arrow_file(&out.join("sensitivity.arrow"), &[batch]).map_err(|e| Failure::Run(e.to_string()))?;
+    write_table(&out.join("sensitivity.arrow"), &[batch], format).map_err(|e| Failure::Run(e.to_string()))?;
     let w = table.iter().map(|r| r.output.len()).max().unwrap_or(6).max(6);
     let f = table.iter().map(|r| r.factor.len()).max().unwrap_or(6).max(6);
     let mut text = format!(

@@ -1,20 +1,30 @@
 //! `despin simulate`: one run of a scenario, its full trajectory to a file.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use analysis::io::{per_orbit_batch, trajectory_batch, write_arrow_file};
+use analysis::io::{TableFormat, per_orbit_batch, trajectory_batch, write_table_files};
 
 use crate::campaign::pipeline;
 use crate::{Failure, load_scenario};
 
-/// Runs `run` of `scenario_arg` and writes its trajectory to `output`.
+/// The format a file named `path` asks for when none is given: Parquet for
+/// a name ending in `.parquet`, else Arrow.
+pub fn format_of(path: &Path) -> TableFormat {
+    if path.extension().is_some_and(|e| e == "parquet") { TableFormat::Parquet } else { TableFormat::Arrow }
+}
+
+/// Runs `run` of `scenario_arg` and writes its trajectory to `output` (and
+/// its per-orbit statistics to `orbits`), in `format` (by default the one
+/// `output`'s extension names). Returns the trajectory files written.
 pub fn simulate_command(
     scenario_arg: &str,
     run: u64,
     output: &Path,
     orbits: Option<&Path>,
-) -> Result<(), Failure> {
+    format: Option<TableFormat>,
+) -> Result<Vec<PathBuf>, Failure> {
+    let format = format.unwrap_or_else(|| format_of(output));
     let loaded = load_scenario(scenario_arg)?;
     let scenario = &loaded.scenario;
     let count = scenario.run_count();
@@ -63,11 +73,11 @@ pub fn simulate_command(
     );
     provenance.extra.push(("outcome".into(), status.clone()));
     let batch = trajectory_batch(&result.samples, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
-    write_arrow_file(output, &[batch]).map_err(|e| Failure::Run(e.to_string()))?;
+    let written = write_table_files(output, &[batch], format).map_err(|e| Failure::Run(e.to_string()))?;
     if let Some(path) = orbits {
         let batch =
             per_orbit_batch(&result.per_orbit, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
-        write_arrow_file(path, &[batch]).map_err(|e| Failure::Run(e.to_string()))?;
+        write_table_files(path, &[batch], format).map_err(|e| Failure::Run(e.to_string()))?;
     }
     let last = result.samples.last();
     eprintln!(
@@ -77,11 +87,12 @@ pub fn simulate_command(
         result.stats.rhs_evaluations,
         last.map_or(f64::NAN, |s| s.omega_ratio),
     );
-    eprintln!("despin: wrote {} ({} samples)", output.display(), result.samples.len());
+    let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    eprintln!("despin: wrote {} ({} samples)", names.join(" and "), result.samples.len());
     if let Some(reason) = result.outcome.reason() {
         return Err(Failure::Run(format!(
             "run {run} failed: {reason} (the trajectory up to then is in the file)"
         )));
     }
-    Ok(())
+    Ok(written)
 }

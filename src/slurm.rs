@@ -43,6 +43,9 @@ pub struct SlurmArgs {
     /// Submit both jobs with sbatch (else print the lines to run).
     #[arg(long)]
     pub submit: bool,
+    /// The merged campaign's table files: arrow, parquet or both.
+    #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
+    pub format: analysis::io::TableFormat,
 }
 
 /// A word for a POSIX shell: single-quoted, with `'` as `'\''`.
@@ -111,8 +114,12 @@ pub fn scripts(args: &SlurmArgs, dir: &Path, exe: &Path, name: &str) -> Scripts 
     let log = sbatch_quote(&logs.join("merge.out").to_string_lossy());
     let mut merge = header(&format!("despin-{}-merge", name), args, &log, 1);
     let shard_dirs: Vec<String> = (1..=n).map(|k| q(&shards.join(format!("shard-{k}")))).collect();
+    let format = match args.format {
+        analysis::io::TableFormat::Arrow => String::new(),
+        other => format!(" --format {other}"),
+    };
     merge.push_str(&format!(
-        "set -euo pipefail\nexec {} merge -o {} {}\n",
+        "set -euo pipefail\nexec {} merge -o {} {}{format}\n",
         q(exe),
         q(dir),
         shard_dirs.join(" ")
@@ -238,6 +245,7 @@ mod tests {
             account: None,
             chunk: 16,
             submit: false,
+            format: analysis::io::TableFormat::Arrow,
         }
     }
 
@@ -275,6 +283,9 @@ mod tests {
             "exec /bin/despin merge -o /c /c/shards/shard-1 /c/shards/shard-2 /c/shards/shard-3"
         );
         assert!(s.merge.contains("#SBATCH --job-name=despin-q-merge\n"));
+        let parquet = SlurmArgs { format: analysis::io::TableFormat::Both, ..args(3) };
+        let s = scripts(&parquet, Path::new("/c"), Path::new("/bin/despin"), "q");
+        assert!(s.merge.ends_with("/c/shards/shard-3 --format both\n"), "{}", s.merge);
         assert!(s.merge.contains("#SBATCH --cpus-per-task=1\n"));
         assert!(!s.merge.contains("--array"));
     }

@@ -151,7 +151,7 @@ proptest! {
         if let Ok((rows, info, provenance)) = &read {
             // Still a valid file: its tables are computed without a panic.
             let tables = std::panic::catch_unwind(|| {
-                despin::aggregates::write_aggregates(&case, rows, info, provenance)
+                despin::aggregates::write_aggregates(&case, rows, info, provenance, analysis::io::TableFormat::Arrow)
             });
             prop_assert!(tables.is_ok(), "the tables of a readable file panicked");
         }

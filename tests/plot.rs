@@ -14,14 +14,26 @@ fn ok(out: &std::process::Output) {
     assert!(out.status.success(), "despin failed: {}", String::from_utf8_lossy(&out.stderr));
 }
 
+/// A PNG's size and RGB pixels (despin writes 8-bit RGB).
+fn read_png(path: &Path) -> ((u32, u32), Vec<[u8; 3]>) {
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut reader =
+        png::Decoder::new(file).read_info().unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!((info.color_type, info.bit_depth), (png::ColorType::Rgb, png::BitDepth::Eight));
+    let pixels = buf[..info.buffer_size()].chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect();
+    ((info.width, info.height), pixels)
+}
+
 /// Checks a PNG: decodes, has the size, and enough of it is drawn (not
 /// white) to be a figure rather than an empty frame.
 fn check_png(path: &Path, size: (u32, u32), min_ink: f64) {
-    let img = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgb8();
-    assert_eq!(img.dimensions(), size, "{}", path.display());
-    let ink = img.pixels().filter(|p| p.0 != [255, 255, 255]).count() as f64 / (size.0 * size.1) as f64;
+    let (dimensions, pixels) = read_png(path);
+    assert_eq!(dimensions, size, "{}", path.display());
+    let ink = pixels.iter().filter(|p| **p != [255, 255, 255]).count() as f64 / (size.0 * size.1) as f64;
     assert!(ink > min_ink, "{}: only {:.2}% drawn", path.display(), 100.0 * ink);
-    let colours: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    let colours: std::collections::HashSet<[u8; 3]> = pixels.into_iter().collect();
     assert!(colours.len() > 8, "{}: {} colours", path.display(), colours.len());
 }
 
@@ -42,12 +54,12 @@ fn circles(svg: &str) -> Vec<(f64, f64, String)> {
 /// The regime colours of the figures (src/figures.rs), as SVG fills (all
 /// but chaos, whose grey the text shares).
 const COLOURS: [(&str, &str, [u8; 3]); 6] = [
-    ("gravitational_stabilization", "#1B9E77", [0x1b, 0x9e, 0x77]),
-    ("magnetic_rotation", "#D95F02", [0xd9, 0x5f, 0x02]),
-    ("magnetic_tumbling", "#E7298A", [0xe7, 0x29, 0x8a]),
-    ("eddy_current_rotation", "#7570B3", [0x75, 0x70, 0xb3]),
-    ("resonance_19_10", "#66A61E", [0x66, 0xa6, 0x1e]),
-    ("decelerating", "#E6AB02", [0xe6, 0xab, 0x02]),
+    ("gravitational_stabilization", "#009E73", [0x00, 0x9e, 0x73]),
+    ("magnetic_rotation", "#0072B2", [0x00, 0x72, 0xb2]),
+    ("magnetic_tumbling", "#CC79A7", [0xcc, 0x79, 0xa7]),
+    ("eddy_current_rotation", "#D55E00", [0xd5, 0x5e, 0x00]),
+    ("resonance_19_10", "#E69F00", [0xe6, 0x9f, 0x00]),
+    ("decelerating", "#56B4E9", [0x56, 0xb4, 0xe9]),
 ];
 
 /// Checks that the regimes figure draws regimes.arrow: one point per group
@@ -67,8 +79,8 @@ fn check_regimes_figure(dir: &Path) {
     let p: arrow::array::Float64Array = column(&batch, "probability");
     let svg = std::fs::read_to_string(dir.join("figures/regimes.svg")).unwrap();
     let all = circles(&svg);
-    let img = image::open(dir.join("figures/regimes.png")).unwrap().to_rgb8();
-    let colours_in_png: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    let colours_in_png: std::collections::HashSet<[u8; 3]> =
+        read_png(&dir.join("figures/regimes.png")).1.into_iter().collect();
     let mut fit = Vec::new();
     for (name, fill, rgb) in COLOURS {
         let present = (0..batch.num_rows()).any(|i| regime.value(i) == name && count.value(i) > 0);
@@ -132,10 +144,10 @@ fn a_run_and_its_campaign_are_drawn() {
     check_png(&figures.join("deceleration.png"), (1200, 700), 0.01);
     check_svg(
         &figures.join("deceleration.svg"),
-        &["deceleration time (years)", "eddy only", "magnetic lock"],
+        &["deceleration time (days)", "years", "eddy only", "magnetic lock", "all runs"],
     );
     check_png(&figures.join("final_omega.png"), (1200, 650), 0.01);
-    check_svg(&figures.join("final_omega.svg"), &["omega/omega_0", "run"]);
+    check_svg(&figures.join("final_omega.svg"), &["\u{3c9}/\u{3c9}\u{2080} (log scale)", "run"]);
     // No sensitivity study, no sensitivity figure; no temporary files left.
     assert!(!figures.join("sensitivity.png").exists());
     let names: Vec<String> = std::fs::read_dir(&figures)
@@ -152,10 +164,12 @@ fn a_run_and_its_campaign_are_drawn() {
         &[
             "magnetic_rotation",
             "deceleration ended at",
-            "omega/omega_0",
-            "rho (deg)",
-            "delta_m (deg)",
+            "\u{3c9}/\u{3c9}\u{2080} (log scale)",
+            "\u{3c1} (deg)",
+            "\u{3b4}m (deg)",
             "t (days)",
+            "1.9: resonance_19_10",
+            "end of the deceleration stage",
         ],
     );
     // And plot again from the files alone, into another directory.

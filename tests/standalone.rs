@@ -175,3 +175,59 @@ fn a_runs_file_of_another_format_is_refused_naming_its_writer_and_what_is_missin
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A table file's schema (with its metadata) and its rows in one batch.
+fn table(path: &Path) -> RecordBatch {
+    let (schema, batches) = analysis::io::read_table(path).unwrap();
+    arrow::compute::concat_batches(&schema, &batches).unwrap()
+}
+
+#[test]
+fn tables_are_written_as_parquet_with_the_same_columns_and_provenance() {
+    let dir = temp_dir("parquet");
+    std::fs::write(dir.join("s.toml"), saltelli()).unwrap();
+    let out = despin(&["sensitivity", "s.toml", "-o", "c", "--format", "both"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let c = dir.join("c");
+    let names = ["runs", "regimes", "regimes_over_time", "deceleration", "final_regime_times", "sensitivity"];
+    for name in names {
+        let arrow = table(&c.join(format!("{name}.arrow")));
+        let parquet = table(&c.join(format!("{name}.parquet")));
+        // The same schema (types, nullability, and the provenance in its
+        // metadata) and the same values.
+        assert_eq!(parquet, arrow, "{name}");
+        assert_eq!(parquet.schema().metadata()["despin.seed"], "3", "{name}");
+    }
+    let regimes = table(&c.join("regimes.parquet"));
+    // Parquet alone: the tables move to .parquet, with no stale .arrow
+    // twin; runs.arrow, the campaign's record, stays, and so the campaign
+    // can be analysed again.
+    let out = despin(&["analyze", "c", "--format", "parquet"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("regimes.parquet"));
+    for name in names.iter().skip(1) {
+        assert!(!c.join(format!("{name}.arrow")).exists(), "{name}.arrow is left");
+        assert!(c.join(format!("{name}.parquet")).is_file(), "{name}.parquet");
+    }
+    assert_eq!(table(&c.join("regimes.parquet")), regimes);
+    assert!(c.join("runs.arrow").is_file() && c.join("runs.parquet").is_file());
+    // A figure of the sensitivity study from its Parquet file.
+    let out = despin(&["plot", "c", "--format", "svg"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(c.join("figures/sensitivity.svg").is_file());
+
+    // One run as Parquet, by the output's name, and drawn from it.
+    let out = despin(&["simulate", "s.toml", "-o", "t.parquet", "--orbits", "o.parquet", "--plots"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.join("t.svg").is_file() && !dir.join("t.arrow").exists());
+    let t = table(&dir.join("t.parquet"));
+    assert_eq!(t.schema().field(0).name(), "t_days");
+    assert_eq!(t.schema().metadata()["despin.run_id"], "0");
+    assert!(table(&dir.join("o.parquet")).num_rows() > 10);
+
+    let out = despin(&["analyze", "c", "--format", "csv"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("unknown table format 'csv': expected arrow, parquet or both"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

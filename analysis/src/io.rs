@@ -1,4 +1,5 @@
-//! Arrow IPC files: the trajectory table, schema metadata, atomic writes.
+//! Table files: the trajectory table, schema metadata, Arrow IPC and
+//! Parquet files ([`TableFormat`]), atomic writes.
 
 use std::collections::HashMap;
 use std::fs::File;
@@ -32,6 +33,63 @@ pub enum IoError {
         /// The cause.
         source: ArrowError,
     },
+    /// The Parquet writer refused.
+    #[error("{path}: {source}")]
+    Parquet {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: parquet::errors::ParquetError,
+    },
+}
+
+/// The file formats despin writes a table in: `arrow` (Arrow IPC, the
+/// default), `parquet`, or `both`. The same columns either way, and the
+/// same provenance: the schema metadata of an Arrow file is, in a Parquet
+/// file, its key-value metadata (plus the Arrow schema that Parquet
+/// readers of Arrow use to restore the exact types).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TableFormat {
+    /// `NAME.arrow` only.
+    #[default]
+    Arrow,
+    /// `NAME.parquet` only.
+    Parquet,
+    /// Both.
+    Both,
+}
+
+impl TableFormat {
+    /// The extensions of the files written, in order.
+    pub fn extensions(self) -> &'static [&'static str] {
+        match self {
+            TableFormat::Arrow => &["arrow"],
+            TableFormat::Parquet => &["parquet"],
+            TableFormat::Both => &["arrow", "parquet"],
+        }
+    }
+}
+
+impl std::str::FromStr for TableFormat {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "arrow" => Ok(TableFormat::Arrow),
+            "parquet" => Ok(TableFormat::Parquet),
+            "both" => Ok(TableFormat::Both),
+            other => Err(format!("unknown table format '{other}': expected arrow, parquet or both")),
+        }
+    }
+}
+
+impl std::fmt::Display for TableFormat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            TableFormat::Arrow => "arrow",
+            TableFormat::Parquet => "parquet",
+            TableFormat::Both => "both",
+        })
+    }
 }
 
 /// What makes a file citable: the version that wrote it, the scenario text
@@ -290,6 +348,99 @@ pub fn arrow_file_bytes(batches: &[RecordBatch]) -> Result<Vec<u8>, ArrowError> 
     writer.into_inner()
 }
 
+/// `batches` (all of one schema) as the bytes of a Parquet file: Snappy
+/// pages, the schema metadata as key-value metadata (sorted by key, so the
+/// bytes are a function of the table), and the Arrow schema. No batch is
+/// an error, as for [`arrow_file_bytes`].
+pub fn parquet_file_bytes(batches: &[RecordBatch]) -> Result<Vec<u8>, parquet::errors::ParquetError> {
+    use parquet::arrow::ArrowWriter;
+    use parquet::basic::Compression;
+    use parquet::file::metadata::KeyValue;
+    use parquet::file::properties::WriterProperties;
+    let schema = batches
+        .first()
+        .map(|b| b.schema())
+        .ok_or_else(|| parquet::errors::ParquetError::General("no record batch to write".into()))?;
+    let mut entries: Vec<(&String, &String)> = schema.metadata().iter().collect();
+    entries.sort();
+    let key_values = entries.into_iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect();
+    let properties = WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_key_value_metadata(Some(key_values))
+        .build();
+    let mut bytes = Vec::new();
+    let mut writer = ArrowWriter::try_new(&mut bytes, schema, Some(properties))?;
+    for b in batches {
+        writer.write(b)?;
+    }
+    writer.close()?;
+    Ok(bytes)
+}
+
+/// Writes the table `batches` (all of one schema) at `path` (its `.arrow`
+/// name) in `format`: `path`, and/or `path` with the extension `.parquet`,
+/// each atomically ([`write_file`]). The file of the format not asked for
+/// is removed, so that a directory never holds two versions of a table
+/// that disagree. Returns the files written.
+pub fn write_table(
+    path: &Path,
+    batches: &[RecordBatch],
+    format: TableFormat,
+) -> Result<Vec<PathBuf>, IoError> {
+    for ext in ["arrow", "parquet"] {
+        let file = path.with_extension(ext);
+        if !format.extensions().contains(&ext) {
+            match std::fs::remove_file(&file) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(IoError::Io { path: file, source: e });
+                }
+                _ => {}
+            }
+        }
+    }
+    write_table_files(path, batches, format)
+}
+
+/// Writes the table `batches` at `path` in `format` as [`write_table`]
+/// does, but leaves any other file alone (for a file the user named).
+pub fn write_table_files(
+    path: &Path,
+    batches: &[RecordBatch],
+    format: TableFormat,
+) -> Result<Vec<PathBuf>, IoError> {
+    let mut written = Vec::new();
+    for ext in format.extensions() {
+        let file = path.with_extension(ext);
+        let bytes = if *ext == "arrow" {
+            arrow_file_bytes(batches).map_err(|source| IoError::Arrow { path: file.clone(), source })?
+        } else {
+            parquet_file_bytes(batches).map_err(|source| IoError::Parquet { path: file.clone(), source })?
+        };
+        write_file(&file, &bytes, false)?;
+        written.push(file);
+    }
+    Ok(written)
+}
+
+/// Reads a table file back: Parquet if its name ends in `.parquet`, else
+/// Arrow IPC. Returns its schema (with the provenance as its metadata)
+/// and its batches; an error names the file.
+pub fn read_table(path: &Path) -> Result<(arrow::datatypes::SchemaRef, Vec<RecordBatch>), String> {
+    let fail = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let file = File::open(path).map_err(|e| fail(&e))?;
+    if path.extension().is_some_and(|e| e == "parquet") {
+        let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+            .map_err(|e| fail(&e))?;
+        let schema = builder.schema().clone();
+        let batches = builder.build().map_err(|e| fail(&e))?.collect::<Result<Vec<_>, _>>();
+        Ok((schema, batches.map_err(|e| fail(&e))?))
+    } else {
+        let reader = arrow::ipc::reader::FileReader::try_new(file, None).map_err(|e| fail(&e))?;
+        let schema = reader.schema();
+        Ok((schema, reader.collect::<Result<Vec<_>, _>>().map_err(|e| fail(&e))?))
+    }
+}
+
 /// Writes `batches` (all of one schema) as an Arrow IPC file at `path`,
 /// atomically ([`write_file`]).
 pub fn write_arrow_file(path: &Path, batches: &[RecordBatch]) -> Result<(), IoError> {
@@ -390,5 +541,48 @@ mod tests {
         let err = write_arrow_file(&path, &[]).unwrap_err().to_string();
         assert!(err.contains("no record batch to write") && err.contains("despin-empty-"), "{err}");
         assert!(!path.exists(), "nothing is written");
+    }
+
+    #[test]
+    fn a_table_as_parquet_has_the_same_columns_values_and_provenance() {
+        use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+        let dir = std::env::temp_dir().join(format!("despin-parquet-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let prov = Provenance {
+            version: "0.5.0".into(),
+            scenario: "name = \"x\"".into(),
+            seed: 42,
+            extra: vec![("name".into(), "x".into())],
+        };
+        let batch = trajectory_batch(&[sample(0.0, Some(90.0)), sample(1.0, None)], &prov).unwrap();
+        let path = dir.join("trajectory.arrow");
+        let written = write_table(&path, std::slice::from_ref(&batch), TableFormat::Both).unwrap();
+        assert_eq!(written, [path.clone(), dir.join("trajectory.parquet")]);
+        let file = File::open(dir.join("trajectory.parquet")).unwrap();
+        let builder = ParquetRecordBatchReaderBuilder::try_new(file).unwrap();
+        // The provenance as plain key-value metadata, for readers that know
+        // nothing of Arrow (DuckDB's parquet_kv_metadata, say), sorted.
+        let kv = builder.metadata().file_metadata().key_value_metadata().unwrap().clone();
+        let keys: Vec<&str> = kv.iter().map(|e| e.key.as_str()).collect();
+        assert_eq!(keys, ["despin.name", "despin.scenario", "despin.seed", "despin.version", "ARROW:schema"]);
+        assert_eq!(kv[2].value.as_deref(), Some("42"));
+        // And the schema with its metadata, as in the Arrow file.
+        assert_eq!(builder.schema().as_ref(), batch.schema().as_ref());
+        let back: Vec<RecordBatch> = builder.build().unwrap().map(|b| b.unwrap()).collect();
+        assert_eq!(back.len(), 1);
+        assert_eq!(back[0].columns(), batch.columns());
+        // Asking for Arrow alone removes the Parquet file (no stale twin).
+        let written = write_table(&path, &[batch], TableFormat::Arrow).unwrap();
+        assert_eq!(written, std::slice::from_ref(&path));
+        assert!(!dir.join("trajectory.parquet").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn table_formats_parse_and_a_wrong_one_is_named() {
+        assert_eq!("both".parse::<TableFormat>().unwrap().extensions(), ["arrow", "parquet"]);
+        assert_eq!("parquet".parse::<TableFormat>().unwrap().to_string(), "parquet");
+        let err = "csv".parse::<TableFormat>().unwrap_err();
+        assert_eq!(err, "unknown table format 'csv': expected arrow, parquet or both");
     }
 }

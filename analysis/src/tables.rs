@@ -396,12 +396,15 @@ pub struct CrossCell {
 }
 
 /// Regime counts by orbit, moment direction and (|m|, F) cell: the
-/// paper's tables. `None` when the campaign is not such a design (more
-/// than `max_cells` distinct cells per orbit, or directions that are not
-/// named), since the table would then be one run per cell.
+/// paper's tables. `None` when the campaign is not such a design: more
+/// than `max_cells` distinct cells per orbit, a group whose runs have
+/// different orbits, |m| or F (drawn, not levels: a Monte Carlo design
+/// whose altitude or F is drawn would make a cell of every run), or
+/// directions that are not named.
 pub fn cross_table(rows: &[RunRow], max_cells: usize) -> Option<Vec<CrossCell>> {
     let round = |x: f64| if x == 0.0 { 0.0 } else { format!("{x:.6e}").parse::<f64>().unwrap() };
     let mut cells: BTreeMap<(u64, u64, String, u64, u64), [u64; 7]> = BTreeMap::new();
+    let mut of_group: BTreeMap<&str, [u64; 4]> = BTreeMap::new();
     for r in rows.iter().filter(|r| r.is_ok()) {
         let Some(regime) = regime_of(r) else { continue };
         let dir = moment_direction(r.moment);
@@ -417,6 +420,10 @@ pub fn cross_table(rows: &[RunRow], max_cells: usize) -> Option<Vec<CrossCell>> 
             mag.to_bits(),
             f.to_bits(),
         );
+        let without_direction = [key.0, key.1, key.3, key.4];
+        if *of_group.entry(r.group.as_str()).or_insert(without_direction) != without_direction {
+            return None;
+        }
         cells.entry(key).or_default()[regime.index()] += 1;
     }
     let out: Vec<CrossCell> = cells
@@ -527,6 +534,36 @@ mod tests {
             regime: Some(if decel.is_some() { Regime::Chaos } else { Regime::Decelerating }),
             ..RunRow::default()
         }
+    }
+
+    #[test]
+    fn a_cross_table_needs_each_group_on_one_orbit_moment_and_tensor() {
+        let run = |k: usize, altitude: f64| RunRow {
+            altitude_km: altitude,
+            inclination_deg: 97.8,
+            moment: if k.is_multiple_of(2) { [10.0, 0.0, 0.0] } else { [0.0, 0.0, 10.0] },
+            tensor: [62.5e3, 62.5e3, 62.5e3, 0.0, 0.0, 0.0],
+            regime: Some(if k.is_multiple_of(2) {
+                Regime::MagneticRotation
+            } else {
+                Regime::EddyCurrentRotation
+            }),
+            ..row("g", Some(1.0), "ok")
+        };
+        // Two cells (x and z) of four runs each, in one group (directions
+        // drawn from levels).
+        let levels: Vec<RunRow> = (0..8).map(|k| run(k, 770.0)).collect();
+        let cells = cross_table(&levels, 64).expect("a cross table");
+        assert_eq!(cells.len(), 2);
+        assert_eq!(cells.iter().map(|c| c.moment_direction.as_str()).collect::<Vec<_>>(), ["x", "z"]);
+        assert_eq!(cells[0].counts[Regime::MagneticRotation.index()], 4);
+        // A drawn altitude: an orbit, so a cell, per run: no table.
+        // (The same altitudes as levels, a group each, make one.)
+        let drawn: Vec<RunRow> = (0..8).map(|k| run(k, 700.0 + k as f64)).collect();
+        assert!(cross_table(&drawn, 64).is_none());
+        let levels: Vec<RunRow> =
+            drawn.into_iter().map(|r| RunRow { group: format!("h={}", r.altitude_km), ..r }).collect();
+        assert_eq!(cross_table(&levels, 64).map(|c| c.len()), Some(8));
     }
 
     #[test]

@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use analysis::io::TableFormat;
 use analysis::runs::read_runs;
 use sampling::Scenario;
 
@@ -10,8 +11,8 @@ use super::directory::{Lock, Manifest, write_text};
 use super::{RUNS_BATCH_ROWS, Shard, input, run_err, summary, write_runs};
 use crate::{Failure, LoadedScenario};
 
-/// `despin merge -o DIR SHARD_DIR...`.
-pub fn merge_command(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
+/// `despin merge -o DIR SHARD_DIR...`, writing the tables in `format`.
+pub fn merge_command(out: &Path, shards: &[PathBuf], format: TableFormat) -> Result<(), Failure> {
     if shards.is_empty() {
         return Err(input("merge needs the shard directories".into()));
     }
@@ -60,7 +61,7 @@ pub fn merge_command(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
     let manifest = Manifest { shard: Shard::ALL, ..first.clone() };
     write_text(&out.join("manifest.toml"), &manifest.text(), false)?;
     let provenance = super::pipeline::provenance(&loaded);
-    write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance)?;
+    write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance, format)?;
     // The shards' trajectories (their names hold the run id, so they cannot clash).
     for dir in shards {
         let Ok(entries) = std::fs::read_dir(dir.join("trajectories")) else { continue };
@@ -77,6 +78,6 @@ pub fn merge_command(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
     }
     summary(&rows, 0.0, 0, rows.len() as u64, out);
     let info = super::pipeline::campaign_info(&loaded.scenario);
-    print!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance)?);
+    print!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance, format)?);
     Ok(())
 }

@@ -25,7 +25,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use analysis::io::Provenance;
+use analysis::io::{Provenance, TableFormat};
 use analysis::runs::{RunRow, runs_batches};
 
 use crate::{Failure, load_scenario};
@@ -59,6 +59,8 @@ pub struct RunArgs {
     /// Runs integrated side by side per thread (a matter of speed only:
     /// every width gives the same bytes).
     pub lanes: engine::LaneWidth,
+    /// The format of the tables written (runs.arrow is always written).
+    pub format: TableFormat,
 }
 
 pub(super) fn input(msg: String) -> Failure {
@@ -69,16 +71,21 @@ pub(super) fn run_err(msg: String) -> Failure {
     Failure::Run(msg)
 }
 
-/// Writes `rows` (sorted by run id) as the runs file `path`, in batches of
-/// `batch_rows` rows.
+/// Writes `rows` (sorted by run id) as the runs file `path` (`.arrow`), in
+/// batches of `batch_rows` rows; with `format` Parquet or both, also as
+/// `.parquet` beside it. The Arrow file is always written: it is the
+/// campaign's record, which resume, status, merge and analyze read.
 pub fn write_runs(
     path: &Path,
     rows: &[RunRow],
     batch_rows: usize,
     provenance: &Provenance,
+    format: TableFormat,
 ) -> Result<(), Failure> {
     let batches = runs_batches(rows, batch_rows, provenance).map_err(|e| run_err(e.to_string()))?;
-    analysis::io::write_arrow_file(path, &batches).map_err(|e| run_err(e.to_string()))
+    let format = if format == TableFormat::Arrow { format } else { TableFormat::Both };
+    analysis::io::write_table(path, &batches, format).map_err(|e| run_err(e.to_string()))?;
+    Ok(())
 }
 
 /// Checks `found` (on disk) against the campaign `wanted` before a resume.
@@ -124,7 +131,7 @@ fn close_chunk(
         return Ok(false);
     }
     let rows: Vec<RunRow> = ids.iter().map(|id| finished.remove(id).expect("present")).collect();
-    write_runs(&chunk_path(out, c), &rows, RUNS_BATCH_ROWS, provenance)?;
+    write_runs(&chunk_path(out, c), &rows, RUNS_BATCH_ROWS, provenance, TableFormat::Arrow)?;
     chunks.insert(c, rows);
     Ok(true)
 }
@@ -241,7 +248,7 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     }
     // Every chunk into runs.arrow, in run-index order.
     let rows: Vec<RunRow> = chunks.into_values().flatten().collect();
-    write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance)?;
+    write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance, args.format)?;
     journal.remove().map_err(run_err)?;
     let timings_path = out.join("timings.csv");
     let previous = std::fs::read_to_string(&timings_path).unwrap_or_default();
@@ -251,7 +258,7 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     summary(&rows, progress.elapsed(), progress.computed, resumed, out);
     if shard.n == 1 {
         let info = pipeline::campaign_info(scenario);
-        print!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance)?);
+        print!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance, args.format)?);
     } else {
         eprintln!("despin: shard {shard} done; `despin merge` writes the aggregate tables");
     }
