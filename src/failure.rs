@@ -9,6 +9,9 @@ pub enum Failure {
     Input(String),
     /// A failure while running (a full disk, say): exit status 1.
     Run(String),
+    /// Stopped on request (the Python package's KeyboardInterrupt): every
+    /// finished run is on disk, and a resume continues. Exit status 130.
+    Interrupted(String),
 }
 
 impl Failure {
@@ -17,13 +20,14 @@ impl Failure {
         match self {
             Failure::Input(_) => 2,
             Failure::Run(_) => 1,
+            Failure::Interrupted(_) => 130,
         }
     }
 
     /// The message.
     pub fn message(&self) -> &str {
         match self {
-            Failure::Input(m) | Failure::Run(m) => m,
+            Failure::Input(m) | Failure::Run(m) | Failure::Interrupted(m) => m,
         }
     }
 }

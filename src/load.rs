@@ -19,8 +19,16 @@ pub struct LoadedScenario {
 
 /// Reads `arg` as a file if one exists there, else as an embedded name.
 pub fn load_scenario(arg: &str) -> Result<LoadedScenario, Failure> {
+    let (text, source) = scenario_text(arg)?;
+    from_text(&text, &source).map_err(|e| Failure::Input(e.to_string()))
+}
+
+/// The text of the scenario `arg` names (a file if one exists there, else
+/// an embedded name) and the name it goes by in messages (the path, or
+/// `embedded:NAME`); not parsed.
+pub fn scenario_text(arg: &str) -> Result<(String, String), Failure> {
     let path = std::path::Path::new(arg);
-    let (text, source) = if path.exists() {
+    if path.exists() {
         let bytes = std::fs::read(path).map_err(|e| Failure::Input(format!("{arg}: {e}")))?;
         let text = String::from_utf8(bytes).map_err(|_| {
             Failure::Input(format!("{arg}: not a TOML scenario (the file is not UTF-8 text)"))
@@ -28,14 +36,19 @@ pub fn load_scenario(arg: &str) -> Result<LoadedScenario, Failure> {
         if text.contains('\0') {
             return Err(Failure::Input(format!("{arg}: not a TOML scenario (the file is binary)")));
         }
-        (text, arg.to_string())
+        Ok((text, arg.to_string()))
     } else if let Some(text) = embedded(arg) {
-        (text.to_string(), format!("embedded:{arg}"))
+        Ok((text.to_string(), format!("embedded:{arg}")))
     } else {
-        return Err(Failure::Input(format!("{arg}: no such file, and {}", unknown_name(arg))));
-    };
-    let scenario = Scenario::parse(&text, &source).map_err(|e| Failure::Input(e.to_string()))?;
-    Ok(LoadedScenario { text, source, scenario })
+        Err(Failure::Input(format!("{arg}: no such file, and {}", unknown_name(arg))))
+    }
+}
+
+/// A scenario from its text, `source` naming it in messages; the error
+/// keeps the file, line and key apart (the Python package's ScenarioError).
+pub fn from_text(text: &str, source: &str) -> Result<LoadedScenario, sampling::ScenarioError> {
+    let scenario = Scenario::parse(text, source)?;
+    Ok(LoadedScenario { text: text.to_string(), source: source.to_string(), scenario })
 }
 
 /// The text of the embedded scenario `name` (for `despin scenarios --show`).

@@ -167,14 +167,13 @@ fn main() -> ExitCode {
         Command::Run { scenario, output, threads, resume, shard, chunk, plots, lanes, format } => {
             let sharded = shard.is_some_and(|s| s.n > 1);
             campaign::run_command(&campaign::RunArgs {
-                scenario,
-                out: output.clone(),
                 threads,
                 resume,
                 shard,
                 chunk,
                 lanes,
                 format,
+                ..campaign::RunArgs::new(&scenario, &output)
             })
             .and_then(|_| {
                 if plots && !sharded { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }

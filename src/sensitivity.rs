@@ -18,8 +18,8 @@ use analysis::runs::{DesignRow, RunRow, read_runs};
 use analysis::sensitivity::{SaltelliOutputs, first_order_given_data, input_bins, sobol_indices};
 use sampling::scenario::Design;
 
-use crate::campaign::{DEFAULT_CHUNK, RunArgs, run_command};
-use crate::{Failure, load_scenario};
+use crate::campaign::{RunArgs, run_campaign};
+use crate::{Failure, LoadedScenario, load_scenario};
 
 /// Bootstrap resamples for the intervals.
 pub const RESAMPLES: usize = 1000;
@@ -32,7 +32,25 @@ pub fn sensitivity_command(
     resume: bool,
     format: TableFormat,
 ) -> Result<(), Failure> {
-    let loaded = load_scenario(scenario_arg)?;
+    let text = run_sensitivity(&RunArgs { threads, resume, format, ..RunArgs::new(scenario_arg, out) })?;
+    print!("{text}");
+    eprintln!(
+        "despin: wrote {} in {}",
+        crate::aggregates::written(out, ["sensitivity.arrow"]).join(", "),
+        out.display()
+    );
+    Ok(())
+}
+
+/// Runs the Saltelli campaign `args` asks for (as `despin run` does), then
+/// estimates its Sobol' indices into DIR/sensitivity.arrow; returns the
+/// table and ranking to print.
+pub fn run_sensitivity(args: &RunArgs) -> Result<String, Failure> {
+    run_sensitivity_of(&load_scenario(&args.scenario)?, args)
+}
+
+/// [`run_sensitivity`] on a scenario already loaded.
+pub fn run_sensitivity_of(loaded: &LoadedScenario, args: &RunArgs) -> Result<String, Failure> {
     let s = &loaded.scenario;
     if s.sampling.design != Design::Saltelli {
         return Err(Failure::Input(format!(
@@ -46,25 +64,9 @@ pub fn sensitivity_command(
             loaded.source
         )));
     }
-    run_command(&RunArgs {
-        scenario: scenario_arg.to_string(),
-        out: out.to_path_buf(),
-        threads,
-        resume,
-        shard: None,
-        chunk: DEFAULT_CHUNK,
-        lanes: engine::LaneWidth::detect(),
-        format,
-    })?;
-    let (rows, _) = read_runs(&out.join("runs.arrow")).map_err(Failure::Run)?;
-    let text = write_sensitivity(out, &rows, &loaded.text, s.seed, format)?;
-    print!("{text}");
-    eprintln!(
-        "despin: wrote {} in {}",
-        crate::aggregates::written(out, ["sensitivity.arrow"]).join(", "),
-        out.display()
-    );
-    Ok(())
+    run_campaign(loaded, args)?;
+    let (rows, _) = read_runs(&args.out.join("runs.arrow")).map_err(Failure::Run)?;
+    write_sensitivity(&args.out, &rows, &loaded.text, s.seed, args.format)
 }
 
 /// Whether `rows` are the runs of a Saltelli design (each with its base

@@ -96,7 +96,9 @@ fn check(result: Result<impl Sized, Failure>, file: &Path, what: &str) {
             let name = file.file_name().unwrap().to_string_lossy();
             assert!(message.contains(&*name), "{what}: the message does not name {name}: {message}");
         }
-        Err(Failure::Run(message)) => panic!("{what}: bad input reported as a run failure: {message}"),
+        Err(Failure::Run(message) | Failure::Interrupted(message)) => {
+            panic!("{what}: bad input reported as a run failure: {message}")
+        }
     }
 }
 

@@ -350,6 +350,21 @@ pub fn runs_batches(
     rows.chunks(batch_rows.max(1)).map(|c| runs_batch(c, &factors, provenance)).collect()
 }
 
+/// The design of `rows` alone, as a record batch: runs.arrow's columns up
+/// to `horizon_days` (the run, its seed, group and design position, and
+/// its inputs) and its factor columns, without the results.
+pub fn design_batch(rows: &[RunRow], provenance: &Provenance) -> Result<RecordBatch, ArrowError> {
+    let factors = factor_columns(rows);
+    let batch = runs_batch(rows, &factors, provenance)?;
+    let inputs_end = 8 + INPUTS.len();
+    let n = batch.num_columns();
+    let keep: Vec<usize> = (0..inputs_end).chain(n - factors.len()..n).collect();
+    let mut metadata = provenance.metadata();
+    metadata.insert("despin.design".into(), "expanded, not run".into());
+    let schema = batch.schema().project(&keep)?.with_metadata(metadata);
+    RecordBatch::try_new(Arc::new(schema), keep.iter().map(|&i| batch.column(i).clone()).collect())
+}
+
 /// A runs file read back: its rows and its schema metadata.
 pub type RunsFile = (Vec<RunRow>, std::collections::HashMap<String, String>);
 

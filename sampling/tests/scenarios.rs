@@ -93,7 +93,12 @@ fn the_good_base_parses_to_one_run() {
 fn broken_scenarios_get_messages_naming_file_line_and_key() {
     let cases: &[(&str, &str, &str)] = &[
         // (replace, with, expected fragments separated by '|')
-        ("altitude_km = 770", "altitude_km = 770\naltitude_kn = 3", "bad.toml:5:|altitude_kn|unknown field"),
+        (
+            "altitude_km = 770",
+            "altitude_km = 770\naltitude_kn = 3",
+            "bad.toml:5:|orbit.altitude_kn:|unknown field",
+        ),
+        ("inclination_deg = 98.3", "", "|orbit.inclination_deg:|missing field"),
         (
             "inclination_deg = 98.3",
             "inclination_deg = \"high\"",

@@ -24,14 +24,16 @@ pub mod status;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use analysis::io::{Provenance, TableFormat};
 use analysis::runs::{RunRow, runs_batches};
 
-use crate::{Failure, load_scenario};
+use crate::{Failure, LoadedScenario, load_scenario};
 use directory::{Finished, Lock, Manifest, chunk_path, text_hash, write_text};
 use journal::Journal;
 use progress::Progress;
+pub use progress::{ProgressMode, Snapshot};
 use schedule::Schedule;
 pub use shard::Shard;
 
@@ -61,6 +63,34 @@ pub struct RunArgs {
     pub lanes: engine::LaneWidth,
     /// The format of the tables written (runs.arrow is always written).
     pub format: TableFormat,
+    /// How the progress is shown.
+    pub progress: ProgressMode,
+    /// Print nothing but the progress (no report, no summary): for callers
+    /// that read the tables themselves.
+    pub quiet: bool,
+    /// Set by the caller to stop: no run is started after it, the runs in
+    /// flight are dropped within a step, every finished run stays on disk,
+    /// and the call returns [`Failure::Interrupted`]; `--resume` continues.
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl RunArgs {
+    /// `despin run SCENARIO -o OUT` with every option at its default.
+    pub fn new(scenario: &str, out: &Path) -> Self {
+        RunArgs {
+            scenario: scenario.to_string(),
+            out: out.to_path_buf(),
+            threads: None,
+            resume: false,
+            shard: None,
+            chunk: DEFAULT_CHUNK,
+            lanes: engine::LaneWidth::detect(),
+            format: TableFormat::Arrow,
+            progress: ProgressMode::Auto,
+            quiet: false,
+            cancel: None,
+        }
+    }
 }
 
 pub(super) fn input(msg: String) -> Failure {
@@ -140,7 +170,12 @@ fn close_chunk(
 /// every run not yet finished, and writes runs.arrow and (unsharded) the
 /// aggregate tables.
 pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
-    let loaded = load_scenario(&args.scenario)?;
+    run_campaign(&load_scenario(&args.scenario)?, args)
+}
+
+/// [`run_command`] on a scenario already loaded (`args.scenario` is not
+/// read): how the Python package runs a scenario made from text.
+pub fn run_campaign(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failure> {
     let scenario = &loaded.scenario;
     let total = scenario.run_count();
     let shard = args.shard.unwrap_or(Shard::ALL);
@@ -183,8 +218,8 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
         pool = pool.num_threads(n);
     }
     let pool = pool.build().map_err(|e| run_err(e.to_string()))?;
-    let provenance = pipeline::provenance(&loaded);
-    let mut progress = Progress::new(shard.count(total));
+    let provenance = pipeline::provenance(loaded);
+    let mut progress = Progress::new(shard.count(total), &args.progress);
 
     // What is on disk: complete chunks, and the journal's runs since.
     let on_disk = Finished::read(out, &manifest)?;
@@ -221,7 +256,14 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     let dir = Arc::new((out.to_path_buf(), provenance.clone()));
     let settings = pipeline::settings_of(&pipeline::campaign_info(scenario));
     let threads = pool.current_num_threads();
-    let schedule = Arc::new(Schedule::new(Arc::new(scenario.clone()), Arc::new(todo), args.lanes, threads));
+    let cancel = args.cancel.clone().unwrap_or_default();
+    let schedule = Arc::new(Schedule::new(
+        Arc::new(scenario.clone()),
+        Arc::new(todo),
+        args.lanes,
+        threads,
+        cancel.clone(),
+    ));
     for _ in 0..threads {
         let (schedule, tx, dir) = (schedule.clone(), tx.clone(), dir.clone());
         pool.spawn(move || schedule.work(&settings, Some((&dir.0, &dir.1)), &tx));
@@ -243,6 +285,14 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
         }
     }
     progress.finish();
+    if cancel.load(Ordering::SeqCst) {
+        return Err(Failure::Interrupted(format!(
+            "interrupted: {} of {} runs are done and on disk in {}; resume to continue",
+            progress.done,
+            progress.total,
+            out.display()
+        )));
+    }
     if (0..manifest.chunks()).any(|c| !manifest.chunk_ids(c).is_empty() && !chunks.contains_key(&c)) {
         return Err(run_err("a worker stopped before its runs were done".into()));
     }
@@ -255,11 +305,16 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
     let merged =
         if previous.is_empty() { timings } else { previous + timings.trim_start_matches("run_id,wall_s\n") };
     write_text(&timings_path, &merged, false)?;
-    summary(&rows, progress.elapsed(), progress.computed, resumed, out);
+    if !args.quiet {
+        summary(&rows, progress.elapsed(), progress.computed, resumed, out);
+    }
     if shard.n == 1 {
         let info = pipeline::campaign_info(scenario);
-        print!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance, args.format)?);
-    } else {
+        let report = crate::aggregates::write_aggregates(out, &rows, &info, &provenance, args.format)?;
+        if !args.quiet {
+            print!("{report}");
+        }
+    } else if !args.quiet {
         eprintln!("despin: shard {shard} done; `despin merge` writes the aggregate tables");
     }
     Ok(())

@@ -10,7 +10,7 @@ use analysis::regimes::{Regime, RunClassification, Settings, classify_run};
 use analysis::runs::{CampaignInfo, DesignRow, Position, RunRow, RunStatus};
 use sampling::{RunSpec, SaltelliRow, Scenario};
 
-use crate::LoadedScenario;
+use crate::{Failure, LoadedScenario};
 
 /// The campaign information that runs.arrow carries for its readers.
 pub fn campaign_info(scenario: &Scenario) -> CampaignInfo {
@@ -91,6 +91,21 @@ pub fn internal_error(panic: Box<dyn std::any::Any + Send>) -> String {
         .or_else(|| panic.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic".into());
     format!("internal error: {why}")
+}
+
+/// Every run of `loaded`'s design with its parameters, none integrated:
+/// the design columns and factor columns of runs.arrow
+/// ([`analysis::runs::design_batch`]).
+pub fn design_table(loaded: &LoadedScenario) -> Result<arrow::array::RecordBatch, Failure> {
+    let scenario = &loaded.scenario;
+    let settings = settings_of(&campaign_info(scenario));
+    let rows: Vec<RunRow> = (0..scenario.run_count())
+        .map(|i| {
+            let spec = scenario.run(i).expect("in range");
+            row_of(&spec, &settings, Err("not run".into()))
+        })
+        .collect();
+    analysis::runs::design_batch(&rows, &provenance(loaded)).map_err(|e| Failure::Run(e.to_string()))
 }
 
 /// The row of `spec` from its integration `result` (or the reason it could

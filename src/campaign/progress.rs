@@ -2,14 +2,42 @@
 //! failures and the running tally of final regimes. On a terminal, a bar
 //! (indicatif) that moves with every finished run; otherwise (a log file,
 //! a Slurm job's output) a line every 5% of the runs and at the end, so
-//! logs show how a campaign went.
+//! logs show how a campaign went. A library caller may instead ask for
+//! nothing, or for the counts in a [`Snapshot`] it shows itself (the
+//! Python package's notebook bar).
 
 use std::io::IsTerminal;
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use analysis::regimes::Regime;
 use analysis::runs::RunRow;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// How a campaign shows its progress.
+#[derive(Clone, Debug, Default)]
+pub enum ProgressMode {
+    /// A bar on a terminal, else a line every 5% on stderr (the command line).
+    #[default]
+    Auto,
+    /// Nothing.
+    Silent,
+    /// The counts kept in a snapshot for the caller to show.
+    Shared(Arc<Mutex<Snapshot>>),
+}
+
+/// The counts of a campaign as it goes, for a caller to show.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Snapshot {
+    /// Runs done (computed or found on disk).
+    pub done: u64,
+    /// Runs of the shard.
+    pub total: u64,
+    /// Runs failed.
+    pub failed: u64,
+    /// Rate, ETA, failures and the regime tally, as the command line shows them.
+    pub summary: String,
+}
 
 /// Where the progress goes.
 enum Display {
@@ -17,6 +45,10 @@ enum Display {
     Bar(ProgressBar),
     /// A line every `every` runs, the last one written at `logged`.
     Lines { every: u64, logged: u64 },
+    /// Nowhere.
+    Silent,
+    /// Into the caller's snapshot.
+    Shared(Arc<Mutex<Snapshot>>),
 }
 
 /// The counts behind the progress display.
@@ -35,9 +67,14 @@ pub struct Progress {
 }
 
 impl Progress {
-    /// Progress over `total` runs: a bar if stderr is a terminal, lines if not.
-    pub fn new(total: u64) -> Self {
-        let display = if std::io::stderr().is_terminal() {
+    /// Progress over `total` runs, shown as `mode` asks ([`ProgressMode::Auto`]:
+    /// a bar if stderr is a terminal, lines if not).
+    pub fn new(total: u64, mode: &ProgressMode) -> Self {
+        let display = if let ProgressMode::Shared(s) = mode {
+            Display::Shared(s.clone())
+        } else if matches!(mode, ProgressMode::Silent) {
+            Display::Silent
+        } else if std::io::stderr().is_terminal() {
             let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
             bar.set_style(
                 ProgressStyle::with_template("despin {bar:30.cyan/blue} {pos}/{len} runs | {msg}")
@@ -111,6 +148,11 @@ impl Progress {
                     eprintln!("despin: {}/{} runs ({percent}%), {summary}", self.done, self.total);
                 }
             }
+            Display::Silent => {}
+            Display::Shared(shared) => {
+                let snapshot = Snapshot { done: self.done, total: self.total, failed: self.failed, summary };
+                *shared.lock().expect("the progress snapshot") = snapshot;
+            }
         }
     }
 
@@ -122,7 +164,7 @@ impl Progress {
                 let percent = 100 * self.done / self.total.max(1);
                 eprintln!("despin: {}/{} runs ({percent}%), {}", self.done, self.total, self.summary());
             }
-            Display::Lines { .. } => self.show(),
+            Display::Lines { .. } | Display::Silent | Display::Shared(_) => self.show(),
         }
     }
 }

@@ -15,7 +15,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -47,12 +47,20 @@ pub struct Schedule {
     waiting: AtomicUsize,
     /// The spec and start time of every run started and not yet done.
     specs: Mutex<BTreeMap<u64, (RunSpec, Instant)>>,
+    /// Set to stop: no run starts, and the batches drop theirs.
+    cancel: Arc<AtomicBool>,
 }
 
 impl Schedule {
     /// The runs `ids` of `scenario`, for `threads` workers using at most
-    /// `widest` lanes.
-    pub fn new(scenario: Arc<Scenario>, ids: Arc<Vec<u64>>, widest: LaneWidth, threads: usize) -> Self {
+    /// `widest` lanes; `cancel` stops them (see [`super::RunArgs::cancel`]).
+    pub fn new(
+        scenario: Arc<Scenario>,
+        ids: Arc<Vec<u64>>,
+        widest: LaneWidth,
+        threads: usize,
+        cancel: Arc<AtomicBool>,
+    ) -> Self {
         Self {
             scenario,
             ids,
@@ -64,7 +72,12 @@ impl Schedule {
             live: AtomicUsize::new(0),
             waiting: AtomicUsize::new(0),
             specs: Mutex::new(BTreeMap::new()),
+            cancel,
         }
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::SeqCst)
     }
 
     fn queued(&self) -> usize {
@@ -89,7 +102,7 @@ impl Schedule {
         let widths = self.widths();
         let stopped = std::sync::atomic::AtomicBool::new(false);
         loop {
-            if stopped.load(Ordering::SeqCst) {
+            if stopped.load(Ordering::SeqCst) || self.cancelled() {
                 return;
             }
             let (queued, pooled) = (self.queued(), self.pool_len.load(Ordering::SeqCst));
@@ -119,7 +132,7 @@ impl Schedule {
                 engine::run_batch_parking(
                     width,
                     &mut || {
-                        if stopped.load(Ordering::SeqCst) {
+                        if stopped.load(Ordering::SeqCst) || self.cancelled() {
                             return None;
                         }
                         if resumed < quota {
@@ -177,6 +190,10 @@ impl Schedule {
                         }
                     },
                     &mut |live| {
+                        // Cancelled: every run leaves its batch at once.
+                        if self.cancelled() {
+                            return true;
+                        }
                         if self.queued() > 0 || self.pool_len.load(Ordering::SeqCst) > 0 {
                             return false;
                         }
@@ -185,6 +202,11 @@ impl Schedule {
                     },
                     &mut |parked| {
                         in_batch.borrow_mut().remove(&parked.token());
+                        if self.cancelled() {
+                            // Dropped: a resume computes it again.
+                            self.live.fetch_sub(1, Ordering::SeqCst);
+                            return;
+                        }
                         let mut pool = self.pool.lock().expect("pool");
                         pool.push(parked);
                         self.pool_len.fetch_add(1, Ordering::SeqCst);

@@ -17,8 +17,13 @@ pub(super) fn from_toml_error(e: &toml::de::Error, text: &str, file: &str) -> Sc
     if message.contains("did not match any variant of untagged enum Choice") {
         message = "expected a direction (x, y, z, d or [mx, my, mz]) or { levels = [...] }".into();
     }
-    // serde names the offending field in backticks ("unknown field `foo`", "missing field `bar`").
-    let key = message.split('`').nth(1).filter(|_| message.contains("field")).unwrap_or("").to_string();
+    // serde names the offending field in backticks ("unknown field `foo`",
+    // "missing field `bar`"): under the table it belongs to.
+    let field = message.split('`').nth(1).filter(|_| message.contains("field")).unwrap_or("");
+    let key = match line.and_then(|l| table_at_line(text, l)) {
+        Some(table) if !field.is_empty() => format!("{table}.{field}"),
+        _ => field.to_string(),
+    };
     // A wrong value's key is the one assigned on its line, under its table.
     let key =
         if key.is_empty() { line.and_then(|l| dotted_key_on_line(text, l)).unwrap_or_default() } else { key };
@@ -43,6 +48,17 @@ fn dotted_key_on_line(text: &str, line: usize) -> Option<String> {
         Some(h) if !h.starts_with('[') => format!("{h}.{key}"),
         _ => key,
     })
+}
+
+/// The table (`a.b`) in force at 1-based line `line`: the header on that
+/// line or the last one above it; none at the top level or in `[[cells]]`.
+fn table_at_line(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let header = lines[..line.min(lines.len())].iter().rev().find_map(|l| {
+        let l = l.split('#').next().unwrap_or("").trim();
+        l.strip_prefix('[').and_then(|h| h.strip_suffix(']')).map(str::trim)
+    })?;
+    (!header.starts_with('[')).then(|| header.to_string())
 }
 
 /// The key assigned on a line of TOML (`key = ...`), if any.

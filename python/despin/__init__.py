@@ -1,0 +1,314 @@
+"""despin: how defunct satellites end up rotating.
+
+The Python package over the same Rust library as the ``despin`` command
+line: expand a scenario, integrate one run or a whole campaign, and get the
+results as ``pyarrow.Table`` objects, which cross from Rust without a copy
+(the Arrow C data interface) and go on to pandas (``t.to_pandas()``) or
+polars (``polars.from_arrow(t)``).
+
+    >>> import despin
+    >>> c = despin.run("quick")              # as `despin run quick`
+    >>> c.regimes                             # regimes.arrow, as a pyarrow.Table
+    >>> traj = despin.simulate("typical-sso")
+
+A scenario argument is a :class:`Scenario`, the name of an embedded
+scenario (see :func:`scenarios`) or the path of a scenario file. The model,
+the scenario format and the tables' columns are described in the
+repository's README.md and docs/.
+"""
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Optional, Tuple, Union
+
+from . import _despin
+from ._errors import CampaignError, DespinError, RunFailure, ScenarioError
+
+__version__: str = _despin.__version__
+
+__all__ = [
+    "Campaign",
+    "CampaignError",
+    "DespinError",
+    "RunFailure",
+    "Scenario",
+    "ScenarioError",
+    "analyze",
+    "open_campaign",
+    "run",
+    "scenarios",
+    "sensitivity",
+    "simulate",
+]
+
+#: The aggregate tables of a campaign, by attribute (file name without extension).
+TABLES = (
+    "regimes",
+    "regimes_over_time",
+    "deceleration",
+    "final_regime_times",
+    "cross_table",
+    "rank_correlations",
+)
+
+
+def scenarios() -> List[Dict[str, Any]]:
+    """The embedded scenarios: a list of dicts with ``name``,
+    ``description`` and ``runs`` (the runs its design expands into), in the
+    order of ``despin scenarios``."""
+    return _despin.scenarios()
+
+
+class Scenario:
+    """A scenario, parsed and checked: every run of its design is valid.
+
+    Make one with :meth:`embedded`, :meth:`from_file` or :meth:`from_text`;
+    a scenario that cannot be read raises :class:`ScenarioError` with the
+    file, line and key at fault.
+    """
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native: "_despin.Scenario"):
+        self._native = native
+
+    @classmethod
+    def embedded(cls, name: str) -> "Scenario":
+        """The embedded scenario ``name`` (``despin.scenarios()`` lists them)."""
+        return cls(_despin.Scenario.embedded(name))
+
+    @classmethod
+    def from_file(cls, path: Union[str, "os.PathLike[str]"]) -> "Scenario":
+        """The scenario file at ``path`` (TOML, README's format)."""
+        return cls(_despin.Scenario.from_file(os.fspath(path)))
+
+    @classmethod
+    def from_text(cls, text: str, source: str = "<text>") -> "Scenario":
+        """A scenario from its TOML text; ``source`` names it in messages."""
+        return cls(_despin.Scenario.from_text(text, source))
+
+    @property
+    def name(self) -> str:
+        """The scenario's ``name``."""
+        return self._native.name
+
+    @property
+    def description(self) -> str:
+        """The scenario's ``description`` (empty if none)."""
+        return self._native.description
+
+    @property
+    def runs(self) -> int:
+        """The number of runs its design expands into."""
+        return self._native.runs
+
+    @property
+    def seed(self) -> int:
+        """The campaign seed (every run's seed derives from it and the run index)."""
+        return self._native.seed
+
+    @property
+    def text(self) -> str:
+        """The exact text, as every output file's ``despin.scenario`` metadata holds it."""
+        return self._native.text
+
+    @property
+    def source(self) -> str:
+        """Where it came from: a path, ``embedded:NAME`` or ``<text>``."""
+        return self._native.source
+
+    def expand(self):
+        """Every run's parameters without running any, as a pyarrow.Table:
+        runs.arrow's columns up to ``horizon_days`` (``run_id``, ``seed``,
+        ``group``, the design position, the inputs) and the factor columns
+        (the value of every factor the design varies, under its dotted key)."""
+        return self._native.expand()
+
+    def __repr__(self) -> str:
+        return f"Scenario({self.name!r}, runs={self.runs}, seed={self.seed}, source={self.source!r})"
+
+
+ScenarioLike = Union[Scenario, str, "os.PathLike[str]"]
+
+
+def _scenario(scenario: ScenarioLike) -> Scenario:
+    """A Scenario from a Scenario, a path (if a file is there) or an embedded name."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, os.PathLike) or (isinstance(scenario, str) and os.path.isfile(scenario)):
+        return Scenario.from_file(scenario)
+    if isinstance(scenario, str):
+        return Scenario.embedded(scenario)
+    raise TypeError(f"a scenario is a despin.Scenario, an embedded name or a path, not {type(scenario).__name__}")
+
+
+def simulate(scenario: ScenarioLike, run: int = 0, orbits: bool = False):
+    """Integrates one run of a scenario's design with its full trajectory,
+    as ``despin simulate SCENARIO --run RUN`` does (the same steps, so the
+    same trajectory, as that run in a campaign).
+
+    Returns a pyarrow.Table with trajectory.arrow's columns (``t_days``,
+    ``omega_ratio``, ``rho_deg``, ``sigma_deg``, ``theta_deg``,
+    ``delta_deg``, ``delta_m_deg``, ``kinetic_energy_j``,
+    ``angular_momentum_nms``) and schema metadata (``despin.version``,
+    ``despin.scenario``, ``despin.seed``, ``despin.run_id``,
+    ``despin.regime``, ``despin.outcome``, ...); with ``orbits=True`` a
+    tuple (trajectory, per-orbit statistics). A run that fails numerically
+    is not an exception: the table holds it up to the failure and
+    ``despin.outcome`` says why.
+    """
+    trajectory, per_orbit, _failure = _despin.simulate(_scenario(scenario)._native, run)
+    return (trajectory, per_orbit) if orbits else trajectory
+
+
+def _in_notebook() -> bool:
+    try:
+        from IPython import get_ipython  # type: ignore
+    except ImportError:
+        return False
+    shell = get_ipython()
+    return shell is not None and type(shell).__name__ == "ZMQInteractiveShell"
+
+
+class _NotebookBar:
+    """A text bar updated in place in a notebook's output (no widgets needed)."""
+
+    def __init__(self):
+        from IPython.display import display  # type: ignore
+
+        self._handle = display("despin: starting", display_id=True)
+
+    def __call__(self, done: int, total: int, failed: int, summary: str) -> None:
+        width = 30
+        filled = width * done // max(total, 1)
+        bar = "=" * filled + (">" if filled < width else "") + " " * max(width - filled - 1, 0)
+        self._handle.update(f"despin [{bar}] {done}/{total} runs | {summary}")
+
+
+def _progress(progress: bool) -> Tuple[str, Optional[Callable[[int, int, int, str], None]]]:
+    """The progress mode for the native call: nothing, a bar in a notebook,
+    or the command line's display (a bar on a terminal, lines otherwise)."""
+    if not progress:
+        return "silent", None
+    if _in_notebook():
+        return "shared", _NotebookBar()
+    return "auto", None
+
+
+def _out_dir(out_dir) -> Path:
+    if out_dir is None:
+        return Path(tempfile.mkdtemp(prefix="despin-"))
+    return Path(out_dir)
+
+
+class Campaign:
+    """A campaign directory's tables, read back as pyarrow.Tables.
+
+    Attributes: ``out_dir`` (a Path), ``runs`` (runs.arrow: one row per
+    run), ``regimes``, ``regimes_over_time``, ``deceleration``,
+    ``final_regime_times``, ``cross_table`` and ``rank_correlations`` (the
+    aggregate tables; ``None`` when the campaign has none, as the command
+    line writes no cross table for a design without named moment
+    directions), and ``sensitivity`` (a Saltelli campaign's Sobol' indices,
+    else ``None``). Every table keeps its schema metadata: the provenance
+    (``despin.version``, ``despin.scenario``, ``despin.seed``).
+    """
+
+    def __init__(self, out_dir: Union[str, "os.PathLike[str]"]):
+        self.out_dir = Path(out_dir)
+        _despin.check_campaign(os.fspath(self.out_dir))
+        self.runs = _despin.read_table(os.fspath(self.out_dir / "runs.arrow"))
+        for name in TABLES + ("sensitivity",):
+            setattr(self, name, self._table(name))
+
+    def _table(self, name: str):
+        for ext in ("arrow", "parquet"):
+            path = self.out_dir / f"{name}.{ext}"
+            if path.is_file():
+                return _despin.read_table(os.fspath(path))
+        return None
+
+    def __repr__(self) -> str:
+        return f"Campaign({os.fspath(self.out_dir)!r}, runs={self.runs.num_rows})"
+
+
+def run(
+    scenario: ScenarioLike,
+    out_dir: Union[None, str, "os.PathLike[str]"] = None,
+    threads: Optional[int] = None,
+    resume: bool = False,
+    shard: Optional[str] = None,
+    progress: bool = True,
+    format: str = "arrow",
+) -> Campaign:
+    """Runs every run of a scenario (or of one shard) in parallel, exactly
+    as ``despin run SCENARIO -o OUT_DIR`` does: the same files, and a
+    byte-identical runs.arrow.
+
+    - ``out_dir``: the campaign directory (default: a new temporary
+      directory, kept so that it can be resumed; ``Campaign.out_dir``
+      names it).
+    - ``threads``: worker threads (default: all cores); every count gives
+      the same bytes.
+    - ``resume``: continue the campaign already in ``out_dir`` (nothing
+      finished is redone); without it, a directory that holds a campaign
+      is refused.
+    - ``shard``: ``"K/N"``, only the runs whose index i has i mod N = K - 1
+      (merge the shards with the command line's ``despin merge``).
+    - ``progress``: a bar in a notebook, the command line's progress on a
+      terminal (a line every 5% otherwise); nothing when False.
+    - ``format``: the table files, ``"arrow"``, ``"parquet"`` or ``"both"``.
+
+    The call releases the GIL. KeyboardInterrupt stops it within a second
+    or two: every run finished is on disk, and ``run(..., out_dir=DIR,
+    resume=True)`` continues. Returns the :class:`Campaign`. Raises
+    :class:`ScenarioError` for a scenario that cannot be read,
+    :class:`CampaignError` for a refused request (a resume of another
+    campaign, say) and :class:`RunFailure` for a failure while running (a
+    full disk); a run that fails numerically is a row with status
+    ``failed`` and its reason, not an exception.
+    """
+    s = _scenario(scenario)
+    out = _out_dir(out_dir)
+    mode, callback = _progress(progress)
+    _despin.run_campaign(s._native, os.fspath(out), threads, resume, shard, format, mode, callback)
+    return Campaign(out)
+
+
+def sensitivity(
+    scenario: ScenarioLike,
+    out_dir: Union[None, str, "os.PathLike[str]"] = None,
+    threads: Optional[int] = None,
+    resume: bool = False,
+    progress: bool = True,
+    format: str = "arrow",
+):
+    """Runs a Saltelli scenario (``sampling.design = "saltelli"``) as
+    :func:`run` does and estimates the Sobol' indices of its outputs, as
+    ``despin sensitivity`` does. Returns ``(indices, campaign)``: the
+    sensitivity table (``output``, ``factor``, ``s1``, ``s1_low``,
+    ``s1_high``, ``st``, ``st_low``, ``st_high``, ``n``, ``s1_given``,
+    ``s1_given_low``, ``s1_given_high``) and the :class:`Campaign`."""
+    s = _scenario(scenario)
+    out = _out_dir(out_dir)
+    mode, callback = _progress(progress)
+    _despin.run_campaign(s._native, os.fspath(out), threads, resume, None, format, mode, callback, True)
+    c = Campaign(out)
+    return c.sensitivity, c
+
+
+def open_campaign(out_dir: Union[str, "os.PathLike[str]"]) -> Campaign:
+    """The tables of a finished campaign directory (from ``despin run``,
+    ``despin merge`` or :func:`run`), read back without computing anything.
+    A directory that is not a campaign, or whose runs.arrow is of another
+    format, raises :class:`CampaignError`."""
+    return Campaign(out_dir)
+
+
+def analyze(out_dir: Union[str, "os.PathLike[str]"], format: str = "arrow") -> Campaign:
+    """Recomputes a finished campaign's aggregate tables (and a Saltelli
+    campaign's Sobol' indices) from its runs.arrow alone, as ``despin
+    analyze`` does, and returns the :class:`Campaign`."""
+    _despin.analyze(os.fspath(out_dir), format)
+    return Campaign(out_dir)

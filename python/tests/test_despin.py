@@ -1,0 +1,240 @@
+"""The Python package against the command line: the same library, the same
+files, errors as exceptions with their fields, interruption and resume,
+and tables that cross from Rust without a copy.
+
+The despin binary these tests compare with is $DESPIN_BIN (tests/python.sh
+sets it to the release build), else `despin` on PATH."""
+
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pyarrow as pa
+import pyarrow.ipc
+import pytest
+
+import despin
+
+HERE = Path(__file__).resolve().parent
+
+# A small campaign: two levels of F crossed with two moment directions,
+# four initial directions each, 20 days (about a second on two cores).
+SMALL = """
+name = "small"
+description = "two F levels by two moment directions, 20 days"
+seed = 11
+horizon_years = 0.055
+[sampling]
+design = "factorial"
+[orbit]
+altitude_km = 770
+inclination_deg = 98.3
+[body]
+inertia_kg_m2 = [2750, 2570, 4070]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = { levels = [312500, 625000] }
+[body.residual_moment]
+magnitude_a_m2 = 20
+direction = { levels = ["x", "z"] }
+[initial]
+omega_deg_s = 2.0
+direction = { fibonacci = 4 }
+"""
+
+
+def binary() -> str:
+    path = os.environ.get("DESPIN_BIN") or shutil.which("despin")
+    if not path:
+        pytest.fail("no despin binary: set DESPIN_BIN (tests/python.sh does) or put despin on PATH")
+    return path
+
+
+@pytest.fixture
+def small(tmp_path):
+    path = tmp_path / "small.toml"
+    path.write_text(SMALL)
+    return path
+
+
+def read_arrow(path: Path) -> pa.Table:
+    with pa.OSFile(str(path)) as f:
+        return pyarrow.ipc.open_file(f).read_all()
+
+
+def test_the_embedded_scenarios_are_listed_as_the_command_line_lists_them():
+    listed = despin.scenarios()
+    names = [s["name"] for s in listed]
+    out = subprocess.run([binary(), "scenarios"], check=True, capture_output=True, text=True).stdout
+    assert names == [line.split()[0] for line in out.splitlines()]
+    quick = next(s for s in listed if s["name"] == "quick")
+    assert quick["runs"] == 96 and quick["description"]
+    assert despin.Scenario.embedded("quick").runs == 96
+
+
+def test_a_scenario_from_text_file_or_name_and_its_expansion(small):
+    from_file = despin.Scenario.from_file(small)
+    from_text = despin.Scenario.from_text(SMALL)
+    assert (from_file.name, from_file.runs, from_file.seed) == ("small", 16, 11)
+    assert from_text.text == from_file.text == SMALL
+    assert from_file.source == str(small) and from_text.source == "<text>"
+    design = from_file.expand()
+    assert design.num_rows == 16
+    assert design.column("run_id").to_pylist() == list(range(16))
+    # The factor columns runs.arrow carries, in the scenario's units.
+    assert sorted(set(design.column("body.magnetic_tensor.scale_s_m4").to_pylist())) == [312500, 625000]
+    assert set(design.column("body.residual_moment.direction.z").to_pylist()) == {0.0, 1.0}
+    assert "status" not in design.column_names
+    assert design.schema.metadata[b"despin.scenario"].decode() == SMALL
+
+
+def test_a_scenario_error_carries_its_path_line_and_key(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SMALL.replace("inertia_kg_m2 = [2750, 2570, 4070]", "inertia_kg_m2 = [1, 1, 100]"))
+    with pytest.raises(despin.ScenarioError) as caught:
+        despin.Scenario.from_file(bad)
+    e = caught.value
+    assert isinstance(e, ValueError)
+    assert (e.path, e.line, e.key) == (str(bad), 12, "body.inertia_kg_m2")
+    # The message is the command line's.
+    cli = subprocess.run([binary(), "run", str(bad), "-o", str(tmp_path / "x")], capture_output=True, text=True)
+    assert cli.returncode == 2
+    assert cli.stderr.strip() == f"despin: {e.message}"
+    with pytest.raises(despin.ScenarioError) as caught:
+        despin.Scenario.from_text("name = 'x'\n[orbit]\naltitude_kn = 3\n")
+    assert caught.value.key == "orbit.altitude_kn" and caught.value.line == 3
+    with pytest.raises(despin.ScenarioError, match="did you mean `quick`"):
+        despin.run("quik")
+    with pytest.raises(despin.ScenarioError, match="no such file"):
+        despin.Scenario.from_file(tmp_path / "missing.toml")
+
+
+def test_simulate_gives_the_trajectory_file_of_the_command_line(tmp_path, small):
+    trajectory, per_orbit = despin.simulate(small, run=3, orbits=True)
+    subprocess.run(
+        [binary(), "simulate", str(small), "--run", "3", "-o", str(tmp_path / "t.arrow"),
+         "--orbits", str(tmp_path / "o.arrow")],
+        check=True, capture_output=True,
+    )
+    assert trajectory.equals(read_arrow(tmp_path / "t.arrow"), check_metadata=True)
+    assert per_orbit.equals(read_arrow(tmp_path / "o.arrow"), check_metadata=True)
+    assert trajectory.schema.metadata[b"despin.run_id"] == b"3"
+    assert despin.simulate(small, run=3).equals(trajectory)
+
+
+def test_a_campaign_is_the_command_lines_byte_for_byte(tmp_path, small):
+    c = despin.run(small, out_dir=tmp_path / "py", progress=False)
+    subprocess.run([binary(), "run", str(small), "-o", str(tmp_path / "cli")], check=True, capture_output=True)
+    for name in ["runs", "regimes", "regimes_over_time", "deceleration", "final_regime_times", "cross_table"]:
+        ours = (tmp_path / "py" / f"{name}.arrow").read_bytes()
+        assert ours == (tmp_path / "cli" / f"{name}.arrow").read_bytes(), name
+    cli_runs = read_arrow(tmp_path / "cli" / "runs.arrow")
+    assert c.runs.equals(cli_runs, check_metadata=True)
+    assert c.out_dir == tmp_path / "py"
+    assert c.regimes.column_names[:2] == ["group", "body.magnetic_tensor.scale_s_m4"]
+    assert c.cross_table is not None and c.sensitivity is None
+    # A failed run would be a row, not an exception: every row has a status.
+    assert set(c.runs.column("status").to_pylist()) <= {"ok", "failed"}
+    # The same tables read back and recomputed from runs.arrow alone.
+    again = despin.open_campaign(tmp_path / "py")
+    assert again.regimes.equals(c.regimes, check_metadata=True)
+    (tmp_path / "py" / "regimes.arrow").unlink()
+    assert despin.analyze(tmp_path / "py").regimes.equals(c.regimes, check_metadata=True)
+
+
+def test_results_go_on_to_pandas_and_polars(tmp_path, small):
+    polars = pytest.importorskip("polars")
+    pytest.importorskip("pandas")
+    c = despin.run(small, out_dir=tmp_path / "c", progress=False, format="both")
+    df = c.regimes.to_pandas()
+    assert list(df.columns) == c.regimes.column_names and len(df) == c.regimes.num_rows
+    pl = polars.from_arrow(c.runs)
+    assert pl.shape == (16, c.runs.num_columns)
+    assert pl["run_id"].to_list() == list(range(16))
+    assert (tmp_path / "c" / "regimes.parquet").is_file()
+
+
+def test_a_refused_resume_raises_with_its_reason(tmp_path, small):
+    despin.run(small, out_dir=tmp_path / "c", progress=False)
+    with pytest.raises(despin.CampaignError, match="already holds a campaign: add --resume"):
+        despin.run(small, out_dir=tmp_path / "c", progress=False)
+    other = despin.Scenario.from_text(SMALL.replace("seed = 11", "seed = 12"))
+    with pytest.raises(despin.CampaignError, match="was started with a different scenario"):
+        despin.run(other, out_dir=tmp_path / "c", resume=True, progress=False)
+    with pytest.raises(despin.CampaignError, match="no runs.arrow here"):
+        despin.open_campaign(tmp_path)
+    with pytest.raises(ValueError, match="a shard is K/N"):
+        despin.run(small, out_dir=tmp_path / "d", shard="2", progress=False)
+
+
+def test_sensitivity_returns_the_indices_and_the_campaign(tmp_path):
+    text = SMALL.replace('design = "factorial"', 'design = "saltelli"\nruns = 8')
+    text = text.replace("{ levels = [312500, 625000] }", "{ uniform = [312500, 625000] }")
+    text = text.replace('direction = { levels = ["x", "z"] }', 'direction = "isotropic"')
+    text = text.replace("direction = { fibonacci = 4 }", 'direction = "isotropic"')
+    indices, c = despin.sensitivity(despin.Scenario.from_text(text), out_dir=tmp_path / "s", progress=False)
+    assert c.sensitivity.equals(indices)
+    factors = set(indices.column("factor").to_pylist())
+    assert factors == {"body.magnetic_tensor.scale_s_m4", "body.residual_moment.direction", "initial.direction"}
+    # 20 days: every run still braking, so deceleration_days has no variance.
+    assert set(indices.column("output").to_pylist()) >= {"final_omega_mean", "deceleration_efold_days"}
+    assert c.runs.num_rows == 8 * (3 + 2)
+    with pytest.raises(despin.CampaignError, match="must be \"saltelli\""):
+        despin.sensitivity("quick", out_dir=tmp_path / "q", progress=False)
+
+
+def test_a_large_column_crosses_without_a_copy():
+    table, address = despin._despin.zero_copy_probe(1_000_000)
+    column = table.column("x").chunks[0]
+    assert column.buffers()[1].address == address
+    assert column[999_999].as_py() == 999_999.0
+
+
+INTERRUPT = """
+import despin, sys
+despin.run(sys.argv[1], out_dir=sys.argv[2], threads=2, progress=False)
+"""
+
+
+def test_keyboard_interrupt_stops_within_seconds_and_resume_continues(tmp_path):
+    # Long enough that it is running when interrupted: 64 runs of 2 years.
+    text = SMALL.replace("horizon_years = 0.055", "horizon_years = 2").replace("fibonacci = 4", "fibonacci = 16")
+    scenario = tmp_path / "long.toml"
+    scenario.write_text(text)
+    out = tmp_path / "c"
+    child = subprocess.Popen([sys.executable, "-c", INTERRUPT, str(scenario), str(out)],
+                             stderr=subprocess.PIPE, text=True)
+    # Wait until some runs are durable, then interrupt as Ctrl-C would.
+    deadline = time.time() + 120
+    while time.time() < deadline and not ((out / "journal.bin").is_file() and (out / "journal.bin").stat().st_size > 2000):
+        time.sleep(0.1)
+    sent = time.time()
+    child.send_signal(signal.SIGINT)
+    _, err = child.communicate(timeout=30)
+    stopped = time.time() - sent
+    assert child.returncode != 0 and "KeyboardInterrupt" in err, err
+    assert "resume to continue" in err, err
+    assert stopped < 3.0, f"took {stopped:.1f} s to stop"
+    assert not (out / "runs.arrow").exists()
+    # The command line's status sees the finished runs; a resume finishes.
+    status = subprocess.run([binary(), "status", str(out)], capture_output=True, text=True, check=True).stdout
+    finished = int(re.search(r"(\d+)/64 runs finished", status).group(1))
+    assert 0 < finished < 64, status
+    c = despin.run(scenario, out_dir=out, resume=True, progress=False)
+    assert c.runs.num_rows == 64
+    subprocess.run([binary(), "run", str(scenario), "-o", str(tmp_path / "cli")], check=True, capture_output=True)
+    assert (out / "runs.arrow").read_bytes() == (tmp_path / "cli" / "runs.arrow").read_bytes()
+
+
+def test_help_reads_like_the_readme():
+    doc = despin.run.__doc__
+    for phrase in ["despin run SCENARIO -o OUT_DIR", "byte-identical runs.arrow", "KeyboardInterrupt", "resume=True"]:
+        assert phrase in doc
+    for name in despin.__all__:
+        assert getattr(despin, name).__doc__, name
