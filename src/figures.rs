@@ -779,7 +779,7 @@ fn draw_sensitivity<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[I
     let lines = outputs.len().div_ceil(columns.max(1));
     let (top, body) = root.split_vertically(40);
     top.titled(
-        "Sobol' indices, 95% bootstrap intervals: S1 (blue: pick-freeze; green: from given data), ST (red)",
+        "Sobol' indices, 95% bootstrap intervals: S1 (blue: pick-freeze; green: from given data), ST (vermillion)",
         ("sans-serif", 20),
     )
     .map_err(err)?;
@@ -800,8 +800,7 @@ fn draw_sensitivity<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[I
         chart
             .draw_series(LineSeries::new([(0.0, -0.5), (0.0, n as f64 - 0.5)], BLACK.mix(0.4)))
             .map_err(err)?;
-        let green = RGBColor(0, 140, 60);
-        for (k, style, offset) in [(0, BLUE, -0.2), (2, green, 0.0), (1, RED, 0.2)] {
+        for (k, style, offset) in [(0, BLUE, -0.2), (2, GREEN, 0.0), (1, VERMILLION, 0.2)] {
             let clamp = |x: f64| x.clamp(-0.2, 1.2);
             for (i, r) in here.iter().enumerate() {
                 let y = i as f64 + offset;

@@ -22,6 +22,7 @@
 pub mod aggregates;
 pub mod campaign;
 pub mod failure;
+pub mod field;
 pub mod figures;
 pub mod load;
 pub mod sensitivity;

@@ -139,6 +139,8 @@ enum Command {
         #[arg(long, value_enum, default_value = "both")]
         format: plot::Format,
     },
+    /// The geomagnetic field as the engine sees it at a point (IGRF-14 or the dipole).
+    Field(despin::field::FieldArgs),
     /// Lists the embedded scenarios, or prints one's text (to copy and change).
     Scenarios {
         /// Print this embedded scenario's text.
@@ -187,6 +189,7 @@ fn main() -> ExitCode {
         }
         Command::Analyze { dir, format } => aggregates::analyze_command(&dir, format),
         Command::Slurm(args) => slurm::slurm_command(&args),
+        Command::Field(args) => despin::field::field_command(&args),
         Command::Status { dir } => campaign::status::status_command(&dir),
         Command::Plot { input, output, format } => plot::plot_command(&input, output.as_deref(), format),
         Command::Scenarios { show: None } => {

@@ -144,3 +144,68 @@ fn small_mistakes_get_messages_that_say_what_to_do() {
     assert!(err.contains("`despin plot c` draws the campaign"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn field_prints_the_igrf_as_ppigrf_gives_it_and_refuses_bad_points() {
+    let dir = temp_dir("field");
+    // ppigrf 2.1.0 at 2013-06-01, 765 km, latitude 28.14, longitude -60:
+    // north 17604.81064704, east -4374.16030762, down 23737.70054853 nT.
+    let args =
+        ["field", "--epoch", "2013-06-01T00:00:00Z", "--lat", "28.14", "--lon", "-60", "--alt-km", "765"];
+    let out = despin(&[&args[..], &["--json"]].concat(), &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json = String::from_utf8_lossy(&out.stdout).to_string();
+    let number = |key: &str| -> f64 {
+        let at = json.find(&format!("\"{key}\": ")).unwrap_or_else(|| panic!("no {key} in {json}"));
+        let rest = &json[at + key.len() + 4..];
+        rest[..rest.find([',', '}']).unwrap()].trim().parse().unwrap()
+    };
+    for (key, expected) in
+        [("north_nt", 17604.81064704), ("east_nt", -4374.16030762), ("down_nt", 23737.70054853)]
+    {
+        assert!((number(key) - expected).abs() < 1e-6, "{key}: {}", number(key));
+    }
+    let total = (17604.81064704f64.powi(2) + 4374.16030762f64.powi(2) + 23737.70054853f64.powi(2)).sqrt();
+    assert!((number("total_nt") - total).abs() < 1e-6);
+    assert!(json.contains("\"gradient_nt_per_km\": [["), "{json}");
+    // The table says the same.
+    let out = despin(&args, &dir);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("IGRF-14 degree 13") && text.contains("17604.8 nT"), "{text}");
+    // The dipole: on the equator at the surface, B points north at C/a^3.
+    let out = despin(
+        &[
+            "field",
+            "--model",
+            "dipole",
+            "--epoch",
+            "2013-06-01",
+            "--lat",
+            "0",
+            "--lon",
+            "10",
+            "--alt-km",
+            "0",
+        ],
+        &dir,
+    );
+    let c = engine::constants::DIPOLE_CONSTANT / 6371.2e3f64.powi(3) * 1e9;
+    assert!(String::from_utf8_lossy(&out.stdout).contains(&format!("north  {c:>12.1} nT")));
+    for (flag, value, message) in [
+        ("--lat", "95", "--lat 95: a latitude is between -90 and 90 degrees"),
+        ("--epoch", "1899-01-01", "IGRF-14 covers 1900-01-01 to 2030-01-01"),
+        ("--epoch", "June", "`June`: an epoch is a UTC date and time"),
+        ("--degree", "14", "degree 14: IGRF-14 has degrees 1 to 13"),
+    ] {
+        let mut a: Vec<&str> = args.to_vec();
+        match a.iter().position(|x| *x == flag) {
+            Some(i) => a[i + 1] = value,
+            None => a.extend([flag, value]),
+        }
+        let out = despin(&a, &dir);
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(message), "{flag} {value}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -58,6 +58,7 @@ mod body;
 pub mod constants;
 pub mod dynamics;
 pub mod field;
+pub mod igrf;
 pub mod initial;
 pub mod integrator;
 mod kernel;
@@ -67,6 +68,7 @@ pub mod observables;
 mod orbit;
 mod run;
 pub mod stats;
+pub mod time;
 mod torques;
 mod trig;
 

@@ -23,30 +23,18 @@ import despin
 
 HERE = Path(__file__).resolve().parent
 
-# A small campaign: two levels of F crossed with two moment directions,
-# four initial directions each, 20 days (about a second on two cores).
-SMALL = """
-name = "small"
-description = "two F levels by two moment directions, 20 days"
-seed = 11
-horizon_years = 0.055
-[sampling]
-design = "factorial"
-[orbit]
-altitude_km = 770
-inclination_deg = 98.3
-[body]
-inertia_kg_m2 = [2750, 2570, 4070]
-[body.magnetic_tensor]
-kind = "spherical"
-scale_s_m4 = { levels = [312500, 625000] }
-[body.residual_moment]
-magnitude_a_m2 = 20
-direction = { levels = ["x", "z"] }
-[initial]
-omega_deg_s = 2.0
-direction = { fibonacci = 4 }
-"""
+# A small campaign: the typical satellite of the Rust tests' fixtures, two
+# levels of F crossed with two moment directions, four initial directions
+# each, 20 days (about a second on two cores).
+TYPICAL = (HERE.parents[1] / "tests" / "fixtures" / "typical_satellite.toml").read_text()
+SMALL = (
+    'name = "small"\ndescription = "two F levels by two moment directions, 20 days"\nseed = 11\n'
+    'horizon_years = 0.055\n[sampling]\ndesign = "factorial"\n'
+    + TYPICAL.replace("scale_s_m4 = 62.5e3", "scale_s_m4 = { levels = [312500, 625000] }")
+    .replace("magnitude_a_m2 = 10", "magnitude_a_m2 = 20")
+    .replace('direction = "x"', 'direction = { levels = ["x", "z"] }')
+    + "[initial]\nomega_deg_s = 2.0\ndirection = { fibonacci = 4 }\n"
+)
 
 
 def binary() -> str:
@@ -101,7 +89,8 @@ def test_a_scenario_error_carries_its_path_line_and_key(tmp_path):
         despin.Scenario.from_file(bad)
     e = caught.value
     assert isinstance(e, ValueError)
-    assert (e.path, e.line, e.key) == (str(bad), 12, "body.inertia_kg_m2")
+    line = SMALL.splitlines().index("inertia_kg_m2 = [2750, 2570, 4070]") + 1
+    assert (e.path, e.line, e.key) == (str(bad), line, "body.inertia_kg_m2")
     # The message is the command line's.
     cli = subprocess.run([binary(), "run", str(bad), "-o", str(tmp_path / "x")], capture_output=True, text=True)
     assert cli.returncode == 2

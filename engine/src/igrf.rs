@@ -1,0 +1,373 @@
+//! The International Geomagnetic Reference Field, 14th generation
+//! (IGRF-14; Alken et al., IAGA Working Group V-MOD, 2024,
+//! doi:10.5281/zenodo.14012302): the main field from 1900 to 2025 and its
+//! secular variation to 2030, in spherical harmonics of degree and order up
+//! to 13. The coefficients are the published table (`data/IGRF14.shc`,
+//! the SHC file as IAGA distributes it, byte for byte the one the ppigrf
+//! package ships), compiled in.
+//!
+//! The potential, with a = 6371.2 km, and the Schmidt semi-normalised
+//! associated Legendre functions P_n^m:
+//!
+//! `V = a sum_n (a/r)^(n+1) sum_m (g_n^m cos m phi + h_n^m sin m phi) P_n^m(cos theta)`,
+//! `B = -grad V`.
+//!
+//! The coefficients at an epoch are interpolated linearly between the
+//! five-yearly models, by the days between their 1 January (as ppigrf does;
+//! after 2025 that is the secular variation, the 2030 column).
+
+use crate::time::Epoch;
+
+/// The reference radius of the IGRF, metres.
+pub const REFERENCE_RADIUS_M: f64 = 6_371.2e3;
+
+/// The highest degree (and order) of IGRF-14.
+pub const MAX_DEGREE: usize = 13;
+
+static SHC: &str = include_str!("../data/IGRF14.shc");
+
+/// The index of (n, m) in a triangular array, n = 0..=N, m = 0..=n.
+fn index(n: usize, m: usize) -> usize {
+    n * (n + 1) / 2 + m
+}
+
+/// The IGRF-14 table: the epochs (years) and, per epoch, g and h.
+struct Table {
+    years: Vec<f64>,
+    /// Per epoch: (g, h), each indexed by [`index`].
+    models: Vec<(Vec<f64>, Vec<f64>)>,
+}
+
+fn table() -> &'static Table {
+    static TABLE: std::sync::OnceLock<Table> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| parse_shc(SHC).expect("the compiled-in IGRF-14 table parses"))
+}
+
+/// Parses an SHC file (comments, a header line, the epochs, then one line
+/// per coefficient: n, m, a value per epoch; m < 0 is h_n^|m|).
+fn parse_shc(text: &str) -> Result<Table, String> {
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().ok_or("no header")?.split_whitespace().collect();
+    let epochs: usize = header.get(2).ok_or("no epoch count")?.parse().map_err(|e| format!("{e}"))?;
+    let years: Vec<f64> = lines
+        .next()
+        .ok_or("no epochs")?
+        .split_whitespace()
+        .map(|y| y.parse().map_err(|e| format!("epoch {y}: {e}")))
+        .collect::<Result<_, _>>()?;
+    if years.len() != epochs {
+        return Err(format!("{} epochs, the header says {epochs}", years.len()));
+    }
+    let size = index(MAX_DEGREE, MAX_DEGREE) + 1;
+    let mut models = vec![(vec![0.0; size], vec![0.0; size]); epochs];
+    for line in lines {
+        let v: Vec<&str> = line.split_whitespace().collect();
+        let n: usize = v[0].parse().map_err(|e| format!("{line}: {e}"))?;
+        let m: i64 = v[1].parse().map_err(|e| format!("{line}: {e}"))?;
+        if n > MAX_DEGREE || m.unsigned_abs() as usize > n || v.len() != epochs + 2 {
+            return Err(format!("{line}: not a coefficient line"));
+        }
+        for (k, model) in models.iter_mut().enumerate() {
+            let x: f64 = v[k + 2].parse().map_err(|e| format!("{line}: {e}"))?;
+            let slot = index(n, m.unsigned_abs() as usize);
+            if m >= 0 { model.0[slot] = x } else { model.1[slot] = x }
+        }
+    }
+    Ok(Table { years, models })
+}
+
+/// The first and last epoch of the model, as years (1900 and 2030).
+pub fn valid_years() -> (f64, f64) {
+    let t = table();
+    (t.years[0], t.years[t.years.len() - 1])
+}
+
+/// The field model at one epoch, truncated at a degree: the coefficients
+/// g_n^m, h_n^m (nT) and their rates (nT per second, the secular variation
+/// at that epoch).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Igrf {
+    degree: usize,
+    g: Vec<f64>,
+    h: Vec<f64>,
+    g_rate: Vec<f64>,
+    h_rate: Vec<f64>,
+}
+
+/// The days from 1 January of `year` (a whole year) to `epoch`.
+fn seconds_from_new_year(year: f64, epoch: &Epoch) -> f64 {
+    epoch.seconds_since_j2000 - Epoch::from_civil(year as i64, 1, 1, 0.0).seconds_since_j2000
+}
+
+impl Igrf {
+    /// IGRF-14 at `epoch`, to degree `degree` (1 to 13). An epoch outside
+    /// 1900-2030 or a degree out of range is an error naming it.
+    pub fn at(epoch: &Epoch, degree: usize) -> Result<Self, String> {
+        if !(1..=MAX_DEGREE).contains(&degree) {
+            return Err(format!("degree {degree}: IGRF-14 has degrees 1 to {MAX_DEGREE}"));
+        }
+        let t = table();
+        let (first, last) = (t.years[0], t.years[t.years.len() - 1]);
+        let start = Epoch::from_civil(first as i64, 1, 1, 0.0);
+        let end = Epoch::from_civil(last as i64, 1, 1, 0.0);
+        if epoch < &start || epoch > &end {
+            return Err(format!("IGRF-14 covers {first:.0}-01-01 to {last:.0}-01-01"));
+        }
+        let k = t.years.iter().rposition(|y| seconds_from_new_year(*y, epoch) >= 0.0).unwrap_or(0);
+        let k = k.min(t.years.len() - 2);
+        let span = seconds_from_new_year(t.years[k], &Epoch::from_civil(t.years[k + 1] as i64, 1, 1, 0.0));
+        let w = seconds_from_new_year(t.years[k], epoch) / span;
+        let (a, b) = (&t.models[k], &t.models[k + 1]);
+        let size = index(degree, degree) + 1;
+        let mix =
+            |x: &[f64], y: &[f64]| -> Vec<f64> { (0..size).map(|i| x[i] + w * (y[i] - x[i])).collect() };
+        let rate = |x: &[f64], y: &[f64]| -> Vec<f64> { (0..size).map(|i| (y[i] - x[i]) / span).collect() };
+        Ok(Igrf {
+            degree,
+            g: mix(&a.0, &b.0),
+            h: mix(&a.1, &b.1),
+            g_rate: rate(&a.0, &b.0),
+            h_rate: rate(&a.1, &b.1),
+        })
+    }
+
+    /// The degree it is truncated at.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// g_n^m (nT) at the epoch.
+    pub fn g(&self, n: usize, m: usize) -> f64 {
+        self.g[index(n, m)]
+    }
+
+    /// h_n^m (nT) at the epoch.
+    pub fn h(&self, n: usize, m: usize) -> f64 {
+        self.h[index(n, m)]
+    }
+
+    /// The field in geocentric spherical components (B_r, B_theta, B_phi),
+    /// nT, at radius `r_m` (metres), colatitude `theta` and east longitude
+    /// `phi` (radians); with `rates`, the same sum over the coefficients'
+    /// rates (the field's change at a fixed point, nT/s).
+    fn spherical_with(&self, r_m: f64, theta: f64, phi: f64, rates: bool) -> [f64; 3] {
+        let n_max = self.degree;
+        let (s, c) = theta.sin_cos();
+        // At a pole the sin(theta) of B_phi's denominator is also in every
+        // P_n^m with m > 0: a tiny floor gives the limit.
+        let s_safe = if s.abs() < 1e-12 { 1e-12f64.copysign(if s == 0.0 { 1.0 } else { s }) } else { s };
+        let size = index(n_max, n_max) + 1;
+        let mut p = vec![0.0; size];
+        let mut dp = vec![0.0; size];
+        p[0] = 1.0;
+        for n in 1..=n_max {
+            for m in 0..=n {
+                let i = index(n, m);
+                if m == n {
+                    let f = if n == 1 { 1.0 } else { ((2 * n - 1) as f64 / (2 * n) as f64).sqrt() };
+                    let j = index(n - 1, n - 1);
+                    p[i] = f * s * p[j];
+                    dp[i] = f * (s * dp[j] + c * p[j]);
+                } else {
+                    let j = index(n - 1, m);
+                    let (pk, dpk) = if n >= 2 && m < n - 1 {
+                        let k = index(n - 2, m);
+                        (p[k], dp[k])
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    let a = ((n - 1) * (n - 1)) as f64 - (m * m) as f64;
+                    let norm = ((n * n - m * m) as f64).sqrt();
+                    let two = (2 * n - 1) as f64;
+                    p[i] = (two * c * p[j] - a.max(0.0).sqrt() * pk) / norm;
+                    dp[i] = (two * (c * dp[j] - s * p[j]) - a.max(0.0).sqrt() * dpk) / norm;
+                }
+            }
+        }
+        let (g, h) = if rates { (&self.g_rate, &self.h_rate) } else { (&self.g, &self.h) };
+        let ratio = REFERENCE_RADIUS_M / r_m;
+        let mut power = ratio * ratio;
+        let (mut br, mut bt, mut bp) = (0.0, 0.0, 0.0);
+        for n in 1..=n_max {
+            power *= ratio; // (a/r)^(n+2)
+            for m in 0..=n {
+                let i = index(n, m);
+                let (sm, cm) = (m as f64 * phi).sin_cos();
+                let cos_part = g[i] * cm + h[i] * sm;
+                br += power * (n + 1) as f64 * cos_part * p[i];
+                bt -= power * cos_part * dp[i];
+                bp += power * m as f64 * (g[i] * sm - h[i] * cm) * p[i] / s_safe;
+            }
+        }
+        [br, bt, bp]
+    }
+
+    /// The field (B_r, B_theta, B_phi), nT, at radius `r_m` (metres),
+    /// geocentric colatitude `theta` and east longitude `phi` (radians).
+    pub fn spherical(&self, r_m: f64, theta: f64, phi: f64) -> [f64; 3] {
+        self.spherical_with(r_m, theta, phi, false)
+    }
+
+    /// The field's secular variation at a fixed point, (dB_r, dB_theta,
+    /// dB_phi)/dt in nT/s.
+    pub fn spherical_rate(&self, r_m: f64, theta: f64, phi: f64) -> [f64; 3] {
+        self.spherical_with(r_m, theta, phi, true)
+    }
+
+    /// The field at a geocentric latitude and east longitude (degrees) and
+    /// radius (metres) as its local (north, east, down) components, nT.
+    pub fn north_east_down(&self, lat_deg: f64, lon_deg: f64, r_m: f64) -> [f64; 3] {
+        let [br, bt, bp] = self.spherical(r_m, (90.0 - lat_deg).to_radians(), lon_deg.to_radians());
+        [-bt, bp, -br]
+    }
+
+    /// The field in Earth-fixed Cartesian axes (x to longitude 0 on the
+    /// equator, z to the north pole), nT, at the Earth-fixed position `r`
+    /// (metres).
+    pub fn earth_fixed(&self, r: [f64; 3]) -> [f64; 3] {
+        let rho = r[0].hypot(r[1]);
+        let radius = rho.hypot(r[2]);
+        let theta = rho.atan2(r[2]);
+        let phi = r[1].atan2(r[0]);
+        let [br, bt, bp] = self.spherical(radius, theta, phi);
+        let (st, ct) = theta.sin_cos();
+        let (sp, cp) = phi.sin_cos();
+        [br * st * cp + bt * ct * cp - bp * sp, br * st * sp + bt * ct * sp + bp * cp, br * ct - bt * st]
+    }
+
+    /// The gradient of the Earth-fixed field at `r`: `d[i][j] = dB_i/dx_j`,
+    /// nT/m, by central differences of [`Igrf::earth_fixed`] over 10 m
+    /// (relative error near 1e-9: the field's scale is the Earth's radius).
+    pub fn earth_fixed_gradient(&self, r: [f64; 3]) -> [[f64; 3]; 3] {
+        const H: f64 = 10.0;
+        let mut d = [[0.0; 3]; 3];
+        for j in 0..3 {
+            let (mut up, mut down) = (r, r);
+            up[j] += H;
+            down[j] -= H;
+            let (bu, bd) = (self.earth_fixed(up), self.earth_fixed(down));
+            for i in 0..3 {
+                d[i][j] = (bu[i] - bd[i]) / (2.0 * H);
+            }
+        }
+        d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::constants::DIPOLE_CONSTANT;
+
+    fn epoch(s: &str) -> Epoch {
+        Epoch::parse(s).unwrap()
+    }
+
+    #[test]
+    fn the_table_is_the_published_one() {
+        let t = table();
+        assert_eq!(t.years.len(), 27);
+        assert_eq!((t.years[0], t.years[26]), (1900.0, 2030.0));
+        // Spot checks against the published table: g_1^0, g_1^1, h_1^1 in
+        // 2025, and the last line (h_13^13 in 2030).
+        let m2025 = &t.models[25];
+        assert_eq!(
+            (m2025.0[index(1, 0)], m2025.0[index(1, 1)], m2025.1[index(1, 1)]),
+            (-29350.0, -1410.3, 4545.5)
+        );
+        assert_eq!(t.models[26].1[index(13, 13)], -0.5);
+        // At an epoch of the table, its coefficients exactly.
+        let igrf = Igrf::at(&epoch("2020-01-01"), 13).unwrap();
+        assert_eq!((igrf.g(1, 0), igrf.h(13, 13)), (-29403.41, t.models[24].1[index(13, 13)]));
+    }
+
+    #[test]
+    fn epochs_and_degrees_out_of_range_are_refused() {
+        assert!(Igrf::at(&epoch("1899-12-31"), 13).unwrap_err().contains("1900-01-01 to 2030-01-01"));
+        assert!(Igrf::at(&epoch("2030-01-02"), 13).is_err());
+        assert!(Igrf::at(&epoch("2013-06-01"), 14).unwrap_err().contains("degrees 1 to 13"));
+        assert!(Igrf::at(&epoch("2013-06-01"), 0).is_err());
+    }
+
+    /// ppigrf 2.1.0 (`igrf_gc`, the same coefficients) at points over the
+    /// globe and 300-1500 km: (date, r km, colatitude deg, east longitude
+    /// deg, B_r, B_theta, B_phi nT).
+    const PPIGRF: &[(&str, f64, f64, f64, [f64; 3])] = &include!("../tests/data/ppigrf_values.in");
+
+    #[test]
+    fn the_field_matches_ppigrf_over_the_globe() {
+        for (date, r_km, colat, lon, expected) in PPIGRF {
+            let igrf = Igrf::at(&epoch(date), 13).unwrap();
+            let b = igrf.spherical(r_km * 1e3, colat.to_radians(), lon.to_radians());
+            for k in 0..3 {
+                assert!(
+                    (b[k] - expected[k]).abs() < 1e-6 * 5e4,
+                    "{date} r {r_km} colat {colat} lon {lon}: component {k}: {} vs {}",
+                    b[k],
+                    expected[k]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn degree_one_is_the_tilted_dipole_of_its_coefficients() {
+        // B = 3 R (m . R)/|R|^5 - m/|R|^3 with m = a^3 (g11, h11, g10): the
+        // potential of degree 1 is a^3 m . R / |R|^3.
+        let igrf = Igrf::at(&epoch("2013-06-01"), 1).unwrap();
+        let a = REFERENCE_RADIUS_M;
+        let m = [igrf.g(1, 1), igrf.h(1, 1), igrf.g(1, 0)].map(|x| x * a * a * a);
+        for r in [[7.1e6, 0.0, 0.0], [1.0e6, -4.0e6, 5.9e6], [-3.0e6, 2.0e6, -6.5e6]] {
+            let b = igrf.earth_fixed(r);
+            let rr = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+            let mr = m[0] * r[0] + m[1] * r[1] + m[2] * r[2];
+            for k in 0..3 {
+                let dipole = 3.0 * r[k] * mr / rr.powi(5) - m[k] / rr.powi(3);
+                assert!((b[k] - dipole).abs() < 1e-9 * 3e4, "{k}: {} vs {dipole}", b[k]);
+            }
+        }
+        // Its strength against the engine's dipole, C = mu0 mu_E / 4 pi with
+        // the paper's mu_E = 7.94e22 A m^2: the 2013 dipole is 2.7% weaker
+        // (a^3 |g1| = 7.73e15 T m^3, mu_E = 7.69e22 A m^2).
+        let g1 = (igrf.g(1, 0).powi(2) + igrf.g(1, 1).powi(2) + igrf.h(1, 1).powi(2)).sqrt();
+        let c = g1 * 1e-9 * a.powi(3);
+        assert!((c / DIPOLE_CONSTANT - 0.973).abs() < 0.002, "{c} vs {DIPOLE_CONSTANT}");
+    }
+
+    #[test]
+    fn the_gradient_is_the_fields_derivative() {
+        let igrf = Igrf::at(&epoch("2013-06-01"), 13).unwrap();
+        let r = [3.2e6, -4.1e6, 4.9e6];
+        let d = igrf.earth_fixed_gradient(r);
+        // Against a wider difference (100 m) and the field's divergence and
+        // curl, which vanish outside the sources.
+        for j in 0..3 {
+            let (mut up, mut down) = (r, r);
+            up[j] += 100.0;
+            down[j] -= 100.0;
+            let (bu, bd) = (igrf.earth_fixed(up), igrf.earth_fixed(down));
+            for i in 0..3 {
+                let wide = (bu[i] - bd[i]) / 200.0;
+                assert!((d[i][j] - wide).abs() < 1e-7 * 1e-2, "d{i}/d{j}: {} vs {wide}", d[i][j]);
+            }
+        }
+        let scale = 1e-2;
+        assert!((d[0][0] + d[1][1] + d[2][2]).abs() < 1e-7 * scale, "divergence");
+        for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+            assert!((d[i][j] - d[j][i]).abs() < 1e-7 * scale, "curl {i}{j}");
+        }
+    }
+
+    #[test]
+    fn the_secular_variation_is_the_fields_change_in_time() {
+        let igrf = Igrf::at(&epoch("2013-06-01"), 13).unwrap();
+        let later = Igrf::at(&epoch("2013-06-01T00:00:00Z").plus_seconds(86_400.0 * 30.0), 13).unwrap();
+        let (r, th, ph) = (7.136e6, 1.1, -0.4);
+        let rate = igrf.spherical_rate(r, th, ph);
+        let (b0, b1) = (igrf.spherical(r, th, ph), later.spherical(r, th, ph));
+        for k in 0..3 {
+            let fd = (b1[k] - b0[k]) / (86_400.0 * 30.0);
+            assert!((rate[k] - fd).abs() < 1e-9 * rate[k].abs().max(1e-9), "{k}: {} vs {fd}", rate[k]);
+        }
+    }
+}

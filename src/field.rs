@@ -1,0 +1,174 @@
+//! `despin field`: the geomagnetic field as the engine sees it at one
+//! point, to check the model against the tools users trust. The point is
+//! in geocentric spherical coordinates on the engine's spherical Earth:
+//! latitude, east longitude, and radius 6371.2 km (the IGRF reference
+//! radius) plus the altitude.
+
+use engine::constants::DIPOLE_CONSTANT;
+use engine::igrf::{Igrf, REFERENCE_RADIUS_M};
+use engine::time::Epoch;
+
+use crate::Failure;
+
+/// The field models `despin field` evaluates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FieldModel {
+    /// IGRF-14, to `--degree`.
+    Igrf,
+    /// The engine's default centred dipole, along the rotation axis
+    /// (pointing south), of the paper's strength (mu_E = 7.94e22 A m^2).
+    Dipole,
+}
+
+/// What `despin field` was asked.
+#[derive(Clone, Debug, clap::Args)]
+pub struct FieldArgs {
+    /// The field model.
+    #[arg(long, value_enum, default_value = "igrf")]
+    pub model: FieldModel,
+    /// The IGRF's degree and order (1 to 13).
+    #[arg(long, default_value_t = 13)]
+    pub degree: usize,
+    /// The UTC epoch, e.g. 2013-06-01T00:00:00Z (IGRF: 1900 to 2030).
+    #[arg(long)]
+    pub epoch: String,
+    /// Geocentric latitude, degrees (-90 to 90).
+    #[arg(long, allow_hyphen_values = true)]
+    pub lat: f64,
+    /// East longitude, degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    pub lon: f64,
+    /// Altitude above the 6371.2 km sphere, km.
+    #[arg(long = "alt-km", allow_hyphen_values = true)]
+    pub alt_km: f64,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The field at a point: local north, east and down components (nT), and
+/// the gradient in those axes (nT/km, `[i][j] = dB_i/dx_j`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldAt {
+    /// (north, east, down), nT.
+    pub ned: [f64; 3],
+    /// The gradient in the local axes, nT/km.
+    pub gradient: [[f64; 3]; 3],
+}
+
+/// The unit vectors north, east and down, in Earth-fixed axes.
+fn local_axes(lat: f64, lon: f64) -> [[f64; 3]; 3] {
+    let (sl, cl) = lat.sin_cos();
+    let (so, co) = lon.sin_cos();
+    [[-sl * co, -sl * so, cl], [-so, co, 0.0], [-cl * co, -cl * so, -sl]]
+}
+
+/// The field of `model` at the Earth-fixed point `r` (m), nT.
+fn earth_fixed(model: &Model, r: [f64; 3]) -> [f64; 3] {
+    match model {
+        Model::Igrf(igrf) => igrf.earth_fixed(r),
+        Model::Dipole => {
+            // B = C [3 R (k . R)/|R|^5 - k/|R|^3], k = -Z, in nT.
+            let rr = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+            let k = [0.0, 0.0, -1.0];
+            let kr = -r[2];
+            std::array::from_fn(|i| {
+                DIPOLE_CONSTANT * 1e9 * (3.0 * r[i] * kr / rr.powi(5) - k[i] / rr.powi(3))
+            })
+        }
+    }
+}
+
+enum Model {
+    Igrf(Igrf),
+    Dipole,
+}
+
+/// The field of `model` at geocentric `lat_deg`, `lon_deg` and radius `r_m`.
+fn field_at(model: &Model, lat_deg: f64, lon_deg: f64, r_m: f64) -> FieldAt {
+    let (lat, lon) = (lat_deg.to_radians(), lon_deg.to_radians());
+    let r = [r_m * lat.cos() * lon.cos(), r_m * lat.cos() * lon.sin(), r_m * lat.sin()];
+    let axes = local_axes(lat, lon);
+    let b = earth_fixed(model, r);
+    let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let ned = axes.map(|u| dot(&u, &b));
+    // The gradient along each local axis, by central differences over 10 m.
+    const H: f64 = 10.0;
+    let mut gradient = [[0.0; 3]; 3];
+    for (j, u) in axes.iter().enumerate() {
+        let up = earth_fixed(model, std::array::from_fn(|k| r[k] + H * u[k]));
+        let down = earth_fixed(model, std::array::from_fn(|k| r[k] - H * u[k]));
+        for (i, e) in axes.iter().enumerate() {
+            gradient[i][j] = (dot(e, &up) - dot(e, &down)) / (2.0 * H) * 1e3;
+        }
+    }
+    FieldAt { ned, gradient }
+}
+
+/// Evaluates the field `args` asks for.
+pub fn evaluate(args: &FieldArgs) -> Result<FieldAt, Failure> {
+    let input = Failure::Input;
+    let epoch = Epoch::parse(&args.epoch).map_err(|e| input(format!("--epoch {e}")))?;
+    if !(args.lat.is_finite() && (-90.0..=90.0).contains(&args.lat)) {
+        return Err(input(format!("--lat {}: a latitude is between -90 and 90 degrees", args.lat)));
+    }
+    if !args.lon.is_finite() {
+        return Err(input(format!("--lon {}: not a longitude", args.lon)));
+    }
+    if !(args.alt_km.is_finite() && args.alt_km > -REFERENCE_RADIUS_M / 1e3 / 2.0) {
+        return Err(input(format!("--alt-km {}: not an altitude the model holds at", args.alt_km)));
+    }
+    let model = match args.model {
+        FieldModel::Igrf => {
+            Model::Igrf(Igrf::at(&epoch, args.degree).map_err(|e| input(format!("--epoch/--degree: {e}")))?)
+        }
+        FieldModel::Dipole => Model::Dipole,
+    };
+    Ok(field_at(&model, args.lat, args.lon, REFERENCE_RADIUS_M + args.alt_km * 1e3))
+}
+
+/// `despin field ...`: prints the field as a table or one JSON object.
+pub fn field_command(args: &FieldArgs) -> Result<(), Failure> {
+    let f = evaluate(args)?;
+    let [n, e, d] = f.ned;
+    let total = (n * n + e * e + d * d).sqrt();
+    let model = match args.model {
+        FieldModel::Igrf => format!("IGRF-14 degree {}", args.degree),
+        FieldModel::Dipole => "the centred dipole".to_string(),
+    };
+    if args.json {
+        let g: Vec<String> =
+            f.gradient.iter().map(|row| format!("[{}]", row.map(|x| format!("{x:e}")).join(", "))).collect();
+        println!(
+            "{{\"model\": \"{}\", \"degree\": {}, \"epoch\": \"{}\", \"lat_deg\": {}, \"lon_deg\": {}, \"alt_km\": {}, \"radius_km\": {}, \"north_nt\": {n}, \"east_nt\": {e}, \"down_nt\": {d}, \"total_nt\": {total}, \"gradient_nt_per_km\": [{}], \"gradient_axes\": \"[i][j] = dB_i/dx_j, i and j in (north, east, down)\"}}",
+            match args.model {
+                FieldModel::Igrf => "igrf",
+                FieldModel::Dipole => "dipole",
+            },
+            if args.model == FieldModel::Igrf { args.degree.to_string() } else { "null".into() },
+            args.epoch.replace('"', ""),
+            args.lat,
+            args.lon,
+            args.alt_km,
+            REFERENCE_RADIUS_M / 1e3 + args.alt_km,
+            g.join(", ")
+        );
+    } else {
+        println!(
+            "{model} at {}, latitude {} deg, longitude {} deg, radius {} km (altitude {} km):",
+            args.epoch,
+            args.lat,
+            args.lon,
+            REFERENCE_RADIUS_M / 1e3 + args.alt_km,
+            args.alt_km
+        );
+        for (name, v) in [("north", n), ("east", e), ("down", d), ("total", total)] {
+            println!("  {name:<6} {v:>12.1} nT");
+        }
+        println!("  gradient, nT/km (rows: north, east, down of B; columns: along north, east, down):");
+        for row in f.gradient {
+            println!("    {:>10.4} {:>10.4} {:>10.4}", row[0], row[1], row[2]);
+        }
+    }
+    Ok(())
+}
