@@ -225,8 +225,64 @@ fn bench_against_ode_solvers(params: &Params) {
     );
 }
 
+/// IGRF-14 per degree: the cost of one evaluation of the field with its
+/// gradient (scalar), and the field's difference from degree 13 along a
+/// 770 km polar orbit (one orbit, the Earth turning under it) at the 2013
+/// epoch, RMS and largest, in nT and relative to the field.
+fn bench_igrf() {
+    use engine::igrf::{Igrf, REFERENCE_RADIUS_M};
+    let epoch = engine::time::Epoch::parse("2013-06-01T00:00:00Z").unwrap();
+    let r = REFERENCE_RADIUS_M + 770e3;
+    let period = std::f64::consts::TAU * (r.powi(3) / engine::constants::MU_EARTH).sqrt();
+    let points: Vec<[f64; 3]> = (0..720)
+        .map(|k| {
+            let t = period * k as f64 / 720.0;
+            let u = std::f64::consts::TAU * k as f64 / 720.0;
+            let lon = -engine::constants::EARTH_ROTATION_RAD_S * t;
+            [r * u.cos() * lon.cos(), r * u.cos() * lon.sin(), r * u.sin()]
+        })
+        .collect();
+    let full = Igrf::at(&epoch, 13).unwrap();
+    let reference: Vec<[f64; 3]> = points.iter().map(|p| full.earth_fixed(*p)).collect();
+    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    println!(
+        "IGRF-14 at 2013-06-01, 770 km polar orbit: degree, ns per field + gradient, |B - B13| RMS and max (nT, % of |B|)"
+    );
+    for degree in [1, 2, 3, 4, 6, 8, 10, 13] {
+        let igrf = Igrf::at(&epoch, degree).unwrap();
+        let (secs, _) = time(5, || {
+            let mut acc = 0.0;
+            for p in &points {
+                let b = igrf.earth_fixed(*p);
+                let g = igrf.earth_fixed_gradient(*p);
+                acc += b[0] + g[0][0];
+            }
+            acc
+        });
+        let (mut sq, mut max, mut rel) = (0.0, 0.0f64, 0.0f64);
+        for (p, b13) in points.iter().zip(&reference) {
+            let b = igrf.earth_fixed(*p);
+            let d = norm([b[0] - b13[0], b[1] - b13[1], b[2] - b13[2]]);
+            sq += d * d;
+            max = max.max(d);
+            rel = rel.max(d / norm(*b13));
+        }
+        println!(
+            "  degree {degree:>2}: {:>7.0} ns, RMS {:>8.1} nT, max {:>8.1} nT ({:.2}%)",
+            secs / points.len() as f64 * 1e9,
+            (sq / points.len() as f64).sqrt(),
+            max,
+            100.0 * rel
+        );
+    }
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
+    bench_igrf();
+    if std::env::args().any(|a| a == "--igrf") {
+        return;
+    }
     let params = Params::typical();
     let widths = LaneWidth::supported();
     println!("lane widths on this CPU: {:?} (campaigns use {})", widths, LaneWidth::detect());

@@ -63,25 +63,33 @@ fn local_axes(lat: f64, lon: f64) -> [[f64; 3]; 3] {
     [[-sl * co, -sl * so, cl], [-so, co, 0.0], [-cl * co, -cl * so, -sl]]
 }
 
-/// The field of `model` at the Earth-fixed point `r` (m), nT.
-fn earth_fixed(model: &Model, r: [f64; 3]) -> [f64; 3] {
-    match model {
-        Model::Igrf(igrf) => igrf.earth_fixed(r),
-        Model::Dipole => {
-            // B = C [3 R (k . R)/|R|^5 - k/|R|^3], k = -Z, in nT.
-            let rr = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
-            let k = [0.0, 0.0, -1.0];
-            let kr = -r[2];
-            std::array::from_fn(|i| {
-                DIPOLE_CONSTANT * 1e9 * (3.0 * r[i] * kr / rr.powi(5) - k[i] / rr.powi(3))
-            })
-        }
-    }
-}
-
 enum Model {
     Igrf(Igrf),
     Dipole,
+}
+
+/// The field of `model` at the Earth-fixed point `r` (m), nT, and its
+/// gradient `[i][j] = dB_i/dx_j`, nT/m (both analytic).
+fn earth_fixed(model: &Model, r: [f64; 3]) -> ([f64; 3], [[f64; 3]; 3]) {
+    match model {
+        Model::Igrf(igrf) => (igrf.earth_fixed(r), igrf.earth_fixed_gradient(r)),
+        Model::Dipole => {
+            // B = C [3 R (k . R)/|R|^5 - k/|R|^3], k = -Z, in nT.
+            let c = DIPOLE_CONSTANT * 1e9;
+            let rr = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+            let k = [0.0, 0.0, -1.0];
+            let kr = -r[2];
+            let b = std::array::from_fn(|i| c * (3.0 * r[i] * kr / rr.powi(5) - k[i] / rr.powi(3)));
+            let g = std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    let delta = if i == j { 1.0 } else { 0.0 };
+                    c * (3.0 * (delta * kr + r[i] * k[j] + k[i] * r[j]) / rr.powi(5)
+                        - 15.0 * r[i] * r[j] * kr / rr.powi(7))
+                })
+            });
+            (b, g)
+        }
+    }
 }
 
 /// The field of `model` at geocentric `lat_deg`, `lon_deg` and radius `r_m`.
@@ -89,19 +97,16 @@ fn field_at(model: &Model, lat_deg: f64, lon_deg: f64, r_m: f64) -> FieldAt {
     let (lat, lon) = (lat_deg.to_radians(), lon_deg.to_radians());
     let r = [r_m * lat.cos() * lon.cos(), r_m * lat.cos() * lon.sin(), r_m * lat.sin()];
     let axes = local_axes(lat, lon);
-    let b = earth_fixed(model, r);
+    let (b, g) = earth_fixed(model, r);
     let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     let ned = axes.map(|u| dot(&u, &b));
-    // The gradient along each local axis, by central differences over 10 m.
-    const H: f64 = 10.0;
-    let mut gradient = [[0.0; 3]; 3];
-    for (j, u) in axes.iter().enumerate() {
-        let up = earth_fixed(model, std::array::from_fn(|k| r[k] + H * u[k]));
-        let down = earth_fixed(model, std::array::from_fn(|k| r[k] - H * u[k]));
-        for (i, e) in axes.iter().enumerate() {
-            gradient[i][j] = (dot(e, &up) - dot(e, &down)) / (2.0 * H) * 1e3;
-        }
-    }
+    // In the local axes: A G A^T, per km.
+    let gradient = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let gu: [f64; 3] = std::array::from_fn(|k| dot(&g[k], &axes[j]));
+            dot(&axes[i], &gu) * 1e3
+        })
+    });
     FieldAt { ned, gradient }
 }
 

@@ -501,7 +501,8 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(label_width.min(420))
-        .build_cartesian_2d(0.0..1.0, -0.5..(n as f64 - 0.5))
+        // Room above the first group for the legend, so that it covers no interval.
+        .build_cartesian_2d(0.0..1.0, -0.5..(n as f64 - 0.5 + 0.33 * regimes.len() as f64 + 0.2))
         .map_err(err)?;
     category_axis(&mut chart, &names, "probability", 14)?;
     let width = 0.7 / regimes.len().max(1) as f64;

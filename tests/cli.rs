@@ -190,7 +190,10 @@ fn field_prints_the_igrf_as_ppigrf_gives_it_and_refuses_bad_points() {
         &dir,
     );
     let c = engine::constants::DIPOLE_CONSTANT / 6371.2e3f64.powi(3) * 1e9;
-    assert!(String::from_utf8_lossy(&out.stdout).contains(&format!("north  {c:>12.1} nT")));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains(&format!("north  {c:>12.1} nT")), "{text}");
+    // Its gradient: dB_north/d(down) = 3 B / r, the other terms zero there.
+    assert!(text.contains(&format!("{:>10.4}\n", 3.0 * c / 6371.2)), "{text}");
     for (flag, value, message) in [
         ("--lat", "95", "--lat 95: a latitude is between -90 and 90 degrees"),
         ("--epoch", "1899-01-01", "IGRF-14 covers 1900-01-01 to 2030-01-01"),

@@ -94,6 +94,13 @@ pub struct Igrf {
     h_rate: Vec<f64>,
 }
 
+/// sin(theta) kept off zero: at a pole the sin(theta) of B_phi's
+/// denominator is also in every P_n^m with m > 0, so a tiny floor gives
+/// the limit.
+fn floor_sin(s: f64) -> f64 {
+    if s.abs() < 1e-12 { 1e-12f64.copysign(if s == 0.0 { 1.0 } else { s }) } else { s }
+}
+
 /// The days from 1 January of `year` (a whole year) to `epoch`.
 fn seconds_from_new_year(year: f64, epoch: &Epoch) -> f64 {
     epoch.seconds_since_j2000 - Epoch::from_civil(year as i64, 1, 1, 0.0).seconds_since_j2000
@@ -150,12 +157,11 @@ impl Igrf {
     /// nT, at radius `r_m` (metres), colatitude `theta` and east longitude
     /// `phi` (radians); with `rates`, the same sum over the coefficients'
     /// rates (the field's change at a fixed point, nT/s).
-    fn spherical_with(&self, r_m: f64, theta: f64, phi: f64, rates: bool) -> [f64; 3] {
+    /// The Schmidt semi-normalised P_n^m(cos theta) and dP_n^m/dtheta, by
+    /// the usual recursions, indexed by [`index`].
+    fn legendre(&self, theta: f64) -> (Vec<f64>, Vec<f64>) {
         let n_max = self.degree;
         let (s, c) = theta.sin_cos();
-        // At a pole the sin(theta) of B_phi's denominator is also in every
-        // P_n^m with m > 0: a tiny floor gives the limit.
-        let s_safe = if s.abs() < 1e-12 { 1e-12f64.copysign(if s == 0.0 { 1.0 } else { s }) } else { s };
         let size = index(n_max, n_max) + 1;
         let mut p = vec![0.0; size];
         let mut dp = vec![0.0; size];
@@ -184,6 +190,13 @@ impl Igrf {
                 }
             }
         }
+        (p, dp)
+    }
+
+    fn spherical_with(&self, r_m: f64, theta: f64, phi: f64, rates: bool) -> [f64; 3] {
+        let n_max = self.degree;
+        let s_safe = floor_sin(theta.sin());
+        let (p, dp) = self.legendre(theta);
         let (g, h) = if rates { (&self.g_rate, &self.h_rate) } else { (&self.g, &self.h) };
         let ratio = REFERENCE_RADIUS_M / r_m;
         let mut power = ratio * ratio;
@@ -235,22 +248,85 @@ impl Igrf {
         [br * st * cp + bt * ct * cp - bp * sp, br * st * sp + bt * ct * sp + bp * cp, br * ct - bt * st]
     }
 
-    /// The gradient of the Earth-fixed field at `r`: `d[i][j] = dB_i/dx_j`,
-    /// nT/m, by central differences of [`Igrf::earth_fixed`] over 10 m
-    /// (relative error near 1e-9: the field's scale is the Earth's radius).
-    pub fn earth_fixed_gradient(&self, r: [f64; 3]) -> [[f64; 3]; 3] {
-        const H: f64 = 10.0;
-        let mut d = [[0.0; 3]; 3];
-        for j in 0..3 {
-            let (mut up, mut down) = (r, r);
-            up[j] += H;
-            down[j] -= H;
-            let (bu, bd) = (self.earth_fixed(up), self.earth_fixed(down));
-            for i in 0..3 {
-                d[i][j] = (bu[i] - bd[i]) / (2.0 * H);
+    /// The field's spherical components and their partial derivatives at
+    /// (r, theta, phi): `d[i][q] = dB_i/dq`, i and q in (r, theta, phi);
+    /// nT, nT/m and nT/rad. The second derivative of P_n^m comes from
+    /// Legendre's equation.
+    fn spherical_derivatives(&self, r_m: f64, theta: f64, phi: f64) -> ([f64; 3], [[f64; 3]; 3]) {
+        let (s, c) = theta.sin_cos();
+        let s = floor_sin(s);
+        let (p, dp) = self.legendre(theta);
+        let ratio = REFERENCE_RADIUS_M / r_m;
+        let mut power = ratio * ratio;
+        let (mut b, mut d) = ([0.0; 3], [[0.0; 3]; 3]);
+        for n in 1..=self.degree {
+            power *= ratio; // (a/r)^(n+2)
+            let (nf, k) = (n as f64, (n + 2) as f64 / r_m);
+            for m in 0..=n {
+                let i = index(n, m);
+                let mf = m as f64;
+                let (sm, cm) = (mf * phi).sin_cos();
+                let sv = self.g[i] * cm + self.h[i] * sm; // S
+                let sv1 = mf * (self.h[i] * cm - self.g[i] * sm); // dS/dphi
+                let d2p = -c / s * dp[i] - (nf * (nf + 1.0) - mf * mf / (s * s)) * p[i];
+                let a = power;
+                b[0] += (nf + 1.0) * a * sv * p[i];
+                b[1] -= a * sv * dp[i];
+                b[2] -= a * sv1 * p[i] / s;
+                d[0][0] -= k * (nf + 1.0) * a * sv * p[i];
+                d[0][1] += (nf + 1.0) * a * sv * dp[i];
+                d[0][2] += (nf + 1.0) * a * sv1 * p[i];
+                d[1][0] += k * a * sv * dp[i];
+                d[1][1] -= a * sv * d2p;
+                d[1][2] -= a * sv1 * dp[i];
+                d[2][0] += k * a * sv1 * p[i] / s;
+                d[2][1] -= a * sv1 * (dp[i] * s - p[i] * c) / (s * s);
+                d[2][2] += a * mf * mf * sv * p[i] / s;
             }
         }
-        d
+        (b, d)
+    }
+
+    /// The gradient of the Earth-fixed field at `r` (metres):
+    /// `d[i][j] = dB_i/dx_j`, nT/m, analytic: the derivatives of the
+    /// spherical components and of their basis vectors.
+    pub fn earth_fixed_gradient(&self, r: [f64; 3]) -> [[f64; 3]; 3] {
+        let rho = r[0].hypot(r[1]);
+        let radius = rho.hypot(r[2]);
+        let theta = rho.atan2(r[2]);
+        let phi = r[1].atan2(r[0]);
+        let (st, ct) = theta.sin_cos();
+        let st = floor_sin(st);
+        let (sp, cp) = phi.sin_cos();
+        let r_hat = [st * cp, st * sp, ct];
+        let t_hat = [ct * cp, ct * sp, -st];
+        let p_hat = [-sp, cp, 0.0];
+        let ([br, bt, bp], d) = self.spherical_derivatives(radius, theta, phi);
+        // dB/dq as Cartesian vectors, with the basis vectors' derivatives:
+        // dr/dtheta = t, dr/dphi = sin(theta) p, dt/dtheta = -r,
+        // dt/dphi = cos(theta) p, dp/dphi = -(sin(theta) r + cos(theta) t).
+        let vec = |f: &dyn Fn(usize) -> f64| -> [f64; 3] { std::array::from_fn(f) };
+        let db_dr = vec(&|k| d[0][0] * r_hat[k] + d[1][0] * t_hat[k] + d[2][0] * p_hat[k]);
+        let db_dt = vec(&|k| {
+            d[0][1] * r_hat[k] + br * t_hat[k] + d[1][1] * t_hat[k] - bt * r_hat[k] + d[2][1] * p_hat[k]
+        });
+        let db_dp = vec(&|k| {
+            d[0][2] * r_hat[k]
+                + br * st * p_hat[k]
+                + d[1][2] * t_hat[k]
+                + bt * ct * p_hat[k]
+                + d[2][2] * p_hat[k]
+                - bp * (st * r_hat[k] + ct * t_hat[k])
+        });
+        // grad q: grad r = r, grad theta = t / r, grad phi = p / (r sin theta).
+        let mut out = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                out[i][j] =
+                    db_dr[i] * r_hat[j] + db_dt[i] * t_hat[j] / radius + db_dp[i] * p_hat[j] / (radius * st);
+            }
+        }
+        out
     }
 }
 
@@ -301,7 +377,7 @@ mod tests {
             let b = igrf.spherical(r_km * 1e3, colat.to_radians(), lon.to_radians());
             for k in 0..3 {
                 assert!(
-                    (b[k] - expected[k]).abs() < 1e-6 * 5e4,
+                    (b[k] - expected[k]).abs() < 1e-6,
                     "{date} r {r_km} colat {colat} lon {lon}: component {k}: {} vs {}",
                     b[k],
                     expected[k]
@@ -337,24 +413,26 @@ mod tests {
     #[test]
     fn the_gradient_is_the_fields_derivative() {
         let igrf = Igrf::at(&epoch("2013-06-01"), 13).unwrap();
-        let r = [3.2e6, -4.1e6, 4.9e6];
-        let d = igrf.earth_fixed_gradient(r);
-        // Against a wider difference (100 m) and the field's divergence and
-        // curl, which vanish outside the sources.
-        for j in 0..3 {
-            let (mut up, mut down) = (r, r);
-            up[j] += 100.0;
-            down[j] -= 100.0;
-            let (bu, bd) = (igrf.earth_fixed(up), igrf.earth_fixed(down));
-            for i in 0..3 {
-                let wide = (bu[i] - bd[i]) / 200.0;
-                assert!((d[i][j] - wide).abs() < 1e-7 * 1e-2, "d{i}/d{j}: {} vs {wide}", d[i][j]);
+        for r in [[3.2e6, -4.1e6, 4.9e6], [7.1e6, 1.0, 0.0], [-1.0e6, 2.0e6, -6.6e6], [1.0e5, -2.0e5, 7.0e6]]
+        {
+            let d = igrf.earth_fixed_gradient(r);
+            let scale = d.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+            // Against central differences of the field over 10 m.
+            for j in 0..3 {
+                let (mut up, mut down) = (r, r);
+                up[j] += 10.0;
+                down[j] -= 10.0;
+                let (bu, bd) = (igrf.earth_fixed(up), igrf.earth_fixed(down));
+                for i in 0..3 {
+                    let fd = (bu[i] - bd[i]) / 20.0;
+                    assert!((d[i][j] - fd).abs() < 1e-7 * scale, "{r:?} d{i}/d{j}: {} vs {fd}", d[i][j]);
+                }
             }
-        }
-        let scale = 1e-2;
-        assert!((d[0][0] + d[1][1] + d[2][2]).abs() < 1e-7 * scale, "divergence");
-        for (i, j) in [(0, 1), (0, 2), (1, 2)] {
-            assert!((d[i][j] - d[j][i]).abs() < 1e-7 * scale, "curl {i}{j}");
+            // No divergence and no curl outside the sources.
+            assert!((d[0][0] + d[1][1] + d[2][2]).abs() < 1e-9 * scale, "divergence at {r:?}");
+            for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+                assert!((d[i][j] - d[j][i]).abs() < 1e-9 * scale, "curl {i}{j} at {r:?}");
+            }
         }
     }
 
