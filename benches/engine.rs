@@ -226,7 +226,7 @@ fn bench_against_ode_solvers(params: &Params) {
 }
 
 /// IGRF-14 per degree: the cost of one evaluation of the field with its
-/// gradient (scalar), and the field's difference from degree 13 along a
+/// rate along the orbit (scalar, as the right-hand side makes it), and the field's difference from degree 13 along a
 /// 770 km polar orbit (one orbit, the Earth turning under it) at the 2013
 /// epoch, RMS and largest, in nT and relative to the field.
 fn bench_igrf() {
@@ -246,16 +246,19 @@ fn bench_igrf() {
     let reference: Vec<[f64; 3]> = points.iter().map(|p| full.earth_fixed(*p)).collect();
     let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     println!(
-        "IGRF-14 at 2013-06-01, 770 km polar orbit: degree, ns per field + gradient, |B - B13| RMS and max (nT, % of |B|)"
+        "IGRF-14 at 2013-06-01, 770 km polar orbit: degree, ns per field and its rate along the orbit (as the right-hand side asks), |B - B13| RMS and max (nT, % of |B|)"
     );
     for degree in [1, 2, 3, 4, 6, 8, 10, 13] {
         let igrf = Igrf::at(&epoch, degree).unwrap();
+        // What the right-hand side calls: the field and its rate along the
+        // orbit, in inertial axes.
+        let sampled = engine::igrf::IgrfField::new(&epoch, degree).unwrap();
+        let v = [0.0, 7.4e3, 0.0];
         let (secs, _) = time(5, || {
             let mut acc = 0.0;
-            for p in &points {
-                let b = igrf.earth_fixed(*p);
-                let g = igrf.earth_fixed_gradient(*p);
-                acc += b[0] + g[0][0];
+            for (k, p) in points.iter().enumerate() {
+                let (b, rate) = sampled.sample(k as f64, *p, v, true);
+                acc += b[0] + rate[0];
             }
             acc
         });

@@ -64,7 +64,7 @@ fn local_axes(lat: f64, lon: f64) -> [[f64; 3]; 3] {
 }
 
 enum Model {
-    Igrf(Igrf),
+    Igrf(Box<Igrf>),
     Dipole,
 }
 
@@ -124,9 +124,9 @@ pub fn evaluate(args: &FieldArgs) -> Result<FieldAt, Failure> {
         return Err(input(format!("--alt-km {}: not an altitude the model holds at", args.alt_km)));
     }
     let model = match args.model {
-        FieldModel::Igrf => {
-            Model::Igrf(Igrf::at(&epoch, args.degree).map_err(|e| input(format!("--epoch/--degree: {e}")))?)
-        }
+        FieldModel::Igrf => Model::Igrf(Box::new(
+            Igrf::at(&epoch, args.degree).map_err(|e| input(format!("--epoch/--degree: {e}")))?,
+        )),
         FieldModel::Dipole => Model::Dipole,
     };
     Ok(field_at(&model, args.lat, args.lon, REFERENCE_RADIUS_M + args.alt_km * 1e3))

@@ -35,6 +35,17 @@ pub enum ParamsError {
     /// The dipole is mis-specified.
     #[error("dipole sign must be -1 or +1, got {0}")]
     DipoleSign(f64),
+    /// The IGRF's epoch or degree is refused.
+    #[error("{0}")]
+    Igrf(String),
+}
+
+/// The IGRF of `field`, if it asks for one, built and checked.
+fn igrf_of(field: &DipoleField) -> Result<Option<std::sync::Arc<crate::igrf::IgrfField>>, ParamsError> {
+    let Some(choice) = &field.igrf else { return Ok(None) };
+    let epoch = crate::time::Epoch::parse(&choice.epoch).map_err(ParamsError::Igrf)?;
+    let model = crate::igrf::IgrfField::new(&epoch, choice.degree).map_err(ParamsError::Igrf)?;
+    Ok(Some(std::sync::Arc::new(model)))
 }
 
 /// Everything fixed during one run: the model's parameters (SI inside).
@@ -45,6 +56,8 @@ pub struct Params {
     orbit: Orbit,
     body: Body,
     field: DipoleField,
+    /// The field's model when `field` asks for IGRF-14.
+    igrf: Option<std::sync::Arc<crate::igrf::IgrfField>>,
     switches: ModelSwitches,
 }
 
@@ -76,7 +89,8 @@ impl Params {
         if field.sign != 1.0 && field.sign != -1.0 {
             return Err(ParamsError::DipoleSign(field.sign));
         }
-        Ok(Self { orbit: Orbit::new(elements), body, field, switches })
+        let igrf = igrf_of(&field)?;
+        Ok(Self { orbit: Orbit::new(elements), body, field, igrf, switches })
     }
 
     /// The orbit and its rates, derived from the elements.
@@ -89,9 +103,14 @@ impl Params {
         &self.body
     }
 
-    /// The geomagnetic dipole.
+    /// The geomagnetic field's model (the dipole, or the IGRF's choice).
     pub fn field(&self) -> &DipoleField {
         &self.field
+    }
+
+    /// IGRF-14 as the run samples it, when the field is the IGRF.
+    pub fn igrf(&self) -> Option<&std::sync::Arc<crate::igrf::IgrfField>> {
+        self.igrf.as_ref()
     }
 
     /// Which torques and terms are on.
@@ -118,6 +137,7 @@ impl Params {
         if field.sign != 1.0 && field.sign != -1.0 {
             return Err(ParamsError::DipoleSign(field.sign));
         }
+        self.igrf = igrf_of(&field)?;
         self.field = field;
         Ok(self)
     }

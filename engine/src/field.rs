@@ -23,7 +23,19 @@ pub enum DipoleKind {
     Tilted,
 }
 
-/// The dipole's geometry. Default: aligned, pointing to geographic south.
+/// IGRF-14 in place of the dipole: its degree, and the UTC epoch of t = 0
+/// (which also places the Earth's rotation).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IgrfChoice {
+    /// `2013-06-01T00:00:00Z`.
+    pub epoch: String,
+    /// 1 to 13.
+    pub degree: usize,
+}
+
+/// The field's model: the dipole's geometry (default: aligned, pointing
+/// to geographic south), or IGRF-14 when `igrf` is set (the dipole's kind,
+/// sign and longitude are then unused).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DipoleField {
     /// Aligned or tilted. Default: aligned.
@@ -34,11 +46,14 @@ pub struct DipoleField {
     /// Tilted dipole only: inertial longitude of the dipole axis's northern
     /// end at t = 0, degrees (from the inertial X axis towards Y). Default: 0.
     pub tilt_longitude_deg: f64,
+    /// IGRF-14 instead of the dipole. Default: none.
+    #[serde(default)]
+    pub igrf: Option<IgrfChoice>,
 }
 
 impl Default for DipoleField {
     fn default() -> Self {
-        Self { kind: DipoleKind::Aligned, sign: -1.0, tilt_longitude_deg: 0.0 }
+        Self { kind: DipoleKind::Aligned, sign: -1.0, tilt_longitude_deg: 0.0, igrf: None }
     }
 }
 

@@ -24,6 +24,11 @@ pub const REFERENCE_RADIUS_M: f64 = 6_371.2e3;
 /// The highest degree (and order) of IGRF-14.
 pub const MAX_DEGREE: usize = 13;
 
+/// Coefficients (n, m) with n <= 13: the triangle's size.
+const SIZE: usize = (MAX_DEGREE + 1) * (MAX_DEGREE + 2) / 2;
+
+type Coefficients = [f64; SIZE];
+
 static SHC: &str = include_str!("../data/IGRF14.shc");
 
 /// The index of (n, m) in a triangular array, n = 0..=N, m = 0..=n.
@@ -35,7 +40,7 @@ fn index(n: usize, m: usize) -> usize {
 struct Table {
     years: Vec<f64>,
     /// Per epoch: (g, h), each indexed by [`index`].
-    models: Vec<(Vec<f64>, Vec<f64>)>,
+    models: Vec<(Coefficients, Coefficients)>,
 }
 
 fn table() -> &'static Table {
@@ -58,8 +63,7 @@ fn parse_shc(text: &str) -> Result<Table, String> {
     if years.len() != epochs {
         return Err(format!("{} epochs, the header says {epochs}", years.len()));
     }
-    let size = index(MAX_DEGREE, MAX_DEGREE) + 1;
-    let mut models = vec![(vec![0.0; size], vec![0.0; size]); epochs];
+    let mut models = vec![([0.0; SIZE], [0.0; SIZE]); epochs];
     for line in lines {
         let v: Vec<&str> = line.split_whitespace().collect();
         let n: usize = v[0].parse().map_err(|e| format!("{line}: {e}"))?;
@@ -88,10 +92,10 @@ pub fn valid_years() -> (f64, f64) {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Igrf {
     degree: usize,
-    g: Vec<f64>,
-    h: Vec<f64>,
-    g_rate: Vec<f64>,
-    h_rate: Vec<f64>,
+    g: Coefficients,
+    h: Coefficients,
+    g_rate: Coefficients,
+    h_rate: Coefficients,
 }
 
 /// sin(theta) kept off zero: at a pole the sin(theta) of B_phi's
@@ -99,6 +103,12 @@ pub struct Igrf {
 /// the limit.
 fn floor_sin(s: f64) -> f64 {
     if s.abs() < 1e-12 { 1e-12f64.copysign(if s == 0.0 { 1.0 } else { s }) } else { s }
+}
+
+/// (radius, colatitude, east longitude) of an Earth-fixed position.
+fn spherical_of(r: [f64; 3]) -> (f64, f64, f64) {
+    let rho = r[0].hypot(r[1]);
+    (rho.hypot(r[2]), rho.atan2(r[2]), r[1].atan2(r[0]))
 }
 
 /// The days from 1 January of `year` (a whole year) to `epoch`.
@@ -126,9 +136,12 @@ impl Igrf {
         let w = seconds_from_new_year(t.years[k], epoch) / span;
         let (a, b) = (&t.models[k], &t.models[k + 1]);
         let size = index(degree, degree) + 1;
-        let mix =
-            |x: &[f64], y: &[f64]| -> Vec<f64> { (0..size).map(|i| x[i] + w * (y[i] - x[i])).collect() };
-        let rate = |x: &[f64], y: &[f64]| -> Vec<f64> { (0..size).map(|i| (y[i] - x[i]) / span).collect() };
+        let mix = |x: &Coefficients, y: &Coefficients| -> Coefficients {
+            std::array::from_fn(|i| if i < size { x[i] + w * (y[i] - x[i]) } else { 0.0 })
+        };
+        let rate = |x: &Coefficients, y: &Coefficients| -> Coefficients {
+            std::array::from_fn(|i| if i < size { (y[i] - x[i]) / span } else { 0.0 })
+        };
         Ok(Igrf {
             degree,
             g: mix(&a.0, &b.0),
@@ -153,78 +166,101 @@ impl Igrf {
         self.h[index(n, m)]
     }
 
-    /// The field in geocentric spherical components (B_r, B_theta, B_phi),
-    /// nT, at radius `r_m` (metres), colatitude `theta` and east longitude
-    /// `phi` (radians); with `rates`, the same sum over the coefficients'
-    /// rates (the field's change at a fixed point, nT/s).
-    /// The Schmidt semi-normalised P_n^m(cos theta) and dP_n^m/dtheta, by
-    /// the usual recursions, indexed by [`index`].
-    fn legendre(&self, theta: f64) -> (Vec<f64>, Vec<f64>) {
+    /// The field's spherical components (B_r, B_theta, B_phi), nT, with the
+    /// coefficients `dt` seconds on along their rates; with `derivatives`,
+    /// `d[i][q] = dB_i/dq` (i, q in r, theta, phi; nT/m and nT/rad); with
+    /// `rates`, the secular variation (nT/s). One pass: the Legendre
+    /// functions by precomputed recursions, cos(m phi) and sin(m phi) by
+    /// their own, and P_n^m's second derivative from Legendre's equation.
+    #[allow(clippy::needless_range_loop)]
+    fn evaluate(
+        &self,
+        dt: f64,
+        r_m: f64,
+        theta: f64,
+        phi: f64,
+        derivatives: bool,
+        rates: bool,
+    ) -> ([f64; 3], [[f64; 3]; 3], [f64; 3]) {
+        let rec = recursion();
         let n_max = self.degree;
-        let (s, c) = theta.sin_cos();
-        let size = index(n_max, n_max) + 1;
-        let mut p = vec![0.0; size];
-        let mut dp = vec![0.0; size];
+        let (s_raw, c) = theta.sin_cos();
+        let s = floor_sin(s_raw);
+        let mut p = [0.0; SIZE];
+        let mut dp = [0.0; SIZE];
         p[0] = 1.0;
         for n in 1..=n_max {
+            for m in 0..n {
+                let i = index(n, m);
+                let j = index(n - 1, m);
+                let (pk, dpk) =
+                    if m + 2 <= n { (p[index(n - 2, m)], dp[index(n - 2, m)]) } else { (0.0, 0.0) };
+                p[i] = rec.a[i] * c * p[j] - rec.b[i] * pk;
+                dp[i] = rec.a[i] * (c * dp[j] - s_raw * p[j]) - rec.b[i] * dpk;
+            }
+            let (i, j) = (index(n, n), index(n - 1, n - 1));
+            p[i] = rec.diag[n] * s_raw * p[j];
+            dp[i] = rec.diag[n] * (s_raw * dp[j] + c * p[j]);
+        }
+        let (sp, cp) = phi.sin_cos();
+        let mut cos_m = [0.0; MAX_DEGREE + 1];
+        let mut sin_m = [0.0; MAX_DEGREE + 1];
+        cos_m[0] = 1.0;
+        for m in 1..=n_max {
+            cos_m[m] = cos_m[m - 1] * cp - sin_m[m - 1] * sp;
+            sin_m[m] = sin_m[m - 1] * cp + cos_m[m - 1] * sp;
+        }
+        let ratio = REFERENCE_RADIUS_M / r_m;
+        let mut power = ratio * ratio;
+        let (mut b, mut d, mut sv) = ([0.0; 3], [[0.0; 3]; 3], [0.0; 3]);
+        for n in 1..=n_max {
+            power *= ratio; // (a/r)^(n+2)
+            let (nf, k) = (n as f64, (n + 2) as f64 / r_m);
             for m in 0..=n {
                 let i = index(n, m);
-                if m == n {
-                    let f = if n == 1 { 1.0 } else { ((2 * n - 1) as f64 / (2 * n) as f64).sqrt() };
-                    let j = index(n - 1, n - 1);
-                    p[i] = f * s * p[j];
-                    dp[i] = f * (s * dp[j] + c * p[j]);
-                } else {
-                    let j = index(n - 1, m);
-                    let (pk, dpk) = if n >= 2 && m < n - 1 {
-                        let k = index(n - 2, m);
-                        (p[k], dp[k])
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    let a = ((n - 1) * (n - 1)) as f64 - (m * m) as f64;
-                    let norm = ((n * n - m * m) as f64).sqrt();
-                    let two = (2 * n - 1) as f64;
-                    p[i] = (two * c * p[j] - a.max(0.0).sqrt() * pk) / norm;
-                    dp[i] = (two * (c * dp[j] - s * p[j]) - a.max(0.0).sqrt() * dpk) / norm;
+                let mf = m as f64;
+                let (g, h) = (self.g[i] + self.g_rate[i] * dt, self.h[i] + self.h_rate[i] * dt);
+                let sv_ = g * cos_m[m] + h * sin_m[m]; // S
+                let sv1 = mf * (h * cos_m[m] - g * sin_m[m]); // dS/dphi
+                let a = power;
+                b[0] += (nf + 1.0) * a * sv_ * p[i];
+                b[1] -= a * sv_ * dp[i];
+                b[2] -= a * sv1 * p[i] / s;
+                if derivatives {
+                    let d2p = -c / s * dp[i] - (nf * (nf + 1.0) - mf * mf / (s * s)) * p[i];
+                    d[0][0] -= k * (nf + 1.0) * a * sv_ * p[i];
+                    d[0][1] += (nf + 1.0) * a * sv_ * dp[i];
+                    d[0][2] += (nf + 1.0) * a * sv1 * p[i];
+                    d[1][0] += k * a * sv_ * dp[i];
+                    d[1][1] -= a * sv_ * d2p;
+                    d[1][2] -= a * sv1 * dp[i];
+                    d[2][0] += k * a * sv1 * p[i] / s;
+                    d[2][1] -= a * sv1 * (dp[i] * s - p[i] * c) / (s * s);
+                    d[2][2] += a * mf * mf * sv_ * p[i] / s;
+                }
+                if rates {
+                    let (gr, hr) = (self.g_rate[i], self.h_rate[i]);
+                    let s_rate = gr * cos_m[m] + hr * sin_m[m];
+                    let s1_rate = mf * (hr * cos_m[m] - gr * sin_m[m]);
+                    sv[0] += (nf + 1.0) * a * s_rate * p[i];
+                    sv[1] -= a * s_rate * dp[i];
+                    sv[2] -= a * s1_rate * p[i] / s;
                 }
             }
         }
-        (p, dp)
-    }
-
-    fn spherical_with(&self, r_m: f64, theta: f64, phi: f64, rates: bool) -> [f64; 3] {
-        let n_max = self.degree;
-        let s_safe = floor_sin(theta.sin());
-        let (p, dp) = self.legendre(theta);
-        let (g, h) = if rates { (&self.g_rate, &self.h_rate) } else { (&self.g, &self.h) };
-        let ratio = REFERENCE_RADIUS_M / r_m;
-        let mut power = ratio * ratio;
-        let (mut br, mut bt, mut bp) = (0.0, 0.0, 0.0);
-        for n in 1..=n_max {
-            power *= ratio; // (a/r)^(n+2)
-            for m in 0..=n {
-                let i = index(n, m);
-                let (sm, cm) = (m as f64 * phi).sin_cos();
-                let cos_part = g[i] * cm + h[i] * sm;
-                br += power * (n + 1) as f64 * cos_part * p[i];
-                bt -= power * cos_part * dp[i];
-                bp += power * m as f64 * (g[i] * sm - h[i] * cm) * p[i] / s_safe;
-            }
-        }
-        [br, bt, bp]
+        (b, d, sv)
     }
 
     /// The field (B_r, B_theta, B_phi), nT, at radius `r_m` (metres),
     /// geocentric colatitude `theta` and east longitude `phi` (radians).
     pub fn spherical(&self, r_m: f64, theta: f64, phi: f64) -> [f64; 3] {
-        self.spherical_with(r_m, theta, phi, false)
+        self.evaluate(0.0, r_m, theta, phi, false, false).0
     }
 
     /// The field's secular variation at a fixed point, (dB_r, dB_theta,
     /// dB_phi)/dt in nT/s.
     pub fn spherical_rate(&self, r_m: f64, theta: f64, phi: f64) -> [f64; 3] {
-        self.spherical_with(r_m, theta, phi, true)
+        self.evaluate(0.0, r_m, theta, phi, false, true).2
     }
 
     /// The field at a geocentric latitude and east longitude (degrees) and
@@ -238,70 +274,48 @@ impl Igrf {
     /// equator, z to the north pole), nT, at the Earth-fixed position `r`
     /// (metres).
     pub fn earth_fixed(&self, r: [f64; 3]) -> [f64; 3] {
-        let rho = r[0].hypot(r[1]);
-        let radius = rho.hypot(r[2]);
-        let theta = rho.atan2(r[2]);
-        let phi = r[1].atan2(r[0]);
-        let [br, bt, bp] = self.spherical(radius, theta, phi);
-        let (st, ct) = theta.sin_cos();
-        let (sp, cp) = phi.sin_cos();
-        [br * st * cp + bt * ct * cp - bp * sp, br * st * sp + bt * ct * sp + bp * cp, br * ct - bt * st]
+        self.earth_fixed_all(0.0, r, false, false).0
     }
 
-    /// The field's spherical components and their partial derivatives at
-    /// (r, theta, phi): `d[i][q] = dB_i/dq`, i and q in (r, theta, phi);
-    /// nT, nT/m and nT/rad. The second derivative of P_n^m comes from
-    /// Legendre's equation.
-    fn spherical_derivatives(&self, r_m: f64, theta: f64, phi: f64) -> ([f64; 3], [[f64; 3]; 3]) {
-        let (s, c) = theta.sin_cos();
-        let s = floor_sin(s);
-        let (p, dp) = self.legendre(theta);
-        let ratio = REFERENCE_RADIUS_M / r_m;
-        let mut power = ratio * ratio;
-        let (mut b, mut d) = ([0.0; 3], [[0.0; 3]; 3]);
-        for n in 1..=self.degree {
-            power *= ratio; // (a/r)^(n+2)
-            let (nf, k) = (n as f64, (n + 2) as f64 / r_m);
-            for m in 0..=n {
-                let i = index(n, m);
-                let mf = m as f64;
-                let (sm, cm) = (mf * phi).sin_cos();
-                let sv = self.g[i] * cm + self.h[i] * sm; // S
-                let sv1 = mf * (self.h[i] * cm - self.g[i] * sm); // dS/dphi
-                let d2p = -c / s * dp[i] - (nf * (nf + 1.0) - mf * mf / (s * s)) * p[i];
-                let a = power;
-                b[0] += (nf + 1.0) * a * sv * p[i];
-                b[1] -= a * sv * dp[i];
-                b[2] -= a * sv1 * p[i] / s;
-                d[0][0] -= k * (nf + 1.0) * a * sv * p[i];
-                d[0][1] += (nf + 1.0) * a * sv * dp[i];
-                d[0][2] += (nf + 1.0) * a * sv1 * p[i];
-                d[1][0] += k * a * sv * dp[i];
-                d[1][1] -= a * sv * d2p;
-                d[1][2] -= a * sv1 * dp[i];
-                d[2][0] += k * a * sv1 * p[i] / s;
-                d[2][1] -= a * sv1 * (dp[i] * s - p[i] * c) / (s * s);
-                d[2][2] += a * mf * mf * sv * p[i] / s;
-            }
-        }
-        (b, d)
+    /// The secular variation at the Earth-fixed position `r`, nT/s, in
+    /// Earth-fixed axes.
+    pub fn earth_fixed_rate(&self, r: [f64; 3]) -> [f64; 3] {
+        self.earth_fixed_all(0.0, r, false, true).2
     }
 
     /// The gradient of the Earth-fixed field at `r` (metres):
     /// `d[i][j] = dB_i/dx_j`, nT/m, analytic: the derivatives of the
     /// spherical components and of their basis vectors.
     pub fn earth_fixed_gradient(&self, r: [f64; 3]) -> [[f64; 3]; 3] {
-        let rho = r[0].hypot(r[1]);
-        let radius = rho.hypot(r[2]);
-        let theta = rho.atan2(r[2]);
-        let phi = r[1].atan2(r[0]);
+        self.earth_fixed_all(0.0, r, true, false).1
+    }
+
+    /// In one pass, at the Earth-fixed `r` with the coefficients `dt`
+    /// seconds on: the field (nT), its gradient (nT/m, when `gradient`) and
+    /// its secular variation (nT/s, when `rate`), in Earth-fixed axes.
+    pub fn earth_fixed_all(
+        &self,
+        dt: f64,
+        r: [f64; 3],
+        gradient: bool,
+        rate: bool,
+    ) -> ([f64; 3], [[f64; 3]; 3], [f64; 3]) {
+        let (radius, theta, phi) = spherical_of(r);
+        let ([br, bt, bp], d, sv) = self.evaluate(dt, radius, theta, phi, gradient, rate);
         let (st, ct) = theta.sin_cos();
         let st = floor_sin(st);
         let (sp, cp) = phi.sin_cos();
         let r_hat = [st * cp, st * sp, ct];
         let t_hat = [ct * cp, ct * sp, -st];
         let p_hat = [-sp, cp, 0.0];
-        let ([br, bt, bp], d) = self.spherical_derivatives(radius, theta, phi);
+        let cart = |v: [f64; 3]| -> [f64; 3] {
+            std::array::from_fn(|k| v[0] * r_hat[k] + v[1] * t_hat[k] + v[2] * p_hat[k])
+        };
+        let b = cart([br, bt, bp]);
+        let sv = if rate { cart(sv) } else { [0.0; 3] };
+        if !gradient {
+            return (b, [[0.0; 3]; 3], sv);
+        }
         // dB/dq as Cartesian vectors, with the basis vectors' derivatives:
         // dr/dtheta = t, dr/dphi = sin(theta) p, dt/dtheta = -r,
         // dt/dphi = cos(theta) p, dp/dphi = -(sin(theta) r + cos(theta) t).
@@ -319,14 +333,134 @@ impl Igrf {
                 - bp * (st * r_hat[k] + ct * t_hat[k])
         });
         // grad q: grad r = r, grad theta = t / r, grad phi = p / (r sin theta).
-        let mut out = [[0.0; 3]; 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                out[i][j] =
-                    db_dr[i] * r_hat[j] + db_dt[i] * t_hat[j] / radius + db_dp[i] * p_hat[j] / (radius * st);
+        let g = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                db_dr[i] * r_hat[j] + db_dt[i] * t_hat[j] / radius + db_dp[i] * p_hat[j] / (radius * st)
+            })
+        });
+        (b, g, sv)
+    }
+}
+
+/// The recursion constants of the Schmidt functions: for m < n,
+/// `P_n^m = a (cos theta) P_(n-1)^m - b P_(n-2)^m` with
+/// `a = (2n - 1)/sqrt(n^2 - m^2)`, `b = sqrt((n-1)^2 - m^2)/sqrt(n^2 - m^2)`;
+/// on the diagonal `P_n^n = diag_n sin(theta) P_(n-1)^(n-1)` with
+/// `diag_1 = 1`, `diag_n = sqrt((2n - 1)/(2n))`.
+struct Recursion {
+    a: Coefficients,
+    b: Coefficients,
+    diag: [f64; MAX_DEGREE + 1],
+}
+
+fn recursion() -> &'static Recursion {
+    static R: std::sync::OnceLock<Recursion> = std::sync::OnceLock::new();
+    R.get_or_init(|| {
+        let (mut a, mut b, mut diag) = ([0.0; SIZE], [0.0; SIZE], [0.0; MAX_DEGREE + 1]);
+        for n in 1..=MAX_DEGREE {
+            diag[n] = if n == 1 { 1.0 } else { ((2 * n - 1) as f64 / (2 * n) as f64).sqrt() };
+            for m in 0..n {
+                let norm = ((n * n - m * m) as f64).sqrt();
+                a[index(n, m)] = (2 * n - 1) as f64 / norm;
+                let below = ((n - 1) * (n - 1)) as f64 - (m * m) as f64;
+                b[index(n, m)] = below.max(0.0).sqrt() / norm;
             }
         }
-        out
+        Recursion { a, b, diag }
+    })
+}
+
+/// IGRF-14 as the engine samples it along a run: the model from the run's
+/// epoch on (t = 0 there), the Earth turning under the inertial axes from
+/// its rotation angle at the epoch, at the engine's omega_E.
+///
+/// The coefficients follow IGRF-14 with time (linear within each five-year
+/// interval, the secular variation after 2025) and stay at their 2030
+/// values after 2030, where the model ends.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IgrfField {
+    /// The degree.
+    degree: usize,
+    /// The model at the start of each interval the run crosses (seconds
+    /// from the epoch; the first at 0), with that interval's rates; the
+    /// last one starts at 2030 with no rate.
+    intervals: Vec<(f64, Igrf)>,
+    /// The Earth rotation angle at t = 0, rad.
+    theta0: f64,
+}
+
+impl IgrfField {
+    /// IGRF-14 of degree `degree` from the UTC `epoch` on.
+    pub fn new(epoch: &Epoch, degree: usize) -> Result<Self, String> {
+        let first = Igrf::at(epoch, degree)?;
+        let mut intervals = vec![(0.0, first)];
+        let last = valid_years().1;
+        for year in table().years.iter().copied() {
+            let start = Epoch::from_civil(year as i64, 1, 1, 0.0);
+            let t = start.seconds_since_j2000 - epoch.seconds_since_j2000;
+            if t > 0.0 {
+                let mut model = Igrf::at(&start, degree)?;
+                if year == last {
+                    model.g_rate = [0.0; SIZE];
+                    model.h_rate = [0.0; SIZE];
+                }
+                intervals.push((t, model));
+            }
+        }
+        Ok(IgrfField { degree, intervals, theta0: epoch.earth_rotation_angle() })
+    }
+
+    /// The degree.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// The model of the interval holding `t` (seconds from the epoch) and
+    /// the seconds into it.
+    fn interval_at(&self, t: f64) -> (&Igrf, f64) {
+        let k = self.intervals.iter().rposition(|(start, _)| *start <= t).unwrap_or(0);
+        let (start, base) = &self.intervals[k];
+        (base, t - start)
+    }
+
+    /// The model at `t` seconds from the epoch (its coefficients moved on
+    /// along their rates).
+    #[cfg(test)]
+    fn model_at(&self, t: f64) -> Igrf {
+        let (base, dt) = self.interval_at(t);
+        let mut m = base.clone();
+        for i in 0..SIZE {
+            m.g[i] += m.g_rate[i] * dt;
+            m.h[i] += m.h_rate[i] * dt;
+        }
+        m
+    }
+
+    /// The field `B` (T) and, when `with_rate`, its rate `dB/dt` (T/s)
+    /// along the trajectory, in inertial axes, at `t` seconds from the
+    /// epoch, inertial position `r` (m) and velocity `v` (m/s):
+    /// `B = Rz(theta) B_E(Rz(-theta) r)` with theta the Earth's rotation
+    /// angle, and `dB/dt = omega_E Z x B + Rz(theta) [grad B_E v_E + dB_E/dt]`
+    /// with `v_E = Rz(-theta) (v - omega_E Z x r)`, the velocity over the
+    /// turning Earth, and `dB_E/dt` the secular variation.
+    pub fn sample(&self, t: f64, r: [f64; 3], v: [f64; 3], with_rate: bool) -> ([f64; 3], [f64; 3]) {
+        let w = crate::constants::EARTH_ROTATION_RAD_S;
+        let (s, c) = (self.theta0 + w * t).sin_cos();
+        let to_earth = |x: [f64; 3]| [c * x[0] + s * x[1], -s * x[0] + c * x[1], x[2]];
+        let to_inertial = |x: [f64; 3]| [c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]];
+        let (model, dt) = self.interval_at(t);
+        let re = to_earth(r);
+        let (be, g, sv) = model.earth_fixed_all(dt, re, with_rate, with_rate);
+        let b = to_inertial(be).map(|x| x * 1e-9);
+        if !with_rate {
+            return (b, [0.0; 3]);
+        }
+        let ve = to_earth([v[0] + w * r[1], v[1] - w * r[0], v[2]]);
+        let local: [f64; 3] =
+            std::array::from_fn(|i| g[i][0] * ve[0] + g[i][1] * ve[1] + g[i][2] * ve[2] + sv[i]);
+        let turned = to_inertial(local);
+        let rate = [-w * b[1] + turned[0] * 1e-9, w * b[0] + turned[1] * 1e-9, turned[2] * 1e-9];
+        (b, rate)
     }
 }
 
@@ -433,6 +567,54 @@ mod tests {
             for (i, j) in [(0, 1), (0, 2), (1, 2)] {
                 assert!((d[i][j] - d[j][i]).abs() < 1e-9 * scale, "curl {i}{j} at {r:?}");
             }
+        }
+    }
+
+    #[test]
+    fn the_rate_along_an_orbit_is_the_change_of_the_field_seen_there() {
+        // A circular orbit at 770 km, 72.5 deg from the equator.
+        let field = IgrfField::new(&epoch("2013-06-01T00:00:00Z"), 13).unwrap();
+        let radius = REFERENCE_RADIUS_M + 770e3;
+        let n = (crate::constants::MU_EARTH / radius.powi(3)).sqrt();
+        let (si, ci) = 72.5f64.to_radians().sin_cos();
+        let at = |t: f64| {
+            let (s, c) = (n * t).sin_cos();
+            (
+                [radius * c, radius * s * ci, radius * s * si],
+                [-radius * n * s, radius * n * c * ci, radius * n * c * si],
+            )
+        };
+        for t in [0.0, 1234.5, 86_400.0 * 200.0] {
+            let (r, v) = at(t);
+            let (_, rate) = field.sample(t, r, v, true);
+            let h = 0.5;
+            let ((rp, vp), (rm, vm)) = (at(t + h), at(t - h));
+            let (bp, _) = field.sample(t + h, rp, vp, false);
+            let (bm, _) = field.sample(t - h, rm, vm, false);
+            let scale = rate.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            for k in 0..3 {
+                let fd = (bp[k] - bm[k]) / (2.0 * h);
+                assert!((rate[k] - fd).abs() < 1e-6 * scale, "t {t}, {k}: {} vs {fd}", rate[k]);
+            }
+        }
+    }
+
+    #[test]
+    fn the_field_evolves_with_the_secular_variation_and_stops_in_2030() {
+        let start = epoch("2013-06-01T00:00:00Z");
+        let field = IgrfField::new(&start, 13).unwrap();
+        // A year on (the same interval), the model of that date.
+        let year = 365.0 * 86_400.0;
+        let later = field.model_at(year);
+        let direct = Igrf::at(&start.plus_seconds(year), 13).unwrap();
+        for (a, b) in later.g.iter().zip(&direct.g) {
+            assert!((a - b).abs() < 1e-9 * a.abs().max(1.0), "{a} vs {b}");
+        }
+        // Past 2030, the 2030 model, frozen.
+        let end = Igrf::at(&epoch("2030-01-01"), 13).unwrap();
+        let t_end = epoch("2030-01-01").seconds_since_j2000 - start.seconds_since_j2000;
+        for t in [t_end + 1.0, t_end + 10.0 * year] {
+            assert_eq!(field.model_at(t).g, end.g);
         }
     }
 

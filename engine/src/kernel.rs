@@ -30,6 +30,9 @@ pub struct ModelLanes<R> {
     pub orbit: OrbitLanes<R>,
     /// The dipole.
     pub dipole: DipoleLanes<R>,
+    /// IGRF-14 in place of the dipole (the same in every lane), evaluated
+    /// lane by lane on the scalar path.
+    pub igrf: Option<std::sync::Arc<crate::igrf::IgrfField>>,
     /// 3 mu_G / R_O^3, 1/s^2.
     pub three_mu_over_r3: R,
     /// Principal moments, kg m^2.
@@ -59,6 +62,7 @@ impl ModelLanes<f64> {
         Self {
             orbit: OrbitLanes::from_orbit(p.orbit()),
             dipole: DipoleLanes::from_field(p.field(), scale, r),
+            igrf: p.igrf().cloned(),
             three_mu_over_r3: 3.0 * (MU_EARTH / r.powi(3)),
             inertia: v(&b.inertia),
             inverse_inertia: v(&b.inertia.map(|j| 1.0 / j)),
@@ -76,7 +80,12 @@ impl ModelLanes<f64> {
     /// Whether a batch of this model's kind can hold `other` (the same
     /// switches and dipole kind).
     pub fn same_kind(&self, other: &Self) -> bool {
-        self.switches == other.switches && self.dipole.kind == other.dipole.kind
+        let same_igrf = match (&self.igrf, &other.igrf) {
+            (None, None) => true,
+            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b) || a == b,
+            _ => false,
+        };
+        self.switches == other.switches && self.dipole.kind == other.dipole.kind && same_igrf
     }
 }
 
@@ -116,6 +125,7 @@ impl<R: Real> ModelLanes<R> {
                 scale: s(&|m| m.dipole.scale),
                 rate_scale: s(&|m| m.dipole.rate_scale),
             },
+            igrf: first.igrf.clone(),
             three_mu_over_r3: s(&|m| m.three_mu_over_r3),
             inertia: v(&|m| m.inertia),
             inverse_inertia: v(&|m| m.inverse_inertia),
@@ -141,7 +151,22 @@ impl<R: Real> ModelLanes<R> {
         }
         if sw.residual_moment || sw.eddy_currents {
             let with_rate = sw.eddy_currents && sw.eddy_orbital_terms;
-            let (b, rate) = self.dipole.sample(t, p.radial, p.velocity, with_rate);
+            let (b, rate) = match &self.igrf {
+                None => self.dipole.sample(t, p.radial, p.velocity, with_rate),
+                Some(igrf) => {
+                    // Lane by lane on the scalar path: the same bits in
+                    // every width.
+                    let (mut b, mut rate) = (V3::splat([0.0; 3]), V3::splat([0.0; 3]));
+                    for i in 0..R::LANES {
+                        let radius = self.orbit.radius.lane(i);
+                        let r = p.radial.lane(i).map(|x| x * radius);
+                        let (bi, ri) = igrf.sample(t.lane(i), r, p.velocity.lane(i), with_rate);
+                        b.set_lane(i, bi);
+                        rate.set_lane(i, ri);
+                    }
+                    (b, rate)
+                }
+            };
             let field_body = a.apply_transpose(b);
             if sw.residual_moment {
                 torque = torque.plus(residual_dipole_torque(self.moment, field_body));

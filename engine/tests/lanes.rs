@@ -112,10 +112,25 @@ fn every_lane_width_gives_every_run_the_scalar_bits() {
 
 #[test]
 fn the_tilted_dipole_and_switched_off_terms_give_the_scalar_bits_too() {
-    let tilted = DipoleField { kind: DipoleKind::Tilted, sign: 1.0, tilt_longitude_deg: 70.0 };
+    let tilted = DipoleField { kind: DipoleKind::Tilted, sign: 1.0, tilt_longitude_deg: 70.0, igrf: None };
     let switches =
         ModelSwitches { gravity_gradient: false, eddy_orbital_terms: false, ..ModelSwitches::default() };
     check_every_width(&mixed_runs(tilted, switches));
+}
+
+#[test]
+fn the_igrf_gives_the_scalar_bits_in_every_width() {
+    let choice = engine::field::IgrfChoice { epoch: "2013-06-01T00:00:00Z".into(), degree: 4 };
+    let igrf = DipoleField { igrf: Some(choice), ..DipoleField::default() };
+    let runs = mixed_runs(igrf, ModelSwitches::default());
+    // Not the dipole's runs: the field is another.
+    let dipole = mixed_runs(DipoleField::default(), ModelSwitches::default());
+    let (a, b) = (&runs[0], &dipole[0]);
+    assert_ne!(
+        simulate(&a.params, &a.initial_state, &a.config).final_state,
+        simulate(&b.params, &b.initial_state, &b.config).final_state
+    );
+    check_every_width(&runs);
 }
 
 #[test]

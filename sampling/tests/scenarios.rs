@@ -218,3 +218,30 @@ fn cells_override_the_base_and_label_their_groups() {
     let msg = error_of(&bad);
     assert!(msg.contains("cells[0]") && msg.contains("0..180"), "{msg}");
 }
+
+#[test]
+fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
+    let with = |orbit_extra: &str, model: &str| {
+        GOOD.replacen("inclination_deg = 98.3", &format!("inclination_deg = 98.3\n{orbit_extra}"), 1)
+            + &format!("\n[model]\n{model}\n")
+    };
+    let epoch = "epoch = \"2013-06-01T00:00:00Z\"";
+    let ok = Scenario::parse(&with(epoch, "field = \"igrf\"\nigrf_degree = 8"), "ok.toml").unwrap();
+    let field = &ok.run(0).unwrap().field;
+    assert_eq!(field.igrf.as_ref().map(|c| (c.epoch.as_str(), c.degree)), Some(("2013-06-01T00:00:00Z", 8)));
+    // The dipole stays the default, with or without an epoch.
+    let dipole = Scenario::parse(&with(epoch, ""), "ok.toml").unwrap();
+    assert!(dipole.run(0).unwrap().field.igrf.is_none());
+    for (orbit_extra, model, expected) in [
+        ("", "field = \"igrf\"", "bad.toml:|model.field|set [orbit] epoch"),
+        ("epoch = \"2013-02-30\"", "field = \"igrf\"", "bad.toml:6:|orbit.epoch|no such date"),
+        ("epoch = \"1890-01-01\"", "field = \"igrf\"", "|orbit.epoch|1900-01-01 to 2030-01-01"),
+        (epoch, "field = \"igrf\"\nigrf_degree = 14", "|model.igrf_degree|degrees 1 to 13"),
+        (epoch, "field = \"igr\"", "|model.field|unknown variant `igr`"),
+    ] {
+        let msg = error_of(&with(orbit_extra, model));
+        for fragment in expected.split('|').filter(|f| !f.is_empty()) {
+            assert!(msg.contains(fragment), "{orbit_extra} {model}: expected {fragment:?} in {msg:?}");
+        }
+    }
+}

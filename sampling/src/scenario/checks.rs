@@ -179,6 +179,30 @@ impl Scenario {
         if !self.model.dipole_longitude_deg.is_finite() {
             return e("model.dipole_longitude_deg", "must be a finite number".into());
         }
+        if let Some(epoch) = &self.orbit.epoch
+            && let Err(m) = engine::time::Epoch::parse(epoch)
+        {
+            return e("orbit.epoch", m);
+        }
+        if self.model.field == super::format::FieldKind::Igrf {
+            let Some(epoch) = &self.orbit.epoch else {
+                return e(
+                    "model.field",
+                    "the IGRF needs the date of t = 0: set [orbit] epoch = \"2013-06-01T00:00:00Z\" (UTC)"
+                        .into(),
+                );
+            };
+            if !(1..=engine::igrf::MAX_DEGREE).contains(&self.model.igrf_degree) {
+                return e(
+                    "model.igrf_degree",
+                    format!("IGRF-14 has degrees 1 to 13, got {}", self.model.igrf_degree),
+                );
+            }
+            let epoch = engine::time::Epoch::parse(epoch).expect("checked above");
+            if let Err(m) = engine::igrf::Igrf::at(&epoch, 1) {
+                return e("orbit.epoch", m);
+            }
+        }
         for (key, v) in [("integrator.rtol", self.integrator.rtol), ("integrator.atol", self.integrator.atol)]
         {
             if let Some(x) = v

@@ -597,8 +597,16 @@ impl Scenario {
             raan0_deg: r.raan_deg,
             u0_deg: r.u0_deg,
         };
-        let field =
-            DipoleField { kind: m.dipole, sign: m.dipole_sign, tilt_longitude_deg: m.dipole_longitude_deg };
+        let igrf = (m.field == super::format::FieldKind::Igrf).then(|| engine::field::IgrfChoice {
+            epoch: self.orbit.epoch.clone().unwrap_or_default(),
+            degree: m.igrf_degree,
+        });
+        let field = DipoleField {
+            kind: m.dipole,
+            sign: m.dipole_sign,
+            tilt_longitude_deg: m.dipole_longitude_deg,
+            igrf,
+        };
         let switches = ModelSwitches {
             gravity_gradient: m.gravity_gradient,
             residual_moment: m.residual_moment,

@@ -207,6 +207,10 @@ pub struct OrbitSection {
     /// Argument of latitude at t = 0, deg. Default: 0.
     #[serde(default = "zero")]
     pub u0_deg: Number,
+    /// The UTC epoch of t = 0, `2013-06-01T00:00:00Z` (required for the
+    /// IGRF, which it dates and whose Earth rotation it places). Default: none.
+    #[serde(default)]
+    pub epoch: Option<String>,
 }
 
 /// `[body]`.
@@ -361,6 +365,27 @@ pub struct ModelSection {
     /// Tilted dipole: longitude of its axis at t = 0, deg. Default: 0.
     #[serde(default)]
     pub dipole_longitude_deg: f64,
+    /// `dipole` (the default) or `igrf` (IGRF-14 from `orbit.epoch` on).
+    #[serde(default)]
+    pub field: FieldKind,
+    /// The IGRF's degree and order, 1 to 13. Default: 13.
+    #[serde(default = "thirteen")]
+    pub igrf_degree: usize,
+}
+
+/// `[model] field`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FieldKind {
+    /// The centred dipole of `[model] dipole`.
+    #[default]
+    Dipole,
+    /// IGRF-14.
+    Igrf,
+}
+
+pub(super) fn thirteen() -> usize {
+    13
 }
 
 pub(super) fn yes() -> bool {
@@ -380,6 +405,8 @@ impl Default for ModelSection {
             dipole: DipoleKind::Aligned,
             dipole_sign: -1.0,
             dipole_longitude_deg: 0.0,
+            field: FieldKind::Dipole,
+            igrf_degree: 13,
         }
     }
 }
