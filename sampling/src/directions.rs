@@ -28,6 +28,24 @@ pub fn isotropic_from_unit(u1: f64, u2: f64) -> (f64, f64) {
     ((1.0 - 2.0 * u1).clamp(-1.0, 1.0).acos().to_degrees(), 360.0 * u2)
 }
 
+/// A direction uniform on the spherical cap of half-angle `half_angle_deg`
+/// about the unit `axis` (in its basis), from two uniforms in [0, 1):
+/// `cos c = 1 - u1 (1 - cos half_angle)` from the axis, at azimuth
+/// `360 u2` about it. Returns (rho, sigma) in degrees.
+pub fn cone_from_unit(axis: [f64; 3], half_angle_deg: f64, u1: f64, u2: f64) -> (f64, f64) {
+    let a = Vector3::from(axis).normalize();
+    let cos_c = 1.0 - u1 * (1.0 - half_angle_deg.to_radians().cos());
+    let sin_c = (1.0 - cos_c * cos_c).max(0.0).sqrt();
+    // Two unit vectors across the axis.
+    let helper = if a.z.abs() < 0.9 { Vector3::z() } else { Vector3::x() };
+    let e1 = a.cross(&helper).normalize();
+    let e2 = a.cross(&e1);
+    let (sp, cp) = (std::f64::consts::TAU * u2).sin_cos();
+    let v = a * cos_c + (e1 * cp + e2 * sp) * sin_c;
+    let sigma = wrap_degrees(v.y.atan2(v.x).to_degrees());
+    (v.z.clamp(-1.0, 1.0).acos().to_degrees(), sigma)
+}
+
 /// A direction uniform on the sphere, drawn from `rng`.
 pub fn isotropic(rng: &mut ChaCha20Rng) -> (f64, f64) {
     let u1 = uniform01(rng);
@@ -74,6 +92,29 @@ mod tests {
         // Mean direction near zero.
         let mean: Vector3<f64> = pts.iter().map(|(r, s)| unit_vector(*r, *s)).sum::<Vector3<f64>>() / 200.0;
         assert!(mean.norm() < 0.01, "{mean:?}");
+    }
+
+    #[test]
+    fn cone_directions_fill_their_cap_uniformly() {
+        let axis = [-0.4716, -0.0120, -0.8818];
+        let a = Vector3::from(axis).normalize();
+        let mut rng = stream(2, 1);
+        let (n, half) = (20_000, 3.0f64);
+        let mut inner = 0;
+        let mut mean = Vector3::zeros();
+        for _ in 0..n {
+            let (rho, sigma) = cone_from_unit(axis, half, uniform01(&mut rng), uniform01(&mut rng));
+            let v = unit_vector(rho, sigma);
+            let angle = v.dot(&a).clamp(-1.0, 1.0).acos().to_degrees();
+            assert!(angle <= half + 1e-9, "{angle}");
+            inner += (angle <= half / 2.0) as usize;
+            mean += v;
+        }
+        // Uniform on the cap: the inner half-angle holds (1 - cos(a/2)) /
+        // (1 - cos a) of it (0.2500 to 1e-4 here); the mean is along the axis.
+        let expected = (1.0 - (half / 2.0).to_radians().cos()) / (1.0 - half.to_radians().cos());
+        assert!((inner as f64 / n as f64 - expected).abs() < 0.01, "{inner}");
+        assert!((mean.normalize() - a).norm() < 1e-3);
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     ("paper-no-moment", include_str!("../../scenarios/paper-no-moment.toml")),
     ("population", include_str!("../../scenarios/population.toml")),
     ("sensitivity", include_str!("../../scenarios/sensitivity.toml")),
+    ("envisat", include_str!("../../scenarios/envisat.toml")),
 ];
 
 /// The scenario `despin simulate` uses when none is named.

@@ -29,6 +29,7 @@ fn the_paper_sets_expand_exactly_as_model_md_lists_them() {
         ("paper-no-moment", 40, 2),
         ("population", 1000, 1),
         ("sensitivity", 1792, 1),
+        ("envisat", 32, 1),
     ];
     assert_eq!(EMBEDDED.len(), expected.len());
     for (name, runs, groups) in expected {
@@ -243,5 +244,23 @@ fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
         for fragment in expected.split('|').filter(|f| !f.is_empty()) {
             assert!(msg.contains(fragment), "{orbit_extra} {model}: expected {fragment:?} in {msg:?}");
         }
+    }
+}
+
+#[test]
+fn envisat_starts_from_its_measured_spin_and_axis() {
+    let s = Scenario::parse(sampling::embedded::embedded("envisat").unwrap(), "envisat").unwrap();
+    let axis = nalgebra::Vector3::new(-0.4716, -0.0120, -0.8818).normalize();
+    for run in s.runs() {
+        let igrf = run.field.igrf.as_ref().expect("IGRF-14");
+        assert_eq!((igrf.epoch.as_str(), igrf.degree), ("2013-06-01T00:00:00Z", 13));
+        // K within 3 deg of the measured axis (in N, P, h).
+        let k = sampling::directions::unit_vector(run.rho0_deg, run.sigma0_deg);
+        let k = nalgebra::Vector3::new(k.x, k.y, k.z);
+        let angle = k.dot(&axis).clamp(-1.0, 1.0).acos().to_degrees();
+        assert!(angle <= 3.0 + 1e-9, "run {}: {angle} deg off the axis", run.run_id);
+        // The period of 134.74 s.
+        let omega = run.initial_state[..3].iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!((2.0 * std::f64::consts::PI / omega - 134.74).abs() < 0.01, "{omega}");
     }
 }

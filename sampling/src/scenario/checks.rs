@@ -140,6 +140,19 @@ impl Scenario {
                     {
                         return e("initial.direction", "vector must be finite and nonzero".into());
                     }
+                    Some(InitialDirection::Cone { vector: v, half_angle_deg: a })
+                        if !(v.iter().all(|x| x.is_finite())
+                            && Vector3::from(*v).norm() > 0.0
+                            && a.is_finite()
+                            && *a > 0.0
+                            && *a <= 180.0) =>
+                    {
+                        return e(
+                            "initial.direction",
+                            "cone: the vector must be finite and nonzero, the half-angle in (0, 180] deg"
+                                .into(),
+                        );
+                    }
                     Some(InitialDirection::Fibonacci { fibonacci: 0 }) => {
                         return e("initial.direction", "fibonacci needs at least one point".into());
                     }

@@ -258,8 +258,10 @@ impl Scenario {
         inputs
     }
 
+    /// Whether K's initial direction is drawn per run (isotropic, or in a
+    /// cone): a factor of two uniforms.
     pub(super) fn isotropic_initial(&self) -> bool {
-        matches!(&self.initial.direction, Some(InitialDirection::Isotropic))
+        matches!(&self.initial.direction, Some(InitialDirection::Isotropic | InitialDirection::Cone { .. }))
     }
 
     /// The initial directions crossed with every design point.
@@ -399,7 +401,12 @@ impl Scenario {
         r.omega_deg_s = self.number(Factor::SpinRate).map(|_| value(Factor::SpinRate));
         if self.isotropic_initial() {
             let (u1, u2) = (source.uniform(), source.uniform());
-            let (rho, sigma) = isotropic_from_unit(u1, u2);
+            let (rho, sigma) = match &self.initial.direction {
+                Some(InitialDirection::Cone { vector, half_angle_deg }) => {
+                    crate::directions::cone_from_unit(*vector, *half_angle_deg, u1, u2)
+                }
+                _ => isotropic_from_unit(u1, u2),
+            };
             r.factors.push(FactorValue {
                 factor: Factor::InitialDirection,
                 value: Value::Direction(unit_vector(rho, sigma).into()),

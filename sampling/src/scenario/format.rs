@@ -313,6 +313,15 @@ pub enum InitialDirection {
         /// [N, P, h] components.
         vector: [f64; 3],
     },
+    /// `{ cone = { vector = [n, p, h], half_angle_deg = a } }`: uniform on
+    /// the spherical cap of half-angle a about the vector, drawn per run
+    /// (a measured spin axis and its uncertainty).
+    Cone {
+        /// The cap's axis, [N, P, h] components.
+        vector: [f64; 3],
+        /// Its half-angle, deg.
+        half_angle_deg: f64,
+    },
     /// A Fibonacci lattice of N directions per design point.
     Fibonacci {
         /// N.
@@ -544,7 +553,13 @@ impl<'de, T: serde::de::DeserializeOwned> Deserialize<'de> for Choice<T> {
 
 impl<'de> Deserialize<'de> for InitialDirection {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        const EXPECTED: &str = "expected \"dodecahedron\", \"isotropic\", { fibonacci = N }, { rho_deg = .., sigma_deg = .. } or { vector = [n, p, h] }";
+        const EXPECTED: &str = "expected \"dodecahedron\", \"isotropic\", { fibonacci = N }, { rho_deg = .., sigma_deg = .. }, { vector = [n, p, h] } or { cone = { vector = [n, p, h], half_angle_deg = .. } }";
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Cone {
+            vector: [f64; 3],
+            half_angle_deg: f64,
+        }
         #[derive(Deserialize)]
         #[serde(deny_unknown_fields)]
         struct Angles {
@@ -557,6 +572,10 @@ impl<'de> Deserialize<'de> for InitialDirection {
             let message = |e: toml::de::Error| format!("{} ({EXPECTED})", e.message().trim());
             if let Some(v) = t.get("vector").filter(|_| t.len() == 1) {
                 return Ok(InitialDirection::Vector { vector: v.clone().try_into().map_err(message)? });
+            }
+            if let Some(c) = t.get("cone").filter(|_| t.len() == 1) {
+                let c: Cone = c.clone().try_into().map_err(message)?;
+                return Ok(InitialDirection::Cone { vector: c.vector, half_angle_deg: c.half_angle_deg });
             }
             if let Some(n) = t.get("fibonacci").filter(|_| t.len() == 1) {
                 return Ok(InitialDirection::Fibonacci { fibonacci: n.clone().try_into().map_err(message)? });
