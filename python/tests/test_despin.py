@@ -227,3 +227,20 @@ def test_help_reads_like_the_readme():
         assert phrase in doc
     for name in despin.__all__:
         assert getattr(despin, name).__doc__, name
+
+
+def test_the_envisat_example_fits_each_runs_spin_down(tmp_path):
+    # The example's own functions on a short version of its scenario (two
+    # runs, three days), so that it never goes stale.
+    import importlib.util
+
+    path = HERE.parents[1] / "examples" / "envisat_spin_down.py"
+    spec = importlib.util.spec_from_file_location("envisat_spin_down", path)
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    text = despin.Scenario.embedded("envisat").text
+    short = text.replace("runs = 32", "runs = 2").replace("horizon_years = 0.0821355", "horizon_years = 0.00821355")
+    median, low, high, rates = example.spin_down(despin.Scenario.from_text(short), tmp_path / "c")
+    assert len(rates) == 2 and low <= median <= high
+    # The period grows (the spin slows) at tens of ms per day.
+    assert all(10.0 < r < 300.0 for r in rates), rates
