@@ -16,6 +16,7 @@
 //! five-yearly models, by the days between their 1 January (as ppigrf does;
 //! after 2025 that is the secular variation, the 2030 column).
 
+use crate::lanes::{Real, V3};
 use crate::time::Epoch;
 
 /// The reference radius of the IGRF, metres.
@@ -98,17 +99,23 @@ pub struct Igrf {
     h_rate: Coefficients,
 }
 
-/// sin(theta) kept off zero: at a pole the sin(theta) of B_phi's
-/// denominator is also in every P_n^m with m > 0, so a tiny floor gives
-/// the limit.
-fn floor_sin(s: f64) -> f64 {
-    if s.abs() < 1e-12 { 1e-12f64.copysign(if s == 0.0 { 1.0 } else { s }) } else { s }
+/// The Earth-fixed point of (r, theta, phi) and its unit vectors r, theta, phi.
+fn point_and_basis(r_m: f64, theta: f64, phi: f64) -> ([f64; 3], [[f64; 3]; 3]) {
+    let (st, ct) = theta.sin_cos();
+    let (sp, cp) = phi.sin_cos();
+    let r_hat = [st * cp, st * sp, ct];
+    (r_hat.map(|x| x * r_m), [r_hat, [ct * cp, ct * sp, -st], [-sp, cp, 0.0]])
 }
 
-/// (radius, colatitude, east longitude) of an Earth-fixed position.
-fn spherical_of(r: [f64; 3]) -> (f64, f64, f64) {
-    let rho = r[0].hypot(r[1]);
-    (rho.hypot(r[2]), rho.atan2(r[2]), r[1].atan2(r[0]))
+/// `v`'s components along each of `basis`.
+fn project(v: [f64; 3], basis: &[[f64; 3]; 3]) -> [f64; 3] {
+    basis.map(|u| u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
+}
+
+/// Lane `i` of a vector, as one f64 lane.
+fn scalar<R: Real>(v: V3<R>, i: usize) -> V3<f64> {
+    let [x, y, z] = v.lane(i);
+    V3::new(x, y, z)
 }
 
 /// The days from 1 January of `year` (a whole year) to `epoch`.
@@ -166,101 +173,144 @@ impl Igrf {
         self.h[index(n, m)]
     }
 
-    /// The field's spherical components (B_r, B_theta, B_phi), nT, with the
-    /// coefficients `dt` seconds on along their rates; with `derivatives`,
-    /// `d[i][q] = dB_i/dq` (i, q in r, theta, phi; nT/m and nT/rad); with
-    /// `rates`, the secular variation (nT/s). One pass: the Legendre
-    /// functions by precomputed recursions, cos(m phi) and sin(m phi) by
-    /// their own, and P_n^m's second derivative from Legendre's equation.
+    /// The one evaluation, over lanes (f64 is one lane): at the Earth-fixed
+    /// position `r` (m), with the coefficients `dt` seconds on along their
+    /// rates, the field (nT), its gradient `[i][j] = dB_i/dx_j` (nT/m, when
+    /// `gradient`) and its secular variation (nT/s, when `rate`), in
+    /// Earth-fixed axes. The angles come as ratios of the coordinates (no
+    /// trigonometry); the Legendre functions by precomputed recursions,
+    /// cos(m phi) and sin(m phi) by their own, and P_n^m's second
+    /// derivative from Legendre's equation; the gradient from the spherical
+    /// components' derivatives and those of their basis vectors. Plain
+    /// arithmetic only, so every lane is the scalar evaluation's bits.
+    #[inline(always)]
     #[allow(clippy::needless_range_loop)]
-    fn evaluate(
+    pub(crate) fn earth_fixed_lanes<R: Real>(
         &self,
-        dt: f64,
-        r_m: f64,
-        theta: f64,
-        phi: f64,
-        derivatives: bool,
-        rates: bool,
-    ) -> ([f64; 3], [[f64; 3]; 3], [f64; 3]) {
+        dt: R,
+        r: V3<R>,
+        gradient: bool,
+        rate: bool,
+    ) -> (V3<R>, [[R; 3]; 3], V3<R>) {
         let rec = recursion();
         let n_max = self.degree;
-        let (s_raw, c) = theta.sin_cos();
-        let s = floor_sin(s_raw);
-        let mut p = [0.0; SIZE];
-        let mut dp = [0.0; SIZE];
-        p[0] = 1.0;
+        let zero = R::splat(0.0);
+        let rho = (r.x * r.x + r.y * r.y).sqrt();
+        let radius = (rho * rho + r.z * r.z).sqrt();
+        // The longitude's cosine and sine from the true distance to the axis
+        // (longitude 0 on it); sin(theta) kept off zero by a hair: at a pole
+        // the sin(theta) of B_phi's denominator is also in every P_n^m with
+        // m > 0, and the limit holds.
+        let on_axis = rho.le_bits(zero);
+        let rho_phi = rho.one_where_not_positive();
+        let (sp, cp) = (r.y / rho_phi, R::blend(on_axis, r.x / rho_phi, R::splat(1.0)));
+        let (s, c) = (rho.max(R::splat(1e-12) * radius) / radius, r.z / radius);
+        let mut p = [zero; SIZE];
+        let mut dp = [zero; SIZE];
+        p[0] = R::splat(1.0);
         for n in 1..=n_max {
             for m in 0..n {
                 let i = index(n, m);
                 let j = index(n - 1, m);
+                let (a, b) = (R::splat(rec.a[i]), R::splat(rec.b[i]));
                 let (pk, dpk) =
-                    if m + 2 <= n { (p[index(n - 2, m)], dp[index(n - 2, m)]) } else { (0.0, 0.0) };
-                p[i] = rec.a[i] * c * p[j] - rec.b[i] * pk;
-                dp[i] = rec.a[i] * (c * dp[j] - s_raw * p[j]) - rec.b[i] * dpk;
+                    if m + 2 <= n { (p[index(n - 2, m)], dp[index(n - 2, m)]) } else { (zero, zero) };
+                p[i] = a * c * p[j] - b * pk;
+                dp[i] = a * (c * dp[j] - s * p[j]) - b * dpk;
             }
             let (i, j) = (index(n, n), index(n - 1, n - 1));
-            p[i] = rec.diag[n] * s_raw * p[j];
-            dp[i] = rec.diag[n] * (s_raw * dp[j] + c * p[j]);
+            let d = R::splat(rec.diag[n]);
+            p[i] = d * s * p[j];
+            dp[i] = d * (s * dp[j] + c * p[j]);
         }
-        let (sp, cp) = phi.sin_cos();
-        let mut cos_m = [0.0; MAX_DEGREE + 1];
-        let mut sin_m = [0.0; MAX_DEGREE + 1];
-        cos_m[0] = 1.0;
+        let mut cos_m = [zero; MAX_DEGREE + 1];
+        let mut sin_m = [zero; MAX_DEGREE + 1];
+        cos_m[0] = R::splat(1.0);
         for m in 1..=n_max {
             cos_m[m] = cos_m[m - 1] * cp - sin_m[m - 1] * sp;
             sin_m[m] = sin_m[m - 1] * cp + cos_m[m - 1] * sp;
         }
-        let ratio = REFERENCE_RADIUS_M / r_m;
+        let ratio = R::splat(REFERENCE_RADIUS_M) / radius;
         let mut power = ratio * ratio;
-        let (mut b, mut d, mut sv) = ([0.0; 3], [[0.0; 3]; 3], [0.0; 3]);
+        let (mut b, mut d, mut sv) = ([zero; 3], [[zero; 3]; 3], [zero; 3]);
+        let inv_s = R::splat(1.0) / s;
         for n in 1..=n_max {
-            power *= ratio; // (a/r)^(n+2)
-            let (nf, k) = (n as f64, (n + 2) as f64 / r_m);
+            power = power * ratio; // (a/r)^(n+2)
+            let nf = R::splat(n as f64);
+            let n1 = R::splat((n + 1) as f64);
+            let k = R::splat((n + 2) as f64) / radius;
             for m in 0..=n {
                 let i = index(n, m);
-                let mf = m as f64;
-                let (g, h) = (self.g[i] + self.g_rate[i] * dt, self.h[i] + self.h_rate[i] * dt);
-                let sv_ = g * cos_m[m] + h * sin_m[m]; // S
+                let mf = R::splat(m as f64);
+                let (gr, hr) = (R::splat(self.g_rate[i]), R::splat(self.h_rate[i]));
+                let g = R::splat(self.g[i]) + gr * dt;
+                let h = R::splat(self.h[i]) + hr * dt;
+                let sv0 = g * cos_m[m] + h * sin_m[m]; // S
                 let sv1 = mf * (h * cos_m[m] - g * sin_m[m]); // dS/dphi
                 let a = power;
-                b[0] += (nf + 1.0) * a * sv_ * p[i];
-                b[1] -= a * sv_ * dp[i];
-                b[2] -= a * sv1 * p[i] / s;
-                if derivatives {
-                    let d2p = -c / s * dp[i] - (nf * (nf + 1.0) - mf * mf / (s * s)) * p[i];
-                    d[0][0] -= k * (nf + 1.0) * a * sv_ * p[i];
-                    d[0][1] += (nf + 1.0) * a * sv_ * dp[i];
-                    d[0][2] += (nf + 1.0) * a * sv1 * p[i];
-                    d[1][0] += k * a * sv_ * dp[i];
-                    d[1][1] -= a * sv_ * d2p;
-                    d[1][2] -= a * sv1 * dp[i];
-                    d[2][0] += k * a * sv1 * p[i] / s;
-                    d[2][1] -= a * sv1 * (dp[i] * s - p[i] * c) / (s * s);
-                    d[2][2] += a * mf * mf * sv_ * p[i] / s;
+                b[0] = b[0] + n1 * a * sv0 * p[i];
+                b[1] = b[1] - a * sv0 * dp[i];
+                b[2] = b[2] - a * sv1 * p[i] * inv_s;
+                if gradient {
+                    let d2p = -(c * inv_s) * dp[i] - (nf * n1 - mf * mf * inv_s * inv_s) * p[i];
+                    d[0][0] = d[0][0] - k * n1 * a * sv0 * p[i];
+                    d[0][1] = d[0][1] + n1 * a * sv0 * dp[i];
+                    d[0][2] = d[0][2] + n1 * a * sv1 * p[i];
+                    d[1][0] = d[1][0] + k * a * sv0 * dp[i];
+                    d[1][1] = d[1][1] - a * sv0 * d2p;
+                    d[1][2] = d[1][2] - a * sv1 * dp[i];
+                    d[2][0] = d[2][0] + k * a * sv1 * p[i] * inv_s;
+                    d[2][1] = d[2][1] - a * sv1 * (dp[i] * s - p[i] * c) * inv_s * inv_s;
+                    d[2][2] = d[2][2] + a * mf * mf * sv0 * p[i] * inv_s;
                 }
-                if rates {
-                    let (gr, hr) = (self.g_rate[i], self.h_rate[i]);
+                if rate {
                     let s_rate = gr * cos_m[m] + hr * sin_m[m];
                     let s1_rate = mf * (hr * cos_m[m] - gr * sin_m[m]);
-                    sv[0] += (nf + 1.0) * a * s_rate * p[i];
-                    sv[1] -= a * s_rate * dp[i];
-                    sv[2] -= a * s1_rate * p[i] / s;
+                    sv[0] = sv[0] + n1 * a * s_rate * p[i];
+                    sv[1] = sv[1] - a * s_rate * dp[i];
+                    sv[2] = sv[2] - a * s1_rate * p[i] * inv_s;
                 }
             }
         }
-        (b, d, sv)
+        let r_hat = V3::new(s * cp, s * sp, c);
+        let t_hat = V3::new(c * cp, c * sp, -s);
+        let p_hat = V3::new(-sp, cp, zero);
+        let cart = |v: [R; 3]| r_hat.scale(v[0]).plus(t_hat.scale(v[1])).plus(p_hat.scale(v[2]));
+        let field = cart(b);
+        let secular = if rate { cart(sv) } else { V3::new(zero, zero, zero) };
+        if !gradient {
+            return (field, [[zero; 3]; 3], secular);
+        }
+        let [br, bt, bp] = b;
+        // dB/dq as Cartesian vectors, with the basis vectors' derivatives:
+        // dr/dtheta = t, dr/dphi = sin(theta) p, dt/dtheta = -r,
+        // dt/dphi = cos(theta) p, dp/dphi = -(sin(theta) r + cos(theta) t).
+        let db_dr = cart([d[0][0], d[1][0], d[2][0]]);
+        let db_dt = cart([d[0][1] - bt, d[1][1] + br, d[2][1]]);
+        let db_dp = cart([d[0][2] - bp * s, d[1][2] - bp * c, d[2][2] + br * s + bt * c]);
+        // grad q: grad r = r, grad theta = t / r, grad phi = p / (r sin theta).
+        let (gt, gp) = (t_hat.scale(R::splat(1.0) / radius), p_hat.scale(R::splat(1.0) / (radius * s)));
+        let comp = |v: V3<R>| [v.x, v.y, v.z];
+        let (dr, dtt, dpp) = (comp(db_dr), comp(db_dt), comp(db_dp));
+        let (rh, gth, gph) = (comp(r_hat), comp(gt), comp(gp));
+        let g = std::array::from_fn(|i| {
+            std::array::from_fn(|j| dr[i] * rh[j] + dtt[i] * gth[j] + dpp[i] * gph[j])
+        });
+        (field, g, secular)
     }
 
     /// The field (B_r, B_theta, B_phi), nT, at radius `r_m` (metres),
     /// geocentric colatitude `theta` and east longitude `phi` (radians).
     pub fn spherical(&self, r_m: f64, theta: f64, phi: f64) -> [f64; 3] {
-        self.evaluate(0.0, r_m, theta, phi, false, false).0
+        let (r, basis) = point_and_basis(r_m, theta, phi);
+        project(self.earth_fixed_all(0.0, r, false, false).0, &basis)
     }
 
     /// The field's secular variation at a fixed point, (dB_r, dB_theta,
     /// dB_phi)/dt in nT/s.
     pub fn spherical_rate(&self, r_m: f64, theta: f64, phi: f64) -> [f64; 3] {
-        self.evaluate(0.0, r_m, theta, phi, false, true).2
+        let (r, basis) = point_and_basis(r_m, theta, phi);
+        project(self.earth_fixed_all(0.0, r, false, true).2, &basis)
     }
 
     /// The field at a geocentric latitude and east longitude (degrees) and
@@ -300,45 +350,8 @@ impl Igrf {
         gradient: bool,
         rate: bool,
     ) -> ([f64; 3], [[f64; 3]; 3], [f64; 3]) {
-        let (radius, theta, phi) = spherical_of(r);
-        let ([br, bt, bp], d, sv) = self.evaluate(dt, radius, theta, phi, gradient, rate);
-        let (st, ct) = theta.sin_cos();
-        let st = floor_sin(st);
-        let (sp, cp) = phi.sin_cos();
-        let r_hat = [st * cp, st * sp, ct];
-        let t_hat = [ct * cp, ct * sp, -st];
-        let p_hat = [-sp, cp, 0.0];
-        let cart = |v: [f64; 3]| -> [f64; 3] {
-            std::array::from_fn(|k| v[0] * r_hat[k] + v[1] * t_hat[k] + v[2] * p_hat[k])
-        };
-        let b = cart([br, bt, bp]);
-        let sv = if rate { cart(sv) } else { [0.0; 3] };
-        if !gradient {
-            return (b, [[0.0; 3]; 3], sv);
-        }
-        // dB/dq as Cartesian vectors, with the basis vectors' derivatives:
-        // dr/dtheta = t, dr/dphi = sin(theta) p, dt/dtheta = -r,
-        // dt/dphi = cos(theta) p, dp/dphi = -(sin(theta) r + cos(theta) t).
-        let vec = |f: &dyn Fn(usize) -> f64| -> [f64; 3] { std::array::from_fn(f) };
-        let db_dr = vec(&|k| d[0][0] * r_hat[k] + d[1][0] * t_hat[k] + d[2][0] * p_hat[k]);
-        let db_dt = vec(&|k| {
-            d[0][1] * r_hat[k] + br * t_hat[k] + d[1][1] * t_hat[k] - bt * r_hat[k] + d[2][1] * p_hat[k]
-        });
-        let db_dp = vec(&|k| {
-            d[0][2] * r_hat[k]
-                + br * st * p_hat[k]
-                + d[1][2] * t_hat[k]
-                + bt * ct * p_hat[k]
-                + d[2][2] * p_hat[k]
-                - bp * (st * r_hat[k] + ct * t_hat[k])
-        });
-        // grad q: grad r = r, grad theta = t / r, grad phi = p / (r sin theta).
-        let g = std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                db_dr[i] * r_hat[j] + db_dt[i] * t_hat[j] / radius + db_dp[i] * p_hat[j] / (radius * st)
-            })
-        });
-        (b, g, sv)
+        let (b, g, sv) = self.earth_fixed_lanes::<f64>(dt, V3::new(r[0], r[1], r[2]), gradient, rate);
+        ([b.x, b.y, b.z], g, [sv.x, sv.y, sv.z])
     }
 }
 
@@ -417,9 +430,9 @@ impl IgrfField {
 
     /// The model of the interval holding `t` (seconds from the epoch) and
     /// the seconds into it.
+    #[cfg(test)]
     fn interval_at(&self, t: f64) -> (&Igrf, f64) {
-        let k = self.intervals.iter().rposition(|(start, _)| *start <= t).unwrap_or(0);
-        let (start, base) = &self.intervals[k];
+        let (start, base) = &self.intervals[self.interval_index(t)];
         (base, t - start)
     }
 
@@ -444,23 +457,49 @@ impl IgrfField {
     /// with `v_E = Rz(-theta) (v - omega_E Z x r)`, the velocity over the
     /// turning Earth, and `dB_E/dt` the secular variation.
     pub fn sample(&self, t: f64, r: [f64; 3], v: [f64; 3], with_rate: bool) -> ([f64; 3], [f64; 3]) {
-        let w = crate::constants::EARTH_ROTATION_RAD_S;
-        let (s, c) = (self.theta0 + w * t).sin_cos();
-        let to_earth = |x: [f64; 3]| [c * x[0] + s * x[1], -s * x[0] + c * x[1], x[2]];
-        let to_inertial = |x: [f64; 3]| [c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]];
-        let (model, dt) = self.interval_at(t);
-        let re = to_earth(r);
-        let (be, g, sv) = model.earth_fixed_all(dt, re, with_rate, with_rate);
-        let b = to_inertial(be).map(|x| x * 1e-9);
-        if !with_rate {
-            return (b, [0.0; 3]);
+        let (b, rate) =
+            self.sample_lanes::<f64>(t, V3::new(r[0], r[1], r[2]), V3::new(v[0], v[1], v[2]), with_rate);
+        ([b.x, b.y, b.z], [rate.x, rate.y, rate.z])
+    }
+
+    /// [`IgrfField::sample`] over lanes, each lane the scalar bits. Lanes
+    /// in one five-year interval (nearly always) share one evaluation;
+    /// otherwise each lane is evaluated on its own.
+    #[inline(always)]
+    pub(crate) fn sample_lanes<R: Real>(&self, t: R, r: V3<R>, v: V3<R>, with_rate: bool) -> (V3<R>, V3<R>) {
+        let k = self.interval_index(t.lane(0));
+        if R::LANES > 1 && (1..R::LANES).any(|i| self.interval_index(t.lane(i)) != k) {
+            let (mut b, mut rate) = (V3::splat([0.0; 3]), V3::splat([0.0; 3]));
+            for i in 0..R::LANES {
+                let (bi, ri) = self.sample_lanes::<f64>(t.lane(i), scalar(r, i), scalar(v, i), with_rate);
+                b.set_lane(i, [bi.x, bi.y, bi.z]);
+                rate.set_lane(i, [ri.x, ri.y, ri.z]);
+            }
+            return (b, rate);
         }
-        let ve = to_earth([v[0] + w * r[1], v[1] - w * r[0], v[2]]);
-        let local: [f64; 3] =
-            std::array::from_fn(|i| g[i][0] * ve[0] + g[i][1] * ve[1] + g[i][2] * ve[2] + sv[i]);
-        let turned = to_inertial(local);
-        let rate = [-w * b[1] + turned[0] * 1e-9, w * b[0] + turned[1] * 1e-9, turned[2] * 1e-9];
+        let (start, model) = &self.intervals[k];
+        let w = R::splat(crate::constants::EARTH_ROTATION_RAD_S);
+        let (s, c) = crate::trig::sin_cos(R::splat(self.theta0) + w * t);
+        let to_earth = |x: V3<R>| V3::new(c * x.x + s * x.y, c * x.y - s * x.x, x.z);
+        let to_inertial = |x: V3<R>| V3::new(c * x.x - s * x.y, s * x.x + c * x.y, x.z);
+        let nano = R::splat(1e-9);
+        let (be, g, sv) = model.earth_fixed_lanes(t - R::splat(*start), to_earth(r), with_rate, with_rate);
+        let b = to_inertial(be).scale(nano);
+        if !with_rate {
+            return (b, V3::new(R::splat(0.0), R::splat(0.0), R::splat(0.0)));
+        }
+        // The velocity over the turning Earth, in Earth-fixed axes.
+        let ve = to_earth(V3::new(v.x + w * r.y, v.y - w * r.x, v.z));
+        let row = |i: usize| g[i][0] * ve.x + g[i][1] * ve.y + g[i][2] * ve.z;
+        let local = V3::new(row(0) + sv.x, row(1) + sv.y, row(2) + sv.z);
+        let turned = to_inertial(local).scale(nano);
+        let rate = V3::new(turned.x - w * b.y, turned.y + w * b.x, turned.z);
         (b, rate)
+    }
+
+    /// The interval holding `t` (seconds from the epoch).
+    fn interval_index(&self, t: f64) -> usize {
+        self.intervals.iter().rposition(|(start, _)| *start <= t).unwrap_or(0)
     }
 }
 
@@ -595,6 +634,43 @@ mod tests {
             for k in 0..3 {
                 let fd = (bp[k] - bm[k]) / (2.0 * h);
                 assert!((rate[k] - fd).abs() < 1e-6 * scale, "t {t}, {k}: {} vs {fd}", rate[k]);
+            }
+        }
+    }
+
+    #[test]
+    fn at_a_pole_the_field_is_its_limit() {
+        let igrf = Igrf::at(&epoch("2013-06-01"), 13).unwrap();
+        for z in [7.0e6, -7.0e6] {
+            let at = igrf.earth_fixed([0.0, 0.0, z]);
+            let near = igrf.earth_fixed([0.01, 0.0, z]);
+            for k in 0..3 {
+                assert!((at[k] - near[k]).abs() < 1e-6 * 6e4, "{z}: {k}: {} vs {}", at[k], near[k]);
+            }
+        }
+    }
+
+    #[test]
+    fn lanes_give_each_runs_scalar_bits_within_and_across_intervals() {
+        use crate::lanes::Lanes;
+        let field = IgrfField::new(&epoch("2014-12-31T23:00:00Z"), 13).unwrap();
+        let r = |k: f64| [7.1e6 * (0.3 * k).cos(), 7.1e6 * (0.3 * k).sin() * 0.2, 6.9e6 * (0.3 * k).sin()];
+        let v = |k: f64| [-7.0e3 * (0.3 * k).sin(), 1.4e3, 7.2e3 * (0.3 * k).cos()];
+        // Within one interval, and with one lane past 2015-01-01.
+        for times in [[10.0, 200.0, 1000.0, 3000.0], [10.0, 200.0, 4000.0, 9000.0]] {
+            let lanes = |f: &dyn Fn(usize) -> [f64; 3]| {
+                let (mut x, mut y, mut z) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+                for i in 0..4 {
+                    [x[i], y[i], z[i]] = f(i);
+                }
+                V3::new(Lanes(x), Lanes(y), Lanes(z))
+            };
+            let (b, rate) =
+                field.sample_lanes(Lanes(times), lanes(&|i| r(i as f64)), lanes(&|i| v(i as f64)), true);
+            for i in 0..4 {
+                let (bs, rs) = field.sample(times[i], r(i as f64), v(i as f64), true);
+                assert_eq!(b.lane(i).map(f64::to_bits), bs.map(f64::to_bits), "lane {i} at {times:?}");
+                assert_eq!(rate.lane(i).map(f64::to_bits), rs.map(f64::to_bits), "lane {i} at {times:?}");
             }
         }
     }

@@ -30,8 +30,7 @@ pub struct ModelLanes<R> {
     pub orbit: OrbitLanes<R>,
     /// The dipole.
     pub dipole: DipoleLanes<R>,
-    /// IGRF-14 in place of the dipole (the same in every lane), evaluated
-    /// lane by lane on the scalar path.
+    /// IGRF-14 in place of the dipole (the same model in every lane).
     pub igrf: Option<std::sync::Arc<crate::igrf::IgrfField>>,
     /// 3 mu_G / R_O^3, 1/s^2.
     pub three_mu_over_r3: R,
@@ -153,19 +152,7 @@ impl<R: Real> ModelLanes<R> {
             let with_rate = sw.eddy_currents && sw.eddy_orbital_terms;
             let (b, rate) = match &self.igrf {
                 None => self.dipole.sample(t, p.radial, p.velocity, with_rate),
-                Some(igrf) => {
-                    // Lane by lane on the scalar path: the same bits in
-                    // every width.
-                    let (mut b, mut rate) = (V3::splat([0.0; 3]), V3::splat([0.0; 3]));
-                    for i in 0..R::LANES {
-                        let radius = self.orbit.radius.lane(i);
-                        let r = p.radial.lane(i).map(|x| x * radius);
-                        let (bi, ri) = igrf.sample(t.lane(i), r, p.velocity.lane(i), with_rate);
-                        b.set_lane(i, bi);
-                        rate.set_lane(i, ri);
-                    }
-                    (b, rate)
-                }
+                Some(igrf) => igrf.sample_lanes(t, p.radial.scale(self.orbit.radius), p.velocity, with_rate),
             };
             let field_body = a.apply_transpose(b);
             if sw.residual_moment {
