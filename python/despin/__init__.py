@@ -196,6 +196,18 @@ def _progress(progress: bool) -> Tuple[str, Optional[Callable[[int, int, int, st
     return "auto", None
 
 
+def _campaign_call(*args) -> None:
+    """The native campaign call, its refusals in Python's words (the
+    command line's message says `--resume` where Python says `resume=True`)."""
+    try:
+        _despin.run_campaign(*args)
+    except CampaignError as e:
+        message = str(e)
+        if "--resume" not in message:
+            raise
+        raise CampaignError(message.replace("add --resume", "pass resume=True").replace("--resume", "resume=True")) from None
+
+
 def _out_dir(out_dir) -> Path:
     if out_dir is None:
         return Path(tempfile.mkdtemp(prefix="despin-"))
@@ -272,7 +284,7 @@ def run(
     s = _scenario(scenario)
     out = _out_dir(out_dir)
     mode, callback = _progress(progress)
-    _despin.run_campaign(s._native, os.fspath(out), threads, resume, shard, format, mode, callback)
+    _campaign_call(s._native, os.fspath(out), threads, resume, shard, format, mode, callback)
     return Campaign(out)
 
 
@@ -293,7 +305,7 @@ def sensitivity(
     s = _scenario(scenario)
     out = _out_dir(out_dir)
     mode, callback = _progress(progress)
-    _despin.run_campaign(s._native, os.fspath(out), threads, resume, None, format, mode, callback, True)
+    _campaign_call(s._native, os.fspath(out), threads, resume, None, format, mode, callback, True)
     c = Campaign(out)
     return c.sensitivity, c
 

@@ -151,7 +151,7 @@ def test_results_go_on_to_pandas_and_polars(tmp_path, small):
 
 def test_a_refused_resume_raises_with_its_reason(tmp_path, small):
     despin.run(small, out_dir=tmp_path / "c", progress=False)
-    with pytest.raises(despin.CampaignError, match="already holds a campaign: add --resume"):
+    with pytest.raises(despin.CampaignError, match="already holds a campaign: pass resume=True to continue it"):
         despin.run(small, out_dir=tmp_path / "c", progress=False)
     other = despin.Scenario.from_text(SMALL.replace("seed = 11", "seed = 12"))
     with pytest.raises(despin.CampaignError, match="was started with a different scenario"):
