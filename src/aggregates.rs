@@ -44,8 +44,8 @@ impl Writer<'_> {
     /// Removes a table that this campaign no longer has, in every format
     /// (so that no stale table is left).
     fn remove(&self, name: &str) {
-        for ext in ["arrow", "parquet"] {
-            let _ = std::fs::remove_file(self.out.join(name).with_extension(ext));
+        for file in analysis::io::table_files(&self.out.join(name)) {
+            let _ = std::fs::remove_file(file);
         }
     }
 }
@@ -54,8 +54,7 @@ impl Writer<'_> {
 pub fn written<'a>(dir: &Path, names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
     let mut found = Vec::new();
     for name in names {
-        for ext in ["arrow", "parquet"] {
-            let file = Path::new(name).with_extension(ext);
+        for file in analysis::io::table_files(Path::new(name)) {
             if dir.join(&file).is_file() {
                 found.push(file.display().to_string());
             }
@@ -154,18 +153,29 @@ pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenanc
     Ok((rows, info, provenance))
 }
 
-/// `despin analyze DIR`, writing the tables in `format`.
-pub fn analyze_command(dir: &Path, format: TableFormat) -> Result<(), Failure> {
+/// Recomputes the tables of the finished campaign in `dir` from its
+/// runs.arrow alone, in `format`: the aggregates and, for a Saltelli
+/// campaign, the Sobol' indices. Returns the report to print.
+pub fn analyze(dir: &Path, format: TableFormat) -> Result<String, Failure> {
     let (rows, info, provenance) = read_campaign(dir)?;
-    let report = write_aggregates(dir, &rows, &info, &provenance, format)?;
-    print!("{report}");
+    let mut report = write_aggregates(dir, &rows, &info, &provenance, format)?;
     if crate::sensitivity::is_saltelli(&rows) {
         // A Saltelli campaign's indices, from the same rows alone.
-        print!(
-            "\n{}",
-            crate::sensitivity::write_sensitivity(dir, &rows, &provenance.scenario, provenance.seed, format)?
-        );
+        report.push('\n');
+        report += &crate::sensitivity::write_sensitivity(
+            dir,
+            &rows,
+            &provenance.scenario,
+            provenance.seed,
+            format,
+        )?;
     }
+    Ok(report)
+}
+
+/// `despin analyze DIR`, writing the tables in `format`.
+pub fn analyze_command(dir: &Path, format: TableFormat) -> Result<(), Failure> {
+    print!("{}", analyze(dir, format)?);
     let written = written(dir, FILES.iter().chain(&["sensitivity.arrow"]).copied());
     eprintln!("despin: wrote {} in {}", written.join(", "), dir.display());
     Ok(())

@@ -72,14 +72,19 @@ enum Model {
 /// gradient `[i][j] = dB_i/dx_j`, nT/m (both analytic).
 fn earth_fixed(model: &Model, r: [f64; 3]) -> ([f64; 3], [[f64; 3]; 3]) {
     match model {
-        Model::Igrf(igrf) => (igrf.earth_fixed(r), igrf.earth_fixed_gradient(r)),
+        Model::Igrf(igrf) => {
+            let (b, g, _) = igrf.earth_fixed_all(0.0, r, true, false);
+            (b, g)
+        }
         Model::Dipole => {
-            // B = C [3 R (k . R)/|R|^5 - k/|R|^3], k = -Z, in nT.
+            // The engine's dipole, k = -Z, in nT; its gradient from
+            // B = C [3 R (k . R)/|R|^5 - k/|R|^3].
+            let k = nalgebra::Vector3::new(0.0, 0.0, -1.0);
+            let b = engine::field::dipole_field(&k, &nalgebra::Vector3::from(r)) * 1e9;
             let c = DIPOLE_CONSTANT * 1e9;
             let rr = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
-            let k = [0.0, 0.0, -1.0];
             let kr = -r[2];
-            let b = std::array::from_fn(|i| c * (3.0 * r[i] * kr / rr.powi(5) - k[i] / rr.powi(3)));
+            let b = [b.x, b.y, b.z];
             let g = std::array::from_fn(|i| {
                 std::array::from_fn(|j| {
                     let delta = if i == j { 1.0 } else { 0.0 };

@@ -844,7 +844,7 @@ pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<V
     written.extend(render!(&figures.join("regimes_over_time"), (1200, 700), format, draw_over_time, &c));
     written.extend(render!(&figures.join("deceleration"), (1200, 700), format, draw_deceleration, &c));
     written.extend(render!(&figures.join("final_omega"), (1200, 650), format, draw_final_omega, &c));
-    let sens = ["arrow", "parquet"].map(|ext| dir.join("sensitivity").with_extension(ext));
+    let sens = analysis::io::table_files(&dir.join("sensitivity.arrow"));
     if let Some(sens) = sens.iter().find(|p| p.is_file()) {
         let rows = read_sensitivity(sens)?;
         let outputs = {

@@ -387,9 +387,8 @@ pub fn write_table(
     batches: &[RecordBatch],
     format: TableFormat,
 ) -> Result<Vec<PathBuf>, IoError> {
-    for ext in ["arrow", "parquet"] {
-        let file = path.with_extension(ext);
-        if !format.extensions().contains(&ext) {
+    for (ext, file) in TableFormat::Both.extensions().iter().zip(table_files(path)) {
+        if !format.extensions().contains(ext) {
             match std::fs::remove_file(&file) {
                 Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
                     return Err(IoError::Io { path: file, source: e });
@@ -399,6 +398,12 @@ pub fn write_table(
         }
     }
     write_table_files(path, batches, format)
+}
+
+/// The files a table named `path` (its `.arrow` name) may be held in, in
+/// every format: `NAME.arrow`, `NAME.parquet`.
+pub fn table_files(path: &Path) -> Vec<PathBuf> {
+    TableFormat::Both.extensions().iter().map(|ext| path.with_extension(ext)).collect()
 }
 
 /// Writes the table `batches` at `path` in `format` as [`write_table`]

@@ -118,9 +118,14 @@ fn scalar<R: Real>(v: V3<R>, i: usize) -> V3<f64> {
     V3::new(x, y, z)
 }
 
-/// The days from 1 January of `year` (a whole year) to `epoch`.
+/// 1 January of `year` (a whole year of the table), 00:00 UTC.
+fn new_year(year: f64) -> Epoch {
+    Epoch::from_civil(year as i64, 1, 1, 0.0)
+}
+
+/// The seconds from 1 January of `year` to `epoch`.
 fn seconds_from_new_year(year: f64, epoch: &Epoch) -> f64 {
-    epoch.seconds_since_j2000 - Epoch::from_civil(year as i64, 1, 1, 0.0).seconds_since_j2000
+    epoch.seconds_since_j2000 - new_year(year).seconds_since_j2000
 }
 
 impl Igrf {
@@ -131,15 +136,13 @@ impl Igrf {
             return Err(format!("degree {degree}: IGRF-14 has degrees 1 to {MAX_DEGREE}"));
         }
         let t = table();
-        let (first, last) = (t.years[0], t.years[t.years.len() - 1]);
-        let start = Epoch::from_civil(first as i64, 1, 1, 0.0);
-        let end = Epoch::from_civil(last as i64, 1, 1, 0.0);
-        if epoch < &start || epoch > &end {
+        let (first, last) = valid_years();
+        if epoch < &new_year(first) || epoch > &new_year(last) {
             return Err(format!("IGRF-14 covers {first:.0}-01-01 to {last:.0}-01-01"));
         }
         let k = t.years.iter().rposition(|y| seconds_from_new_year(*y, epoch) >= 0.0).unwrap_or(0);
         let k = k.min(t.years.len() - 2);
-        let span = seconds_from_new_year(t.years[k], &Epoch::from_civil(t.years[k + 1] as i64, 1, 1, 0.0));
+        let span = seconds_from_new_year(t.years[k], &new_year(t.years[k + 1]));
         let w = seconds_from_new_year(t.years[k], epoch) / span;
         let (a, b) = (&t.models[k], &t.models[k + 1]);
         let size = index(degree, degree) + 1;
@@ -313,24 +316,11 @@ impl Igrf {
         project(self.earth_fixed_all(0.0, r, false, true).2, &basis)
     }
 
-    /// The field at a geocentric latitude and east longitude (degrees) and
-    /// radius (metres) as its local (north, east, down) components, nT.
-    pub fn north_east_down(&self, lat_deg: f64, lon_deg: f64, r_m: f64) -> [f64; 3] {
-        let [br, bt, bp] = self.spherical(r_m, (90.0 - lat_deg).to_radians(), lon_deg.to_radians());
-        [-bt, bp, -br]
-    }
-
     /// The field in Earth-fixed Cartesian axes (x to longitude 0 on the
     /// equator, z to the north pole), nT, at the Earth-fixed position `r`
     /// (metres).
     pub fn earth_fixed(&self, r: [f64; 3]) -> [f64; 3] {
         self.earth_fixed_all(0.0, r, false, false).0
-    }
-
-    /// The secular variation at the Earth-fixed position `r`, nT/s, in
-    /// Earth-fixed axes.
-    pub fn earth_fixed_rate(&self, r: [f64; 3]) -> [f64; 3] {
-        self.earth_fixed_all(0.0, r, false, true).2
     }
 
     /// The gradient of the Earth-fixed field at `r` (metres):
@@ -392,8 +382,6 @@ fn recursion() -> &'static Recursion {
 /// values after 2030, where the model ends.
 #[derive(Clone, Debug, PartialEq)]
 pub struct IgrfField {
-    /// The degree.
-    degree: usize,
     /// The model at the start of each interval the run crosses (seconds
     /// from the epoch; the first at 0), with that interval's rates; the
     /// last one starts at 2030 with no rate.
@@ -409,8 +397,8 @@ impl IgrfField {
         let mut intervals = vec![(0.0, first)];
         let last = valid_years().1;
         for year in table().years.iter().copied() {
-            let start = Epoch::from_civil(year as i64, 1, 1, 0.0);
-            let t = start.seconds_since_j2000 - epoch.seconds_since_j2000;
+            let start = new_year(year);
+            let t = -seconds_from_new_year(year, epoch);
             if t > 0.0 {
                 let mut model = Igrf::at(&start, degree)?;
                 if year == last {
@@ -420,12 +408,12 @@ impl IgrfField {
                 intervals.push((t, model));
             }
         }
-        Ok(IgrfField { degree, intervals, theta0: epoch.earth_rotation_angle() })
+        Ok(IgrfField { intervals, theta0: epoch.earth_rotation_angle() })
     }
 
     /// The degree.
     pub fn degree(&self) -> usize {
-        self.degree
+        self.intervals[0].1.degree
     }
 
     /// The model of the interval holding `t` (seconds from the epoch) and

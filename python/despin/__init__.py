@@ -196,16 +196,21 @@ def _progress(progress: bool) -> Tuple[str, Optional[Callable[[int, int, int, st
     return "auto", None
 
 
-def _campaign_call(*args) -> None:
-    """The native campaign call, its refusals in Python's words (the
-    command line's message says `--resume` where Python says `resume=True`)."""
+def _run(scenario, out_dir, threads, resume, shard, progress, format, sensitivity) -> "Campaign":
+    """The native campaign call behind :func:`run` and :func:`sensitivity`,
+    its refusals in Python's words (the command line's message says
+    `--resume` where Python says `resume=True`), and its Campaign."""
+    s = _scenario(scenario)
+    out = _out_dir(out_dir)
+    mode, callback = _progress(progress)
     try:
-        _despin.run_campaign(*args)
+        _despin.run_campaign(s._native, os.fspath(out), threads, resume, shard, format, mode, callback, sensitivity)
     except CampaignError as e:
         message = str(e)
         if "--resume" not in message:
             raise
         raise CampaignError(message.replace("add --resume", "pass resume=True").replace("--resume", "resume=True")) from None
+    return Campaign(out)
 
 
 def _out_dir(out_dir) -> Path:
@@ -281,11 +286,7 @@ def run(
     full disk); a run that fails numerically is a row with status
     ``failed`` and its reason, not an exception.
     """
-    s = _scenario(scenario)
-    out = _out_dir(out_dir)
-    mode, callback = _progress(progress)
-    _campaign_call(s._native, os.fspath(out), threads, resume, shard, format, mode, callback)
-    return Campaign(out)
+    return _run(scenario, out_dir, threads, resume, shard, progress, format, False)
 
 
 def sensitivity(
@@ -302,11 +303,7 @@ def sensitivity(
     sensitivity table (``output``, ``factor``, ``s1``, ``s1_low``,
     ``s1_high``, ``st``, ``st_low``, ``st_high``, ``n``, ``s1_given``,
     ``s1_given_low``, ``s1_given_high``) and the :class:`Campaign`."""
-    s = _scenario(scenario)
-    out = _out_dir(out_dir)
-    mode, callback = _progress(progress)
-    _campaign_call(s._native, os.fspath(out), threads, resume, None, format, mode, callback, True)
-    c = Campaign(out)
+    c = _run(scenario, out_dir, threads, resume, None, progress, format, True)
     return c.sensitivity, c
 
 

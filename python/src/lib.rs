@@ -306,21 +306,7 @@ fn run_campaign(
 #[pyo3(signature = (dir, format="arrow"))]
 fn analyze(py: Python<'_>, dir: PathBuf, format: &str) -> PyResult<()> {
     let format: TableFormat = format.parse().map_err(PyValueError::new_err)?;
-    py.detach(|| {
-        let (rows, info, provenance) = despin::aggregates::read_campaign(&dir)?;
-        despin::aggregates::write_aggregates(&dir, &rows, &info, &provenance, format)?;
-        if despin::sensitivity::is_saltelli(&rows) {
-            despin::sensitivity::write_sensitivity(
-                &dir,
-                &rows,
-                &provenance.scenario,
-                provenance.seed,
-                format,
-            )?;
-        }
-        Ok(())
-    })
-    .map_err(|f| failure(py, f))
+    py.detach(|| despin::aggregates::analyze(&dir, format).map(|_| ())).map_err(|f| failure(py, f))
 }
 
 /// A table file (Arrow IPC, or Parquet by its name) as a pyarrow.Table.

@@ -252,7 +252,7 @@ impl Scenario {
             Some(Choice::Fixed(d)) if d.is_isotropic() => push(Factor::MomentDirection, 2),
             _ => {}
         }
-        if self.isotropic_initial() {
+        if self.drawn_initial() {
             push(Factor::InitialDirection, 2);
         }
         inputs
@@ -260,7 +260,7 @@ impl Scenario {
 
     /// Whether K's initial direction is drawn per run (isotropic, or in a
     /// cone): a factor of two uniforms.
-    pub(super) fn isotropic_initial(&self) -> bool {
+    pub(super) fn drawn_initial(&self) -> bool {
         matches!(&self.initial.direction, Some(InitialDirection::Isotropic | InitialDirection::Cone { .. }))
     }
 
@@ -399,7 +399,7 @@ impl Scenario {
             r.moment_magnitude = Some(value(Factor::MomentMagnitude));
         }
         r.omega_deg_s = self.number(Factor::SpinRate).map(|_| value(Factor::SpinRate));
-        if self.isotropic_initial() {
+        if self.drawn_initial() {
             let (u1, u2) = (source.uniform(), source.uniform());
             let (rho, sigma) = match &self.initial.direction {
                 Some(InitialDirection::Cone { vector, half_angle_deg }) => {
@@ -567,7 +567,7 @@ impl Scenario {
                 Some(Choice::Levels { .. }) => random_design,
                 None => false,
             },
-            Factor::InitialDirection => self.isotropic_initial(),
+            Factor::InitialDirection => self.drawn_initial(),
             number => self
                 .number(number)
                 .is_some_and(|n| n.distribution().is_some() || (random_design && !n.is_fixed())),
