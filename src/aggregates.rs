@@ -148,6 +148,7 @@ pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenanc
         .parse()
         .map_err(|e| Failure::Input(format!("{}: despin.seed: {e}", path.display())))?;
     let info = campaign_info(&path, &metadata).map_err(Failure::Input)?;
+    analysis::runs::check_windows(&path, &rows, info.window_days).map_err(Failure::Input)?;
     let provenance =
         Provenance { version: field("despin.version")?, scenario: text, seed, extra: info.entries() };
     Ok((rows, info, provenance))

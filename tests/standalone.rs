@@ -144,7 +144,7 @@ fn a_runs_file_of_another_format_is_refused_naming_its_writer_and_what_is_missin
     let pristine = std::fs::read(&runs).unwrap();
     let version = env!("CARGO_PKG_VERSION");
     type Edit<'a> = &'a dyn Fn(&mut HashMap<String, String>);
-    let cases: [(Edit, &[&str], String); 4] = [
+    let cases: [(Edit, &[&str], String); 6] = [
         (
             &|m| {
                 m.remove("despin.runs_format");
@@ -162,6 +162,18 @@ fn a_runs_file_of_another_format_is_refused_naming_its_writer_and_what_is_missin
         ),
         (&|_| {}, &["cell"], format!("no column cell (written by despin {version})")),
         (&|_| {}, &["body.residual_moment.direction.y"], "not a unit vector".to_string()),
+        // A window no campaign has: before anything lists 1e300 windows.
+        (
+            &|m| drop(m.insert("despin.window_days".into(), "1e-300".into())),
+            &[],
+            "run 0: horizon_days 18.2625 with windows of 1e-300 days: not a campaign's run".to_string(),
+        ),
+        // Windows that do not give the runs' regime_windows.
+        (
+            &|m| drop(m.insert("despin.window_days".into(), "1".into())),
+            &[],
+            "horizon_days 18.2625 makes 19 windows of 1.0 days, but regime_windows holds 1".to_string(),
+        ),
     ];
     for (edit, drop, expected) in cases {
         std::fs::write(&runs, &pristine).unwrap();

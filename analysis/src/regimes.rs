@@ -314,12 +314,18 @@ pub fn classify(f: &WindowFeatures, th: &Thresholds, decelerating: bool) -> Regi
     Regime::Chaos
 }
 
+/// How many windows a run of `horizon_days` has ([`window_ends`]), as a
+/// float: a damaged file's horizon may give more than a count can hold.
+pub fn window_count(horizon_days: f64, length_days: f64) -> f64 {
+    (horizon_days / length_days - 1e-9).ceil().max(1.0)
+}
+
 /// Windows of a run: window k covers `[end_k - length, end_k)` with
 /// `end_k = min((k + 1) length, horizon)`, so the last one ends at the
 /// horizon (and overlaps its predecessor when the horizon is not a whole
 /// number of windows).
 pub fn window_ends(horizon_days: f64, length_days: f64) -> Vec<f64> {
-    let n = (horizon_days / length_days - 1e-9).ceil().max(1.0) as usize;
+    let n = window_count(horizon_days, length_days) as usize;
     (1..=n).map(|k| (k as f64 * length_days).min(horizon_days)).collect()
 }
 

@@ -586,6 +586,36 @@ pub fn campaign_info(
     })
 }
 
+/// The most windows a run may have: a million, 2700 years of one-day
+/// windows. More is a damaged file, not a campaign.
+pub const MAX_WINDOWS: f64 = 1e6;
+
+/// Checks that every run's horizon spans its windows of `window_days`:
+/// finite, positive and at most [`MAX_WINDOWS`] of them, and for a
+/// classified run as many as its `regime_windows` (one per window, as the
+/// classification makes them). A damaged horizon is refused here, before
+/// anything counts or lists the windows over it.
+pub fn check_windows(path: &Path, rows: &[RunRow], window_days: f64) -> Result<(), String> {
+    for r in rows {
+        let n = crate::regimes::window_count(r.horizon_days, window_days);
+        let bad = if !(r.horizon_days.is_finite() && r.horizon_days > 0.0 && n <= MAX_WINDOWS) {
+            Some(format!("horizon_days {:?} with windows of {window_days:?} days", r.horizon_days))
+        } else if r.is_ok() && n != r.regime_windows.len() as f64 {
+            Some(format!(
+                "horizon_days {:?} makes {n} windows of {window_days:?} days, but regime_windows holds {}",
+                r.horizon_days,
+                r.regime_windows.len()
+            ))
+        } else {
+            None
+        };
+        if let Some(what) = bad {
+            return Err(format!("{}: run {}: {what}: not a campaign's run", path.display(), r.run_id));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
