@@ -14,13 +14,14 @@ use crate::Failure;
 
 /// The aggregate files (by their Arrow names: with `--format parquet`
 /// each is NAME.parquet), in the order they are written.
-pub const FILES: [&str; 6] = [
+pub const FILES: [&str; 7] = [
     "regimes.arrow",
     "regimes_over_time.arrow",
     "deceleration.arrow",
     "final_regime_times.arrow",
     "cross_table.arrow",
     "rank_correlations.arrow",
+    "population.arrow",
 ];
 
 /// Most (|m|, F, direction) cells per orbit for a cross table.
@@ -81,7 +82,8 @@ pub fn write_aggregates(
     // Beside `group`, the quantities that define the groups, so that a
     // table can be plotted against them without parsing labels.
     let defining = tables::group_factors(rows);
-    let grouped = |columns| tables::with_group_columns(columns, &defining);
+    let grouped =
+        |columns| tables::with_object_columns(tables::with_group_columns(columns, &defining), &info.objects);
     w.write(FILES[0], grouped(tables::regime_columns(&finals, false)))?;
     w.write(FILES[1], grouped(tables::regime_columns(&over_time, true)))?;
     w.write(FILES[2], grouped(tables::deceleration_columns(&decel)))?;
@@ -93,6 +95,14 @@ pub fn write_aggregates(
         report::settling(&settled),
     ]
     .join("\n");
+    if info.objects.is_empty() {
+        w.remove(FILES[6]);
+    } else {
+        let population = tables::population_summary(&over_time);
+        w.write(FILES[6], tables::population_columns(&population))?;
+        text.push('\n');
+        text.push_str(&report::population(&population, info.objects.len()));
+    }
     match cross {
         Some(cells) => {
             w.write(FILES[4], tables::cross_columns(&cells))?;
@@ -114,7 +124,14 @@ pub fn write_aggregates(
         factor_columns(rows).into_iter().filter(|c| rows.iter().all(|r| r.factor(c).is_some())).collect();
     let factors: Vec<Vec<f64>> =
         rows.iter().map(|r| names.iter().map(|c| r.factor(c).expect("every run has it")).collect()).collect();
-    let ranks = if names.is_empty() { vec![] } else { tables::rank_correlations(rows, &names, &factors) };
+    // In a population the factors mix objects of other scales (a tonne
+    // and eight), so correlations over all runs would say more about the
+    // table than about the uncertainty: none.
+    let ranks = if names.is_empty() || !info.objects.is_empty() {
+        vec![]
+    } else {
+        tables::rank_correlations(rows, &names, &factors)
+    };
     if ranks.is_empty() {
         w.remove(FILES[5]);
     } else {

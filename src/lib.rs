@@ -25,6 +25,7 @@ pub mod failure;
 pub mod field;
 pub mod figures;
 pub mod load;
+pub mod population;
 pub mod sensitivity;
 pub mod simulate;
 pub mod slurm;

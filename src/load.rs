@@ -46,14 +46,22 @@ pub fn scenario_text(arg: &str) -> Result<(String, String), Failure> {
 
 /// A scenario from its text, `source` naming it in messages; the error
 /// keeps the file, line and key apart (the Python package's ScenarioError).
+/// A population's objects table is read (relative to `source`'s
+/// directory) and written into the text, which is the text kept.
 pub fn from_text(text: &str, source: &str) -> Result<LoadedScenario, sampling::ScenarioError> {
-    let scenario = Scenario::parse(text, source)?;
-    Ok(LoadedScenario { text: text.to_string(), source: source.to_string(), scenario })
+    let (text, origin) = crate::population::inline_objects(text, source)?;
+    let scenario = Scenario::parse(&text, source).map_err(|e| match &origin {
+        Some(origin) => crate::population::at_table(e, origin),
+        None => e,
+    })?;
+    Ok(LoadedScenario { text, source: source.to_string(), scenario })
 }
 
 /// The text of the embedded scenario `name` (for `despin scenarios --show`).
 pub fn embedded_text(name: &str) -> Result<&'static str, Failure> {
-    embedded(name).ok_or_else(|| Failure::Input(format!("{name}: {}", unknown_name(name))))
+    embedded(name)
+        .or_else(|| sampling::embedded::table(name))
+        .ok_or_else(|| Failure::Input(format!("{name}: {}", unknown_name(name))))
 }
 
 /// "no embedded scenario of that name", with the nearest name when one is

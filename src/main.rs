@@ -10,7 +10,6 @@ use analysis::io::TableFormat;
 use clap::{Parser, Subcommand};
 use despin::figures as plot;
 use despin::{aggregates, campaign, sensitivity, simulate, slurm};
-use sampling::Scenario;
 use sampling::embedded::{DEFAULT_SCENARIO, EMBEDDED};
 
 /// Predicts how defunct satellites end up rotating.
@@ -143,7 +142,7 @@ enum Command {
     Field(despin::field::FieldArgs),
     /// Lists the embedded scenarios, or prints one's text (to copy and change).
     Scenarios {
-        /// Print this embedded scenario's text.
+        /// Print this embedded scenario's (or objects table's) text.
         #[arg(long, value_name = "NAME")]
         show: Option<String>,
     },
@@ -151,8 +150,13 @@ enum Command {
 
 fn list_scenarios() {
     for (name, text) in EMBEDDED {
-        let description = Scenario::parse(text, name).map(|s| s.description).unwrap_or_default();
+        let description = despin::load::from_text(text, &format!("embedded:{name}"))
+            .map(|s| s.scenario.description)
+            .unwrap_or_default();
         println!("{name:<16} {description}");
+    }
+    for (name, _) in sampling::embedded::EMBEDDED_TABLES {
+        println!("{name:<16} (a population's objects table: `despin scenarios --show {name}`)");
     }
 }
 

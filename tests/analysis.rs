@@ -3,43 +3,14 @@
 
 mod common;
 
-use std::collections::HashMap;
-use std::fs::File;
-use std::path::Path;
-
 use analysis::regimes::Regime;
 use analysis::runs::read_runs;
 use analysis::stats::{Z95, wilson_interval};
-use arrow::array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
-use arrow::ipc::reader::FileReader;
-use common::{despin, temp_dir};
+use common::{counts, despin, read_table, reals, strings, temp_dir};
 use engine::constants::{DIPOLE_CONSTANT, SECONDS_PER_DAY};
 use engine::{Orbit, OrbitElements};
 
 const KNOWN: &str = include_str!("fixtures/known_regimes.toml");
-
-/// A table's rows as name -> column, and its metadata.
-fn read_table(path: &Path) -> (RecordBatch, HashMap<String, String>) {
-    let reader = FileReader::try_new(File::open(path).unwrap(), None).unwrap();
-    let meta = reader.schema().metadata().clone();
-    let batches: Vec<RecordBatch> = reader.map(|b| b.unwrap()).collect();
-    let batch = arrow::compute::concat_batches(&batches[0].schema(), &batches).unwrap();
-    (batch, meta.into_iter().collect())
-}
-
-fn strings(b: &RecordBatch, name: &str) -> Vec<String> {
-    let a = b.column_by_name(name).unwrap().as_any().downcast_ref::<StringArray>().unwrap();
-    (0..a.len()).map(|i| a.value(i).to_string()).collect()
-}
-
-fn counts(b: &RecordBatch, name: &str) -> Vec<u64> {
-    b.column_by_name(name).unwrap().as_any().downcast_ref::<UInt64Array>().unwrap().values().to_vec()
-}
-
-fn reals(b: &RecordBatch, name: &str) -> Vec<Option<f64>> {
-    let a = b.column_by_name(name).unwrap().as_any().downcast_ref::<Float64Array>().unwrap();
-    (0..a.len()).map(|i| (!a.is_null(i)).then(|| a.value(i))).collect()
-}
 
 fn run_known(name: &str) -> std::path::PathBuf {
     let dir = temp_dir(name);

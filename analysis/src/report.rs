@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use crate::regimes::Regime;
-use crate::tables::{CrossCell, RankCorrelation, RegimeCount, TimeSummary};
+use crate::tables::{CrossCell, PopulationCount, RankCorrelation, RegimeCount, TimeSummary};
 
 /// A time with the precision that suits it: 1234, 12.3, 0.123.
 fn short(x: f64) -> String {
@@ -98,6 +98,36 @@ pub fn regimes_over_time(table: &[RegimeCount]) -> String {
         for c in chunk {
             let p = if c.runs == 0 { "-".to_string() } else { format!("{:.1}", 100.0 * c.probability) };
             let _ = write!(s, " {p:>8}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The population summary: at each reported time, the expected number of
+/// objects in each regime with its interval, and the census range.
+pub fn population(table: &[PopulationCount], objects: usize) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Population ({objects} objects): expected number in each regime [95% interval of the estimate] (2.5-97.5% range of the number itself)"
+    );
+    for chunk in table.chunks(Regime::ALL.len()) {
+        let _ = write!(s, "  {:>5} years:", short(chunk[0].t_years));
+        for c in chunk.iter().filter(|c| c.expected > 0.0) {
+            let _ = write!(
+                s,
+                "  {} {:.1} [{:.1}, {:.1}] ({}-{})",
+                c.regime.short(),
+                c.expected,
+                c.expected_low,
+                c.expected_high,
+                c.count_low,
+                c.count_high
+            );
+        }
+        if chunk.iter().all(|c| c.expected == 0.0) {
+            s.push_str("  (no classified runs)");
         }
         s.push('\n');
     }

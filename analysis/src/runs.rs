@@ -81,6 +81,20 @@ pub struct CampaignInfo {
     /// omega/omega_0 at which the deceleration stage ends
     /// (`despin.deceleration_end_omega`).
     pub deceleration_end_omega: f64,
+    /// A population's objects, in row order (`despin.objects`: a line of
+    /// `id TAB name TAB class` each); empty for other campaigns.
+    pub objects: Vec<ObjectName>,
+}
+
+/// One object of a population, as the tables name it.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ObjectName {
+    /// Its id (its runs' group).
+    pub id: String,
+    /// Its name.
+    pub name: String,
+    /// Its class, or empty.
+    pub class: String,
 }
 
 impl CampaignInfo {
@@ -94,6 +108,13 @@ impl CampaignInfo {
             ("report_years".into(), years.join(",")),
             ("deceleration_end_omega".into(), format!("{:?}", self.deceleration_end_omega)),
         ]
+        .into_iter()
+        .chain((!self.objects.is_empty()).then(|| {
+            let lines: Vec<String> =
+                self.objects.iter().map(|o| format!("{}\t{}\t{}", o.id, o.name, o.class)).collect();
+            ("objects".to_string(), lines.join("\n"))
+        }))
+        .collect()
     }
 }
 
@@ -583,6 +604,21 @@ pub fn campaign_info(
         window_days: number("window_days")?,
         report_years,
         deceleration_end_omega: number("deceleration_end_omega")?,
+        objects: metadata
+            .get("despin.objects")
+            .map(|text| {
+                text.lines()
+                    .map(|line| {
+                        let mut parts = line.split('\t').map(str::to_string);
+                        ObjectName {
+                            id: parts.next().unwrap_or_default(),
+                            name: parts.next().unwrap_or_default(),
+                            class: parts.next().unwrap_or_default(),
+                        }
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
     })
 }
 

@@ -85,9 +85,96 @@ pub fn quantile_sorted(sorted: &[f64], p: f64) -> Option<f64> {
     Some(sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo]))
 }
 
+/// The distribution of the number of successes among independent trials
+/// of probabilities `p` (the Poisson binomial): `pmf[k]` = P(k successes),
+/// by the exact recursion over the trials.
+pub fn poisson_binomial(p: &[f64]) -> Vec<f64> {
+    let mut pmf = vec![1.0];
+    for &q in p {
+        let mut next = vec![0.0; pmf.len() + 1];
+        for (k, &w) in pmf.iter().enumerate() {
+            next[k] += w * (1.0 - q);
+            next[k + 1] += w * q;
+        }
+        pmf = next;
+    }
+    pmf
+}
+
+/// The smallest k with P(X <= k) >= `level` under `pmf` (a quantile of a
+/// count; a hair of slack absorbs the recursion's rounding).
+pub fn count_quantile(pmf: &[f64], level: f64) -> usize {
+    let mut cdf = 0.0;
+    for (k, w) in pmf.iter().enumerate() {
+        cdf += w;
+        if cdf >= level - 1e-12 {
+            return k;
+        }
+    }
+    pmf.len().saturating_sub(1)
+}
+
+/// The 95% interval of a sum of probabilities, each estimated from
+/// `count` of `n` runs: the Agresti-Coull estimate of each (the count and
+/// n with z^2/2 and z^2 added, which keeps a width where a count is 0 or
+/// n) and the normal interval of their sum, clamped to [0, objects].
+/// Returns (sum of the plain estimates, low, high).
+pub fn sum_interval(counts: &[(u64, u64)]) -> (f64, f64, f64) {
+    let z2 = Z95 * Z95;
+    let mut sum = 0.0;
+    let mut variance = 0.0;
+    for &(count, n) in counts.iter().filter(|(_, n)| *n > 0) {
+        sum += count as f64 / n as f64;
+        let n_tilde = n as f64 + z2;
+        let p = (count as f64 + z2 / 2.0) / n_tilde;
+        variance += p * (1.0 - p) / n_tilde;
+    }
+    let half = Z95 * variance.sqrt();
+    let objects = counts.iter().filter(|(_, n)| *n > 0).count() as f64;
+    (sum, (sum - half).max(0.0), (sum + half).min(objects))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_poisson_binomial_is_the_binomial_for_equal_odds_and_exact_otherwise() {
+        // Equal odds: Binomial(4, 0.3).
+        let pmf = poisson_binomial(&[0.3; 4]);
+        let binomial = [0.2401, 0.4116, 0.2646, 0.0756, 0.0081];
+        for (a, b) in pmf.iter().zip(binomial) {
+            assert!((a - b).abs() < 1e-12, "{pmf:?}");
+        }
+        // Two trials of 0.5 and 0.1, by hand: 0.45, 0.5, 0.05.
+        let pmf = poisson_binomial(&[0.5, 0.1]);
+        assert!(
+            (pmf[0] - 0.45).abs() < 1e-15 && (pmf[1] - 0.5).abs() < 1e-15 && (pmf[2] - 0.05).abs() < 1e-15
+        );
+        assert_eq!(count_quantile(&pmf, 0.025), 0);
+        assert_eq!(count_quantile(&pmf, 0.45), 0);
+        assert_eq!(count_quantile(&pmf, 0.975), 2);
+        assert_eq!(count_quantile(&pmf, 0.9), 1);
+        // Certain outcomes give a point.
+        let pmf = poisson_binomial(&[1.0, 1.0, 0.0]);
+        assert_eq!((count_quantile(&pmf, 0.025), count_quantile(&pmf, 0.975)), (2, 2));
+    }
+
+    #[test]
+    fn a_sum_of_estimated_probabilities_has_the_agresti_coull_width() {
+        // One object, 50 of 100: p~ = (50 + 1.92)/(103.84) = 0.5, half =
+        // 1.96 sqrt(0.25/103.84) = 0.0962 (Agresti and Coull 1998).
+        let (sum, low, high) = sum_interval(&[(50, 100)]);
+        assert_eq!(sum, 0.5);
+        assert!((high - 0.5 - 0.0962).abs() < 1e-4 && (0.5 - low - 0.0962).abs() < 1e-4, "{low} {high}");
+        // Independent objects: variances add; none in the regime keeps a width.
+        let (sum, low, high) = sum_interval(&[(0, 20), (0, 20), (0, 0)]);
+        assert_eq!((sum, low), (0.0, 0.0));
+        let p = (1.92073 / 23.8415_f64).min(1.0);
+        let expected = 1.959964 * (2.0 * p * (1.0 - p) / 23.8415).sqrt();
+        assert!((high - expected).abs() < 1e-4, "{high} {expected}");
+        assert!(high <= 2.0);
+    }
 
     #[test]
     fn wilson_matches_published_intervals() {

@@ -11,6 +11,7 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     ("population", include_str!("../../scenarios/population.toml")),
     ("sensitivity", include_str!("../../scenarios/sensitivity.toml")),
     ("envisat", include_str!("../../scenarios/envisat.toml")),
+    ("leo-population", include_str!("../../scenarios/leo-population.toml")),
 ];
 
 /// The scenario `despin simulate` uses when none is named.
@@ -19,4 +20,14 @@ pub const DEFAULT_SCENARIO: &str = "typical-sso";
 /// The text of the embedded scenario `name`.
 pub fn embedded(name: &str) -> Option<&'static str> {
     EMBEDDED.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)
+}
+
+/// `(file name, text)` of every embedded objects table (a population
+/// scenario's `[population] objects` names one).
+pub const EMBEDDED_TABLES: &[(&str, &str)] =
+    &[("leo-objects.csv", include_str!("../../scenarios/leo-objects.csv"))];
+
+/// The text of the embedded table `name`.
+pub fn table(name: &str) -> Option<&'static str> {
+    EMBEDDED_TABLES.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)
 }

@@ -6,7 +6,9 @@ use sampling::embedded::EMBEDDED;
 
 #[test]
 fn every_embedded_scenario_parses_and_expands() {
-    for (name, text) in EMBEDDED {
+    // (A population with a table file is read by the runner's loader, and
+    // tested there: tests/population.rs.)
+    for (name, text) in EMBEDDED.iter().filter(|(_, t)| !t.contains("objects = \"")) {
         let s = Scenario::parse(text, name).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(&s.name, name);
         let runs = s.runs();
@@ -31,7 +33,7 @@ fn the_paper_sets_expand_exactly_as_model_md_lists_them() {
         ("sensitivity", 1792, 1),
         ("envisat", 32, 1),
     ];
-    assert_eq!(EMBEDDED.len(), expected.len());
+    assert_eq!(EMBEDDED.len(), expected.len() + 1, "and leo-population (tests/population.rs)");
     for (name, runs, groups) in expected {
         let s = Scenario::parse(sampling::embedded::embedded(name).unwrap(), name).unwrap();
         assert_eq!((s.run_count(), s.group_count()), (runs, groups), "{name}");

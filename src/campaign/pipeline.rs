@@ -20,6 +20,15 @@ pub fn campaign_info(scenario: &Scenario) -> CampaignInfo {
         window_days: a.window_years * engine::constants::DAYS_PER_YEAR,
         report_years: a.report_years.clone(),
         deceleration_end_omega: a.deceleration_end_omega,
+        objects: scenario
+            .objects()
+            .iter()
+            .map(|o| analysis::runs::ObjectName {
+                id: o.id.clone(),
+                name: o.name.clone(),
+                class: o.class.clone(),
+            })
+            .collect(),
     }
 }
 

@@ -1,7 +1,12 @@
 //! Helpers shared by the end-to-end tests of the binary.
 
+use std::collections::HashMap;
+use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+use arrow::array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow::ipc::reader::FileReader;
 
 /// Runs the `despin` binary with `args` in `dir`.
 pub fn despin(args: &[&str], dir: &Path) -> Output {
@@ -19,3 +24,30 @@ pub fn temp_dir(name: &str) -> PathBuf {
 /// The typical satellite's orbit and body.
 #[allow(dead_code)] // not every test file uses it
 pub const TYPICAL: &str = include_str!("../fixtures/typical_satellite.toml");
+
+/// A table's rows as name -> column, and its metadata.
+#[allow(dead_code)]
+pub fn read_table(path: &Path) -> (RecordBatch, HashMap<String, String>) {
+    let reader = FileReader::try_new(File::open(path).unwrap(), None).unwrap();
+    let meta = reader.schema().metadata().clone();
+    let batches: Vec<RecordBatch> = reader.map(|b| b.unwrap()).collect();
+    let batch = arrow::compute::concat_batches(&batches[0].schema(), &batches).unwrap();
+    (batch, meta.into_iter().collect())
+}
+
+#[allow(dead_code)]
+pub fn strings(b: &RecordBatch, name: &str) -> Vec<String> {
+    let a = b.column_by_name(name).unwrap().as_any().downcast_ref::<StringArray>().unwrap();
+    (0..a.len()).map(|i| a.value(i).to_string()).collect()
+}
+
+#[allow(dead_code)]
+pub fn counts(b: &RecordBatch, name: &str) -> Vec<u64> {
+    b.column_by_name(name).unwrap().as_any().downcast_ref::<UInt64Array>().unwrap().values().to_vec()
+}
+
+#[allow(dead_code)]
+pub fn reals(b: &RecordBatch, name: &str) -> Vec<Option<f64>> {
+    let a = b.column_by_name(name).unwrap().as_any().downcast_ref::<Float64Array>().unwrap();
+    (0..a.len()).map(|i| (!a.is_null(i)).then(|| a.value(i))).collect()
+}

@@ -31,6 +31,12 @@ impl Scenario {
         for (factor, n) in self.numbers() {
             let Some(n) = n else { continue };
             let key = factor.entry();
+            if let Some((kind, _)) = n.relative() {
+                return e(
+                    key,
+                    format!("{kind} is relative to an object's value, which a [population] row must give"),
+                );
+            }
             match n {
                 Number::Levels { levels } if levels.is_empty() => {
                     return e(key, "levels must not be empty".into());
@@ -225,6 +231,53 @@ impl Scenario {
             }
         }
         Ok(())
+    }
+
+    /// The checks of precision on demand (`target_halfwidth`, `max_runs`),
+    /// on the scenario as a whole.
+    pub(super) fn check_precision(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
+        let e = |key: &str, msg: String| Err(Self::err(text, file, key, msg));
+        let s = &self.sampling;
+        let Some(target) = s.target_halfwidth else {
+            if s.max_runs.is_some() {
+                return e(
+                    "sampling.max_runs",
+                    "caps the growth to target_halfwidth, which is not given".into(),
+                );
+            }
+            return Ok(());
+        };
+        if !(target.is_finite() && target > 0.0 && target < 0.5) {
+            return e("sampling.target_halfwidth", format!("must be within (0, 0.5), got {target}"));
+        }
+        if s.design != Design::MonteCarlo {
+            return e(
+                "sampling.target_halfwidth",
+                "precision rounds need design = \"monte-carlo\" (Wilson intervals are those of independent draws, and only its runs stay the same as it grows)".into(),
+            );
+        }
+        if !self.cells.is_empty() {
+            return e(
+                "sampling.target_halfwidth",
+                "precision rounds cannot grow [[cells]] (their runs are numbered cell after cell): give each cell its own scenario, or make them a [population]".into(),
+            );
+        }
+        let first = match &self.population {
+            Some(p) => match &p.objects {
+                Objects::Inline(rows) => p.draws_per_object * rows.len() as u64,
+                Objects::File(_) => p.draws_per_object,
+            },
+            None => s.runs.unwrap_or(0),
+        };
+        match s.max_runs {
+            None => {
+                e("sampling.max_runs", "is required with target_halfwidth: the most runs to grow to".into())
+            }
+            Some(m) if m < first => {
+                e("sampling.max_runs", format!("must be at least the first round's {first} runs, got {m}"))
+            }
+            _ => Ok(()),
+        }
     }
 
     /// The physical checks of one run's values: `Err((key, why))`.

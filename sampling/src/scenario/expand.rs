@@ -132,19 +132,29 @@ impl Scenario {
     /// checked here, so a scenario that parses expands without error.
     pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
         let mut scenario: Scenario = toml::from_str(text).map_err(|e| from_toml_error(&e, text, file))?;
-        let cells = if scenario.cells.is_empty() {
+        scenario.check_precision(text, file)?;
+        let cells = if scenario.population.is_some() {
+            scenario.object_cells(text, file)?
+        } else if scenario.cells.is_empty() {
             vec![scenario.clone()]
         } else {
             (0..scenario.cells.len()).map(|i| scenario.cell(i, text, file)).collect::<Result<_, _>>()?
         };
+        let population = !scenario.objects.is_empty();
+        // A cell's error: in a population, at the row's column when the row
+        // gave the value (the loader names the table's file and line).
+        let locate = |i: usize, e: ScenarioError, scenario: &Scenario| -> ScenarioError {
+            if population {
+                scenario.object_error(i, e, text, file)
+            } else if scenario.cells.is_empty() {
+                e
+            } else {
+                ScenarioError { message: format!("cells[{i}]: {}", e.message), ..e }
+            }
+        };
         let mut offset = 0;
         for (i, cell) in cells.into_iter().enumerate() {
-            let prefix = if scenario.cells.is_empty() { String::new() } else { format!("cells[{i}]: ") };
-            let with_prefix = |mut e: ScenarioError| {
-                e.message = format!("{prefix}{}", e.message);
-                e
-            };
-            cell.check_static(text, file).map_err(with_prefix)?;
+            cell.check_static(text, file).map_err(|e| locate(i, e, &scenario))?;
             let units = cell.unit_points(scenario.seed, i as u64);
             let c = Cell { scenario: cell, index: i as u32, offset, units };
             offset += c.run_count();
@@ -153,11 +163,10 @@ impl Scenario {
         // Every run resolves to a valid body (fixed values and levels are
         // refused with their key; random draws are re-drawn).
         for (i, c) in scenario.expanded.iter().enumerate() {
-            let prefix = if scenario.cells.is_empty() { String::new() } else { format!("cells[{i}]: ") };
             for k in 0..c.run_count() {
                 scenario
                     .try_run(c, k)
-                    .map_err(|(key, message)| Self::err(text, file, &key, format!("{prefix}{message}")))?;
+                    .map_err(|(key, message)| locate(i, Self::err(text, file, &key, message), &scenario))?;
             }
         }
         Ok(scenario)
@@ -488,8 +497,33 @@ impl Scenario {
     /// (factorial: the first factor of [`Factor::ALL`] slowest), then by
     /// initial direction (fastest).
     pub fn run(&self, run_id: u64) -> Option<RunSpec> {
-        let cell = self.expanded.iter().find(|c| run_id >= c.offset && run_id < c.offset + c.run_count())?;
-        Some(self.try_run(cell, run_id - cell.offset).expect("checked at parse time"))
+        let (cell, k) = self.locate(run_id)?;
+        Some(self.try_run(cell, k).expect("checked at parse time"))
+    }
+
+    /// The cell of run `run_id` and the run's index within it: cell by
+    /// cell, except in a population, where runs go draw by draw (run
+    /// `k * objects + j` is run `k` of object `j`), so that more draws
+    /// append runs.
+    fn locate(&self, run_id: u64) -> Option<(&Cell, u64)> {
+        if self.objects.is_empty() {
+            let cell =
+                self.expanded.iter().find(|c| run_id >= c.offset && run_id < c.offset + c.run_count())?;
+            Some((cell, run_id - cell.offset))
+        } else {
+            let m = self.expanded.len() as u64;
+            let (cell, k) = (&self.expanded[(run_id % m) as usize], run_id / m);
+            (k < cell.run_count()).then_some((cell, k))
+        }
+    }
+
+    /// The run index of run `k` of `cell` (see [`Scenario::locate`]).
+    fn run_id_of(&self, cell: &Cell, k: u64) -> u64 {
+        if self.objects.is_empty() {
+            cell.offset + k
+        } else {
+            k * self.expanded.len() as u64 + cell.index as u64
+        }
     }
 
     /// Every run, in run-index order.
@@ -503,7 +537,7 @@ impl Scenario {
         let s = &cell.scenario;
         let dirs = s.directions();
         let (point, dir) = ((k as usize) / dirs.len(), dirs[(k as usize) % dirs.len()]);
-        let run_id = cell.offset + k;
+        let run_id = self.run_id_of(cell, k);
         let (seed, rng) = run_stream(self.seed, run_id);
         let levels = (s.sampling.design == Design::Factorial).then(|| s.level_indices(point));
         let unit = cell.units.get(point).map(Vec::as_slice);

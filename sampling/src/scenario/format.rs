@@ -64,6 +64,21 @@ pub enum Number {
         /// The values.
         choice: Vec<f64>,
     },
+    /// In a population: normal about the object's value v, sd = s |v|.
+    RelativeNormal {
+        /// s.
+        relative_normal: f64,
+    },
+    /// In a population: uniform on [v (1 - h), v (1 + h)].
+    RelativeUniform {
+        /// h.
+        relative_uniform: f64,
+    },
+    /// In a population: lognormal with median v (the object's value).
+    RelativeLognormal {
+        /// sigma of ln x.
+        relative_lognormal: f64,
+    },
 }
 
 impl Number {
@@ -79,7 +94,24 @@ impl Number {
             Number::Lognormal { lognormal } => Distribution::Lognormal(lognormal.clone()),
             Number::LogUniform { log_uniform } => Distribution::LogUniform(log_uniform[0], log_uniform[1]),
             Number::Choice { choice } => Distribution::Choice(choice.clone()),
+            Number::RelativeNormal { .. }
+            | Number::RelativeUniform { .. }
+            | Number::RelativeLognormal { .. } => {
+                return None;
+            }
         })
+    }
+
+    /// The relative kinds' name and spread (`relative_normal`, 0.1).
+    pub fn relative(&self) -> Option<(&'static str, f64)> {
+        match self {
+            Number::RelativeNormal { relative_normal } => Some(("relative_normal", *relative_normal)),
+            Number::RelativeUniform { relative_uniform } => Some(("relative_uniform", *relative_uniform)),
+            Number::RelativeLognormal { relative_lognormal } => {
+                Some(("relative_lognormal", *relative_lognormal))
+            }
+            _ => None,
+        }
     }
 
     pub(super) fn levels(&self) -> usize {
@@ -146,6 +178,10 @@ pub struct Scenario {
     /// reports at 5, 10 and 25 years and the horizon.
     #[serde(default)]
     pub analysis: AnalysisSection,
+    /// `[population]`: a table of objects, each its own group of
+    /// `draws_per_object` runs. Default: none.
+    #[serde(default)]
+    pub population: Option<PopulationSection>,
     /// `[[cells]]`: explicit parameter sets, each a label and dotted keys
     /// that override the base scenario (e.g. docs/model.md's three prograde
     /// cells). Default: one cell, the base itself.
@@ -154,6 +190,9 @@ pub struct Scenario {
     /// The cells resolved against the base (filled by [`Scenario::parse`]).
     #[serde(skip)]
     pub(super) expanded: Vec<Cell>,
+    /// A population's objects, in row order (filled by [`Scenario::parse`]).
+    #[serde(skip)]
+    pub(super) objects: Vec<super::population::ObjectInfo>,
 }
 
 pub(super) fn one() -> f64 {
@@ -191,6 +230,37 @@ pub struct Sampling {
     /// Points of a random design (for saltelli: base points).
     #[serde(default)]
     pub runs: Option<u64>,
+    /// Precision on demand (Monte Carlo): grow the campaign in rounds until
+    /// every group's 95% Wilson half-width of every regime probability at
+    /// the horizon is at most this. Default: none (one round of `runs`).
+    #[serde(default)]
+    pub target_halfwidth: Option<f64>,
+    /// The cap on the campaign's runs when growing to `target_halfwidth`.
+    #[serde(default)]
+    pub max_runs: Option<u64>,
+}
+
+/// `[population]`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PopulationSection {
+    /// The objects: a table file (CSV or Arrow IPC, relative to the
+    /// scenario file), which despin's loader reads and writes into the
+    /// scenario text inline, so that a campaign's scenario stands alone;
+    /// or the inline rows, one table per object.
+    pub objects: Objects,
+    /// Runs per object.
+    pub draws_per_object: u64,
+}
+
+/// `[population] objects`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Objects {
+    /// A table file, not yet read.
+    File(String),
+    /// The rows, inline: `{ id = "..", name = "..", altitude_km = .., .. }`.
+    Inline(Vec<toml::Table>),
 }
 
 /// `[orbit]`.

@@ -45,7 +45,9 @@
 mod checks;
 mod expand;
 pub mod format;
+pub mod population;
 mod toml_errors;
 
 pub use format::*;
+pub use population::ObjectInfo;
 pub use toml_errors::line_of_key;

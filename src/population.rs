@@ -1,0 +1,285 @@
+//! A population's objects table: read from CSV or Arrow IPC and written
+//! into the scenario's text, so that the text a campaign keeps (in
+//! scenario.toml and in every file's metadata) stands alone.
+//!
+//! `[population] objects = "objects.csv"` names the table relative to the
+//! scenario file (for an embedded scenario, an embedded table; for a text
+//! with no file, the working directory). Its value is replaced in the text
+//! by the inline rows, one per line, each with the table's own column
+//! names, so the campaign's scenario says exactly which objects it ran;
+//! a row's error is reported at the table's file, line and column.
+
+use std::path::{Path, PathBuf};
+
+use arrow::array::{Array, AsArray};
+use arrow::datatypes::{DataType, Float64Type};
+use sampling::ScenarioError;
+use serde::Deserialize;
+
+/// Where a table's rows came from: its name in messages and each row's
+/// line (None for an Arrow table).
+#[derive(Clone, Debug)]
+pub struct TableOrigin {
+    /// The file as messages name it.
+    pub file: String,
+    /// The 1-based line of each row, when the format has lines.
+    pub lines: Vec<Option<usize>>,
+}
+
+/// The span of `[population] objects` in a scenario's text, and its value.
+#[derive(Deserialize)]
+struct Spans {
+    population: Option<PopulationSpans>,
+}
+
+#[derive(Deserialize)]
+struct PopulationSpans {
+    objects: Option<toml::Spanned<toml::Value>>,
+}
+
+/// `text` with a table-file `[population] objects` replaced by the rows
+/// of the table, and where they came from; `text` itself when it names no
+/// table (or is not valid TOML, which the parse then reports).
+pub fn inline_objects(text: &str, source: &str) -> Result<(String, Option<TableOrigin>), ScenarioError> {
+    let Ok(spans) = toml::from_str::<Spans>(text) else { return Ok((text.to_string(), None)) };
+    let Some(objects) = spans.population.and_then(|p| p.objects) else { return Ok((text.to_string(), None)) };
+    let span = objects.span();
+    let toml::Value::String(name) = objects.into_inner() else { return Ok((text.to_string(), None)) };
+    let scenario_error = |message: String| ScenarioError {
+        file: source.into(),
+        line: Some(text[..span.start].matches('\n').count() + 1),
+        key: "population.objects".into(),
+        message,
+    };
+    let (label, bytes) = table_bytes(&name, source).map_err(scenario_error)?;
+    let table_error =
+        |row: Option<usize>, line: Option<usize>, column: &str, message: String| ScenarioError {
+            file: label.clone(),
+            line,
+            key: column.into(),
+            message: match row {
+                Some(r) => format!("row {}: {message}", r + 1),
+                None => message,
+            },
+        };
+    let rows = if is_arrow(&name, &bytes) { arrow_rows(&bytes) } else { csv_rows(&bytes) }
+        .map_err(|e| table_error(e.row, e.line, &e.column, e.message))?;
+    if rows.is_empty() {
+        return Err(table_error(None, None, "", "has no rows".into()));
+    }
+    let mut inline = format!("[  # the {} rows of {name}, written in by despin\n", rows.len());
+    for (_, row) in &rows {
+        let cells: Vec<String> = row.iter().map(|(k, v)| format!("{} = {}", toml_key(k), v)).collect();
+        inline.push_str(&format!("    {{ {} }},\n", cells.join(", ")));
+    }
+    inline.push(']');
+    let text = format!("{}{inline}{}", &text[..span.start], &text[span.end..]);
+    Ok((text, Some(TableOrigin { file: label, lines: rows.iter().map(|(l, _)| *l).collect() })))
+}
+
+/// A column name as a TOML key (bare when it can be).
+fn toml_key(k: &str) -> String {
+    if !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+        k.to_string()
+    } else {
+        toml::Value::String(k.to_string()).to_string()
+    }
+}
+
+/// The error of a scenario whose objects came from `origin`, moved to the
+/// table's file, line and column when it is about a row.
+pub fn at_table(e: ScenarioError, origin: &TableOrigin) -> ScenarioError {
+    let Some(rest) = e.key.strip_prefix("population.objects[") else { return e };
+    let Some((row, column)) = rest.split_once(']') else { return e };
+    let Ok(row) = row.parse::<usize>() else { return e };
+    ScenarioError {
+        file: origin.file.clone(),
+        line: origin.lines.get(row).copied().flatten(),
+        key: column.trim_start_matches('.').to_string(),
+        message: e.message,
+    }
+}
+
+/// The table's name in messages and its bytes: a file beside the scenario
+/// (or in the working directory), or an embedded table.
+fn table_bytes(name: &str, source: &str) -> Result<(String, Vec<u8>), String> {
+    if let Some(embedded) = source.strip_prefix("embedded:") {
+        return sampling::embedded::table(name)
+            .map(|t| (format!("embedded:{name}"), t.as_bytes().to_vec()))
+            .ok_or_else(|| {
+                format!("the embedded scenario {embedded} names `{name}`, which is no embedded table")
+            });
+    }
+    let path = Path::new(name);
+    let path: PathBuf = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        Path::new(source).parent().map_or_else(|| path.to_path_buf(), |dir| dir.join(path))
+    };
+    let bytes = std::fs::read(&path).map_err(|e| format!("the objects table {}: {e}", path.display()))?;
+    Ok((path.display().to_string(), bytes))
+}
+
+fn is_arrow(name: &str, bytes: &[u8]) -> bool {
+    bytes.starts_with(b"ARROW1") || [".arrow", ".feather", ".ipc"].iter().any(|e| name.ends_with(e))
+}
+
+use sampling::scenario::population::TEXT_COLUMNS;
+
+/// A row: its line (CSV) and its cells, by column.
+type Row = (Option<usize>, Vec<(String, toml::Value)>);
+
+/// A table's problem: the row (0-based) and line when known, the column
+/// (empty: the table as a whole) and why.
+struct TableError {
+    row: Option<usize>,
+    line: Option<usize>,
+    column: String,
+    message: String,
+}
+
+impl TableError {
+    fn new(row: Option<usize>, line: Option<usize>, column: &str, message: String) -> Self {
+        TableError { row, line, column: column.into(), message }
+    }
+}
+
+/// The rows of a CSV table: a header of column names, `#` comment lines,
+/// empty cells for "not given".
+fn csv_rows(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
+    let mut reader = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(bytes);
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| TableError::new(None, Some(1), "", format!("not a CSV table: {e}")))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    if !header.iter().any(|h| h == "id") {
+        return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
+    }
+    let mut rows = Vec::new();
+    for (i, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| {
+            let line = e.position().map(|p| p.line() as usize);
+            TableError::new(Some(i), line, "", format!("not a CSV row: {e}"))
+        })?;
+        let line = record.position().map(|p| p.line() as usize);
+        let mut row = Vec::new();
+        for (column, cell) in header.iter().zip(record.iter()) {
+            if cell.is_empty() {
+                continue;
+            }
+            let value = if TEXT_COLUMNS.contains(&column.as_str()) {
+                toml::Value::String(cell.to_string())
+            } else {
+                let x: f64 = cell.parse().map_err(|_| {
+                    TableError::new(Some(i), line, column, format!("`{cell}` is not a number"))
+                })?;
+                if !x.is_finite() {
+                    let message = format!("must be a finite number, got {cell}");
+                    return Err(TableError::new(Some(i), line, column, message));
+                }
+                toml::Value::Float(x)
+            };
+            row.push((column.clone(), value));
+        }
+        rows.push((line, row));
+    }
+    Ok(rows)
+}
+
+/// The rows of an Arrow IPC file: text columns as strings, numeric
+/// columns as numbers, nulls for "not given".
+fn arrow_rows(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
+    let reader = arrow::ipc::reader::FileReader::try_new(std::io::Cursor::new(bytes.to_vec()), None)
+        .map_err(|e| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}")))?;
+    let schema = reader.schema();
+    if schema.column_with_name("id").is_none() {
+        return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
+    }
+    let mut rows = Vec::new();
+    for batch in reader {
+        let batch =
+            batch.map_err(|e| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}")))?;
+        let first = rows.len();
+        rows.extend((0..batch.num_rows()).map(|_| (None, Vec::new())));
+        for (field, column) in schema.fields().iter().zip(batch.columns()) {
+            let name = field.name().clone();
+            let text = TEXT_COLUMNS.contains(&name.as_str());
+            let values: Vec<Option<toml::Value>> = match column.data_type() {
+                DataType::Utf8 | DataType::LargeUtf8 | DataType::Utf8View if text => {
+                    let c = arrow::compute::cast(column, &DataType::Utf8).expect("text to text");
+                    let c = c.as_string::<i32>();
+                    (0..c.len())
+                        .map(|k| c.is_valid(k).then(|| toml::Value::String(c.value(k).into())))
+                        .collect()
+                }
+                t if t.is_numeric() && !text => {
+                    let c = arrow::compute::cast(column, &DataType::Float64).expect("a number to f64");
+                    let c = c.as_primitive::<Float64Type>();
+                    let mut v = Vec::with_capacity(c.len());
+                    for k in 0..c.len() {
+                        if c.is_valid(k) && !c.value(k).is_finite() {
+                            let message = format!("must be a finite number, got {}", c.value(k));
+                            return Err(TableError::new(Some(first + k), None, &name, message));
+                        }
+                        v.push(c.is_valid(k).then(|| toml::Value::Float(c.value(k))));
+                    }
+                    v
+                }
+                t => {
+                    let want = if text { "text" } else { "numbers" };
+                    let message = format!("the column holds {t}, and this column takes {want}");
+                    return Err(TableError::new(None, None, &name, message));
+                }
+            };
+            for (k, v) in values.into_iter().enumerate() {
+                if let Some(v) = v {
+                    rows[first + k].1.push((name.clone(), v));
+                }
+            }
+        }
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_csv_table_is_written_into_the_text_in_place() {
+        let dir = std::env::temp_dir().join(format!("despin-population-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("objects.csv"),
+            "# two objects\nid,name,altitude_km,omega_deg_s\na,First one,700,\nb,\"Second, quoted\",800.5,2\n",
+        )
+        .unwrap();
+        let text =
+            "name = \"p\"\n[population]\nobjects = \"objects.csv\"  # the table\ndraws_per_object = 2\n";
+        let source = dir.join("p.toml").display().to_string();
+        let (inlined, origin) = inline_objects(text, &source).unwrap();
+        assert_eq!(
+            inlined,
+            "name = \"p\"\n[population]\nobjects = [  # the 2 rows of objects.csv, written in by despin\n    { id = \"a\", name = \"First one\", altitude_km = 700.0 },\n    { id = \"b\", name = \"Second, quoted\", altitude_km = 800.5, omega_deg_s = 2.0 },\n]  # the table\ndraws_per_object = 2\n"
+        );
+        let origin = origin.unwrap();
+        assert_eq!(origin.lines, vec![Some(3), Some(4)]);
+        // Written in, the text names no table: a second pass leaves it.
+        assert_eq!(inline_objects(&inlined, &source).unwrap().0, inlined);
+        std::fs::write(dir.join("objects.csv"), "id,altitude_km\na,700\nb,high\n").unwrap();
+        let e = inline_objects(text, &source).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("{}:3: altitude_km: row 2: `high` is not a number", dir.join("objects.csv").display())
+        );
+        let e = inline_objects(&text.replace("objects.csv", "missing.csv"), &source).unwrap_err();
+        assert_eq!(
+            (e.file.as_str(), e.line, e.key.as_str()),
+            (source.as_str(), Some(3), "population.objects")
+        );
+        assert!(e.message.contains("missing.csv: No such file"), "{}", e.message);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,293 @@
+//! Populations end to end: an objects table (CSV or Arrow) read beside its
+//! scenario and written into the campaign's scenario text; every table
+//! grouped by object with its name; the population summary; bad rows
+//! refused at their file, line and column; shards merging to the same
+//! bytes.
+
+mod common;
+
+use std::path::Path;
+use std::sync::Arc;
+
+use analysis::runs::read_runs;
+use arrow::array::{ArrayRef, Float64Array, RecordBatch, StringArray};
+use arrow::datatypes::{DataType, Field, Schema};
+use common::{counts, despin, read_table, reals, strings, temp_dir};
+
+const TABLE: &str = "\
+# three objects, the second a box, the third given its moments
+id,name,class,altitude_km,inclination_deg,mass_kg,length_m,diameter_m,size_x_m,size_y_m,size_z_m,inertia_x_kg_m2,inertia_y_kg_m2,inertia_z_kg_m2,moment_a_m2
+s1,Stage one,stage,780,74,1400,6.5,2.4,,,,,,,1
+b1,\"Bus, large\",satellite,700,98.2,3000,,,4,2.5,2,,,,10
+t1,Typical,satellite,770,98.3,,,,,,,2750,2570,4070,10
+";
+
+/// A population of TABLE's objects, 3 draws each, about 0.4 years.
+const SCENARIO: &str = r#"name = "pop"
+seed = 3
+horizon_years = 0.4
+sample_interval_days = 2
+[sampling]
+design = "monte-carlo"
+[population]
+objects = "objects.csv"
+draws_per_object = 3
+[orbit]
+altitude_km = 800
+inclination_deg = 98
+u0_deg = { uniform = [0, 360] }
+[body]
+inertia_kg_m2 = [{ relative_normal = 0.1 }, { relative_normal = 0.1 }, { relative_normal = 0.1 }]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = 2e6
+[body.residual_moment]
+magnitude_a_m2 = { relative_lognormal = 0.5 }
+direction = "isotropic"
+[initial]
+omega_deg_s = 1
+direction = "isotropic"
+[analysis]
+window_years = 0.1
+report_years = [0.2]
+"#;
+
+fn ok(out: &std::process::Output) {
+    assert!(out.status.success(), "despin failed: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+fn setup(name: &str) -> std::path::PathBuf {
+    let dir = temp_dir(name);
+    std::fs::create_dir_all(dir.join("in")).unwrap();
+    std::fs::write(dir.join("in/pop.toml"), SCENARIO).unwrap();
+    std::fs::write(dir.join("in/objects.csv"), TABLE).unwrap();
+    dir
+}
+
+fn stderr(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn a_population_runs_from_its_table_and_every_table_names_its_objects() {
+    let dir = setup("population-csv");
+    // The table is found beside the scenario, not in the working directory.
+    ok(&despin(&["run", "in/pop.toml", "-o", "out", "--threads", "2"], &dir));
+    let out = dir.join("out");
+    // The campaign's scenario holds the rows: it stands alone.
+    let kept = std::fs::read_to_string(out.join("scenario.toml")).unwrap();
+    assert!(kept.contains("objects = [  # the 3 rows of objects.csv, written in by despin"), "{kept}");
+    assert!(
+        kept.contains("{ id = \"b1\", name = \"Bus, large\", class = \"satellite\", altitude_km = 700.0"),
+        "{kept}"
+    );
+    let (rows, meta) = read_runs(&out.join("runs.arrow")).unwrap();
+    assert_eq!(meta["despin.scenario"], kept);
+    assert_eq!(
+        meta["despin.objects"],
+        "s1\tStage one\tstage\nb1\tBus, large\tsatellite\nt1\tTypical\tsatellite"
+    );
+    assert_eq!(rows.len(), 9);
+    let groups: Vec<&str> = rows.iter().map(|r| r.group.as_str()).collect();
+    assert_eq!(groups, ["s1", "b1", "t1", "s1", "b1", "t1", "s1", "b1", "t1"]);
+    assert_eq!(rows[1].altitude_km, 700.0);
+    // The box: J_z = m (x^2 + y^2) / 12 = 3000 * 22.25 / 12, spread by 10%.
+    let jz = rows.iter().filter(|r| r.group == "b1").map(|r| r.inertia[2]);
+    assert!(jz.clone().all(|j| (j / 5562.5 - 1.0).abs() < 0.5), "{:?}", jz.collect::<Vec<_>>());
+
+    // Every grouped table has the object's name and class beside its id.
+    let (regimes, _) = read_table(&out.join("regimes.arrow"));
+    assert_eq!(&strings(&regimes, "group")[..3], ["s1", "s1", "s1"]);
+    let names = strings(&regimes, "name");
+    assert_eq!(names.iter().filter(|n| *n == "Bus, large").count(), 7, "one row per regime");
+    assert_eq!(names.last().unwrap(), "", "all runs: no name");
+    for table in ["regimes_over_time.arrow", "deceleration.arrow", "final_regime_times.arrow"] {
+        let (t, _) = read_table(&out.join(table));
+        assert_eq!(t.schema().field(1).name(), "name", "{table}");
+        assert_eq!(t.schema().field(2).name(), "class", "{table}");
+    }
+    // The population summary: at each time, the expected number of objects
+    // in each regime is the sum of the objects' probabilities.
+    let (over, _) = read_table(&out.join("regimes_over_time.arrow"));
+    let (population, _) = read_table(&out.join("population.arrow"));
+    let (t, regime, expected) = (
+        reals(&population, "t_years"),
+        strings(&population, "regime"),
+        reals(&population, "expected_objects"),
+    );
+    let (low, high) = (reals(&population, "expected_low"), reals(&population, "expected_high"));
+    let (count_low, count_high) = (counts(&population, "count_low"), counts(&population, "count_high"));
+    assert_eq!(t.len(), 2 * 7, "0.2 years and the horizon, every regime");
+    let (og, ot, or, op) = (
+        strings(&over, "group"),
+        reals(&over, "t_years"),
+        strings(&over, "regime"),
+        reals(&over, "probability"),
+    );
+    let mut total = 0.0;
+    for k in 0..t.len() {
+        let sum: f64 = (0..og.len())
+            .filter(|&i| og[i] != "all" && ot[i] == t[k] && or[i] == regime[k])
+            .map(|i| op[i].unwrap_or(0.0))
+            .sum();
+        assert!((expected[k].unwrap() - sum).abs() < 1e-12, "{} {}", t[k].unwrap(), regime[k]);
+        assert!(low[k].unwrap() <= sum && sum <= high[k].unwrap() && high[k].unwrap() <= 3.0);
+        assert!(
+            count_low[k] as f64 <= sum.ceil() && sum.floor() <= count_high[k] as f64 && count_high[k] <= 3
+        );
+        if t[k] == Some(0.4) || (t[k].unwrap() - 0.4).abs() < 1e-9 {
+            total += expected[k].unwrap();
+        }
+    }
+    assert!((total - 3.0).abs() < 1e-12, "the objects add up: {total}");
+    assert!(counts(&population, "objects").iter().all(|n| *n == 3));
+    let report = String::from_utf8_lossy(&despin(&["analyze", "out"], &dir).stdout).into_owned();
+    assert!(report.contains("Population (3 objects): expected number in each regime"), "{report}");
+    assert!(!out.join("rank_correlations.arrow").exists(), "no correlations across objects");
+    let again = |name: &str| std::fs::read(out.join(name)).unwrap();
+    let before = again("population.arrow");
+    ok(&despin(&["analyze", "out"], &dir));
+    assert_eq!(before, again("population.arrow"));
+
+    // The kept scenario runs again, without the table, to the same bytes.
+    std::fs::remove_file(dir.join("in/objects.csv")).unwrap();
+    ok(&despin(&["run", "out/scenario.toml", "-o", "again", "--threads", "1"], &dir));
+    assert_eq!(again("runs.arrow"), std::fs::read(dir.join("again/runs.arrow")).unwrap());
+
+    // The figure: one row per object.
+    ok(&despin(&["plot", "out", "--format", "png"], &dir));
+    let png = std::fs::read(out.join("figures/population.png")).unwrap();
+    let decoder = png::Decoder::new(std::io::Cursor::new(png));
+    let info = decoder.read_info().unwrap().info().clone();
+    assert_eq!((info.width, info.height), (1200, 50 + 64 * 3 + 110));
+}
+
+fn arrow_table(path: &Path) {
+    let text = |v: &[&str]| Arc::new(StringArray::from(v.to_vec())) as ArrayRef;
+    let num = |v: &[Option<f64>]| Arc::new(Float64Array::from(v.to_vec())) as ArrayRef;
+    let columns: Vec<(&str, ArrayRef)> = vec![
+        ("id", text(&["s1", "b1", "t1"])),
+        ("name", text(&["Stage one", "Bus, large", "Typical"])),
+        ("class", text(&["stage", "satellite", "satellite"])),
+        ("altitude_km", num(&[Some(780.0), Some(700.0), Some(770.0)])),
+        ("inclination_deg", num(&[Some(74.0), Some(98.2), Some(98.3)])),
+        ("mass_kg", num(&[Some(1400.0), Some(3000.0), None])),
+        ("length_m", num(&[Some(6.5), None, None])),
+        ("diameter_m", num(&[Some(2.4), None, None])),
+        ("size_x_m", num(&[None, Some(4.0), None])),
+        ("size_y_m", num(&[None, Some(2.5), None])),
+        ("size_z_m", num(&[None, Some(2.0), None])),
+        ("inertia_x_kg_m2", num(&[None, None, Some(2750.0)])),
+        ("inertia_y_kg_m2", num(&[None, None, Some(2570.0)])),
+        ("inertia_z_kg_m2", num(&[None, None, Some(4070.0)])),
+        ("moment_a_m2", num(&[Some(1.0), Some(10.0), Some(10.0)])),
+    ];
+    let schema = Arc::new(Schema::new(
+        columns.iter().map(|(n, a)| Field::new(*n, a.data_type().clone(), true)).collect::<Vec<_>>(),
+    ));
+    let batch = RecordBatch::try_new(schema.clone(), columns.into_iter().map(|(_, a)| a).collect()).unwrap();
+    let mut w =
+        arrow::ipc::writer::FileWriter::try_new(std::fs::File::create(path).unwrap(), &schema).unwrap();
+    w.write(&batch).unwrap();
+    w.finish().unwrap();
+    assert_eq!(batch.column(0).data_type(), &DataType::Utf8);
+}
+
+#[test]
+fn an_arrow_table_gives_the_runs_of_the_same_csv_table_and_shards_merge_to_the_same_bytes() {
+    let dir = setup("population-arrow");
+    arrow_table(&dir.join("in/objects.arrow"));
+    std::fs::write(dir.join("in/arrow.toml"), SCENARIO.replace("objects.csv", "objects.arrow")).unwrap();
+    ok(&despin(&["run", "in/pop.toml", "-o", "csv", "--threads", "2"], &dir));
+    ok(&despin(&["run", "in/arrow.toml", "-o", "arrow", "--threads", "2"], &dir));
+    let (csv, _) = read_runs(&dir.join("csv/runs.arrow")).unwrap();
+    let (arrow, _) = read_runs(&dir.join("arrow/runs.arrow")).unwrap();
+    assert_eq!(csv, arrow);
+    // Shards of a population merge to the unsharded bytes.
+    for k in ["1/2", "2/2"] {
+        let shard = format!("shard{}", &k[..1]);
+        ok(&despin(&["run", "in/pop.toml", "-o", &shard, "--shard", k, "--threads", "1"], &dir));
+    }
+    ok(&despin(&["merge", "-o", "merged", "shard1", "shard2"], &dir));
+    for table in ["runs.arrow", "population.arrow", "regimes.arrow"] {
+        assert_eq!(
+            std::fs::read(dir.join("csv").join(table)).unwrap(),
+            std::fs::read(dir.join("merged").join(table)).unwrap(),
+            "{table}"
+        );
+    }
+}
+
+#[test]
+fn a_bad_row_is_refused_at_its_file_line_and_column_before_anything_runs() {
+    let dir = setup("population-bad");
+    let table = dir.join("in/objects.csv");
+    let shown = table.display().to_string().replace(&format!("{}/", dir.display()), "");
+    let refused = |csv: &str, expected: &str| {
+        std::fs::write(&table, csv).unwrap();
+        let out = despin(&["run", "in/pop.toml", "-o", "out"], &dir);
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+        assert_eq!(stderr(&out).trim(), format!("despin: {expected}"));
+        assert!(!dir.join("out").exists(), "nothing written");
+    };
+    refused(
+        &TABLE.replace("700,98.2", "-5,98.2"),
+        &format!("{shown}:4: altitude_km: row 2 (b1): must be above the surface, got -5 km"),
+    );
+    refused(
+        &TABLE.replace("700,98.2", "high,98.2"),
+        &format!("{shown}:4: altitude_km: row 2: `high` is not a number"),
+    );
+    refused(
+        &TABLE.replace("780,74,1400", "780,74,-1400"),
+        &format!("{shown}:3: mass_kg: row 1 (s1): must be > 0, got -1400"),
+    );
+    refused(
+        &TABLE.replace(",1400,6.5,2.4,", ",1400,6.5,,"),
+        &format!("{shown}:3: diameter_m: row 1 (s1): a cylinder needs length_m and diameter_m"),
+    );
+    refused(
+        &TABLE.replace("2750,2570,4070", "2750,2570,9000"),
+        &format!(
+            "{shown}:5: inertia_x_kg_m2: row 3 (t1): the row's body: principal moments [2750, 2570, 9000] kg m^2 break the triangle inequality: each must be at most the sum of the other two"
+        ),
+    );
+    refused(
+        &TABLE.replace("780,74", "nan,74"),
+        &format!("{shown}:3: altitude_km: row 1: must be a finite number, got nan"),
+    );
+    refused(&TABLE.replace("id,name", "ident,name"), &format!("{shown}: id: the table needs an id column"));
+    refused(
+        &TABLE.replace(",moment_a_m2", ",moment_a_m3"),
+        &format!(
+            "{shown}:3: moment_a_m3: row 1 (s1): unknown column; the columns are id, name, class, epoch, altitude_km, inclination_deg, raan_deg, u0_deg, inertia_x_kg_m2, inertia_y_kg_m2, inertia_z_kg_m2, mass_kg, size_x_m, size_y_m, size_z_m, length_m, diameter_m, tensor_scale_s_m4, tensor_x_s_m4, tensor_y_s_m4, tensor_z_s_m4, moment_a_m2, omega_deg_s"
+        ),
+    );
+    std::fs::remove_file(&table).unwrap();
+    let out = despin(&["run", "in/pop.toml", "-o", "out"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).starts_with(
+            "despin: in/pop.toml:8: population.objects: the objects table in/objects.csv: No such file"
+        ),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn the_embedded_population_reads_its_embedded_table() {
+    let loaded = despin::load::load_scenario("leo-population").unwrap();
+    let s = &loaded.scenario;
+    assert_eq!(s.objects().len(), 12);
+    assert_eq!((s.run_count(), s.group_count()), (12 * 16, 12));
+    let classes: std::collections::BTreeSet<&str> = s.objects().iter().map(|o| o.class.as_str()).collect();
+    assert_eq!(classes.into_iter().collect::<Vec<_>>(), ["EO satellite", "SL-16", "SL-8"]);
+    assert!(
+        loaded.text.contains("written in by despin")
+            && !loaded.text.contains("objects = \"leo-objects.csv\"")
+    );
+    // `despin scenarios --show` prints the table too.
+    let out = despin(&["scenarios", "--show", "leo-objects.csv"], &std::env::temp_dir());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("sl16-a,SL-16 (Zenit-2 stage) A"));
+}
