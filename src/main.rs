@@ -90,6 +90,26 @@ enum Command {
         #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
         format: TableFormat,
     },
+    /// Grows a finished Monte Carlo (or Sobol') campaign, keeping every run: as if run at the new size from the start.
+    Extend {
+        /// The campaign directory (unsharded, or merged).
+        dir: PathBuf,
+        /// The campaign's new run count (Sobol': a power of two).
+        #[arg(long, conflicts_with = "draws_per_object", required_unless_present = "draws_per_object")]
+        runs: Option<u64>,
+        /// A population's new draws per object.
+        #[arg(long)]
+        draws_per_object: Option<u64>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Runs side by side in SIMD lanes per thread (speed only).
+        #[arg(long, default_value = "auto")]
+        lanes: engine::LaneWidth,
+        /// Table files: arrow (Arrow IPC), parquet, or both.
+        #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
+        format: TableFormat,
+    },
     /// Runs a Saltelli scenario and writes Sobol' indices to DIR/sensitivity.arrow.
     Sensitivity {
         /// A scenario file or embedded name with sampling.design = "saltelli".
@@ -184,6 +204,15 @@ fn main() -> ExitCode {
             .and_then(|_| {
                 if plots && !sharded { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }
             })
+        }
+        Command::Extend { dir, runs, draws_per_object, threads, lanes, format } => {
+            let extent = match (runs, draws_per_object) {
+                (Some(n), _) => campaign::grow::Extent::Runs(n),
+                (None, Some(n)) => campaign::grow::Extent::DrawsPerObject(n),
+                (None, None) => unreachable!("clap requires one"),
+            };
+            let args = campaign::RunArgs { threads, lanes, format, ..campaign::RunArgs::new("", &dir) };
+            campaign::grow::extend_command(extent, &args)
         }
         Command::Merge { output, shards, format } => campaign::merge::merge_command(&output, &shards, format),
         Command::Sensitivity { scenario, output, threads, resume, plots, format } => {

@@ -171,6 +171,12 @@ pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
         return Err(input("--chunk must be at least 1".into()));
     }
     let loaded = load_scenario(&args.scenario)?;
+    if loaded.scenario.sampling.target_halfwidth.is_some() {
+        return Err(input(format!(
+            "{}: precision rounds (sampling.target_halfwidth) need every run between rounds, which an array job does not have: run a fixed size here, merge, and `despin extend` the merged campaign",
+            loaded.source
+        )));
+    }
     let runs = loaded.scenario.run_count();
     if args.tasks > runs {
         return Err(input(format!("--tasks {}: the scenario has only {runs} runs", args.tasks)));

@@ -291,3 +291,41 @@ fn the_embedded_population_reads_its_embedded_table() {
     let out = despin(&["scenarios", "--show", "leo-objects.csv"], &std::env::temp_dir());
     assert!(String::from_utf8_lossy(&out.stdout).contains("sl16-a,SL-16 (Zenit-2 stage) A"));
 }
+
+#[test]
+fn a_population_grows_per_object_and_equals_the_larger_one_from_the_start() {
+    let dir = setup("population-grow");
+    std::fs::write(
+        dir.join("in/five.toml"),
+        SCENARIO.replace("draws_per_object = 3", "draws_per_object = 5"),
+    )
+    .unwrap();
+    ok(&despin(&["run", "in/pop.toml", "-o", "grown", "--chunk", "4"], &dir));
+    let wrong = despin(&["extend", "grown", "--runs", "15"], &dir);
+    assert_eq!(wrong.status.code(), Some(2));
+    assert_eq!(stderr(&wrong).trim(), "despin: grown is a population: give --draws-per-object N (it has 3)");
+    ok(&despin(&["extend", "grown", "--draws-per-object", "5"], &dir));
+    ok(&despin(&["run", "in/five.toml", "-o", "fresh", "--chunk", "4"], &dir));
+    for f in ["scenario.toml", "runs.arrow", "regimes.arrow", "population.arrow", "regimes_over_time.arrow"] {
+        assert_eq!(
+            std::fs::read(dir.join("grown").join(f)).unwrap(),
+            std::fs::read(dir.join("fresh").join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    // Precision rounds grow every object's draws together.
+    let rounds = SCENARIO.replace("[sampling]\n", "[sampling]\ntarget_halfwidth = 0.2\nmax_runs = 60\n");
+    std::fs::write(dir.join("in/rounds.toml"), rounds).unwrap();
+    let out = despin(&["run", "in/rounds.toml", "-o", "rounds"], &dir);
+    ok(&out);
+    let log = stderr(&out);
+    assert!(log.contains("despin: round 1: 3 draws per object (9 runs), widest 95% half-width"), "{log}");
+    // 3 draws are too few for 0.2; twice as many (0.28^2 / 0.2^2) are enough.
+    assert!(
+        log.contains("despin: round 2: 6 draws per object (18 runs), widest 95% half-width 0.1952"),
+        "{log}"
+    );
+    let (rows, _) = read_runs(&dir.join("rounds/runs.arrow")).unwrap();
+    assert_eq!(rows.len(), 18);
+    assert!(despin::campaign::grow::widest_halfwidth(&rows).0 <= 0.2);
+}

@@ -13,6 +13,7 @@
 //! lanes, chunk size or interruptions. Wall times go to `timings.csv`.
 
 pub mod directory;
+pub mod grow;
 pub mod journal;
 pub mod merge;
 pub mod pipeline;
@@ -45,6 +46,7 @@ pub const DEFAULT_CHUNK: u64 = 64;
 pub const RUNS_BATCH_ROWS: usize = 1024;
 
 /// What `despin run` was asked.
+#[derive(Clone)]
 pub struct RunArgs {
     /// Scenario path or embedded name.
     pub scenario: String,
@@ -174,8 +176,35 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
 }
 
 /// [`run_command`] on a scenario already loaded (`args.scenario` is not
-/// read): how the Python package runs a scenario made from text.
+/// read): how the Python package runs a scenario made from text. A
+/// scenario with `target_halfwidth` grows in rounds ([`grow::rounds`]).
 pub fn run_campaign(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failure> {
+    if loaded.scenario.sampling.target_halfwidth.is_some() {
+        return grow::rounds(loaded, args);
+    }
+    let rows = run_rows(loaded, args)?;
+    finish(loaded, args, &rows)
+}
+
+/// The aggregate tables of an unsharded campaign's `rows` and their report.
+fn finish(loaded: &LoadedScenario, args: &RunArgs, rows: &[RunRow]) -> Result<(), Failure> {
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    if shard.n == 1 {
+        let info = pipeline::campaign_info(&loaded.scenario);
+        let provenance = pipeline::provenance(loaded);
+        let report = crate::aggregates::write_aggregates(&args.out, rows, &info, &provenance, args.format)?;
+        if !args.quiet {
+            print!("{report}");
+        }
+    } else if !args.quiet {
+        eprintln!("despin: shard {shard} done; `despin merge` writes the aggregate tables");
+    }
+    Ok(())
+}
+
+/// Prepares or resumes the campaign directory, integrates every run not
+/// yet finished, and writes runs.arrow: the campaign's rows.
+fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Failure> {
     let scenario = &loaded.scenario;
     let total = scenario.run_count();
     let shard = args.shard.unwrap_or(Shard::ALL);
@@ -308,16 +337,7 @@ pub fn run_campaign(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failu
     if !args.quiet {
         summary(&rows, progress.elapsed(), progress.computed, resumed, out);
     }
-    if shard.n == 1 {
-        let info = pipeline::campaign_info(scenario);
-        let report = crate::aggregates::write_aggregates(out, &rows, &info, &provenance, args.format)?;
-        if !args.quiet {
-            print!("{report}");
-        }
-    } else if !args.quiet {
-        eprintln!("despin: shard {shard} done; `despin merge` writes the aggregate tables");
-    }
-    Ok(())
+    Ok(rows)
 }
 
 /// The closing lines on stderr: runs, failures, the mean final omega of

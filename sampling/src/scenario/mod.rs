@@ -45,9 +45,11 @@
 mod checks;
 mod expand;
 pub mod format;
+pub mod growth;
 pub mod population;
 mod toml_errors;
 
 pub use format::*;
+pub use growth::{Size, with_count};
 pub use population::ObjectInfo;
 pub use toml_errors::line_of_key;

@@ -1,0 +1,206 @@
+//! Campaigns that grow: `despin extend` and precision rounds keep every
+//! finished run, so a grown campaign is byte for byte the campaign run at
+//! its size from the start; the designs that cannot grow are refused with
+//! the reason.
+
+mod common;
+
+use std::path::Path;
+
+use common::{despin, temp_dir};
+
+/// A Monte Carlo scenario of `runs` short runs (`extra` lines under
+/// [sampling]).
+fn scenario(design: &str, runs: u64, extra: &str) -> String {
+    format!(
+        r#"name = "mc"
+seed = 9
+horizon_years = 0.3
+sample_interval_days = 2
+[sampling]
+design = "{design}"
+runs = {runs}
+{extra}
+[orbit]
+altitude_km = 770
+inclination_deg = 98.3
+[body]
+inertia_kg_m2 = [2750, 2570, 4070]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = {{ uniform = [1e6, 2e6] }}
+[initial]
+omega_deg_s = 1
+direction = "isotropic"
+[analysis]
+window_years = 0.1
+"#
+    )
+}
+
+fn ok(out: &std::process::Output) -> String {
+    assert!(out.status.success(), "despin failed: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn refused(out: &std::process::Output) -> String {
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stderr).trim().to_string()
+}
+
+fn same(a: &Path, b: &Path, files: &[&str]) {
+    for f in files {
+        let read =
+            |d: &Path| std::fs::read(d.join(f)).unwrap_or_else(|e| panic!("{}: {e}", d.join(f).display()));
+        assert!(read(a) == read(b), "{f} differs between {} and {}", a.display(), b.display());
+    }
+}
+
+const TABLES: &[&str] =
+    &["scenario.toml", "manifest.toml", "runs.arrow", "regimes.arrow", "deceleration.arrow"];
+
+#[test]
+fn an_extended_campaign_is_the_campaign_run_at_its_size_from_the_start() {
+    let dir = temp_dir("extend");
+    std::fs::write(dir.join("small.toml"), scenario("monte-carlo", 20, "")).unwrap();
+    std::fs::write(dir.join("large.toml"), scenario("monte-carlo", 50, "")).unwrap();
+    // Chunks of 8: the small campaign's last chunk (16..19) is incomplete
+    // at the larger size, and its runs must be kept, not redone.
+    ok(&despin(&["run", "small.toml", "-o", "grown", "--chunk", "8"], &dir));
+    let extended = ok(&despin(&["extend", "grown", "--runs", "50"], &dir));
+    assert!(extended.contains("50 runs (30 computed, 20 resumed from disk)"), "{extended}");
+    ok(&despin(&["run", "large.toml", "-o", "fresh", "--chunk", "8"], &dir));
+    same(&dir.join("grown"), &dir.join("fresh"), TABLES);
+    // Asked again for the size it has, it resumes (nothing to do).
+    let again = ok(&despin(&["extend", "grown", "--runs", "50"], &dir));
+    assert!(again.contains("(0 computed, 50 resumed from disk)"), "{again}");
+    assert_eq!(
+        refused(&despin(&["extend", "grown", "--runs", "40"], &dir)),
+        "despin: grown: a campaign only grows: 40 is not more than its 50 sampling.runs"
+    );
+    assert_eq!(
+        refused(&despin(&["extend", "grown", "--draws-per-object", "80"], &dir)),
+        "despin: grown is not a population: give --runs N (it has 50)"
+    );
+    // A shard of the grown campaign's scenario merges to the same bytes.
+    for k in ["1/2", "2/2"] {
+        let out = format!("s{}", &k[..1]);
+        ok(&despin(&["run", "grown/scenario.toml", "-o", &out, "--shard", k, "--chunk", "8"], &dir));
+    }
+    assert!(refused(&despin(&["extend", "s1", "--runs", "60"], &dir)).contains("is shard 1/2 of a campaign"));
+    ok(&despin(&["merge", "-o", "merged", "s1", "s2"], &dir));
+    same(&dir.join("grown"), &dir.join("merged"), &["runs.arrow", "regimes.arrow"]);
+}
+
+#[test]
+fn a_sobol_campaign_grows_by_powers_of_two_and_the_fixed_designs_not_at_all() {
+    let dir = temp_dir("extend-designs");
+    std::fs::write(dir.join("sobol.toml"), scenario("sobol", 8, "")).unwrap();
+    std::fs::write(dir.join("sobol16.toml"), scenario("sobol", 16, "")).unwrap();
+    ok(&despin(&["run", "sobol.toml", "-o", "s"], &dir));
+    assert_eq!(
+        refused(&despin(&["extend", "s", "--runs", "12"], &dir)),
+        "despin: s: a Sobol' design grows by powers of two, which keep its balance (16, 32, ... up to 65536), not to 12"
+    );
+    ok(&despin(&["extend", "s", "--runs", "16"], &dir));
+    ok(&despin(&["run", "sobol16.toml", "-o", "s16"], &dir));
+    same(&dir.join("s"), &dir.join("s16"), TABLES);
+    let cases = [
+        ("latin.toml", scenario("latin-hypercube", 8, ""), "a Latin hypercube's strata depend on its size"),
+        (
+            "factorial.toml",
+            scenario("factorial", 8, ""),
+            "a factorial design has one run per combination of levels",
+        ),
+        (
+            "saltelli.toml",
+            scenario("saltelli", 2, ""),
+            "a saltelli design's rows come in base points of k + 2",
+        ),
+        (
+            "cells.toml",
+            scenario("monte-carlo", 4, "") + "[[cells]]\nlabel = \"a\"\n[[cells]]\nlabel = \"b\"\n",
+            "its [[cells]] are numbered cell after cell",
+        ),
+    ];
+    for (file, text, why) in cases {
+        std::fs::write(dir.join(file), text).unwrap();
+        let out = file.trim_end_matches(".toml");
+        ok(&despin(&["run", file, "-o", out], &dir));
+        let message = refused(&despin(&["extend", out, "--runs", "64"], &dir));
+        assert!(message.starts_with(&format!("despin: {out} cannot grow: {why}")), "{message}");
+    }
+}
+
+#[test]
+fn precision_rounds_grow_until_the_widest_interval_meets_the_target() {
+    let dir = temp_dir("rounds");
+    let target = "target_halfwidth = 0.08\nmax_runs = 300";
+    std::fs::write(dir.join("t.toml"), scenario("monte-carlo", 20, target)).unwrap();
+    let log = ok(&despin(&["run", "t.toml", "-o", "r"], &dir));
+    let rounds: Vec<&str> = log.lines().filter(|l| l.starts_with("despin: round")).collect();
+    assert!(rounds.len() >= 2, "{log}");
+    assert!(rounds[0].starts_with("despin: round 1: 20 runs, widest 95% half-width"), "{log}");
+    // Every round but the last was too wide, the last is within the target.
+    let widest = |l: &str| -> f64 {
+        l.split("half-width ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap()
+    };
+    assert!(rounds[..rounds.len() - 1].iter().all(|l| widest(l) > 0.08), "{log}");
+    assert!(widest(rounds.last().unwrap()) <= 0.08, "{log}");
+    let (rows, _) = analysis::runs::read_runs(&dir.join("r/runs.arrow")).unwrap();
+    let n = rows.len() as u64;
+    assert!(n > 20 && n <= 300);
+    let (width, _, _) = despin::campaign::grow::widest_halfwidth(&rows);
+    assert!(width <= 0.08);
+    // The grown campaign is the one run at its final size from the start.
+    std::fs::write(dir.join("final.toml"), scenario("monte-carlo", n, target)).unwrap();
+    let log = ok(&despin(&["run", "final.toml", "-o", "f"], &dir));
+    assert_eq!(log.lines().filter(|l| l.starts_with("despin: round")).count(), 1, "{log}");
+    same(&dir.join("r"), &dir.join("f"), TABLES);
+    // A resume continues from the grown size (here: nothing left to do).
+    let log = ok(&despin(&["run", "t.toml", "-o", "r", "--resume"], &dir));
+    assert!(log.contains(&format!("despin: round 1: {n} runs")), "{log}");
+    // The cap stops the rounds, and says so.
+    std::fs::write(
+        dir.join("cap.toml"),
+        scenario("monte-carlo", 20, "target_halfwidth = 0.01\nmax_runs = 30"),
+    )
+    .unwrap();
+    let log = ok(&despin(&["run", "cap.toml", "-o", "c"], &dir));
+    assert!(log.contains("despin: round 2: 30 runs"), "{log}");
+    assert!(log.contains("despin: stopped at max_runs = 30: the target 0.01 is not reached"), "{log}");
+    // What cannot do rounds is refused with the key.
+    let bad = [
+        (
+            "target_halfwidth = 0.02",
+            "sampling.max_runs: is required with target_halfwidth: the most runs to grow to",
+        ),
+        (
+            "target_halfwidth = 0.7\nmax_runs = 100",
+            "sampling.target_halfwidth: must be within (0, 0.5), got 0.7",
+        ),
+        (
+            "target_halfwidth = 0.02\nmax_runs = 10",
+            "sampling.max_runs: must be at least the first round's 20 runs, got 10",
+        ),
+        ("max_runs = 100", "sampling.max_runs: caps the growth to target_halfwidth, which is not given"),
+    ];
+    for (extra, message) in bad {
+        std::fs::write(dir.join("bad.toml"), scenario("monte-carlo", 20, extra)).unwrap();
+        let got = refused(&despin(&["run", "bad.toml", "-o", "bad"], &dir));
+        assert!(got.starts_with("despin: bad.toml:") && got.ends_with(message), "{got}");
+    }
+    std::fs::write(dir.join("bad.toml"), scenario("latin-hypercube", 20, target)).unwrap();
+    assert!(
+        refused(&despin(&["run", "bad.toml", "-o", "bad"], &dir))
+            .contains("precision rounds need design = \"monte-carlo\"")
+    );
+    assert!(
+        refused(&despin(&["run", "t.toml", "-o", "sh", "--shard", "1/2"], &dir))
+            .contains("precision rounds need every run")
+    );
+    assert!(
+        refused(&despin(&["slurm", "t.toml", "-o", "sl", "--tasks", "2"], &dir))
+            .contains("precision rounds (sampling.target_halfwidth) need every run between rounds")
+    );
+}
