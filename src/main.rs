@@ -175,9 +175,6 @@ fn list_scenarios() {
             .unwrap_or_default();
         println!("{name:<16} {description}");
     }
-    for (name, _) in sampling::embedded::EMBEDDED_TABLES {
-        println!("{name:<16} (a population's objects table: `despin scenarios --show {name}`)");
-    }
 }
 
 fn main() -> ExitCode {

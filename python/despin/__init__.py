@@ -35,6 +35,7 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "analyze",
+    "extend",
     "open_campaign",
     "run",
     "scenarios",
@@ -50,6 +51,7 @@ TABLES = (
     "final_regime_times",
     "cross_table",
     "rank_correlations",
+    "population",
 )
 
 
@@ -224,10 +226,11 @@ class Campaign:
 
     Attributes: ``out_dir`` (a Path), ``runs`` (runs.arrow: one row per
     run), ``regimes``, ``regimes_over_time``, ``deceleration``,
-    ``final_regime_times``, ``cross_table`` and ``rank_correlations`` (the
-    aggregate tables; ``None`` when the campaign has none, as the command
-    line writes no cross table for a design without named moment
-    directions), and ``sensitivity`` (a Saltelli campaign's Sobol' indices,
+    ``final_regime_times``, ``cross_table``, ``rank_correlations`` and
+    ``population`` (the aggregate tables; ``None`` when the campaign has
+    none, as the command line writes no cross table for a design without
+    named moment directions, and a population summary only for a
+    population), and ``sensitivity`` (a Saltelli campaign's Sobol' indices,
     else ``None``). Every table keeps its schema metadata: the provenance
     (``despin.version``, ``despin.scenario``, ``despin.seed``).
     """
@@ -305,6 +308,26 @@ def sensitivity(
     ``s1_given_low``, ``s1_given_high``) and the :class:`Campaign`."""
     c = _run(scenario, out_dir, threads, resume, None, progress, format, True)
     return c.sensitivity, c
+
+
+def extend(
+    out_dir: Union[str, "os.PathLike[str]"],
+    runs: Optional[int] = None,
+    draws_per_object: Optional[int] = None,
+    threads: Optional[int] = None,
+    progress: bool = True,
+    format: str = "arrow",
+) -> Campaign:
+    """Grows a finished Monte Carlo (or Sobol') campaign to ``runs`` runs,
+    or a population to ``draws_per_object``, as ``despin extend`` does:
+    every finished run is kept, and the grown campaign is byte for byte the
+    one run at that size from the start. A Sobol' design grows by powers of
+    two; a factorial, Latin hypercube or saltelli design raises
+    :class:`CampaignError` with the reason. Interrupted, it is continued by
+    the same call. Returns the :class:`Campaign`."""
+    mode, callback = _progress(progress)
+    _despin.extend_campaign(os.fspath(out_dir), runs, draws_per_object, threads, format, mode, callback)
+    return Campaign(out_dir)
 
 
 def open_campaign(out_dir: Union[str, "os.PathLike[str]"]) -> Campaign:

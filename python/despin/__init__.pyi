@@ -53,6 +53,7 @@ class Campaign:
     final_regime_times: Optional[pyarrow.Table]
     cross_table: Optional[pyarrow.Table]
     rank_correlations: Optional[pyarrow.Table]
+    population: Optional[pyarrow.Table]
     sensitivity: Optional[pyarrow.Table]
     def __init__(self, out_dir: Union[str, os.PathLike[str]]) -> None: ...
 
@@ -73,5 +74,13 @@ def sensitivity(
     progress: bool = ...,
     format: Format = ...,
 ) -> Tuple[pyarrow.Table, Campaign]: ...
+def extend(
+    out_dir: Union[str, os.PathLike[str]],
+    runs: Optional[int] = ...,
+    draws_per_object: Optional[int] = ...,
+    threads: Optional[int] = ...,
+    progress: bool = ...,
+    format: Format = ...,
+) -> Campaign: ...
 def open_campaign(out_dir: Union[str, os.PathLike[str]]) -> Campaign: ...
 def analyze(out_dir: Union[str, os.PathLike[str]], format: Format = ...) -> Campaign: ...

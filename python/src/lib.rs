@@ -205,7 +205,9 @@ impl Scenario {
 fn scenarios(py: Python<'_>) -> PyResult<Py<PyList>> {
     let list = PyList::empty(py);
     for (name, text) in sampling::embedded::EMBEDDED {
-        let s = sampling::Scenario::parse(text, name).map_err(|e| scenario_error(py, &e))?;
+        let s = despin::load::from_text(text, &format!("embedded:{name}"))
+            .map_err(|e| scenario_error(py, &e))?
+            .scenario;
         let d = PyDict::new(py);
         d.set_item("name", *name)?;
         d.set_item("description", s.description.clone())?;
@@ -230,7 +232,7 @@ fn simulate(
 /// What a campaign call was asked, from Python.
 #[allow(clippy::too_many_arguments)]
 fn run_args(
-    scenario: &Scenario,
+    source: &str,
     out_dir: &Path,
     threads: Option<usize>,
     resume: bool,
@@ -258,7 +260,7 @@ fn run_args(
         progress: mode,
         quiet: true,
         cancel: Some(cancel),
-        ..RunArgs::new(&scenario.loaded.source, out_dir)
+        ..RunArgs::new(source, out_dir)
     };
     Ok((args, shared))
 }
@@ -282,8 +284,16 @@ fn run_campaign(
     sensitivity: bool,
 ) -> PyResult<Option<String>> {
     let cancel = Arc::new(AtomicBool::new(false));
-    let (args, shared) =
-        run_args(scenario, &out_dir, threads, resume, shard, format, progress, cancel.clone())?;
+    let (args, shared) = run_args(
+        &scenario.loaded.source,
+        &out_dir,
+        threads,
+        resume,
+        shard,
+        format,
+        progress,
+        cancel.clone(),
+    )?;
     let loaded = scenario.loaded.clone();
     let watch = shared.zip(on_progress);
     interruptible(
@@ -298,6 +308,32 @@ fn run_campaign(
         Some(cancel),
         watch,
     )
+}
+
+/// Grows the campaign in `out_dir` to `runs` (or a population's
+/// `draws_per_object`), as `despin extend` does.
+#[pyfunction]
+#[pyo3(signature = (out_dir, runs=None, draws_per_object=None, threads=None, format="arrow", progress="auto", on_progress=None))]
+#[allow(clippy::too_many_arguments)]
+fn extend_campaign(
+    py: Python<'_>,
+    out_dir: PathBuf,
+    runs: Option<u64>,
+    draws_per_object: Option<u64>,
+    threads: Option<usize>,
+    format: &str,
+    progress: &str,
+    on_progress: Option<Py<PyAny>>,
+) -> PyResult<()> {
+    let extent = match (runs, draws_per_object) {
+        (Some(n), None) => despin::campaign::grow::Extent::Runs(n),
+        (None, Some(n)) => despin::campaign::grow::Extent::DrawsPerObject(n),
+        _ => return Err(PyValueError::new_err("give runs or draws_per_object (one of them)")),
+    };
+    let cancel = Arc::new(AtomicBool::new(false));
+    let (args, shared) = run_args("", &out_dir, threads, true, None, format, progress, cancel.clone())?;
+    let watch = shared.zip(on_progress);
+    interruptible(py, move || despin::campaign::grow::extend_command(extent, &args), Some(cancel), watch)
 }
 
 /// Recomputes a finished campaign's aggregate tables (and Sobol' indices)
@@ -349,6 +385,7 @@ fn _despin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run_campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(extend_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(analyze, m)?)?;
     m.add_function(wrap_pyfunction!(read_table, m)?)?;
     m.add_function(wrap_pyfunction!(check_campaign, m)?)?;

@@ -162,6 +162,46 @@ def test_a_refused_resume_raises_with_its_reason(tmp_path, small):
         despin.run(small, out_dir=tmp_path / "d", shard="2", progress=False)
 
 
+POPULATION_TABLE = """# two objects
+id,name,class,altitude_km,mass_kg,length_m,diameter_m,inertia_x_kg_m2,inertia_y_kg_m2,inertia_z_kg_m2
+s1,Stage one,stage,780,1400,6.5,2.4,,,
+t1,Typical,satellite,770,,,,2750,2570,4070
+"""
+POPULATION = (
+    'name = "pop"\nseed = 4\nhorizon_years = 0.3\nsample_interval_days = 2\n'
+    '[sampling]\ndesign = "monte-carlo"\n[population]\nobjects = "objects.csv"\ndraws_per_object = 3\n'
+    "[orbit]\naltitude_km = 800\ninclination_deg = 98\n"
+    "[body]\ninertia_kg_m2 = [{ relative_normal = 0.1 }, { relative_normal = 0.1 }, { relative_normal = 0.1 }]\n"
+    '[body.magnetic_tensor]\nkind = "spherical"\nscale_s_m4 = 2e6\n'
+    '[initial]\nomega_deg_s = 1\ndirection = "isotropic"\n[analysis]\nwindow_years = 0.1\n'
+)
+
+
+def test_a_population_runs_from_its_table_and_grows_like_the_command_line(tmp_path):
+    (tmp_path / "objects.csv").write_text(POPULATION_TABLE)
+    (tmp_path / "pop.toml").write_text(POPULATION)
+    (tmp_path / "pop5.toml").write_text(POPULATION.replace("draws_per_object = 3", "draws_per_object = 5"))
+    s = despin.Scenario.from_file(tmp_path / "pop.toml")
+    assert s.runs == 6 and "written in by despin" in s.text
+    c = despin.run(s, out_dir=tmp_path / "py", progress=False)
+    assert c.regimes.column_names[:3] == ["group", "name", "class"]
+    assert set(c.population.column("t_years").to_pylist()) == {0.3}
+    assert c.rank_correlations is None
+    # Grown to 5 draws per object: the command line's campaign of 5 from the start.
+    grown = despin.extend(tmp_path / "py", draws_per_object=5, progress=False)
+    assert grown.runs.num_rows == 10
+    subprocess.run([binary(), "run", str(tmp_path / "pop5.toml"), "-o", str(tmp_path / "cli")], check=True, capture_output=True)
+    for name in ["runs", "regimes", "population"]:
+        assert (tmp_path / "py" / f"{name}.arrow").read_bytes() == (tmp_path / "cli" / f"{name}.arrow").read_bytes(), name
+    with pytest.raises(despin.CampaignError, match="is a population: give --draws-per-object N"):
+        despin.extend(tmp_path / "py", runs=20, progress=False)
+    (tmp_path / "objects.csv").write_text(POPULATION_TABLE.replace("780,", "-1,"))
+    with pytest.raises(despin.ScenarioError) as e:
+        despin.Scenario.from_file(tmp_path / "pop.toml")
+    assert (e.value.key, e.value.line) == ("altitude_km", 3)
+    assert e.value.path.endswith("objects.csv") and "row 1 (s1): must be above the surface" in e.value.message
+
+
 def test_sensitivity_returns_the_indices_and_the_campaign(tmp_path):
     text = SMALL.replace('design = "factorial"', 'design = "saltelli"\nruns = 8')
     text = text.replace("{ levels = [312500, 625000] }", "{ uniform = [312500, 625000] }")
