@@ -705,13 +705,17 @@ fn draw_population<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campai
     }
     root.draw(&Text::new("t (years)", ((left + right) / 2 - 30, axis_y + 28), ("sans-serif", 14)))
         .map_err(err)?;
-    let mut x = left;
-    let legend_y = axis_y + 60;
+    // The legend, wrapped onto a second line when the first is full.
+    let (mut x, mut legend_y) = (left, axis_y + 52);
     for regime in &present {
+        let step = 36 + 8 * regime.name().len() as i32;
+        if x + step > right && x > left {
+            (x, legend_y) = (left, legend_y + 22);
+        }
         root.draw(&Rectangle::new([(x, legend_y), (x + 16, legend_y + 12)], colour(*regime).filled()))
             .map_err(err)?;
         root.draw(&Text::new(regime.name(), (x + 22, legend_y - 1), ("sans-serif", 14))).map_err(err)?;
-        x += 30 + 8 * regime.name().len() as i32;
+        x += step;
     }
     Ok(())
 }
