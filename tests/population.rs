@@ -329,3 +329,26 @@ fn a_population_grows_per_object_and_equals_the_larger_one_from_the_start() {
     assert_eq!(rows.len(), 18);
     assert!(despin::campaign::grow::widest_halfwidth(&rows).0 <= 0.2);
 }
+
+#[test]
+fn a_population_runs_as_a_slurm_array_without_its_table() {
+    let dir = setup("population-slurm");
+    ok(&despin(&["run", "in/pop.toml", "-o", "plain"], &dir));
+    ok(&despin(&["slurm", "in/pop.toml", "-o", "c", "--tasks", "2"], &dir));
+    let kept = std::fs::read_to_string(dir.join("c/scenario.toml")).unwrap();
+    assert!(kept.contains("written in by despin"), "{kept}");
+    // The array tasks read the copy alone: the table may be gone.
+    std::fs::remove_file(dir.join("in/objects.csv")).unwrap();
+    for k in 1..=2 {
+        let (shard, out) = (format!("{k}/2"), format!("c/shards/shard-{k}"));
+        ok(&despin(&["run", "c/scenario.toml", "-o", &out, "--shard", &shard, "--resume"], &dir));
+    }
+    ok(&despin(&["merge", "-o", "c", "c/shards/shard-1", "c/shards/shard-2"], &dir));
+    for table in ["runs.arrow", "regimes.arrow", "population.arrow"] {
+        assert_eq!(
+            std::fs::read(dir.join("plain").join(table)).unwrap(),
+            std::fs::read(dir.join("c").join(table)).unwrap(),
+            "{table}"
+        );
+    }
+}
