@@ -189,3 +189,98 @@ fn damaged_files_given_to_the_command_line_exit_with_status_2() {
         }
     }
 }
+
+/// A population's scenario and its objects table.
+const POPULATION: &str = r#"name = "pop"
+horizon_years = 0.02
+[sampling]
+design = "monte-carlo"
+[population]
+objects = "objects.csv"
+draws_per_object = 2
+[orbit]
+altitude_km = 800
+inclination_deg = 98
+[body]
+inertia_kg_m2 = [{ relative_normal = 0.1 }, { relative_normal = 0.1 }, { relative_normal = 0.1 }]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = { relative_lognormal = 0.5 }
+[initial]
+omega_deg_s = { relative_uniform = 0.5 }
+direction = "isotropic"
+"#;
+const OBJECTS: &str = "# objects\nid,name,class,epoch,altitude_km,mass_kg,length_m,diameter_m,inertia_x_kg_m2,inertia_y_kg_m2,inertia_z_kg_m2,tensor_scale_s_m4,omega_deg_s\ns1,Stage,stage,2025-01-01T00:00:00Z,780,1400,6.5,2.4,,,,2.6e5,3\nt1,\"Typical, one\",satellite,,770,,,,2750,2570,4070,6.25e4,2\n";
+
+/// The outcome of loading a population: Ok, or an input error naming the
+/// scenario or its table.
+fn check_population(result: Result<despin::LoadedScenario, Failure>, what: &str) {
+    match result {
+        Ok(l) => {
+            for k in 0..l.scenario.run_count().min(20) {
+                assert!(l.scenario.run(k).is_some(), "{what}: run {k}");
+            }
+        }
+        Err(Failure::Input(m)) => assert!(m.contains("pop.toml") || m.contains("objects."), "{what}: {m}"),
+        Err(other) => panic!("{what}: bad input reported as a run failure: {other}"),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mutated_objects_tables_load_or_are_refused_naming_the_table(
+        edits in proptest::collection::vec((0usize..400, 0usize..12, 0usize..16), 1..4),
+        arrow in any::<bool>(),
+        flips in proptest::collection::vec((0usize..4000, 0u8..8), 1..4),
+    ) {
+        let dir = std::env::temp_dir().join(format!("despin-fuzz-objects-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("pop.toml");
+        if arrow {
+            // A valid Arrow table, bit-flipped.
+            let mut damaged = arrow_table_bytes();
+            for &(at, bit) in &flips {
+                let at = at % damaged.len();
+                damaged[at] ^= 1 << bit;
+            }
+            std::fs::write(dir.join("objects.arrow"), &damaged).unwrap();
+            std::fs::write(&path, POPULATION.replace("objects.csv", "objects.arrow")).unwrap();
+        } else {
+            std::fs::write(dir.join("objects.csv"), mutate(OBJECTS, &edits)).unwrap();
+            std::fs::write(&path, POPULATION).unwrap();
+        }
+        let loaded = std::panic::catch_unwind(|| despin::load_scenario(path.to_str().unwrap()));
+        let loaded = loaded.unwrap_or_else(|_| panic!("loading panicked (arrow {arrow}, edits {edits:?}, flips {flips:?})"));
+        check_population(loaded, "objects");
+    }
+}
+
+/// OBJECTS's rows as an Arrow IPC file.
+fn arrow_table_bytes() -> Vec<u8> {
+    use arrow::array::{ArrayRef, Float64Array, RecordBatch, StringArray};
+    use std::sync::Arc;
+    let text = |v: [&str; 2]| Arc::new(StringArray::from(v.to_vec())) as ArrayRef;
+    let num = |v: [Option<f64>; 2]| Arc::new(Float64Array::from(v.to_vec())) as ArrayRef;
+    let batch = RecordBatch::try_from_iter([
+        ("id", text(["s1", "t1"])),
+        ("name", text(["Stage", "Typical, one"])),
+        ("altitude_km", num([Some(780.0), Some(770.0)])),
+        ("mass_kg", num([Some(1400.0), None])),
+        ("length_m", num([Some(6.5), None])),
+        ("diameter_m", num([Some(2.4), None])),
+        ("inertia_x_kg_m2", num([None, Some(2750.0)])),
+        ("inertia_y_kg_m2", num([None, Some(2570.0)])),
+        ("inertia_z_kg_m2", num([None, Some(4070.0)])),
+        ("tensor_scale_s_m4", num([Some(2.6e5), Some(6.25e4)])),
+        ("omega_deg_s", num([Some(3.0), Some(2.0)])),
+    ])
+    .unwrap();
+    let mut bytes = Vec::new();
+    let mut w = arrow::ipc::writer::FileWriter::try_new(&mut bytes, &batch.schema()).unwrap();
+    w.write(&batch).unwrap();
+    w.finish().unwrap();
+    drop(w);
+    bytes
+}
