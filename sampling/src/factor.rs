@@ -28,6 +28,8 @@ pub enum Factor {
     MomentMagnitude,
     /// `initial.omega_deg_s`.
     SpinRate,
+    /// `body.magnetic_tensor.scale_factor`: multiplies the whole tensor.
+    TensorFactor,
     /// `body.residual_moment.direction`: a unit vector in body axes.
     MomentDirection,
     /// `initial.direction`: the unit vector of K in the (N, P, h) basis.
@@ -36,7 +38,9 @@ pub enum Factor {
 
 impl Factor {
     /// The numeric factors, in crossing order.
-    pub const NUMBERS: [Factor; 13] = [
+    /// (The tensor's factor came last, in 0.6.0, so that the scenarios
+    /// before it kept their crossing order and coordinates.)
+    pub const NUMBERS: [Factor; 14] = [
         Factor::Altitude,
         Factor::Inclination,
         Factor::Raan,
@@ -50,17 +54,18 @@ impl Factor {
         Factor::TensorDiagonal(2),
         Factor::MomentMagnitude,
         Factor::SpinRate,
+        Factor::TensorFactor,
     ];
 
     /// Every factor: the numbers, then the two directions.
-    pub const ALL: [Factor; 15] = {
-        let mut all = [Factor::MomentDirection; 15];
+    pub const ALL: [Factor; 16] = {
+        let mut all = [Factor::MomentDirection; 16];
         let mut i = 0;
         while i < Factor::NUMBERS.len() {
             all[i] = Factor::NUMBERS[i];
             i += 1;
         }
-        all[14] = Factor::InitialDirection;
+        all[15] = Factor::InitialDirection;
         all
     };
 
@@ -88,6 +93,7 @@ impl Factor {
             Factor::TensorDiagonal(i) => DIAGONAL[i as usize % 3],
             Factor::MomentMagnitude => "body.residual_moment.magnitude_a_m2",
             Factor::SpinRate => "initial.omega_deg_s",
+            Factor::TensorFactor => "body.magnetic_tensor.scale_factor",
             Factor::MomentDirection => "body.residual_moment.direction",
             Factor::InitialDirection => "initial.direction",
         }

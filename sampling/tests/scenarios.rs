@@ -266,3 +266,37 @@ fn envisat_starts_from_its_measured_spin_and_axis() {
         assert!((2.0 * std::f64::consts::PI / omega - 134.74).abs() < 0.01, "{omega}");
     }
 }
+
+#[test]
+fn a_tensor_scale_factor_multiplies_any_kind_of_tensor() {
+    let diagonal = GOOD.replace(
+        "kind = \"spherical\"\nscale_s_m4 = 62.5e3",
+        "kind = \"diagonal\"\ndiagonal_s_m4 = [1e5, 2e5, 3e5]\nscale_factor = { levels = [0.5, 2] }",
+    );
+    let s = Scenario::parse(&diagonal, "d.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.group_count(), 2);
+    let f =
+        |k: u64| s.run(k).unwrap().body.magnetic_tensor.diagonal().into_iter().copied().collect::<Vec<f64>>();
+    assert_eq!(f(0), [0.5e5, 1e5, 1.5e5]);
+    assert_eq!(f(1), [2e5, 4e5, 6e5]);
+    assert_eq!(s.run(1).unwrap().group, "t scale_factor=2");
+    // Drawn, it is a factor of the run under its key; a spherical tensor too.
+    let drawn = GOOD
+        .replace("scale_s_m4 = 62.5e3", "scale_s_m4 = 62.5e3\nscale_factor = { uniform = [0.5, 1.5] }")
+        .replace("[initial]", "[sampling]\ndesign = \"monte-carlo\"\nruns = 20\n[initial]");
+    let s = Scenario::parse(&drawn, "s.toml").unwrap_or_else(|e| panic!("{e}"));
+    for run in s.runs() {
+        let factor =
+            run.factors.iter().find(|v| v.factor.key() == "body.magnetic_tensor.scale_factor").unwrap();
+        let sampling::Value::Number(x) = factor.value else { panic!("a number") };
+        assert!((0.5..1.5).contains(&x));
+        assert_eq!(run.body.magnetic_tensor, nalgebra::Matrix3::identity() * 62.5e3 * x);
+    }
+    // A factor that makes the tensor indefinite is refused at its table.
+    let e = Scenario::parse(
+        &GOOD.replace("scale_s_m4 = 62.5e3", "scale_s_m4 = 62.5e3\nscale_factor = -1"),
+        "n.toml",
+    )
+    .unwrap_err();
+    assert_eq!(e.key, "body.magnetic_tensor");
+}

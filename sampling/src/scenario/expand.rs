@@ -40,6 +40,7 @@ pub(super) struct Resolved {
     scale_s_m4: Option<f64>,
     diagonal_s_m4: Option<[f64; 3]>,
     pub(super) tensor_rotation: Option<Matrix3<f64>>,
+    tensor_factor: Option<f64>,
     /// The moment vector, A m^2 (body axes), and its magnitude.
     pub(super) moment: Option<Vector3<f64>>,
     pub(super) moment_magnitude: Option<f64>,
@@ -208,6 +209,7 @@ impl Scenario {
             Factor::TensorDiagonal(i) => t.diagonal_s_m4.as_ref().and_then(|d| d.get(i as usize)),
             Factor::MomentMagnitude => b.residual_moment.as_ref().map(|m| &m.magnitude_a_m2),
             Factor::SpinRate => self.initial.omega_deg_s.as_ref(),
+            Factor::TensorFactor => t.scale_factor.as_ref(),
             Factor::MomentDirection | Factor::InitialDirection => None,
         }
     }
@@ -352,6 +354,7 @@ impl Scenario {
             scale_s_m4: None,
             diagonal_s_m4: None,
             tensor_rotation: None,
+            tensor_factor: None,
             moment: None,
             moment_magnitude: None,
             omega_deg_s: None,
@@ -408,6 +411,7 @@ impl Scenario {
             r.moment_magnitude = Some(value(Factor::MomentMagnitude));
         }
         r.omega_deg_s = self.number(Factor::SpinRate).map(|_| value(Factor::SpinRate));
+        r.tensor_factor = self.number(Factor::TensorFactor).map(|_| value(Factor::TensorFactor));
         if self.drawn_initial() {
             let (u1, u2) = (source.uniform(), source.uniform());
             let (rho, sigma) = match &self.initial.direction {
@@ -451,7 +455,7 @@ impl Scenario {
         };
         Body {
             inertia: Vector3::from(r.inertia),
-            magnetic_tensor,
+            magnetic_tensor: magnetic_tensor * r.tensor_factor.unwrap_or(1.0),
             residual_moment: r.moment.unwrap_or_else(Vector3::zeros),
         }
     }

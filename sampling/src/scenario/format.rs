@@ -331,6 +331,10 @@ pub struct TensorSection {
     pub diagonal_s_m4: Option<[Number; 3]>,
     /// full: the symmetric matrix, S m^4.
     pub full_s_m4: Option<[[f64; 3]; 3]>,
+    /// A factor multiplying the whole tensor, of any kind (a common scale
+    /// for what is uncertain about a diagonal or full tensor). Default: 1.
+    #[serde(default)]
+    pub scale_factor: Option<Number>,
     /// diagonal: `body` (its axes are the body axes, the default) or
     /// `random` (axes uniform on SO(3), drawn per run).
     #[serde(default)]
