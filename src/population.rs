@@ -14,7 +14,6 @@ use std::path::{Path, PathBuf};
 use arrow::array::{Array, AsArray};
 use arrow::datatypes::{DataType, Float64Type};
 use sampling::ScenarioError;
-use serde::Deserialize;
 
 /// Where a table's rows came from: its name in messages and each row's
 /// line (None for an Arrow table).
@@ -26,25 +25,13 @@ pub struct TableOrigin {
     pub lines: Vec<Option<usize>>,
 }
 
-/// The span of `[population] objects` in a scenario's text, and its value.
-#[derive(Deserialize)]
-struct Spans {
-    population: Option<PopulationSpans>,
-}
-
-#[derive(Deserialize)]
-struct PopulationSpans {
-    objects: Option<toml::Spanned<toml::Value>>,
-}
-
 /// `text` with a table-file `[population] objects` replaced by the rows
 /// of the table, and where they came from; `text` itself when it names no
 /// table (or is not valid TOML, which the parse then reports).
 pub fn inline_objects(text: &str, source: &str) -> Result<(String, Option<TableOrigin>), ScenarioError> {
-    let Ok(spans) = toml::from_str::<Spans>(text) else { return Ok((text.to_string(), None)) };
-    let Some(objects) = spans.population.and_then(|p| p.objects) else { return Ok((text.to_string(), None)) };
-    let span = objects.span();
-    let toml::Value::String(name) = objects.into_inner() else { return Ok((text.to_string(), None)) };
+    let Some((span, Some(name))) = sampling::scenario::value_span(text, "population", "objects") else {
+        return Ok((text.to_string(), None));
+    };
     let scenario_error = |message: String| ScenarioError {
         file: source.into(),
         line: Some(text[..span.start].matches('\n').count() + 1),

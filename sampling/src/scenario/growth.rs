@@ -7,8 +7,6 @@
 //! `draws_per_object`) appends runs and keeps the rest as they were: the
 //! grown campaign is the campaign run at the larger size from the start.
 
-use serde::Deserialize;
-
 use super::format::*;
 
 /// The size of a design that can grow.
@@ -76,33 +74,12 @@ fn latin() -> String {
     "a Latin hypercube's strata depend on its size, so at another size every point moves and no finished run could be kept: run a new campaign at the size you want (or use monte-carlo, which grows)".into()
 }
 
-#[derive(Deserialize)]
-struct Spans {
-    sampling: Option<SamplingSpans>,
-    population: Option<PopulationSpans>,
-}
-
-#[derive(Deserialize)]
-struct SamplingSpans {
-    runs: Option<toml::Spanned<toml::Value>>,
-}
-
-#[derive(Deserialize)]
-struct PopulationSpans {
-    draws_per_object: Option<toml::Spanned<toml::Value>>,
-}
-
 /// `text` with the value of `key` (a [`Size`]'s) set to `count`, the rest
 /// of the text as it was: the scenario a campaign of that size is run from.
 pub fn with_count(text: &str, key: &str, count: u64) -> Result<String, String> {
-    let spans: Spans = toml::from_str(text).map_err(|e| e.message().to_string())?;
-    let value = match key {
-        "sampling.runs" => spans.sampling.and_then(|s| s.runs),
-        "population.draws_per_object" => spans.population.and_then(|p| p.draws_per_object),
-        _ => None,
-    }
-    .ok_or_else(|| format!("the scenario has no {key} to set"))?;
-    let span = value.span();
+    let (table, name) = key.split_once('.').ok_or_else(|| format!("{key} is not a table's key"))?;
+    let (span, _) = super::toml_errors::value_span(text, table, name)
+        .ok_or_else(|| format!("the scenario has no {key} to set"))?;
     Ok(format!("{}{count}{}", &text[..span.start], &text[span.end..]))
 }
 

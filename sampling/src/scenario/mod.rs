@@ -52,4 +52,4 @@ mod toml_errors;
 pub use format::*;
 pub use growth::{Size, with_count};
 pub use population::ObjectInfo;
-pub use toml_errors::line_of_key;
+pub use toml_errors::{line_of_key, value_span};

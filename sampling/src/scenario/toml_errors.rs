@@ -68,6 +68,16 @@ pub(super) fn key_on_line(line: &str) -> Option<String> {
     (!k.is_empty() && !k.starts_with('#') && !k.starts_with('[')).then(|| k.to_string())
 }
 
+/// Where in `text` the value of `key` under `[table]` is written (its byte
+/// range), and the value itself when it is a string: what splicing that
+/// one value needs. None when the text is not TOML or has no such key.
+pub fn value_span(text: &str, table: &str, key: &str) -> Option<(std::ops::Range<usize>, Option<String>)> {
+    let document = toml::de::DeTable::parse(text).ok()?;
+    let section = document.get_ref().get(table)?.get_ref().as_table()?;
+    let value = section.get(key)?;
+    Some((value.span(), value.get_ref().as_str().map(str::to_string)))
+}
+
 /// The 1-based line where the dotted key `a.b.c` is set: the line `c = ...`
 /// after the header `[a.b]`, or `b.c = ...` after `[a]`, or a line opening
 /// the table `[a.b.c]` itself.
