@@ -618,6 +618,11 @@ fn draw_population<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campai
     let ends = analysis::regimes::window_ends(horizon, c.window_days);
     let times: Vec<f64> = ends.iter().map(|e| e / engine::constants::DAYS_PER_YEAR).collect();
     let table = tables::regimes_over_time(&c.rows, c.window_days, &times);
+    // Each group and time's rows (every regime, in order), found at once.
+    let at: HashMap<(&str, u64), &[tables::RegimeCount]> = table
+        .chunks(Regime::ALL.len())
+        .map(|chunk| ((chunk[0].group.as_str(), chunk[0].t_years.to_bits()), chunk))
+        .collect();
     let stack: Vec<Regime> = Regime::ALL.into_iter().rev().collect();
     let present: Vec<Regime> =
         stack.iter().copied().filter(|r| c.rows.iter().any(|row| row.regime_windows.contains(r))).collect();
@@ -651,9 +656,8 @@ fn draw_population<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campai
             .draw()
             .map_err(err)?;
         let of = |t: f64, r: Regime| {
-            table
-                .iter()
-                .find(|row| row.group == object.id && row.t_years == t && row.regime == r)
+            at.get(&(object.id.as_str(), t.to_bits()))
+                .map(|chunk| &chunk[r.index()])
                 .filter(|row| row.runs > 0)
                 .map_or(0.0, |row| row.probability)
         };

@@ -264,32 +264,34 @@ pub struct PopulationCount {
 /// The population summary from regimes_over_time's rows: for every
 /// reported time and regime, the objects (every group but `all`) summed.
 pub fn population_summary(over_time: &[RegimeCount]) -> Vec<PopulationCount> {
-    let mut times: Vec<f64> = over_time.iter().map(|r| r.t_years).collect();
-    times.sort_by(f64::total_cmp);
-    times.dedup();
-    let mut out = Vec::new();
-    for t in times {
-        for regime in Regime::ALL {
-            let of: Vec<&RegimeCount> = over_time
-                .iter()
-                .filter(|r| r.group != ALL && r.t_years == t && r.regime == regime && r.runs > 0)
-                .collect();
+    // The objects' rows (with classified runs) by time and regime, in one
+    // pass; every time and regime of the table has its entry, in order
+    // (the times are positive, so their bits order as they do).
+    let mut cells: BTreeMap<(u64, usize), Vec<&RegimeCount>> = BTreeMap::new();
+    for r in over_time {
+        let of = cells.entry((r.t_years.to_bits(), r.regime.index())).or_default();
+        if r.group != ALL && r.runs > 0 {
+            of.push(r);
+        }
+    }
+    cells
+        .into_iter()
+        .map(|((t, regime), of)| {
             let counts: Vec<(u64, u64)> = of.iter().map(|r| (r.count, r.runs)).collect();
             let (expected, expected_low, expected_high) = crate::stats::sum_interval(&counts);
             let pmf = crate::stats::poisson_binomial(&of.iter().map(|r| r.probability).collect::<Vec<_>>());
-            out.push(PopulationCount {
-                t_years: t,
-                regime,
+            PopulationCount {
+                t_years: f64::from_bits(t),
+                regime: Regime::ALL[regime],
                 objects: of.len() as u64,
                 expected,
                 expected_low,
                 expected_high,
                 count_low: crate::stats::count_quantile(&pmf, 0.025) as u64,
                 count_high: crate::stats::count_quantile(&pmf, 0.975) as u64,
-            });
-        }
-    }
-    out
+            }
+        })
+        .collect()
 }
 
 /// The columns of population.arrow.
@@ -313,7 +315,9 @@ pub fn with_object_columns(mut columns: Vec<Column>, objects: &[crate::runs::Obj
         return columns;
     }
     let Some(Column::Text("group", groups)) = columns.first() else { return columns };
-    let find = |g: &String| objects.iter().find(|o| &o.id == g);
+    let by_id: std::collections::HashMap<&str, &crate::runs::ObjectName> =
+        objects.iter().map(|o| (o.id.as_str(), o)).collect();
+    let find = |g: &String| by_id.get(g.as_str());
     let names = groups.iter().map(|g| find(g).map_or(String::new(), |o| o.name.clone())).collect();
     let classes = groups.iter().map(|g| find(g).map_or(String::new(), |o| o.class.clone())).collect();
     columns.splice(1..1, [Column::Text("name", names), Column::Text("class", classes)]);
