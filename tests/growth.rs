@@ -190,6 +190,14 @@ fn precision_rounds_grow_until_the_widest_interval_meets_the_target() {
         let got = refused(&despin(&["run", "bad.toml", "-o", "bad"], &dir));
         assert!(got.starts_with("despin: bad.toml:") && got.ends_with(message), "{got}");
     }
+    // The first round's runs count the initial directions each point is crossed with.
+    let crossed = scenario("monte-carlo", 20, "target_halfwidth = 0.02\nmax_runs = 100")
+        .replace("direction = \"isotropic\"", "direction = { fibonacci = 8 }");
+    std::fs::write(dir.join("bad.toml"), crossed).unwrap();
+    assert!(
+        refused(&despin(&["run", "bad.toml", "-o", "bad"], &dir))
+            .ends_with("sampling.max_runs: must be at least the first round's 160 runs, got 100")
+    );
     std::fs::write(dir.join("bad.toml"), scenario("latin-hypercube", 20, target)).unwrap();
     assert!(
         refused(&despin(&["run", "bad.toml", "-o", "bad"], &dir))

@@ -262,13 +262,16 @@ impl Scenario {
                 "precision rounds cannot grow [[cells]] (their runs are numbered cell after cell): give each cell its own scenario, or make them a [population]".into(),
             );
         }
-        let first = match &self.population {
+        // Each design point is crossed with the initial directions, as the
+        // rounds count it (Size::runs_per_count).
+        let points = match &self.population {
             Some(p) => match &p.objects {
                 Objects::Inline(rows) => p.draws_per_object * rows.len() as u64,
                 Objects::File(_) => p.draws_per_object,
             },
             None => s.runs.unwrap_or(0),
         };
+        let first = points * self.directions().len() as u64;
         match s.max_runs {
             None => {
                 e("sampling.max_runs", "is required with target_halfwidth: the most runs to grow to".into())
