@@ -119,19 +119,11 @@ pub fn write_aggregates(
     }
     // Rank correlations with the factors the runs' designs varied: the
     // factor columns every run has (a factor varied in some cells only has
-    // no value in the others' runs, and is left out).
-    let names: Vec<String> =
-        factor_columns(rows).into_iter().filter(|c| rows.iter().all(|r| r.factor(c).is_some())).collect();
-    let factors: Vec<Vec<f64>> =
-        rows.iter().map(|r| names.iter().map(|c| r.factor(c).expect("every run has it")).collect()).collect();
-    // In a population the factors mix objects of other scales (a tonne
-    // and eight), so correlations over all runs would say more about the
-    // table than about the uncertainty: none.
-    let ranks = if names.is_empty() || !info.objects.is_empty() {
-        vec![]
-    } else {
-        tables::rank_correlations(rows, &names, &factors)
-    };
+    // no value in the others' runs, and is left out). In a population the
+    // factors mix objects of other scales (a tonne and eight), so
+    // correlations over all runs would say more about the table than about
+    // the uncertainty: none.
+    let ranks = if info.objects.is_empty() { rank_correlations(rows) } else { vec![] };
     if ranks.is_empty() {
         w.remove(FILES[5]);
     } else {
@@ -140,6 +132,19 @@ pub fn write_aggregates(
         text.push_str(&report::rank_correlations(&ranks));
     }
     Ok(text)
+}
+
+/// The rank correlations of the outputs with the factor columns every run
+/// of `rows` has (none when there are none).
+fn rank_correlations(rows: &[RunRow]) -> Vec<tables::RankCorrelation> {
+    let names: Vec<String> =
+        factor_columns(rows).into_iter().filter(|c| rows.iter().all(|r| r.factor(c).is_some())).collect();
+    if names.is_empty() {
+        return vec![];
+    }
+    let factors: Vec<Vec<f64>> =
+        rows.iter().map(|r| names.iter().map(|c| r.factor(c).expect("every run has it")).collect()).collect();
+    tables::rank_correlations(rows, &names, &factors)
 }
 
 /// A finished campaign read back from DIR/runs.arrow alone (the scenario
