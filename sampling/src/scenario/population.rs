@@ -343,23 +343,23 @@ fn resolve(base: Option<&toml::Value>, v: f64) -> Result<toml::Value, String> {
         }
     };
     Ok(match kind.as_str() {
+        // A spread relative to 0 is no spread.
         "relative_normal" => {
             positive("relative_normal")?;
-            let normal = table(vec![("mean", v.into()), ("sd", (spread * v.abs()).into())]);
             if v == 0.0 {
                 return Ok(toml::Value::Float(0.0));
             }
-            table(vec![("normal", normal)])
+            table(vec![("normal", table(vec![("mean", v.into()), ("sd", (spread * v.abs()).into())]))])
         }
         "relative_uniform" => {
             positive("relative_uniform")?;
             if spread >= 1.0 {
                 return Err(format!("the scenario's relative_uniform must be below 1, got {spread}"));
             }
-            let (a, b) = (v * (1.0 - spread), v * (1.0 + spread));
             if v == 0.0 {
                 return Ok(toml::Value::Float(0.0));
             }
+            let (a, b) = (v * (1.0 - spread), v * (1.0 + spread));
             table(vec![("uniform", toml::Value::Array(vec![a.min(b).into(), a.max(b).into()]))])
         }
         "relative_lognormal" => {
