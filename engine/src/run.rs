@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::constants::SECONDS_PER_DAY;
 use crate::dynamics::{Params, STATE_DIM, StateVector};
 use crate::integrator::{
-    Attempt, Controller, Dop853Options, OdeSystem, StepError, StepStats, Verdict, attempt,
+    Attempt, Controller, Dop853Options, OdeSystem, StepError, StepStats, Verdict, attempt, coincides,
 };
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
@@ -277,14 +277,17 @@ impl LaneRun {
     #[inline]
     fn propose(&mut self) -> Result<Attempt, Outcome> {
         let t = self.t;
-        if t >= self.horizon {
+        if coincides(t, self.horizon) {
             return Err(Outcome::Completed);
         }
         if self.controller.stats().steps >= self.max_steps {
             return Err(Outcome::StepLimit { t_days: t / SECONDS_PER_DAY });
         }
-        let t_sample = self.sample_dt.map_or(f64::INFINITY, |dt| self.next_sample as f64 * dt);
-        let t_orbit = self.next_orbit as f64 * self.period;
+        // Stops past the horizon are none (not even one an ulp past it, which
+        // the step onto the horizon would otherwise count as reached).
+        let within = |stop: f64| if stop <= self.horizon { stop } else { f64::INFINITY };
+        let t_sample = within(self.sample_dt.map_or(f64::INFINITY, |dt| self.next_sample as f64 * dt));
+        let t_orbit = within(self.next_orbit as f64 * self.period);
         self.stops = (t_sample, t_orbit);
         self.controller.propose(t, self.horizon.min(t_sample).min(t_orbit)).map_err(Outcome::of_step_error)
     }
@@ -296,13 +299,19 @@ impl LaneRun {
     #[inline]
     fn observes(&self) -> bool {
         let t = self.t;
-        t == self.stops.0 || t == self.stops.1 || t - self.last_observed >= self.min_spacing
+        self.at_sample() || self.at_orbit_end() || t - self.last_observed >= self.min_spacing
     }
 
     /// Whether the accepted step that ended at `self.t` is at a sample time.
     #[inline]
     fn at_sample(&self) -> bool {
-        self.t == self.stops.0
+        coincides(self.t, self.stops.0)
+    }
+
+    /// Whether the accepted step that ended at `self.t` is at an orbit's end.
+    #[inline]
+    fn at_orbit_end(&self) -> bool {
+        coincides(self.t, self.stops.1)
     }
 
     /// Records lane `i`'s observation of the accepted step that ended at
@@ -312,14 +321,13 @@ impl LaneRun {
     #[inline(always)]
     fn record<R: Real>(&mut self, i: usize, acc: &mut OrbitAccumulator<R>, obs: &ObservablesLanes<R>) {
         let t = self.t;
-        let (t_sample, t_orbit) = self.stops;
         self.last_observed = t;
         self.observations += 1;
-        if t == t_sample {
+        if self.at_sample() {
             self.samples.push(obs.lane(i, t));
             self.next_sample += 1;
         }
-        if t == t_orbit {
+        if self.at_orbit_end() {
             self.per_orbit.orbits.push(acc.finish_lane(i));
             self.next_orbit += 1;
         }

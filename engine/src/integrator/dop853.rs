@@ -213,6 +213,24 @@ pub enum Verdict {
     Failed(StepError),
 }
 
+/// The smallest step the controller takes from time `t`: a step no longer
+/// than this is a collapse, and two stops no further apart than this are
+/// one stop ([`coincides`]).
+#[inline]
+pub fn step_floor(t: f64) -> f64 {
+    16.0 * f64::EPSILON * t.abs().max(1.0)
+}
+
+/// Whether a stop at `stop` counts as reached at time `t`: it lies at or
+/// before `t`, or so little after it that no step could reach it
+/// ([`step_floor`]). The run loop uses it for every stop (samples, orbit
+/// boundaries, the horizon), so stops that fall within a few ulp of each
+/// other are one stop and never ask for a step the controller refuses.
+#[inline]
+pub fn coincides(t: f64, stop: f64) -> bool {
+    stop - t <= step_floor(t)
+}
+
 /// One lane's step-size control: Hairer's controller with its memory.
 #[derive(Clone, Debug)]
 pub struct Controller {
@@ -269,7 +287,7 @@ impl Controller {
         let remaining = t_stop - t;
         let clamped = 1.01 * unclamped >= remaining;
         let h = if clamped { remaining } else { unclamped };
-        if h.abs() <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
+        if h.abs() <= step_floor(t) {
             return Err(if self.non_finite {
                 StepError::NonFinite { t }
             } else {

@@ -12,7 +12,9 @@
 mod dop853;
 pub mod tableau;
 
-pub use dop853::{Attempt, Controller, Dop853, Dop853Options, Trial, Verdict, attempt, initial_step};
+pub use dop853::{
+    Attempt, Controller, Dop853, Dop853Options, Trial, Verdict, attempt, coincides, initial_step, step_floor,
+};
 
 use crate::lanes::Real;
 
