@@ -198,8 +198,8 @@ pub fn analyze(dir: &Path, format: TableFormat) -> Result<String, Failure> {
 
 /// `despin analyze DIR`, writing the tables in `format`.
 pub fn analyze_command(dir: &Path, format: TableFormat) -> Result<(), Failure> {
-    print!("{}", analyze(dir, format)?);
+    crate::out!("{}", analyze(dir, format)?);
     let written = written(dir, FILES.iter().chain(&["sensitivity.arrow"]).copied());
-    eprintln!("despin: wrote {} in {}", written.join(", "), dir.display());
+    crate::errln!("despin: wrote {} in {}", written.join(", "), dir.display());
     Ok(())
 }

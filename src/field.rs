@@ -149,7 +149,7 @@ pub fn field_command(args: &FieldArgs) -> Result<(), Failure> {
     if args.json {
         let g: Vec<String> =
             f.gradient.iter().map(|row| format!("[{}]", row.map(|x| format!("{x:e}")).join(", "))).collect();
-        println!(
+        crate::outln!(
             "{{\"model\": \"{}\", \"degree\": {}, \"epoch\": \"{}\", \"lat_deg\": {}, \"lon_deg\": {}, \"alt_km\": {}, \"radius_km\": {}, \"north_nt\": {n}, \"east_nt\": {e}, \"down_nt\": {d}, \"total_nt\": {total}, \"gradient_nt_per_km\": [{}], \"gradient_axes\": \"[i][j] = dB_i/dx_j, i and j in (north, east, down)\"}}",
             match args.model {
                 FieldModel::Igrf => "igrf",
@@ -164,7 +164,7 @@ pub fn field_command(args: &FieldArgs) -> Result<(), Failure> {
             g.join(", ")
         );
     } else {
-        println!(
+        crate::outln!(
             "{model} at {}, latitude {} deg, longitude {} deg, radius {} km (altitude {} km):",
             args.epoch,
             args.lat,
@@ -173,11 +173,11 @@ pub fn field_command(args: &FieldArgs) -> Result<(), Failure> {
             args.alt_km
         );
         for (name, v) in [("north", n), ("east", e), ("down", d), ("total", total)] {
-            println!("  {name:<6} {v:>12.1} nT");
+            crate::outln!("  {name:<6} {v:>12.1} nT");
         }
-        println!("  gradient, nT/km (rows: north, east, down of B; columns: along north, east, down):");
+        crate::outln!("  gradient, nT/km (rows: north, east, down of B; columns: along north, east, down):");
         for row in f.gradient {
-            println!("    {:>10.4} {:>10.4} {:>10.4}", row[0], row[1], row[2]);
+            crate::outln!("    {:>10.4} {:>10.4} {:>10.4}", row[0], row[1], row[2]);
         }
     }
     Ok(())

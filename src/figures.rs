@@ -47,7 +47,7 @@ fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         if plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_err() {
-            eprintln!("despin: the bundled font could not be read; figures will have no text");
+            crate::errln!("despin: the bundled font could not be read; figures will have no text");
         }
     });
 }
@@ -1019,7 +1019,7 @@ pub fn plot_command(input: &Path, out: Option<&Path>, format: Format) -> Result<
         return Err(Failure::Input(format!("{}: no such file or directory", input.display())));
     };
     for p in written {
-        eprintln!("despin: wrote {}", p.display());
+        crate::errln!("despin: wrote {}", p.display());
     }
     Ok(())
 }

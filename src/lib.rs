@@ -19,6 +19,36 @@
 //! Arrow files). The model and the formats are described in docs/ and
 //! README.md.
 
+/// Prints to standard output as `print!` does, but a closed stdout (a
+/// pager quit, `| head`) is no error: the text is dropped and the work goes
+/// on (`print!` would panic with "failed printing to stdout").
+#[macro_export]
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+
+/// [`out!`] with a newline.
+#[macro_export]
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+
+/// Prints a line to standard error as `eprintln!` does, but a closed stderr
+/// is no error: progress and reports go quiet and the runs go on.
+#[macro_export]
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+    }};
+}
+
 pub mod aggregates;
 pub mod campaign;
 pub mod failure;

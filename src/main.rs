@@ -173,11 +173,25 @@ fn list_scenarios() {
         let description = despin::load::from_text(text, &format!("embedded:{name}"))
             .map(|s| s.scenario.description)
             .unwrap_or_default();
-        println!("{name:<16} {description}");
+        despin::outln!("{name:<16} {description}");
     }
 }
 
 fn main() -> ExitCode {
+    // A panic is a defect; the user sees one line that says so, never a
+    // backtrace (RUST_BACKTRACE asks for one, for a developer).
+    if std::env::var_os("RUST_BACKTRACE").is_none() {
+        std::panic::set_hook(Box::new(|info| {
+            let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
+            let what = info
+                .payload()
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| info.payload().downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            despin::errln!("despin: internal error{at}: {what} (a defect in despin: please report it)");
+        }));
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate { scenario, run, output, orbits, format, plots } => {
@@ -227,13 +241,13 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Scenarios { show: Some(name) } => {
-            despin::load::embedded_text(&name).map(|text| print!("{text}"))
+            despin::load::embedded_text(&name).map(|text| despin::out!("{text}"))
         }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => {
-            eprintln!("despin: {}", failure.message());
+            despin::errln!("despin: {}", failure.message());
             ExitCode::from(failure.exit_status())
         }
     }

@@ -33,8 +33,8 @@ pub fn sensitivity_command(
     format: TableFormat,
 ) -> Result<(), Failure> {
     let text = run_sensitivity(&RunArgs { threads, resume, format, ..RunArgs::new(scenario_arg, out) })?;
-    print!("{text}");
-    eprintln!(
+    crate::out!("{text}");
+    crate::errln!(
         "despin: wrote {} in {}",
         crate::aggregates::written(out, ["sensitivity.arrow"]).join(", "),
         out.display()
@@ -89,7 +89,7 @@ pub fn write_sensitivity(
     let table = indices(rows, seed)?;
     let censored = analysis::outputs::censored(rows);
     if censored > 0 {
-        eprintln!(
+        crate::errln!(
             "despin: {censored} runs still braking at the horizon count with the horizon in deceleration_days"
         );
     }
@@ -190,13 +190,13 @@ pub fn indices(rows: &[RunRow], seed: u64) -> Result<Vec<SensitivityRow>, Failur
         }
         let n = o.a.len() as u64;
         if n < 2 {
-            eprintln!("despin: {name}: fewer than two complete base points, no indices");
+            crate::errln!("despin: {name}: fewer than two complete base points, no indices");
             continue;
         }
         let all = o.a.iter().chain(&o.b).chain(o.ab.iter().flatten());
         let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
         if lo == hi {
-            eprintln!("despin: {name}: the same ({lo}) in every run, no variance to share");
+            crate::errln!("despin: {name}: the same ({lo}) in every run, no variance to share");
             continue;
         }
         let y: Vec<f64> = points.iter().map(|p| p.0).collect();

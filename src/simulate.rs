@@ -98,7 +98,7 @@ pub fn simulate_command(
         }
     }
     if let Some(spec) = scenario.run(run) {
-        eprintln!(
+        crate::errln!(
             "despin: simulating run {run} of {} ({} runs): rho0 {:.2} deg, sigma0 {:.2} deg, {:.1} years",
             loaded.source,
             scenario.run_count(),
@@ -114,9 +114,9 @@ pub fn simulate_command(
         write_table_files(path, std::slice::from_ref(&done.per_orbit), format)
             .map_err(|e| Failure::Run(e.to_string()))?;
     }
-    eprintln!("despin: {}", done.report);
+    crate::errln!("despin: {}", done.report);
     let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
-    eprintln!("despin: wrote {} ({} samples)", names.join(" and "), done.trajectory.num_rows());
+    crate::errln!("despin: wrote {} ({} samples)", names.join(" and "), done.trajectory.num_rows());
     if let Some(reason) = done.failure {
         return Err(Failure::Run(format!(
             "run {run} failed: {reason} (the trajectory up to then is in the file)"

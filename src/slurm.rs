@@ -202,7 +202,7 @@ pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
     let scripts = scripts(args, &dir, &exe, &loaded.scenario.name);
     crate::campaign::directory::write_text(&dir.join("array.sbatch"), &scripts.array, true)?;
     crate::campaign::directory::write_text(&dir.join("merge.sbatch"), &scripts.merge, true)?;
-    eprintln!(
+    crate::errln!(
         "despin: {runs} runs of {} in {} array task{} of {} thread{}: wrote {} and {}",
         loaded.source,
         args.tasks,
@@ -213,9 +213,9 @@ pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
         dir.join("merge.sbatch").display()
     );
     if !args.submit {
-        println!("# submit the campaign (the merge waits for every task to succeed):");
+        crate::outln!("# submit the campaign (the merge waits for every task to succeed):");
         for line in submit_lines(&dir) {
-            println!("{line}");
+            crate::outln!("{line}");
         }
         return Ok(());
     }
@@ -225,12 +225,12 @@ pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
         format!("--dependency=afterok:{array_id}"),
         dir.join("merge.sbatch").to_string_lossy().into_owned(),
     ])?;
-    println!("array job {array_id} ({} tasks), merge job {merge_id}", args.tasks);
-    println!(
+    crate::outln!("array job {array_id} ({} tasks), merge job {merge_id}", args.tasks);
+    crate::outln!(
         "watch: squeue -j {array_id},{merge_id}   and   despin status {}",
         shell_quote(&dir.to_string_lossy())
     );
-    println!(
+    crate::outln!(
         "if a task fails or is cancelled: scancel {merge_id}, then run this command again (finished shards resume at once)"
     );
     Ok(())

@@ -13,7 +13,7 @@ use crate::lanes::{Real, V3};
 use crate::trig::sin_cos;
 
 /// Which dipole: along the rotation axis, or tilted and turning with the Earth.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DipoleKind {
     /// `k = sign * Z`, constant in time. The default.
@@ -25,7 +25,7 @@ pub enum DipoleKind {
 
 /// IGRF-14 in place of the dipole: its degree, and the UTC epoch of t = 0
 /// (which also places the Earth's rotation).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct IgrfChoice {
     /// `2013-06-01T00:00:00Z`.
     pub epoch: String,

@@ -20,8 +20,26 @@ use crate::field::DipoleLanes;
 use crate::integrator::OdeSystem;
 use crate::lanes::{Real, Sym3, V3};
 use crate::model::ModelSwitches;
-use crate::orbit::OrbitLanes;
+use crate::orbit::{OrbitLanes, OrbitPoint};
 use crate::torques::{eddy_current_torque, gravity_gradient_torque, residual_dipole_torque};
+
+/// What the runs of one batch must share: the model switches and the
+/// field's model (the dipole's kind, or IGRF-14's epoch and degree). Runs of
+/// one kind can share lanes ([`ModelLanes::same_kind`]); a scheduler that
+/// batches runs by this key never hands a batch runs it cannot hold.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct BatchKind {
+    switches: ModelSwitches,
+    dipole: crate::field::DipoleKind,
+    igrf: Option<crate::field::IgrfChoice>,
+}
+
+impl BatchKind {
+    /// The kind of a run with this field and these switches.
+    pub fn of(field: &crate::field::DipoleField, switches: &ModelSwitches) -> Self {
+        Self { switches: switches.clone(), dipole: field.kind, igrf: field.igrf.clone() }
+    }
+}
 
 /// The model's parameters, lane by lane (SI).
 #[derive(Clone, Debug, PartialEq)]
@@ -136,6 +154,18 @@ impl<R: Real> ModelLanes<R> {
         }
     }
 
+    /// The geomagnetic field `B` (T) and, when `with_rate`, its rate along
+    /// the orbit (T/s, else zero), inertial axes, at the orbit point `p` of
+    /// time `t`: the scenario's field (the dipole or IGRF-14). The one call
+    /// that the torques and the observables both make.
+    #[inline(always)]
+    pub fn field(&self, t: R, p: &OrbitPoint<R>, with_rate: bool) -> (V3<R>, V3<R>) {
+        match &self.igrf {
+            None => self.dipole.sample(t, p.radial, p.velocity, with_rate),
+            Some(igrf) => igrf.sample_lanes(t, p.radial.scale(self.orbit.radius), p.velocity, with_rate),
+        }
+    }
+
     /// The total external torque in body axes, N m, at the orbit point of
     /// time `t` for the attitude quaternion `q` and angular velocity `omega`.
     #[inline(always)]
@@ -150,10 +180,7 @@ impl<R: Real> ModelLanes<R> {
         }
         if sw.residual_moment || sw.eddy_currents {
             let with_rate = sw.eddy_currents && sw.eddy_orbital_terms;
-            let (b, rate) = match &self.igrf {
-                None => self.dipole.sample(t, p.radial, p.velocity, with_rate),
-                Some(igrf) => igrf.sample_lanes(t, p.radial.scale(self.orbit.radius), p.velocity, with_rate),
-            };
+            let (b, rate) = self.field(t, &p, with_rate);
             let field_body = a.apply_transpose(b);
             if sw.residual_moment {
                 torque = torque.plus(residual_dipole_torque(self.moment, field_body));

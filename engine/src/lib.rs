@@ -76,6 +76,7 @@ pub use batch::{Kernel, LaneWidth, run_batch, run_batch_parking, time_kernel};
 pub use body::{Body, BodyError, TYPICAL_TENSOR_SCALE};
 pub use dynamics::{Params, ParamsError, StateVector};
 pub use field::{DipoleField, DipoleKind};
+pub use kernel::BatchKind;
 pub use model::ModelSwitches;
 pub use orbit::{Orbit, OrbitElements, OrbitState};
 pub use run::{Outcome, ParkedRun, RunConfig, RunInput, RunResult, Work, simulate, simulate_observed};

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Which parts of the model are on. Default: all of them.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct ModelSwitches {
     /// Gravity-gradient torque. Default: on.
     pub gravity_gradient: bool,

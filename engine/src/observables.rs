@@ -134,7 +134,7 @@ pub fn observe_lanes<R: Real>(
     let momentum_body = m.inertia.component_mul(omega);
     let momentum = a.apply(momentum_body);
     let vertical_body = a.apply_transpose(p.radial);
-    let (field, _) = m.dipole.sample(t, p.radial, p.velocity, false);
+    let (field, _) = m.field(t, &p, false);
     let field_body = a.apply_transpose(field);
     let no_moment = m.moment.dot(m.moment).le_bits(R::splat(0.0));
     let delta_m = angle_between_lanes(field_body, m.moment) * degrees;
@@ -204,5 +204,26 @@ mod tests {
         let body = Body { residual_moment: Vector3::zeros(), ..params.body().clone() };
         let params = params.with_body(body).unwrap();
         assert_eq!(observe(&params, 0.0, &y).delta_m_deg, None);
+    }
+
+    #[test]
+    fn delta_m_under_igrf_is_the_angle_to_the_igrf_field_not_the_dipoles() {
+        // Identity attitude at t = 0 and R = R_O X (u0 = 0, RAAN0 = 0): a
+        // moment along the IGRF's B there has delta_m = 0; the dipole's B
+        // (along +Z at the equator) is some 17 deg away from it.
+        let field = crate::DipoleField {
+            igrf: Some(crate::field::IgrfChoice { epoch: "2013-06-01T00:00:00Z".into(), degree: 8 }),
+            ..crate::DipoleField::default()
+        };
+        let params = Params::typical().with_field(field).unwrap();
+        let r = params.orbit().radius_m;
+        let (b, _) = params.igrf().unwrap().sample(0.0, [r, 0.0, 0.0], [0.0, 0.0, 0.0], false);
+        let b = Vector3::from(b);
+        assert!(b.normalize().z.acos().to_degrees() > 10.0, "the case tells the fields apart: {b:?}");
+        let body = Body { residual_moment: b.normalize() * 10.0, ..params.body().clone() };
+        let params = params.with_body(body).unwrap();
+        let y = state_from_attitude(&[1.0, 0.0, 0.0, 0.0], &Vector3::new(0.01, 0.0, 0.02));
+        let delta_m = observe(&params, 0.0, &y).delta_m_deg.unwrap();
+        assert!(delta_m < 1e-6, "delta_m = {delta_m} deg");
     }
 }

@@ -172,12 +172,12 @@ pub fn rounds(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failure> {
         } else {
             format!("{} runs", rows.len())
         };
-        eprintln!(
+        crate::errln!(
             "despin: round {round}: {what}, widest 95% half-width {widest:.4} ({group}, {regime}), target {target}"
         );
         if widest <= target || size.count >= cap {
             if widest > target {
-                eprintln!(
+                crate::errln!(
                     "despin: stopped at max_runs = {max_runs}: the target {target} is not reached ({widest:.4} in {group}, {regime})"
                 );
             }

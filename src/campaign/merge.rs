@@ -78,6 +78,6 @@ pub fn merge_command(out: &Path, shards: &[PathBuf], format: TableFormat) -> Res
     }
     summary(&rows, 0.0, 0, rows.len() as u64, out);
     let info = super::pipeline::campaign_info(&loaded.scenario);
-    print!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance, format)?);
+    crate::out!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance, format)?);
     Ok(())
 }

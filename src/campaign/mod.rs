@@ -194,10 +194,10 @@ fn finish(loaded: &LoadedScenario, args: &RunArgs, rows: &[RunRow]) -> Result<()
         let provenance = pipeline::provenance(loaded);
         let report = crate::aggregates::write_aggregates(&args.out, rows, &info, &provenance, args.format)?;
         if !args.quiet {
-            print!("{report}");
+            crate::out!("{report}");
         }
     } else if !args.quiet {
-        eprintln!("despin: shard {shard} done; `despin merge` writes the aggregate tables");
+        crate::errln!("despin: shard {shard} done; `despin merge` writes the aggregate tables");
     }
     Ok(())
 }
@@ -253,11 +253,11 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
     // What is on disk: complete chunks, and the journal's runs since.
     let on_disk = Finished::read(out, &manifest)?;
     for path in &on_disk.damaged {
-        eprintln!("despin: {} is incomplete or corrupt; redoing its runs", path.display());
+        crate::errln!("despin: {} is incomplete or corrupt; redoing its runs", path.display());
         let _ = std::fs::remove_file(path);
     }
     if on_disk.torn {
-        eprintln!("despin: the journal ended in a torn record (a crash mid-write); that run is redone");
+        crate::errln!("despin: the journal ended in a torn record (a crash mid-write); that run is redone");
     }
     for row in on_disk.rows() {
         progress.add(row, false);
@@ -286,13 +286,8 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
     let settings = pipeline::settings_of(&pipeline::campaign_info(scenario));
     let threads = pool.current_num_threads();
     let cancel = args.cancel.clone().unwrap_or_default();
-    let schedule = Arc::new(Schedule::new(
-        Arc::new(scenario.clone()),
-        Arc::new(todo),
-        args.lanes,
-        threads,
-        cancel.clone(),
-    ));
+    let schedule =
+        Arc::new(Schedule::new(Arc::new(scenario.clone()), &todo, args.lanes, threads, cancel.clone()));
     for _ in 0..threads {
         let (schedule, tx, dir) = (schedule.clone(), tx.clone(), dir.clone());
         pool.spawn(move || schedule.work(&settings, Some((&dir.0, &dir.1)), &tx));
@@ -350,19 +345,19 @@ pub fn summary(rows: &[RunRow], wall: f64, computed: u64, resumed: u64, out: &Pa
         e.0 += 1;
         e.1 += r.final_omega_mean.unwrap_or(f64::NAN);
     }
-    eprintln!(
+    crate::errln!(
         "despin: {} runs ({computed} computed, {resumed} resumed from disk), {} failed, in {wall:.1} s",
         rows.len(),
         failed.len()
     );
     for (group, (n, sum)) in &by_group {
-        eprintln!("  {group}: {n} ok, mean final omega/omega_0 {:.3}", sum / *n as f64);
+        crate::errln!("  {group}: {n} ok, mean final omega/omega_0 {:.3}", sum / *n as f64);
     }
     for r in failed.iter().take(10) {
-        eprintln!("  run {} failed: {}", r.run_id, r.error.as_deref().unwrap_or("?"));
+        crate::errln!("  run {} failed: {}", r.run_id, r.error.as_deref().unwrap_or("?"));
     }
     if failed.len() > 10 {
-        eprintln!("  ... and {} more failures (see the status and error columns)", failed.len() - 10);
+        crate::errln!("  ... and {} more failures (see the status and error columns)", failed.len() - 10);
     }
-    eprintln!("despin: wrote {}", out.join("runs.arrow").display());
+    crate::errln!("despin: wrote {}", out.join("runs.arrow").display());
 }

@@ -145,7 +145,7 @@ impl Progress {
                 if self.done >= *logged + *every || (self.done == self.total && self.done > *logged) {
                     *logged = self.done;
                     let percent = 100 * self.done / self.total.max(1);
-                    eprintln!("despin: {}/{} runs ({percent}%), {summary}", self.done, self.total);
+                    crate::errln!("despin: {}/{} runs ({percent}%), {summary}", self.done, self.total);
                 }
             }
             Display::Silent => {}
@@ -162,7 +162,7 @@ impl Progress {
             Display::Bar(bar) => {
                 bar.finish_and_clear();
                 let percent = 100 * self.done / self.total.max(1);
-                eprintln!("despin: {}/{} runs ({percent}%), {}", self.done, self.total, self.summary());
+                crate::errln!("despin: {}/{} runs ({percent}%), {}", self.done, self.total, self.summary());
             }
             Display::Lines { .. } | Display::Silent | Display::Shared(_) => self.show(),
         }

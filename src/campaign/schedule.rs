@@ -12,8 +12,15 @@
 //! pool out in batches no wider than their share. A parked run goes on
 //! exactly as if it had stayed, so none of this changes a single bit of
 //! any result: it only keeps both cores busy to the campaign's last run.
+//!
+//! Runs share lanes only when they share a model kind ([`BatchKind`]: the
+//! switches and the field's model), so the runs are queued by kind and a
+//! batch draws from one kind's queue and pool. When its kind has nothing
+//! left to start while another kind has, a batch parks its runs and the
+//! worker goes on to that kind; the parked runs are finished later by a
+//! batch of their own kind.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -22,22 +29,34 @@ use std::time::{Duration, Instant};
 use analysis::io::Provenance;
 use analysis::regimes::Settings;
 use analysis::runs::RunRow;
-use engine::{LaneWidth, ParkedRun, RunInput, Work};
+use engine::{BatchKind, LaneWidth, ParkedRun, RunInput, Work};
 use sampling::{RunSpec, Scenario};
 
 use super::pipeline::{compute_row, finish_row};
 
+/// The runs of one model kind still to start.
+struct KindQueue {
+    ids: Vec<u64>,
+    /// The index in `ids` of the next run to start.
+    next: AtomicUsize,
+}
+
+impl KindQueue {
+    fn queued(&self) -> usize {
+        self.ids.len().saturating_sub(self.next.load(Ordering::SeqCst))
+    }
+}
+
 /// The runs of a campaign still to integrate, shared by its workers.
 pub struct Schedule {
     scenario: Arc<Scenario>,
-    ids: Arc<Vec<u64>>,
+    /// The runs by model kind, each kind's in campaign order.
+    kinds: Vec<KindQueue>,
     widest: LaneWidth,
     threads: usize,
-    /// The index in `ids` of the next run to start.
-    next: AtomicUsize,
-    /// Runs parked mid-way, waiting for a batch.
+    /// Runs parked mid-way, waiting for a batch of their kind.
     #[allow(clippy::vec_box)] // they come and go as boxes
-    pool: Mutex<Vec<Box<ParkedRun>>>,
+    pool: Mutex<Vec<(usize, Box<ParkedRun>)>>,
     /// `pool.len()`, kept beside it so that the question every batch asks
     /// after every step (is anything parked?) takes no lock.
     pool_len: AtomicUsize,
@@ -56,17 +75,27 @@ impl Schedule {
     /// `widest` lanes; `cancel` stops them (see [`super::RunArgs::cancel`]).
     pub fn new(
         scenario: Arc<Scenario>,
-        ids: Arc<Vec<u64>>,
+        ids: &[u64],
         widest: LaneWidth,
         threads: usize,
         cancel: Arc<AtomicBool>,
     ) -> Self {
+        let mut index: HashMap<BatchKind, usize> = HashMap::new();
+        let mut kinds: Vec<KindQueue> = Vec::new();
+        for &id in ids {
+            let spec = scenario.run(id).expect("in range");
+            let kind = BatchKind::of(&spec.field, &spec.switches);
+            let k = *index.entry(kind).or_insert_with(|| {
+                kinds.push(KindQueue { ids: Vec::new(), next: AtomicUsize::new(0) });
+                kinds.len() - 1
+            });
+            kinds[k].ids.push(id);
+        }
         Self {
             scenario,
-            ids,
+            kinds,
             widest,
             threads: threads.max(1),
-            next: AtomicUsize::new(0),
             pool: Mutex::new(Vec::new()),
             pool_len: AtomicUsize::new(0),
             live: AtomicUsize::new(0),
@@ -80,8 +109,28 @@ impl Schedule {
         self.cancel.load(Ordering::SeqCst)
     }
 
+    /// Runs still to start, of every kind.
     fn queued(&self) -> usize {
-        self.ids.len().saturating_sub(self.next.load(Ordering::SeqCst))
+        self.kinds.iter().map(KindQueue::queued).sum()
+    }
+
+    /// The kind a new batch takes: the first with runs still to start, else
+    /// the one with most runs parked; with the runs of that kind parked.
+    fn next_kind(&self) -> Option<(usize, usize)> {
+        if let Some(k) = self.kinds.iter().position(|q| q.queued() > 0) {
+            return Some((k, 0));
+        }
+        let pool = self.pool.lock().expect("pool");
+        let mut parked = vec![0usize; self.kinds.len()];
+        for (k, _) in pool.iter() {
+            parked[*k] += 1;
+        }
+        parked
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| **n > 0)
+            .max_by_key(|(k, n)| (**n, usize::MAX - k))
+            .map(|(k, n)| (k, *n))
     }
 
     /// The supported widths up to the widest allowed, narrowest first.
@@ -90,9 +139,9 @@ impl Schedule {
     }
 
     /// One worker: integrates runs until none is left anywhere, sending each
-    /// run's row to `tx` as soon as it ends. A panic inside a batch (none is
-    /// known) loses no run: the runs then in it are redone one by one on the
-    /// scalar path, which gives the same rows.
+    /// run's row to `tx` as soon as it ends. A panic inside a batch (a
+    /// defect: none is known) loses no run: the runs then in it are redone
+    /// one by one on the scalar path, which gives the same rows.
     pub fn work(
         &self,
         settings: &Settings,
@@ -105,8 +154,7 @@ impl Schedule {
             if stopped.load(Ordering::SeqCst) || self.cancelled() {
                 return;
             }
-            let (queued, pooled) = (self.queued(), self.pool_len.load(Ordering::SeqCst));
-            if queued == 0 && pooled == 0 {
+            let Some((kind, pooled)) = self.next_kind() else {
                 if self.live.load(Ordering::SeqCst) == 0 {
                     return;
                 }
@@ -114,11 +162,12 @@ impl Schedule {
                 std::thread::sleep(Duration::from_micros(500));
                 self.waiting.fetch_sub(1, Ordering::SeqCst);
                 continue;
-            }
+            };
+            let queue = &self.kinds[kind];
             // With runs still to start, the widest lanes; with only parked
             // runs, this worker's share of them in the narrowest lanes that
             // hold it.
-            let (width, quota) = if queued > 0 {
+            let (width, quota) = if queue.queued() > 0 {
                 (self.widest, usize::MAX)
             } else {
                 let share = pooled.div_ceil(self.threads);
@@ -137,7 +186,8 @@ impl Schedule {
                         }
                         if resumed < quota {
                             let mut pool = self.pool.lock().expect("pool");
-                            if let Some(p) = pool.pop() {
+                            if let Some(at) = pool.iter().rposition(|(k, _)| *k == kind) {
+                                let (_, p) = pool.swap_remove(at);
                                 // Counted live before it leaves the pool: no
                                 // moment where a run is in neither.
                                 self.live.fetch_add(1, Ordering::SeqCst);
@@ -149,7 +199,7 @@ impl Schedule {
                         }
                         loop {
                             self.live.fetch_add(1, Ordering::SeqCst);
-                            let Some(&id) = self.ids.get(self.next.fetch_add(1, Ordering::SeqCst)) else {
+                            let Some(&id) = queue.ids.get(queue.next.fetch_add(1, Ordering::SeqCst)) else {
                                 self.live.fetch_sub(1, Ordering::SeqCst);
                                 return None;
                             };
@@ -194,7 +244,15 @@ impl Schedule {
                         if self.cancelled() {
                             return true;
                         }
-                        if self.queued() > 0 || self.pool_len.load(Ordering::SeqCst) > 0 {
+                        if queue.queued() > 0 {
+                            return false;
+                        }
+                        // This kind has nothing left to start but another
+                        // has: free the lanes for it.
+                        if self.queued() > 0 {
+                            return true;
+                        }
+                        if self.pool_len.load(Ordering::SeqCst) > 0 {
                             return false;
                         }
                         let idle_thread = self.waiting.load(Ordering::SeqCst) > 0 && live >= 2;
@@ -208,7 +266,7 @@ impl Schedule {
                             return;
                         }
                         let mut pool = self.pool.lock().expect("pool");
-                        pool.push(parked);
+                        pool.push((kind, parked));
                         self.pool_len.fetch_add(1, Ordering::SeqCst);
                         self.live.fetch_sub(1, Ordering::SeqCst);
                     },

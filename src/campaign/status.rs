@@ -69,12 +69,12 @@ pub fn status_command(dir: &Path) -> Result<(), Failure> {
         && let Some(n) = tasks
         && !dir.join("manifest.toml").is_file()
     {
-        println!("{}: 0 of {n} shards started (not submitted yet, or still queued)", dir.display());
+        crate::outln!("{}: 0 of {n} shards started (not submitted yet, or still queued)", dir.display());
         return Ok(());
     }
     if shard_dirs.is_empty() {
         let s = campaign_status(dir)?;
-        println!(
+        crate::outln!(
             "{}: shard {}/{}: {}/{} runs finished, {} failed{}",
             dir.display(),
             s.shard.k,
@@ -94,7 +94,7 @@ pub fn status_command(dir: &Path) -> Result<(), Failure> {
     let n = statuses[0].shard.n;
     let (mut runs, mut finished, mut failed) = (0, 0, 0);
     for s in &statuses {
-        println!(
+        crate::outln!(
             "  shard {}/{}: {}/{} runs finished, {} failed, {}",
             s.shard.k,
             s.shard.n,
@@ -112,7 +112,7 @@ pub fn status_command(dir: &Path) -> Result<(), Failure> {
     let same = statuses.iter().all(|s| s.campaign == statuses[0].campaign && s.shard.n == n);
     let ready = missing.is_empty() && same && statuses.iter().all(|s| s.complete);
     let merged = dir.join("runs.arrow").is_file();
-    println!(
+    crate::outln!(
         "{}: {finished}/{runs} runs finished in {} of {n} shards, {failed} failed{}; {}",
         dir.display(),
         statuses.len(),
