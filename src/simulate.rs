@@ -36,6 +36,9 @@ pub fn simulate_run(loaded: &LoadedScenario, run: u64) -> Result<Simulated, Fail
     let spec = scenario.run(run).ok_or_else(|| {
         Failure::Input(format!("--run {run}: {} has runs 0..{} ({count} in all)", loaded.source, count - 1))
     })?;
+    if let Some((key, why)) = &spec.refused {
+        return Err(Failure::Input(format!("{}: run {run}: {key}: {why}", loaded.source)));
+    }
     let start = Instant::now();
     let params = spec.params().map_err(|e| Failure::Input(format!("run {run}: {e}")))?;
     let result = engine::simulate(&params, &spec.initial_state, &spec.config);

@@ -314,11 +314,7 @@ pub fn classify(f: &WindowFeatures, th: &Thresholds, decelerating: bool) -> Regi
     Regime::Chaos
 }
 
-/// How many windows a run of `horizon_days` has ([`window_ends`]), as a
-/// float: a damaged file's horizon may give more than a count can hold.
-pub fn window_count(horizon_days: f64, length_days: f64) -> f64 {
-    (horizon_days / length_days - 1e-9).ceil().max(1.0)
-}
+pub use engine::stats::{MAX_WINDOWS, window_count};
 
 /// Windows of a run: window k covers `[end_k - length, end_k)` with
 /// `end_k = min((k + 1) length, horizon)`, so the last one ends at the

@@ -622,9 +622,7 @@ pub fn campaign_info(
     })
 }
 
-/// The most windows a run may have: a million, 2700 years of one-day
-/// windows. More is a damaged file, not a campaign.
-pub const MAX_WINDOWS: f64 = 1e6;
+pub use crate::regimes::MAX_WINDOWS;
 
 /// Checks that every run's horizon spans its windows of `window_days`:
 /// finite, positive and at most [`MAX_WINDOWS`] of them, and for a

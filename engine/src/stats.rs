@@ -7,6 +7,18 @@
 use crate::lanes::Real;
 use crate::observables::{Observables, ObservablesLanes};
 
+/// The most classification windows a run may have: a million, 2700 years
+/// of one-day windows. A scenario asking for more is refused where it is
+/// read (`analysis.window_years`); a file holding more is damaged.
+pub const MAX_WINDOWS: f64 = 1e6;
+
+/// How many classification windows of `length_days` a run of
+/// `horizon_days` has (the last one ends at the horizon), as a float: a
+/// damaged file's horizon may give more than a count can hold.
+pub fn window_count(horizon_days: f64, length_days: f64) -> f64 {
+    (horizon_days / length_days - 1e-9).ceil().max(1.0)
+}
+
 /// Mean, minimum and maximum of one observable over one orbit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Summary {

@@ -89,6 +89,11 @@ pub struct RunSpec {
     pub redraws: u32,
     /// Whether a campaign writes this run's trajectory (`[output]`).
     pub write_trajectory: bool,
+    /// Why the run's values are impossible, as (key, reason): every draw
+    /// re-drawn in vain. Such a run is not integrated; a campaign records
+    /// it as failed with this reason. None for every run that can run.
+    #[serde(default)]
+    pub refused: Option<(String, String)>,
 }
 
 impl RunSpec {

@@ -300,3 +300,78 @@ fn a_tensor_scale_factor_multiplies_any_kind_of_tensor() {
     .unwrap_err();
     assert_eq!(e.key, "body.magnetic_tensor");
 }
+
+#[test]
+fn a_window_too_short_for_the_horizon_is_refused_where_it_is_read() {
+    // 1e-7 years over a 1-year horizon: 1e7 windows, which the
+    // classification would allocate after the whole integration.
+    let msg = error_of(&format!("{GOOD}[analysis]\nwindow_years = 1e-7\n"));
+    assert!(msg.contains("bad.toml:") && msg.contains("analysis.window_years"), "{msg}");
+    assert!(msg.contains("at most 1e6") && msg.contains("window_years >= 1e-6"), "{msg}");
+    // Half a million windows are classified, as the reader allows.
+    let s = Scenario::parse(&format!("{GOOD}[analysis]\nwindow_years = 2e-6\n"), "ok.toml").unwrap();
+    assert_eq!(s.run_count(), 1);
+}
+
+/// A random design of `runs` runs under a drawn tensor and isotropic K.
+fn monte_carlo(runs: u64) -> String {
+    GOOD.replace("[orbit]", &format!("[sampling]\ndesign = \"monte-carlo\"\nruns = {runs}\n[orbit]"))
+        .replace("direction = { rho_deg = 30, sigma_deg = 120 }", "direction = \"isotropic\"")
+        .replace("scale_s_m4 = 62.5e3", "scale_s_m4 = { uniform = [30e3, 90e3] }")
+}
+
+#[test]
+fn a_scenario_at_the_run_cap_parses_without_expanding_its_runs_and_past_it_is_refused() {
+    // Ten million runs: each is built when asked for, the last as the first.
+    let s = Scenario::parse(&monte_carlo(sampling::MAX_RUNS), "big.toml").unwrap();
+    assert_eq!(s.run_count(), sampling::MAX_RUNS);
+    let last = s.run(sampling::MAX_RUNS - 1).unwrap();
+    assert_eq!(last.run_id, sampling::MAX_RUNS - 1);
+    assert!(last.refused.is_none() && s.run(sampling::MAX_RUNS).is_none());
+    let msg = error_of(&monte_carlo(sampling::MAX_RUNS + 1));
+    assert!(
+        msg.contains("bad.toml:") && msg.contains("sampling.runs") && msg.contains("10000000 runs"),
+        "{msg}"
+    );
+    let msg = error_of(&monte_carlo(u64::MAX));
+    assert!(msg.contains("sampling.runs"), "{msg}");
+}
+
+#[test]
+fn a_large_direction_set_expands_linearly_and_past_the_cap_is_refused_at_its_key() {
+    // 200,000 directions: every run used to rebuild the whole set.
+    let fib = |n: u64| GOOD.replace("{ rho_deg = 30, sigma_deg = 120 }", &format!("{{ fibonacci = {n} }}"));
+    let s = Scenario::parse(&fib(200_000), "fib.toml").unwrap();
+    assert_eq!(s.run_count(), 200_000);
+    let runs: Vec<_> = (199_000..200_000).map(|k| s.run(k).unwrap()).collect();
+    assert!(runs.windows(2).all(|w| (w[0].rho0_deg, w[0].sigma0_deg) != (w[1].rho0_deg, w[1].sigma0_deg)));
+    let msg = error_of(&fib(20_000_000));
+    assert!(msg.contains("initial.direction") && msg.contains("10000000 runs"), "{msg}");
+    // Levels crossed past the cap: refused, never wrapped around.
+    let levels = GOOD
+        .replace(
+            "altitude_km = 770",
+            "altitude_km = { levels = [500, 600, 700, 800, 900, 1000, 1100, 1200] }",
+        )
+        .replace("{ rho_deg = 30, sigma_deg = 120 }", "{ fibonacci = 2000000 }");
+    assert!(error_of(&levels).contains("initial.direction"), "{}", error_of(&levels));
+}
+
+#[test]
+fn a_run_whose_draws_are_all_impossible_past_the_checked_points_is_refused_with_its_reason() {
+    // J_x drawn so that about one draw in 145 keeps the triangle
+    // inequality (J_x <= J_y + J_z = 6640, J_x >= |J_y - J_z| = 1500):
+    // a run finds no valid draw in 1000 re-draws once in a thousand.
+    let text = monte_carlo(6000).replace(
+        "inertia_kg_m2 = [2750, 2570, 4070]",
+        "inertia_kg_m2 = [{ uniform = [1500, 746500] }, 2570, 4070]",
+    );
+    let s = Scenario::parse(&text, "draws.toml").unwrap();
+    let refused: Vec<_> =
+        (0..s.run_count()).map(|k| s.run(k).unwrap()).filter(|r| r.refused.is_some()).collect();
+    assert!(!refused.is_empty(), "the case has impossible runs");
+    let (key, why) = refused[0].refused.clone().unwrap();
+    assert_eq!(key, "body.inertia_kg_m2");
+    assert!(why.contains("1000 re-draws all impossible"), "{why}");
+    assert!(refused.iter().all(|r| r.run_id >= 64), "the first points are checked when the scenario is read");
+}

@@ -80,6 +80,10 @@ pub fn settings_of(info: &CampaignInfo) -> Settings {
 pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Provenance)>) -> (RunRow, f64) {
     let start = Instant::now();
     let result = match spec.params() {
+        _ if spec.refused.is_some() => {
+            let (key, why) = spec.refused.as_ref().expect("refused");
+            Err(format!("impossible values: {key}: {why}"))
+        }
         Ok(params) => std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             // The integration always steps onto the sample times, wanted or
             // not, so that a run is the same steps (and, chaotic as it may

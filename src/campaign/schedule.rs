@@ -205,7 +205,7 @@ impl Schedule {
                             };
                             let spec = self.scenario.run(id).expect("in range");
                             match spec.params() {
-                                Ok(params) => {
+                                Ok(params) if spec.refused.is_none() => {
                                     let input = RunInput {
                                         params,
                                         initial_state: spec.initial_state,
@@ -215,11 +215,11 @@ impl Schedule {
                                     in_batch.borrow_mut().insert(id);
                                     return Some(Work::Start(id, input));
                                 }
-                                Err(_) => {
-                                    // Refused by the engine's constructor (no
-                                    // scenario that parses gives one): the
-                                    // scalar path makes its failed row, and
-                                    // on to the next run.
+                                _ => {
+                                    // Impossible values (every draw re-drawn
+                                    // in vain), or refused by the engine's
+                                    // constructor: the scalar path makes its
+                                    // failed row, and on to the next run.
                                     let row = compute_row(&spec, settings, dir);
                                     self.live.fetch_sub(1, Ordering::SeqCst);
                                     if tx.send(row).is_err() {

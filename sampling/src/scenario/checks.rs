@@ -26,6 +26,13 @@ impl Scenario {
             (Design::Sobol | Design::Saltelli, Some(n)) if n > 1 << 16 => {
                 return e("sampling.runs", format!("the Sobol' designs take at most 65536 points, got {n}"));
             }
+            // Its strata are permutations held whole: 8 bytes a point and input.
+            (Design::LatinHypercube, Some(n)) if n > 1_000_000 => {
+                return e(
+                    "sampling.runs",
+                    format!("a Latin hypercube takes at most 1000000 points, got {n}"),
+                );
+            }
             _ => {}
         }
         for (factor, n) in self.numbers() {
@@ -58,7 +65,7 @@ impl Scenario {
         {
             return e("sampling.design", format!("too many uncertain inputs ({d}) for the Sobol' generator"));
         }
-        if design == Design::Saltelli && self.directions().len() > 1 {
+        if design == Design::Saltelli && self.direction_count() > 1 {
             return e(
                 "initial.direction",
                 "a saltelli design needs every input in the design: use a fixed or \"isotropic\" direction"
@@ -183,6 +190,22 @@ impl Scenario {
                 format!("must be a positive number of years, got {}", a.window_years),
             );
         }
+        // In days, as the runs and their reader count them.
+        let days = engine::constants::DAYS_PER_YEAR;
+        let windows = engine::stats::window_count(self.horizon_years * days, a.window_years * days);
+        if windows > engine::stats::MAX_WINDOWS {
+            return e(
+                "analysis.window_years",
+                format!(
+                    "{} years make {windows:e} windows over the {}-year horizon; at most {:e} are \
+                     classified (window_years >= {:e})",
+                    a.window_years,
+                    self.horizon_years,
+                    engine::stats::MAX_WINDOWS,
+                    self.horizon_years / engine::stats::MAX_WINDOWS
+                ),
+            );
+        }
         if let Some(t) = a.report_years.iter().find(|t| !(t.is_finite() && **t > 0.0)) {
             return e("analysis.report_years", format!("must be positive numbers of years, got {t}"));
         }
@@ -271,7 +294,7 @@ impl Scenario {
             },
             None => s.runs.unwrap_or(0),
         };
-        let first = points * self.directions().len() as u64;
+        let first = points.saturating_mul(self.direction_count());
         match s.max_runs {
             None => {
                 e("sampling.max_runs", "is required with target_halfwidth: the most runs to grow to".into())

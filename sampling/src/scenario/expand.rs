@@ -27,6 +27,8 @@ pub(super) struct Cell {
     /// Unit coordinates of each design point (latin-hypercube, sobol,
     /// saltelli rows), or empty.
     pub(super) units: Vec<Vec<f64>>,
+    /// The initial directions crossed with every design point, built once.
+    pub(super) directions: Vec<(f64, f64)>,
 }
 
 /// One run's values, resolved.
@@ -127,6 +129,16 @@ impl BodyDirection {
 
 pub(super) const MAX_REDRAWS: u32 = 1000;
 
+/// The most runs one scenario expands to: ten million (a population of
+/// 10,000 objects at 1,000 draws each). A scenario asking for more is
+/// refused at its size key; a larger study is several scenarios with their
+/// own seeds, merged by the reader.
+pub const MAX_RUNS: u64 = 10_000_000;
+
+/// The design points of a random design checked when a scenario is read
+/// (every point of a factorial is).
+const CHECKED_POINTS: u64 = 64;
+
 impl Scenario {
     /// Parses a scenario's text; `file` names it in messages. Every cell,
     /// every combination of levels and every run of a random design is
@@ -153,21 +165,45 @@ impl Scenario {
                 ScenarioError { message: format!("cells[{i}]: {}", e.message), ..e }
             }
         };
-        let mut offset = 0;
-        for (i, cell) in cells.into_iter().enumerate() {
+        let mut offset = 0u64;
+        for (i, cell) in cells.iter().enumerate() {
             cell.check_static(text, file).map_err(|e| locate(i, e, &scenario))?;
+            offset = offset.saturating_add(cell.points() as u64 * cell.direction_count());
+            if offset > MAX_RUNS {
+                let key = if population { "population.draws_per_object" } else { cell.size_key() };
+                let message = format!(
+                    "expands to more than {MAX_RUNS} runs, the most one scenario holds; split a larger \
+                     study into scenarios with their own seeds"
+                );
+                return Err(Self::err(text, file, key, message));
+            }
+        }
+        offset = 0;
+        for (i, cell) in cells.into_iter().enumerate() {
             let units = cell.unit_points(scenario.seed, i as u64);
-            let c = Cell { scenario: cell, index: i as u32, offset, units };
+            let directions = cell.directions();
+            let c = Cell { scenario: cell, index: i as u32, offset, units, directions };
             offset += c.run_count();
             scenario.expanded.push(c);
         }
-        // Every run resolves to a valid body (fixed values and levels are
-        // refused with their key; random draws are re-drawn).
+        // Fixed values and levels are refused with their key, at every
+        // design point of a factorial and at the first points of a random
+        // design (a fixed value is the same at every point; a draw is
+        // re-drawn). A run is otherwise built when asked for, so parsing
+        // costs the same whatever the run count; a run whose draws are all
+        // impossible is refused then, as a failed run with its reason.
         for (i, c) in scenario.expanded.iter().enumerate() {
-            for k in 0..c.run_count() {
-                scenario
-                    .try_run(c, k)
-                    .map_err(|(key, message)| locate(i, Self::err(text, file, &key, message), &scenario))?;
+            let dirs = c.directions.len() as u64;
+            let points = c.run_count() / dirs;
+            let checked = if c.scenario.sampling.design == Design::Factorial {
+                points
+            } else {
+                points.min(CHECKED_POINTS)
+            };
+            for point in 0..checked {
+                if let Some((key, message)) = scenario.try_run(c, point * dirs).refused {
+                    return Err(locate(i, Self::err(text, file, &key, message), &scenario));
+                }
             }
         }
         Ok(scenario)
@@ -228,8 +264,11 @@ impl Scenario {
 
     /// The number of level combinations (factorial).
     pub(super) fn combinations(&self) -> usize {
-        self.numbers().map(|(_, n)| n.map_or(1, Number::levels)).product::<usize>()
-            * self.moment_direction_levels()
+        // Saturating: an absurd product is refused by the run cap, not wrapped.
+        self.numbers()
+            .map(|(_, n)| n.map_or(1, Number::levels))
+            .chain([self.moment_direction_levels()])
+            .fold(1usize, usize::saturating_mul)
     }
 
     /// Dimension of the unit points: one per uncertain number, one for a
@@ -275,6 +314,27 @@ impl Scenario {
         matches!(&self.initial.direction, Some(InitialDirection::Isotropic | InitialDirection::Cone { .. }))
     }
 
+    /// How many initial directions [`Scenario::directions`] gives, without
+    /// building them.
+    pub(super) fn direction_count(&self) -> u64 {
+        match &self.initial.direction {
+            Some(InitialDirection::Fibonacci { fibonacci: n }) => *n as u64,
+            Some(InitialDirection::Dodecahedron) => dodecahedron_directions().len() as u64,
+            _ => 1,
+        }
+    }
+
+    /// The key that sets the size of this cell's design: the run count of
+    /// a random design, the initial directions of a factorial (or its
+    /// levels, where the directions are few).
+    pub(super) fn size_key(&self) -> &'static str {
+        match self.sampling.design {
+            Design::Factorial if self.direction_count() > self.combinations() as u64 => "initial.direction",
+            Design::Factorial => "sampling.design",
+            _ => "sampling.runs",
+        }
+    }
+
     /// The initial directions crossed with every design point.
     pub(super) fn directions(&self) -> Vec<(f64, f64)> {
         match &self.initial.direction {
@@ -295,7 +355,9 @@ impl Scenario {
     pub(super) fn points(&self) -> usize {
         match self.sampling.design {
             Design::Factorial => self.combinations(),
-            Design::Saltelli => self.sampling.runs.unwrap_or(0) as usize * (self.inputs().len() + 2),
+            Design::Saltelli => {
+                (self.sampling.runs.unwrap_or(0) as usize).saturating_mul(self.inputs().len() + 2)
+            }
             _ => self.sampling.runs.unwrap_or(0) as usize,
         }
     }
@@ -500,9 +562,14 @@ impl Scenario {
     /// Runs are ordered by cell (file order), then by design point
     /// (factorial: the first factor of [`Factor::ALL`] slowest), then by
     /// initial direction (fastest).
+    ///
+    /// A run whose values are impossible (its draws re-drawn
+    /// `MAX_REDRAWS` times in vain; never one that the checks at parse
+    /// time could see) comes with [`RunSpec::refused`] set, and a campaign
+    /// records it as failed with that reason.
     pub fn run(&self, run_id: u64) -> Option<RunSpec> {
         let (cell, k) = self.locate(run_id)?;
-        Some(self.try_run(cell, k).expect("checked at parse time"))
+        Some(self.try_run(cell, k))
     }
 
     /// The cell of run `run_id` and the run's index within it: cell by
@@ -511,9 +578,11 @@ impl Scenario {
     /// append runs.
     fn locate(&self, run_id: u64) -> Option<(&Cell, u64)> {
         if self.objects.is_empty() {
-            let cell =
-                self.expanded.iter().find(|c| run_id >= c.offset && run_id < c.offset + c.run_count())?;
-            Some((cell, run_id - cell.offset))
+            // The last cell that starts at or before the run (cells with no
+            // runs share their successor's offset).
+            let after = self.expanded.partition_point(|c| c.offset <= run_id);
+            let cell = &self.expanded[after.checked_sub(1)?];
+            (run_id < cell.offset + cell.run_count()).then(|| (cell, run_id - cell.offset))
         } else {
             let m = self.expanded.len() as u64;
             let (cell, k) = (&self.expanded[(run_id % m) as usize], run_id / m);
@@ -535,11 +604,11 @@ impl Scenario {
         (0..self.run_count()).filter_map(|k| self.run(k)).collect()
     }
 
-    /// Run `k` (within the cell) of `cell`, or the key and reason why its
-    /// values are impossible.
-    pub(super) fn try_run(&self, cell: &Cell, k: u64) -> Result<RunSpec, (String, String)> {
+    /// Run `k` (within the cell) of `cell`; where its values are
+    /// impossible, with the key and reason in `refused`.
+    pub(super) fn try_run(&self, cell: &Cell, k: u64) -> RunSpec {
         let s = &cell.scenario;
-        let dirs = s.directions();
+        let dirs = &cell.directions;
         let (point, dir) = ((k as usize) / dirs.len(), dirs[(k as usize) % dirs.len()]);
         let run_id = self.run_id_of(cell, k);
         let (seed, rng) = run_stream(self.seed, run_id);
@@ -547,14 +616,14 @@ impl Scenario {
         let unit = cell.units.get(point).map(Vec::as_slice);
         let mut source = Source { levels, unit, next_unit: 0, rng };
         let mut redraws = 0;
-        let r = loop {
+        let (r, refused) = loop {
             let r = s.resolve(&mut source);
             match s.validate(&r) {
-                Ok(()) => break r,
+                Ok(()) => break (r, None),
                 // Only random values can be re-drawn; a fixed value or a level is refused.
-                Err(err) if !s.key_is_random(&err.0) => return Err(err),
+                Err(err) if !s.key_is_random(&err.0) => break (r, Some(err)),
                 Err(err) if redraws >= MAX_REDRAWS => {
-                    return Err((err.0, format!("{} ({MAX_REDRAWS} re-draws all impossible)", err.1)));
+                    break (r, Some((err.0, format!("{} ({MAX_REDRAWS} re-draws all impossible)", err.1))));
                 }
                 Err(_) => {
                     redraws += 1;
@@ -578,7 +647,7 @@ impl Scenario {
         });
         let position = DesignPosition { cell: cell.index, point: point as u64, saltelli };
         let dir = r.direction.unwrap_or(dir);
-        Ok(s.build(run_id, seed, dir, r, position, redraws))
+        RunSpec { refused, ..s.build(run_id, seed, dir, r, position, redraws) }
     }
 
     /// Whether any value behind the validation key `key` (a table entry
@@ -665,11 +734,16 @@ impl Scenario {
                 (Some(w), Some(q)) => {
                     let omega = Vector3::from(w).map(f64::to_radians);
                     let y = state_from_attitude(&q, &omega);
-                    let params =
-                        engine::Params::new(&elements, body.clone(), field.clone(), switches.clone())
-                            .expect("checked at parse time");
-                    let obs = engine::observables::observe(&params, 0.0, &y);
-                    (y, Vector3::from(w).norm(), obs.rho_deg, obs.sigma_deg)
+                    // Impossible values (a refused run) have no direction.
+                    let (rho, sigma) =
+                        engine::Params::new(&elements, body.clone(), field.clone(), switches.clone()).map_or(
+                            (f64::NAN, f64::NAN),
+                            |params| {
+                                let obs = engine::observables::observe(&params, 0.0, &y);
+                                (obs.rho_deg, obs.sigma_deg)
+                            },
+                        );
+                    (y, Vector3::from(w).norm(), rho, sigma)
                 }
                 _ => {
                     let w = r.omega_deg_s.unwrap_or(0.0);
@@ -708,6 +782,7 @@ impl Scenario {
             config,
             factors: r.factors,
             redraws,
+            refused: None,
             write_trajectory: match &self.output.trajectories {
                 TrajectorySelection::None => false,
                 TrajectorySelection::All => true,
@@ -729,7 +804,7 @@ impl Scenario {
 
 impl Cell {
     pub(super) fn run_count(&self) -> u64 {
-        (self.scenario.points() * self.scenario.directions().len()) as u64
+        self.scenario.points() as u64 * self.directions.len() as u64
     }
 }
 

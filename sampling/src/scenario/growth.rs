@@ -24,7 +24,7 @@ pub struct Size {
 impl Scenario {
     /// The size of the design, or why it cannot grow.
     pub fn size(&self) -> Result<Size, String> {
-        let directions = self.expanded.first().map_or(1, |c| c.scenario.directions().len()) as u64;
+        let directions = self.expanded.first().map_or(1, |c| c.directions.len()) as u64;
         if let Some(p) = &self.population {
             if self.sampling.design == Design::LatinHypercube {
                 return Err(latin());

@@ -49,6 +49,7 @@ pub mod growth;
 pub mod population;
 mod toml_errors;
 
+pub use expand::MAX_RUNS;
 pub use format::*;
 pub use growth::{Size, with_count};
 pub use population::ObjectInfo;
