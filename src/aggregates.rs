@@ -44,11 +44,71 @@ impl Writer<'_> {
 
     /// Removes a table that this campaign no longer has, in every format
     /// (so that no stale table is left).
-    fn remove(&self, name: &str) {
+    fn remove(&self, name: &str) -> Result<(), Failure> {
         for file in analysis::io::table_files(&self.out.join(name)) {
-            let _ = std::fs::remove_file(file);
+            match std::fs::remove_file(&file) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(Failure::Run(format!("{}: {e}", file.display())));
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Every table a campaign directory may hold, by its Arrow name.
+fn campaign_tables() -> impl Iterator<Item = &'static str> {
+    ["runs.arrow"].into_iter().chain(FILES).chain(["sensitivity.arrow"])
+}
+
+/// The table files in `dir` that writing its tables in `format` removes:
+/// those of the other formats (runs.arrow, the campaign's record, stays).
+pub fn dropped_files(dir: &Path, format: TableFormat) -> Vec<std::path::PathBuf> {
+    let mut dropped = Vec::new();
+    for name in campaign_tables() {
+        for file in analysis::io::table_files(&dir.join(name)) {
+            let ext = file.extension().and_then(|e| e.to_str()).unwrap_or_default();
+            let kept = format.extensions().contains(&ext) || (name == "runs.arrow" && ext == "arrow");
+            if !kept && file.is_file() {
+                dropped.push(file);
+            }
         }
     }
+    dropped
+}
+
+/// Removes what is left of `dropped` ([`dropped_files`], found before the
+/// tables were written in `format`) and says which files went: the
+/// campaign's tables are then in its format only.
+pub fn remove_dropped(dropped: &[std::path::PathBuf], format: TableFormat) -> Result<(), Failure> {
+    for f in dropped.iter().filter(|f| f.exists()) {
+        std::fs::remove_file(f).map_err(|e| Failure::Run(format!("{}: {e}", f.display())))?;
+    }
+    let gone: Vec<String> =
+        dropped.iter().map(|f| f.file_name().unwrap_or_default().to_string_lossy().into_owned()).collect();
+    if !gone.is_empty() {
+        crate::errln!(
+            "despin: removed {} (the campaign's tables are now {format}, as --format asked)",
+            gone.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// The table format of the campaign in `dir` ([`campaign_format`]), kept in
+/// its manifest from now on where `asked` changes it.
+///
+/// [`campaign_format`]: crate::campaign::directory::campaign_format
+pub fn settle_format(dir: &Path, asked: Option<TableFormat>) -> Result<TableFormat, Failure> {
+    use crate::campaign::directory::{Manifest, campaign_format, write_text};
+    let format = campaign_format(dir, asked);
+    if let Ok(m) = Manifest::read(dir)
+        && m.format != format
+    {
+        write_text(&dir.join("manifest.toml"), &Manifest { format, ..m }.text(), false)?;
+    }
+    Ok(format)
 }
 
 /// The table files of `names` that `dir` holds (in either format).
@@ -96,7 +156,7 @@ pub fn write_aggregates(
     ]
     .join("\n");
     if info.objects.is_empty() {
-        w.remove(FILES[6]);
+        w.remove(FILES[6])?;
     } else {
         let population = tables::population_summary(&over_time);
         w.write(FILES[6], tables::population_columns(&population))?;
@@ -111,7 +171,7 @@ pub fn write_aggregates(
         }
         None => {
             // Not a factorial design: no cross table, and no stale one left.
-            w.remove(FILES[4]);
+            w.remove(FILES[4])?;
             text.push_str(
                 "\n(no cross table: it needs named moment directions, and the orbit, |m| and F as levels or fixed, not drawn)\n",
             );
@@ -125,7 +185,7 @@ pub fn write_aggregates(
     // the uncertainty: none.
     let ranks = if info.objects.is_empty() { rank_correlations(rows) } else { vec![] };
     if ranks.is_empty() {
-        w.remove(FILES[5]);
+        w.remove(FILES[5])?;
     } else {
         w.write(FILES[5], tables::rank_columns(&ranks))?;
         text.push('\n');
@@ -196,10 +256,16 @@ pub fn analyze(dir: &Path, format: TableFormat) -> Result<String, Failure> {
     Ok(report)
 }
 
-/// `despin analyze DIR`, writing the tables in `format`.
-pub fn analyze_command(dir: &Path, format: TableFormat) -> Result<(), Failure> {
+/// `despin analyze DIR`, writing the tables in `format` (None: the
+/// format the campaign remembers).
+pub fn analyze_command(dir: &Path, format: Option<TableFormat>) -> Result<(), Failure> {
+    // Read before anything is written: a directory that is no campaign is
+    // refused as it is.
+    read_campaign(dir)?;
+    let format = settle_format(dir, format)?;
+    let dropped = dropped_files(dir, format);
     crate::out!("{}", analyze(dir, format)?);
     let written = written(dir, FILES.iter().chain(&["sensitivity.arrow"]).copied());
     crate::errln!("despin: wrote {} in {}", written.join(", "), dir.display());
-    Ok(())
+    remove_dropped(&dropped, format)
 }

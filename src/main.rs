@@ -75,8 +75,11 @@ enum Command {
         lanes: engine::LaneWidth,
         /// Table files: arrow (Arrow IPC), parquet, or both (the same
         /// columns and provenance). runs.arrow is always written.
-        #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
-        format: TableFormat,
+        /// Default: the format the campaign remembers (arrow for a new one);
+        /// a format given is remembered, and the files of a format dropped
+        /// are removed (and named).
+        #[arg(long, value_name = "arrow|parquet|both")]
+        format: Option<TableFormat>,
     },
     /// Merges finished shard directories into DIR, as an unsharded run would have written it.
     Merge {
@@ -87,8 +90,11 @@ enum Command {
         shards: Vec<PathBuf>,
         /// Table files: arrow (Arrow IPC), parquet, or both (the same
         /// columns and provenance). runs.arrow is always written.
-        #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
-        format: TableFormat,
+        /// Default: the format the campaign remembers (arrow for a new one);
+        /// a format given is remembered, and the files of a format dropped
+        /// are removed (and named).
+        #[arg(long, value_name = "arrow|parquet|both")]
+        format: Option<TableFormat>,
     },
     /// Grows a finished Monte Carlo (or Sobol') campaign, keeping every run: as if run at the new size from the start.
     Extend {
@@ -107,8 +113,11 @@ enum Command {
         #[arg(long, default_value = "auto")]
         lanes: engine::LaneWidth,
         /// Table files: arrow (Arrow IPC), parquet, or both.
-        #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
-        format: TableFormat,
+        /// Default: the format the campaign remembers (arrow for a new one);
+        /// a format given is remembered, and the files of a format dropped
+        /// are removed (and named).
+        #[arg(long, value_name = "arrow|parquet|both")]
+        format: Option<TableFormat>,
     },
     /// Runs a Saltelli scenario and writes Sobol' indices to DIR/sensitivity.arrow.
     Sensitivity {
@@ -128,8 +137,11 @@ enum Command {
         plots: bool,
         /// Table files: arrow (Arrow IPC), parquet, or both (the same
         /// columns and provenance). runs.arrow is always written.
-        #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
-        format: TableFormat,
+        /// Default: the format the campaign remembers (arrow for a new one);
+        /// a format given is remembered, and the files of a format dropped
+        /// are removed (and named).
+        #[arg(long, value_name = "arrow|parquet|both")]
+        format: Option<TableFormat>,
     },
     /// Recomputes the aggregate tables of a campaign from DIR/runs.arrow alone.
     Analyze {
@@ -137,8 +149,11 @@ enum Command {
         dir: PathBuf,
         /// Table files: arrow (Arrow IPC), parquet, or both (the same
         /// columns and provenance). runs.arrow is always written.
-        #[arg(long, default_value = "arrow", value_name = "arrow|parquet|both")]
-        format: TableFormat,
+        /// Default: the format the campaign remembers (arrow for a new one);
+        /// a format given is remembered, and the files of a format dropped
+        /// are removed (and named).
+        #[arg(long, value_name = "arrow|parquet|both")]
+        format: Option<TableFormat>,
     },
     /// Writes (and with --submit, submits) a campaign as a Slurm array job plus a merge job.
     Slurm(slurm::SlurmArgs),

@@ -30,7 +30,7 @@ pub fn sensitivity_command(
     out: &Path,
     threads: Option<usize>,
     resume: bool,
-    format: TableFormat,
+    format: Option<TableFormat>,
 ) -> Result<(), Failure> {
     let text = run_sensitivity(&RunArgs { threads, resume, format, ..RunArgs::new(scenario_arg, out) })?;
     crate::out!("{text}");
@@ -66,7 +66,8 @@ pub fn run_sensitivity_of(loaded: &LoadedScenario, args: &RunArgs) -> Result<Str
     }
     run_campaign(loaded, args)?;
     let (rows, _) = read_runs(&args.out.join("runs.arrow")).map_err(Failure::Run)?;
-    write_sensitivity(&args.out, &rows, &loaded.text, s.seed, args.format)
+    let format = crate::campaign::directory::campaign_format(&args.out, args.format);
+    write_sensitivity(&args.out, &rows, &loaded.text, s.seed, format)
 }
 
 /// Whether `rows` are the runs of a Saltelli design (each with its base

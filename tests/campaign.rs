@@ -227,7 +227,11 @@ fn a_campaign_killed_mid_way_and_resumed_equals_an_uninterrupted_one() {
     let out = despin(&["run", "s.toml", "-o", "killed", "--chunk", "2", "--resume"], &dir);
     ok(&out);
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("corrupt; redoing it"), "{err}");
+    assert!(
+        err.contains("removed killed/chunks/chunk-000000.arrow (unreadable: ")
+            && err.contains("its runs are redone"),
+        "{err}"
+    );
     let resumed: u64 = err
         .split(" computed, ")
         .nth(1)

@@ -101,3 +101,117 @@ fn a_closed_pipe_never_stops_a_campaign_or_a_printing_command() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// 20 runs of a few days.
+fn small(seed: u64) -> String {
+    format!(
+        "name = \"small\"\nseed = {seed}\nhorizon_years = 0.02\n{TYPICAL}[initial]\nomega_deg_s = 2.0\n\
+         direction = \"dodecahedron\"\n"
+    )
+}
+
+fn refused(out: &std::process::Output) -> String {
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn a_campaign_keeps_the_formats_it_was_asked_for_until_told_otherwise() {
+    let dir = temp_dir("formats");
+    std::fs::write(dir.join("s.toml"), small(1)).unwrap();
+    ok(&despin(&["run", "s.toml", "-o", "c", "--format", "both", "--chunk", "4"], &dir));
+    let parquet = ["runs.parquet", "regimes.parquet", "regimes_over_time.parquet", "deceleration.parquet"];
+    let all_there = |d: &Path| parquet.iter().all(|f| d.join(f).is_file());
+    assert!(all_there(&dir.join("c")));
+    // Neither analyze nor a resume without --format drops them.
+    ok(&despin(&["analyze", "c"], &dir));
+    assert!(all_there(&dir.join("c")), "analyze removed the Parquet twins");
+    ok(&despin(&["run", "s.toml", "-o", "c", "--resume", "--chunk", "4"], &dir));
+    assert!(all_there(&dir.join("c")), "a resume removed the Parquet twins");
+    let manifest = std::fs::read_to_string(dir.join("c/manifest.toml")).unwrap();
+    assert!(manifest.contains("format = \"both\""), "{manifest}");
+    // An explicit --format changes them, and says what went.
+    let out = despin(&["analyze", "c", "--format", "arrow"], &dir);
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("removed runs.parquet, regimes.parquet"), "{err}");
+    assert!(parquet.iter().all(|f| !dir.join("c").join(f).exists()));
+    assert!(dir.join("c/regimes.arrow").is_file() && dir.join("c/runs.arrow").is_file());
+    assert!(std::fs::read_to_string(dir.join("c/manifest.toml")).unwrap().contains("format = \"arrow\""));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_directory_that_is_not_a_campaign_or_has_lost_its_manifest_is_never_written_over() {
+    let dir = temp_dir("not-a-campaign");
+    std::fs::write(dir.join("s.toml"), small(1)).unwrap();
+    // A user's directory with files of its own.
+    std::fs::create_dir_all(dir.join("mine")).unwrap();
+    std::fs::write(dir.join("mine/notes.txt"), "mine").unwrap();
+    let err = refused(&despin(&["run", "s.toml", "-o", "mine"], &dir));
+    assert!(err.contains("mine: not empty and not a campaign (it holds notes.txt)"), "{err}");
+    assert_eq!(std::fs::read_dir(dir.join("mine")).unwrap().count(), 1, "nothing written beside it");
+    // An empty directory takes a campaign.
+    std::fs::create_dir_all(dir.join("empty")).unwrap();
+    ok(&despin(&["run", "s.toml", "-o", "empty", "--chunk", "4"], &dir));
+    // A campaign whose manifest is damaged is refused, never restarted.
+    std::fs::copy(dir.join("s.toml"), dir.join("t.toml")).unwrap();
+    std::fs::write(dir.join("empty/manifest.toml"), "garbage = [").unwrap();
+    let before = std::fs::read(dir.join("empty/runs.arrow")).unwrap();
+    for args in [&["run", "s.toml", "-o", "empty"][..], &["run", "s.toml", "-o", "empty", "--resume"]] {
+        let err = refused(&despin(args, &dir));
+        assert!(err.contains("empty/manifest.toml: not a despin manifest"), "{err}");
+    }
+    std::fs::remove_file(dir.join("empty/manifest.toml")).unwrap();
+    let err = refused(&despin(&["run", "s.toml", "-o", "empty", "--resume"], &dir));
+    assert!(err.contains("holds a campaign's chunks/ but no manifest.toml"), "{err}");
+    assert_eq!(std::fs::read(dir.join("empty/runs.arrow")).unwrap(), before);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_chunk_of_another_campaign_is_refused_by_name_not_adopted() {
+    let dir = temp_dir("foreign-chunk");
+    std::fs::write(dir.join("a.toml"), small(1)).unwrap();
+    std::fs::write(dir.join("b.toml"), small(2)).unwrap();
+    ok(&despin(&["run", "a.toml", "-o", "a", "--chunk", "4"], &dir));
+    ok(&despin(&["run", "b.toml", "-o", "b", "--chunk", "4"], &dir));
+    // b's first chunk replaced by a's (the same run ids, another campaign).
+    std::fs::copy(dir.join("a/chunks/chunk-000000.arrow"), dir.join("b/chunks/chunk-000000.arrow")).unwrap();
+    let err = refused(&despin(&["run", "b.toml", "-o", "b", "--resume", "--chunk", "4"], &dir));
+    assert!(err.contains("b/chunks/chunk-000000.arrow: belongs to another campaign"), "{err}");
+    let status = despin(&["status", "b"], &dir);
+    assert_eq!(status.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn merge_names_a_bad_scenario_by_its_whole_path() {
+    let dir = temp_dir("merge-path");
+    std::fs::write(dir.join("s.toml"), small(1)).unwrap();
+    for k in ["1/2", "2/2"] {
+        ok(&despin(&["run", "s.toml", "-o", &format!("s{}", &k[..1]), "--shard", k], &dir));
+    }
+    let text = std::fs::read_to_string(dir.join("s1/scenario.toml")).unwrap();
+    std::fs::write(dir.join("s1/scenario.toml"), text.replace("horizon_years = 0.02", "horizon_years = -1"))
+        .unwrap();
+    let err = refused(&despin(&["merge", "-o", "m", "s1", "s2"], &dir));
+    assert!(err.contains("s1/scenario.toml:3: horizon_years"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_aggregate_group_name_is_reserved_for_it() {
+    let dir = temp_dir("group-all");
+    for (name, text) in [
+        ("name.toml", small(1).replace("name = \"small\"", "name = \"all\"")),
+        ("cell.toml", format!("{}\n[[cells]]\nlabel = \"a\"\n[[cells]]\nlabel = \"all\"\n", small(1))),
+    ] {
+        std::fs::write(dir.join(name), text).unwrap();
+        let err = refused(&despin(&["run", name, "-o", "out"], &dir));
+        assert!(err.contains("`all` names the aggregate of every group"), "{err}");
+        assert!(!dir.join("out").exists());
+    }
+    assert_eq!(sampling::AGGREGATE_GROUP, analysis::tables::ALL);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -207,3 +207,31 @@ fn a_campaign_without_a_terminal_logs_a_line_every_5_percent() {
     assert!(last.contains("40/40 runs (100%)") && last.contains("done, 0 failed |"), "{last}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn status_tells_a_live_campaign_from_a_killed_one_and_a_foreign_journal_is_refused() {
+    let dir = temp_dir("status-live");
+    std::fs::write(dir.join("s.toml"), scenario()).unwrap();
+    let mut child = start(&dir, "c", false);
+    wait_for("runs to finish", || finished(&dir, "c") >= 2);
+    let live = String::from_utf8_lossy(&despin(&["status", "c"], &dir).stdout).into_owned();
+    assert!(live.contains("running (a despin process holds its lock)"), "{live}");
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let dead = String::from_utf8_lossy(&despin(&["status", "c"], &dir).stdout).into_owned();
+    assert!(dead.contains("stopped: no despin is running it"), "{dead}");
+    assert!(dead.contains("`despin run c/scenario.toml -o c --resume` continues it"), "{dead}");
+    // The journal of this campaign put into another's directory (seed 12)
+    // is refused by name, and the other campaign's files are left as they are.
+    std::fs::write(dir.join("t.toml"), scenario().replace("seed = 11", "seed = 12")).unwrap();
+    ok(&despin(&["run", "t.toml", "-o", "other", "--chunk", "64"], &dir));
+    let before = std::fs::read(dir.join("other/runs.arrow")).unwrap();
+    std::fs::copy(dir.join("c/journal.bin"), dir.join("other/journal.bin")).unwrap();
+    let out = despin(&["run", "t.toml", "-o", "other", "--resume"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("other/journal.bin: belongs to another campaign"), "{err}");
+    assert_eq!(std::fs::read(dir.join("other/runs.arrow")).unwrap(), before);
+    assert!(dir.join("other/journal.bin").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -48,10 +48,18 @@ fn refused(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).trim().to_string()
 }
 
+/// The files `files` of `a` and `b` are the same bytes; a manifest apart
+/// from its `earlier` line (the scenario hashes a grown campaign had).
 fn same(a: &Path, b: &Path, files: &[&str]) {
     for f in files {
-        let read =
-            |d: &Path| std::fs::read(d.join(f)).unwrap_or_else(|e| panic!("{}: {e}", d.join(f).display()));
+        let read = |d: &Path| {
+            let bytes = std::fs::read(d.join(f)).unwrap_or_else(|e| panic!("{}: {e}", d.join(f).display()));
+            if *f != "manifest.toml" {
+                return bytes;
+            }
+            let text = String::from_utf8(bytes).unwrap();
+            text.lines().filter(|l| !l.starts_with("earlier = ")).collect::<Vec<_>>().join("\n").into_bytes()
+        };
         assert!(read(a) == read(b), "{f} differs between {} and {}", a.display(), b.display());
     }
 }
@@ -71,6 +79,10 @@ fn an_extended_campaign_is_the_campaign_run_at_its_size_from_the_start() {
     assert!(extended.contains("50 runs (30 computed, 20 resumed from disk)"), "{extended}");
     ok(&despin(&["run", "large.toml", "-o", "fresh", "--chunk", "8"], &dir));
     same(&dir.join("grown"), &dir.join("fresh"), TABLES);
+    // The grown manifest remembers the campaign it grew from, whose chunks it keeps.
+    let small_hash = despin::campaign::directory::text_hash(&scenario("monte-carlo", 20, ""));
+    let manifest = std::fs::read_to_string(dir.join("grown/manifest.toml")).unwrap();
+    assert!(manifest.contains(&format!("earlier = [\"{small_hash}\"]")), "{manifest}");
     // Asked again for the size it has, it resumes (nothing to do).
     let again = ok(&despin(&["extend", "grown", "--runs", "50"], &dir));
     assert!(again.contains("(0 computed, 50 resumed from disk)"), "{again}");

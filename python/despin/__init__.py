@@ -260,7 +260,7 @@ def run(
     resume: bool = False,
     shard: Optional[str] = None,
     progress: bool = True,
-    format: str = "arrow",
+    format: Optional[str] = None,
 ) -> Campaign:
     """Runs every run of a scenario (or of one shard) in parallel, exactly
     as ``despin run SCENARIO -o OUT_DIR`` does: the same files, and a
@@ -278,7 +278,8 @@ def run(
       (merge the shards with the command line's ``despin merge``).
     - ``progress``: a bar in a notebook, the command line's progress on a
       terminal (a line every 5% otherwise); nothing when False.
-    - ``format``: the table files, ``"arrow"``, ``"parquet"`` or ``"both"``.
+    - ``format``: the table files, ``"arrow"``, ``"parquet"`` or ``"both"``;
+      None keeps the format the campaign remembers (arrow for a new one).
 
     The call releases the GIL. KeyboardInterrupt stops it within a second
     or two: every run finished is on disk, and ``run(..., out_dir=DIR,
@@ -298,7 +299,7 @@ def sensitivity(
     threads: Optional[int] = None,
     resume: bool = False,
     progress: bool = True,
-    format: str = "arrow",
+    format: Optional[str] = None,
 ):
     """Runs a Saltelli scenario (``sampling.design = "saltelli"``) as
     :func:`run` does and estimates the Sobol' indices of its outputs, as
@@ -316,7 +317,7 @@ def extend(
     draws_per_object: Optional[int] = None,
     threads: Optional[int] = None,
     progress: bool = True,
-    format: str = "arrow",
+    format: Optional[str] = None,
 ) -> Campaign:
     """Grows a finished Monte Carlo (or Sobol') campaign to ``runs`` runs,
     or a population to ``draws_per_object``, as ``despin extend`` does:
@@ -338,7 +339,7 @@ def open_campaign(out_dir: Union[str, "os.PathLike[str]"]) -> Campaign:
     return Campaign(out_dir)
 
 
-def analyze(out_dir: Union[str, "os.PathLike[str]"], format: str = "arrow") -> Campaign:
+def analyze(out_dir: Union[str, "os.PathLike[str]"], format: Optional[str] = None) -> Campaign:
     """Recomputes a finished campaign's aggregate tables (and a Saltelli
     campaign's Sobol' indices) from its runs.arrow alone, as ``despin
     analyze`` does, and returns the :class:`Campaign`."""

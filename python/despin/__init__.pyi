@@ -64,7 +64,7 @@ def run(
     resume: bool = ...,
     shard: Optional[str] = ...,
     progress: bool = ...,
-    format: Format = ...,
+    format: Optional[Format] = ...,
 ) -> Campaign: ...
 def sensitivity(
     scenario: ScenarioLike,
@@ -72,7 +72,7 @@ def sensitivity(
     threads: Optional[int] = ...,
     resume: bool = ...,
     progress: bool = ...,
-    format: Format = ...,
+    format: Optional[Format] = ...,
 ) -> Tuple[pyarrow.Table, Campaign]: ...
 def extend(
     out_dir: Union[str, os.PathLike[str]],
@@ -80,7 +80,7 @@ def extend(
     draws_per_object: Optional[int] = ...,
     threads: Optional[int] = ...,
     progress: bool = ...,
-    format: Format = ...,
+    format: Optional[Format] = ...,
 ) -> Campaign: ...
 def open_campaign(out_dir: Union[str, os.PathLike[str]]) -> Campaign: ...
-def analyze(out_dir: Union[str, os.PathLike[str]], format: Format = ...) -> Campaign: ...
+def analyze(out_dir: Union[str, os.PathLike[str]], format: Optional[Format] = ...) -> Campaign: ...

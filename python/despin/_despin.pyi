@@ -28,7 +28,7 @@ def run_campaign(
     threads: Optional[int] = ...,
     resume: bool = ...,
     shard: Optional[str] = ...,
-    format: str = ...,
+    format: Optional[str] = ...,
     progress: str = ...,
     on_progress: Optional[Callable[[int, int, int, str], None]] = ...,
     sensitivity: bool = ...,
@@ -38,11 +38,11 @@ def extend_campaign(
     runs: Optional[int] = ...,
     draws_per_object: Optional[int] = ...,
     threads: Optional[int] = ...,
-    format: str = ...,
+    format: Optional[str] = ...,
     progress: str = ...,
     on_progress: Optional[Callable[[int, int, int, str], None]] = ...,
 ) -> None: ...
-def analyze(dir: str, format: str = ...) -> None: ...
+def analyze(dir: str, format: Optional[str] = ...) -> None: ...
 def read_table(path: str) -> pyarrow.Table: ...
 def check_campaign(dir: str) -> str: ...
 def zero_copy_probe(n: int) -> Tuple[pyarrow.Table, int]: ...

@@ -237,11 +237,11 @@ fn run_args(
     threads: Option<usize>,
     resume: bool,
     shard: Option<&str>,
-    format: &str,
+    format: Option<&str>,
     progress: &str,
     cancel: Arc<AtomicBool>,
 ) -> PyResult<(RunArgs, Option<Arc<Mutex<Snapshot>>>)> {
-    let format: TableFormat = format.parse().map_err(PyValueError::new_err)?;
+    let format: Option<TableFormat> = format.map(str::parse).transpose().map_err(PyValueError::new_err)?;
     let shard: Option<Shard> = shard
         .map(|s| s.parse().map_err(|e: String| PyValueError::new_err(format!("shard: {e}"))))
         .transpose()?;
@@ -269,7 +269,7 @@ fn run_args(
 /// "auto" (the command line's), "silent", or "shared" (then `on_progress`
 /// is called with done, total, failed and the summary as runs finish).
 #[pyfunction]
-#[pyo3(signature = (scenario, out_dir, threads=None, resume=false, shard=None, format="arrow", progress="auto", on_progress=None, sensitivity=false))]
+#[pyo3(signature = (scenario, out_dir, threads=None, resume=false, shard=None, format=None, progress="auto", on_progress=None, sensitivity=false))]
 #[allow(clippy::too_many_arguments)]
 fn run_campaign(
     py: Python<'_>,
@@ -278,7 +278,7 @@ fn run_campaign(
     threads: Option<usize>,
     resume: bool,
     shard: Option<&str>,
-    format: &str,
+    format: Option<&str>,
     progress: &str,
     on_progress: Option<Py<PyAny>>,
     sensitivity: bool,
@@ -313,7 +313,7 @@ fn run_campaign(
 /// Grows the campaign in `out_dir` to `runs` (or a population's
 /// `draws_per_object`), as `despin extend` does.
 #[pyfunction]
-#[pyo3(signature = (out_dir, runs=None, draws_per_object=None, threads=None, format="arrow", progress="auto", on_progress=None))]
+#[pyo3(signature = (out_dir, runs=None, draws_per_object=None, threads=None, format=None, progress="auto", on_progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn extend_campaign(
     py: Python<'_>,
@@ -321,7 +321,7 @@ fn extend_campaign(
     runs: Option<u64>,
     draws_per_object: Option<u64>,
     threads: Option<usize>,
-    format: &str,
+    format: Option<&str>,
     progress: &str,
     on_progress: Option<Py<PyAny>>,
 ) -> PyResult<()> {
@@ -339,10 +339,14 @@ fn extend_campaign(
 /// Recomputes a finished campaign's aggregate tables (and Sobol' indices)
 /// from DIR/runs.arrow alone, as `despin analyze` does.
 #[pyfunction]
-#[pyo3(signature = (dir, format="arrow"))]
-fn analyze(py: Python<'_>, dir: PathBuf, format: &str) -> PyResult<()> {
-    let format: TableFormat = format.parse().map_err(PyValueError::new_err)?;
-    py.detach(|| despin::aggregates::analyze(&dir, format).map(|_| ())).map_err(|f| failure(py, f))
+#[pyo3(signature = (dir, format=None))]
+fn analyze(py: Python<'_>, dir: PathBuf, format: Option<&str>) -> PyResult<()> {
+    let format: Option<TableFormat> = format.map(str::parse).transpose().map_err(PyValueError::new_err)?;
+    py.detach(|| {
+        let format = despin::aggregates::settle_format(&dir, format)?;
+        despin::aggregates::analyze(&dir, format).map(|_| ())
+    })
+    .map_err(|f| failure(py, f))
 }
 
 /// A table file (Arrow IPC, or Parquet by its name) as a pyarrow.Table.

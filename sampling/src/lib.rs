@@ -32,5 +32,5 @@ pub mod seeds;
 pub mod spec;
 
 pub use factor::{Factor, FactorValue, Value};
-pub use scenario::{MAX_RUNS, Scenario, ScenarioError, Size, with_count};
+pub use scenario::{AGGREGATE_GROUP, MAX_RUNS, Scenario, ScenarioError, Size, with_count};
 pub use spec::{DesignPosition, RunSpec, SaltelliPosition, SaltelliRow};

@@ -17,6 +17,7 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
+use analysis::io::TableFormat;
 use analysis::runs::{RunRow, read_runs};
 
 use super::journal::Journal;
@@ -36,14 +37,33 @@ pub struct Manifest {
     pub shard: Shard,
     /// Runs per chunk.
     pub chunk: u64,
+    /// The format of its tables, kept by every later command that writes
+    /// them until an explicit `--format` changes it. Not part of what the
+    /// campaign is: a resume in another format continues it.
+    pub format: TableFormat,
+    /// The scenario hashes the campaign had before `despin extend` grew it
+    /// (oldest first): its chunks and journal records written then name
+    /// one of them, and hold the same runs (growing checks that).
+    pub earlier: Vec<String>,
 }
 
 impl Manifest {
     /// Its text.
     pub fn text(&self) -> String {
         format!(
-            "# despin campaign manifest: a resume must match it\nscenario_hash = \"{}\"\nseed = {}\nruns = {}\nshard = \"{}\"\nchunk = {}\n",
-            self.scenario_hash, self.seed, self.runs, self.shard, self.chunk
+            "# despin campaign manifest: a resume must match it\nscenario_hash = \"{}\"\nseed = {}\nruns = {}\nshard = \"{}\"\nchunk = {}\nformat = \"{}\"\n{}",
+            self.scenario_hash,
+            self.seed,
+            self.runs,
+            self.shard,
+            self.chunk,
+            self.format,
+            if self.earlier.is_empty() {
+                String::new()
+            } else {
+                let quoted: Vec<String> = self.earlier.iter().map(|h| format!("\"{h}\"")).collect();
+                format!("earlier = [{}]\n", quoted.join(", "))
+            }
         )
     }
 
@@ -58,6 +78,18 @@ impl Manifest {
             runs: count("runs")?,
             shard,
             chunk: count("chunk").filter(|&c| c > 0)?,
+            // A manifest of 0.6.0 or earlier has none: its tables were arrow
+            // unless asked otherwise each time.
+            format: match t.get("format") {
+                None => TableFormat::Arrow,
+                Some(f) => f.as_str()?.parse().ok()?,
+            },
+            earlier: match t.get("earlier") {
+                None => Vec::new(),
+                Some(a) => {
+                    a.as_array()?.iter().map(|h| h.as_str().map(str::to_string)).collect::<Option<_>>()?
+                }
+            },
         })
         .filter(|m| m.shard.n > 0)
     }
@@ -69,6 +101,17 @@ impl Manifest {
             .map_err(|e| Failure::Input(format!("{}: {e} (not a campaign directory?)", path.display())))?;
         Manifest::parse(&text)
             .ok_or_else(|| Failure::Input(format!("{}: not a despin manifest", path.display())))
+    }
+
+    /// Whether `other` is the same campaign (everything but the format).
+    pub fn same_campaign(&self, other: &Manifest) -> bool {
+        Manifest { format: other.format, earlier: other.earlier.clone(), ..self.clone() } == *other
+    }
+
+    /// Whether a file naming the scenario hash `hash` is this campaign's
+    /// (now, or before it grew).
+    pub fn owns_hash(&self, hash: &str) -> bool {
+        self.scenario_hash == hash || self.earlier.iter().any(|h| h == hash)
     }
 
     /// The run ids of chunk `c`, of this shard.
@@ -114,9 +157,9 @@ pub struct Finished {
     pub chunks: BTreeMap<u64, Vec<RunRow>>,
     /// The journal's runs of this shard that no complete chunk holds, by id.
     pub journaled: BTreeMap<u64, RunRow>,
-    /// Chunk files that are incomplete or corrupt (their runs count as not
-    /// finished).
-    pub damaged: Vec<PathBuf>,
+    /// Chunk files that are incomplete or corrupt, with why (their runs
+    /// count as not finished).
+    pub damaged: Vec<(PathBuf, String)>,
     /// Whether the journal ended in a torn record (a crash mid-write).
     pub torn: bool,
 }
@@ -132,15 +175,30 @@ impl Finished {
                 continue;
             }
             match read_runs(&path) {
-                Ok((rows, _)) if rows.iter().map(|r| r.run_id).eq(ids.iter().copied()) => {
-                    finished.chunks.insert(c, rows);
+                Ok((rows, meta)) => {
+                    let hash = meta.get("despin.scenario").map(|text| text_hash(text));
+                    if !hash.as_deref().is_some_and(|h| manifest.owns_hash(h)) {
+                        return Err(not_this_campaign(&path, hash.as_deref(), manifest));
+                    }
+                    if rows.iter().map(|r| r.run_id).eq(ids.iter().copied()) {
+                        finished.chunks.insert(c, rows);
+                    } else {
+                        let found: Vec<u64> = rows.iter().map(|r| r.run_id).collect();
+                        let why = format!("it holds runs {found:?} of the chunk's {} runs", ids.len());
+                        finished.damaged.push((path, why));
+                    }
                 }
-                _ => finished.damaged.push(path),
+                Err(e) => finished.damaged.push((path, format!("unreadable: {e}"))),
             }
         }
+        let journal = journal_path(dir);
         let (journaled, torn) = Journal::recover(dir).map_err(Failure::Run)?;
         finished.torn = torn;
-        for row in journaled {
+        for (row, campaign) in journaled {
+            // Records of 0.6.0 and earlier name no campaign.
+            if let Some(hash) = campaign.filter(|h| !manifest.owns_hash(h)) {
+                return Err(not_this_campaign(&journal, Some(&hash), manifest));
+            }
             let id = row.run_id;
             if id < manifest.runs
                 && manifest.shard.owns(id)
@@ -156,6 +214,88 @@ impl Finished {
     pub fn rows(&self) -> impl Iterator<Item = &RunRow> {
         self.chunks.values().flatten().chain(self.journaled.values())
     }
+}
+
+/// A file of another campaign found in a campaign directory.
+fn not_this_campaign(path: &Path, hash: Option<&str>, manifest: &Manifest) -> Failure {
+    Failure::Input(format!(
+        "{}: belongs to another campaign (scenario hash {}, this one's {}): move it away, or give this \
+         campaign its own directory",
+        path.display(),
+        hash.unwrap_or("none"),
+        manifest.scenario_hash
+    ))
+}
+
+/// The files a campaign directory holds besides its manifest: a directory
+/// with any of them and no readable manifest is a damaged campaign, never
+/// a new one.
+const CAMPAIGN_FILES: [&str; 3] = ["journal.bin", "runs.arrow", "scenario.toml"];
+
+/// The manifest of the campaign in `dir`, or None where `dir` holds no
+/// campaign; an error where it holds one whose manifest cannot be read
+/// (never a reason to start a new campaign over its files).
+pub fn existing_manifest(dir: &Path) -> Result<Option<Manifest>, Failure> {
+    if !dir.is_dir() {
+        // Not there yet (or not a directory: creating it says why).
+        return Ok(None);
+    }
+    let path = dir.join("manifest.toml");
+    match std::fs::read_to_string(&path) {
+        Ok(text) => Manifest::parse(&text).map(Some).ok_or_else(|| {
+            Failure::Input(format!(
+                "{}: not a despin manifest, so the campaign in {} cannot be resumed or replaced; restore \
+                 it, or choose another -o",
+                path.display(),
+                dir.display()
+            ))
+        }),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            let chunks = std::fs::read_dir(dir.join("chunks")).map(|d| d.count() > 0).unwrap_or(false);
+            let files: Vec<&str> = CAMPAIGN_FILES.into_iter().filter(|f| dir.join(f).exists()).collect();
+            if chunks || !files.is_empty() {
+                let what = if chunks { vec!["chunks/"] } else { files }.join(", ");
+                return Err(Failure::Input(format!(
+                    "{}: holds a campaign's {what} but no manifest.toml: restore it, or choose another -o",
+                    dir.display()
+                )));
+            }
+            Ok(None)
+        }
+        Err(e) => Err(Failure::Input(format!("{}: {e}", path.display()))),
+    }
+}
+
+/// Checks that `dir` can take a new campaign: it does not exist yet, or
+/// holds nothing but what an unstarted campaign leaves (its lock and empty
+/// folders). A campaign never writes beside a user's files.
+pub fn check_empty(dir: &Path) -> Result<(), Failure> {
+    let Ok(entries) = std::fs::read_dir(dir) else { return Ok(()) };
+    let mut others: Vec<String> = entries
+        .flatten()
+        .filter(|e| {
+            let name = e.file_name();
+            let empty_dir = || std::fs::read_dir(e.path()).map(|mut d| d.next().is_none()).unwrap_or(false);
+            !(name == "lock" || ((name == "chunks" || name == "trajectories") && empty_dir()))
+        })
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    if others.is_empty() {
+        return Ok(());
+    }
+    others.sort();
+    let shown = others.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
+    let more = if others.len() > 5 { format!(" and {} more", others.len() - 5) } else { String::new() };
+    Err(Failure::Input(format!(
+        "{}: not empty and not a campaign (it holds {shown}{more}): choose a new or empty directory for -o",
+        dir.display()
+    )))
+}
+
+/// The table format of the campaign in `dir`: `asked`, else what its
+/// manifest remembers, else (a new campaign) arrow.
+pub fn campaign_format(dir: &Path, asked: Option<TableFormat>) -> TableFormat {
+    asked.or_else(|| Manifest::read(dir).ok().map(|m| m.format)).unwrap_or_default()
 }
 
 /// The lock on a campaign directory, held while it lives.
@@ -184,6 +324,14 @@ impl Lock {
             Err(std::fs::TryLockError::Error(e)) => Err(Failure::Run(format!("{}: {e}", path.display()))),
         }
     }
+}
+
+/// Whether a live despin process holds the lock of `dir` (is writing the
+/// campaign now). Reads only: the lock file is not created, and the lock
+/// is let go at once where it could be taken.
+pub fn is_live(dir: &Path) -> bool {
+    let Ok(file) = std::fs::OpenOptions::new().write(true).open(dir.join("lock")) else { return false };
+    matches!(file.try_lock(), Err(std::fs::TryLockError::WouldBlock))
 }
 
 /// Writes a small text file whole, through the one atomic writer.

@@ -53,8 +53,14 @@ pub fn grow(out: &Path, old: &LoadedScenario, count: u64) -> Result<LoadedScenar
             out.display()
         )));
     }
-    let manifest =
-        Manifest { scenario_hash: text_hash(&text), runs: new.scenario.run_count(), ..old_manifest.clone() };
+    let mut earlier = old_manifest.earlier.clone();
+    earlier.push(old_manifest.scenario_hash.clone());
+    let manifest = Manifest {
+        scenario_hash: text_hash(&text),
+        runs: new.scenario.run_count(),
+        earlier,
+        ..old_manifest.clone()
+    };
     // The chunks the larger size leaves incomplete (the last one): their
     // runs join the journal's, so that none is redone.
     let on_disk = Finished::read(out, &old_manifest)?;

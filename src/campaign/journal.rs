@@ -42,9 +42,17 @@ fn record(row: &RunRow, provenance: &Provenance) -> Result<Vec<u8>, String> {
     Ok(bytes)
 }
 
-/// The rows of the complete records at the start of `bytes`, and the
-/// length of that valid prefix (what follows is torn or corrupt).
-pub fn parse(path: &Path, bytes: &[u8]) -> (Vec<RunRow>, usize) {
+/// The metadata key of a record's campaign: the scenario hash of the
+/// manifest (records of 0.6.0 and earlier have none).
+pub const CAMPAIGN_KEY: &str = "despin.campaign";
+
+/// A journal's row, with the campaign (scenario hash) its record names.
+pub type Recorded = (RunRow, Option<String>);
+
+/// The rows of the complete records at the start of `bytes`, with the
+/// campaign each names, and the length of that valid prefix (what follows
+/// is torn or corrupt).
+pub fn parse(path: &Path, bytes: &[u8]) -> (Vec<Recorded>, usize) {
     let mut rows = Vec::new();
     let mut at = 0;
     while bytes.len() - at >= HEADER && &bytes[at..at + 4] == MAGIC {
@@ -55,7 +63,9 @@ pub fn parse(path: &Path, bytes: &[u8]) -> (Vec<RunRow>, usize) {
             break;
         }
         match read_runs_bytes(path, payload) {
-            Ok((mut one, _)) if one.len() == 1 => rows.push(one.remove(0)),
+            Ok((mut one, meta)) if one.len() == 1 => {
+                rows.push((one.remove(0), meta.get(CAMPAIGN_KEY).cloned()))
+            }
             _ => break,
         }
         at += HEADER + len;
@@ -65,9 +75,9 @@ pub fn parse(path: &Path, bytes: &[u8]) -> (Vec<RunRow>, usize) {
 
 impl Journal {
     /// Reads the journal of `dir` (if any): the rows of its complete
-    /// records, in the order written, and whether a torn or corrupt tail
-    /// was dropped.
-    pub fn recover(dir: &Path) -> Result<(Vec<RunRow>, bool), String> {
+    /// records, in the order written, with the campaign each names, and
+    /// whether a torn or corrupt tail was dropped.
+    pub fn recover(dir: &Path) -> Result<(Vec<Recorded>, bool), String> {
         let path = super::directory::journal_path(dir);
         let bytes = match std::fs::read(&path) {
             Ok(b) => b,
@@ -83,8 +93,14 @@ impl Journal {
     pub fn start(dir: &Path, rows: &[RunRow], provenance: &Provenance) -> Result<Journal, String> {
         let path = super::directory::journal_path(dir);
         // A record needs the rows' bits, not the scenario's text: that is
-        // in scenario.toml and in every file made from the journal.
-        let provenance = Provenance { scenario: String::new(), ..provenance.clone() };
+        // in scenario.toml and in every file made from the journal. It
+        // names its campaign by the scenario's hash, which a resume checks.
+        let mut extra = provenance.extra.clone();
+        extra.push((
+            CAMPAIGN_KEY.trim_start_matches("despin.").into(),
+            super::directory::text_hash(&provenance.scenario),
+        ));
+        let provenance = Provenance { scenario: String::new(), extra, ..provenance.clone() };
         let mut bytes = Vec::new();
         for row in rows {
             bytes.extend(record(row, &provenance)?);
@@ -161,6 +177,13 @@ mod tests {
         }
         drop(journal);
         let (rows, torn) = Journal::recover(&dir).unwrap();
+        let rows: Vec<RunRow> = rows
+            .into_iter()
+            .map(|(r, campaign)| {
+                assert_eq!(campaign.as_deref(), Some(super::super::directory::text_hash("").as_str()));
+                r
+            })
+            .collect();
         assert_eq!(rows, (0..5).map(row).collect::<Vec<_>>());
         assert!(!torn);
         // Cut the last record short, as a crash mid-write would; then flip
@@ -176,11 +199,12 @@ mod tests {
         std::fs::write(&path, &flipped).unwrap();
         let (rows, torn) = Journal::recover(&dir).unwrap();
         assert_eq!((rows.len(), torn), (2, true));
+        let rows: Vec<RunRow> = rows.into_iter().map(|(r, _)| r).collect();
         // A fresh journal holds what it is started with, and appends after it.
         let mut journal = Journal::start(&dir, &rows, &provenance()).unwrap();
         journal.append(&row(9)).unwrap();
         let (back, torn) = Journal::recover(&dir).unwrap();
-        assert_eq!(back, vec![row(0), row(1), row(9)]);
+        assert_eq!(back.into_iter().map(|(r, _)| r).collect::<Vec<_>>(), vec![row(0), row(1), row(9)]);
         assert!(!torn);
         journal.remove().unwrap();
         assert!(Journal::recover(&dir).unwrap().0.is_empty());

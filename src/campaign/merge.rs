@@ -12,7 +12,8 @@ use super::{RUNS_BATCH_ROWS, Shard, input, run_err, summary, write_runs};
 use crate::{Failure, LoadedScenario};
 
 /// `despin merge -o DIR SHARD_DIR...`, writing the tables in `format`.
-pub fn merge_command(out: &Path, shards: &[PathBuf], format: TableFormat) -> Result<(), Failure> {
+/// None: the format the shards remember.
+pub fn merge_command(out: &Path, shards: &[PathBuf], format: Option<TableFormat>) -> Result<(), Failure> {
     if shards.is_empty() {
         return Err(input("merge needs the shard directories".into()));
     }
@@ -37,8 +38,10 @@ pub fn merge_command(out: &Path, shards: &[PathBuf], format: TableFormat) -> Res
             first.shard.n, first.shard.n
         )));
     }
-    let text = std::fs::read_to_string(shards[0].join("scenario.toml"))
-        .map_err(|e| input(format!("{}: {e}", shards[0].join("scenario.toml").display())))?;
+    let format = format.unwrap_or(first.format);
+    let scenario_path = shards[0].join("scenario.toml");
+    let text = std::fs::read_to_string(&scenario_path)
+        .map_err(|e| input(format!("{}: {e}", scenario_path.display())))?;
     let mut rows = Vec::new();
     for (m, dir) in manifests.iter().zip(shards) {
         let path = dir.join("runs.arrow");
@@ -50,15 +53,25 @@ pub fn merge_command(out: &Path, shards: &[PathBuf], format: TableFormat) -> Res
         rows.extend(shard_rows);
     }
     rows.sort_by_key(|r| r.run_id);
+    // Into a new or empty directory, an earlier merge of these shards, or
+    // the directory `despin slurm` wrote for them (its scenario.toml is
+    // theirs).
+    let slurm_dir = std::fs::read_to_string(out.join("scenario.toml")).is_ok_and(|t| t == text)
+        && out.join("array.sbatch").is_file();
+    if !slurm_dir && super::directory::existing_manifest(out)?.is_none() {
+        super::directory::check_empty(out)?;
+    }
     std::fs::create_dir_all(out).map_err(|e| input(format!("{}: {e}", out.display())))?;
     let _lock = Lock::take(out)?;
     let loaded = LoadedScenario {
-        scenario: Scenario::parse(&text, "scenario.toml").map_err(|e| input(e.to_string()))?,
-        source: "merge".into(),
+        scenario: Scenario::parse(&text, &scenario_path.display().to_string())
+            .map_err(|e| input(e.to_string()))?,
+        source: scenario_path.display().to_string(),
         text: text.clone(),
     };
     write_text(&out.join("scenario.toml"), &text, false)?;
-    let manifest = Manifest { shard: Shard::ALL, ..first.clone() };
+    let dropped = crate::aggregates::dropped_files(out, format);
+    let manifest = Manifest { shard: Shard::ALL, format, ..first.clone() };
     write_text(&out.join("manifest.toml"), &manifest.text(), false)?;
     let provenance = super::pipeline::provenance(&loaded);
     write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance, format)?;
@@ -79,5 +92,5 @@ pub fn merge_command(out: &Path, shards: &[PathBuf], format: TableFormat) -> Res
     summary(&rows, 0.0, 0, rows.len() as u64, out);
     let info = super::pipeline::campaign_info(&loaded.scenario);
     crate::out!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance, format)?);
-    Ok(())
+    crate::aggregates::remove_dropped(&dropped, format)
 }

@@ -64,7 +64,9 @@ pub struct RunArgs {
     /// every width gives the same bytes).
     pub lanes: engine::LaneWidth,
     /// The format of the tables written (runs.arrow is always written).
-    pub format: TableFormat,
+    /// None: the format the campaign's manifest remembers (arrow for a new
+    /// campaign); a format given is remembered from then on.
+    pub format: Option<TableFormat>,
     /// How the progress is shown.
     pub progress: ProgressMode,
     /// Print nothing but the progress (no report, no summary): for callers
@@ -87,7 +89,7 @@ impl RunArgs {
             shard: None,
             chunk: DEFAULT_CHUNK,
             lanes: engine::LaneWidth::detect(),
-            format: TableFormat::Arrow,
+            format: None,
             progress: ProgressMode::Auto,
             quiet: false,
             cancel: None,
@@ -120,9 +122,15 @@ pub fn write_runs(
     Ok(())
 }
 
+/// `args` with the campaign's table format settled: the one asked for, or
+/// the one its manifest remembers, or arrow.
+pub fn with_campaign_format(args: &RunArgs) -> RunArgs {
+    RunArgs { format: Some(directory::campaign_format(&args.out, args.format)), ..args.clone() }
+}
+
 /// Checks `found` (on disk) against the campaign `wanted` before a resume.
 fn check_resume(out: &Path, found: &Manifest, wanted: &Manifest) -> Result<(), Failure> {
-    if found == wanted {
+    if found.same_campaign(wanted) {
         return Ok(());
     }
     let what = if found.scenario_hash != wanted.scenario_hash {
@@ -179,11 +187,16 @@ pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
 /// read): how the Python package runs a scenario made from text. A
 /// scenario with `target_halfwidth` grows in rounds ([`grow::rounds`]).
 pub fn run_campaign(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failure> {
+    let args = &with_campaign_format(args);
+    let format = args.format.unwrap_or_default();
+    let dropped = crate::aggregates::dropped_files(&args.out, format);
     if loaded.scenario.sampling.target_halfwidth.is_some() {
-        return grow::rounds(loaded, args);
+        grow::rounds(loaded, args)?;
+    } else {
+        let rows = run_rows(loaded, args)?;
+        finish(loaded, args, &rows)?;
     }
-    let rows = run_rows(loaded, args)?;
-    finish(loaded, args, &rows)
+    crate::aggregates::remove_dropped(&dropped, format)
 }
 
 /// The aggregate tables of an unsharded campaign's `rows` and their report.
@@ -192,7 +205,8 @@ fn finish(loaded: &LoadedScenario, args: &RunArgs, rows: &[RunRow]) -> Result<()
     if shard.n == 1 {
         let info = pipeline::campaign_info(&loaded.scenario);
         let provenance = pipeline::provenance(loaded);
-        let report = crate::aggregates::write_aggregates(&args.out, rows, &info, &provenance, args.format)?;
+        let format = args.format.unwrap_or_default();
+        let report = crate::aggregates::write_aggregates(&args.out, rows, &info, &provenance, format)?;
         if !args.quiet {
             crate::out!("{report}");
         }
@@ -211,33 +225,44 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
     if args.chunk == 0 {
         return Err(input("--chunk must be at least 1".into()));
     }
-    let manifest = Manifest {
+    let format = args.format.unwrap_or_default();
+    let mut manifest = Manifest {
         scenario_hash: text_hash(&loaded.text),
         seed: scenario.seed,
         runs: total,
         shard,
         chunk: args.chunk,
+        format,
+        earlier: Vec::new(),
     };
     let out = &args.out;
+    // Never beside a user's files: a new campaign goes into an empty (or
+    // new) directory.
+    let manifest_path = out.join("manifest.toml");
+    let found = directory::existing_manifest(out)?;
+    if found.is_none() {
+        directory::check_empty(out)?;
+    }
     for sub in ["chunks", "trajectories"] {
         std::fs::create_dir_all(out.join(sub))
             .map_err(|e| input(format!("{}: {e}", out.join(sub).display())))?;
     }
     let _lock = Lock::take(out)?;
-    let manifest_path = out.join("manifest.toml");
-    match std::fs::read_to_string(&manifest_path) {
-        Ok(text) => {
+    match found {
+        Some(found) => {
             if !args.resume {
                 return Err(input(format!(
                     "{} already holds a campaign: add --resume to continue it, or choose another -o",
                     out.display()
                 )));
             }
-            let found = Manifest::parse(&text)
-                .ok_or_else(|| input(format!("{}: not a despin manifest", manifest_path.display())))?;
             check_resume(out, &found, &manifest)?;
+            manifest.earlier = found.earlier.clone();
+            if found.format != format {
+                write_text(&manifest_path, &manifest.text(), false)?;
+            }
         }
-        Err(_) => {
+        None => {
             write_text(&out.join("scenario.toml"), &loaded.text, false)?;
             write_text(&manifest_path, &manifest.text(), false)?;
         }
@@ -252,9 +277,9 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
 
     // What is on disk: complete chunks, and the journal's runs since.
     let on_disk = Finished::read(out, &manifest)?;
-    for path in &on_disk.damaged {
-        crate::errln!("despin: {} is incomplete or corrupt; redoing its runs", path.display());
-        let _ = std::fs::remove_file(path);
+    for (path, why) in &on_disk.damaged {
+        std::fs::remove_file(path).map_err(|e| run_err(format!("{}: {e}", path.display())))?;
+        crate::errln!("despin: removed {} ({why}); its runs are redone", path.display());
     }
     if on_disk.torn {
         crate::errln!("despin: the journal ended in a torn record (a crash mid-write); that run is redone");
@@ -322,7 +347,7 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
     }
     // Every chunk into runs.arrow, in run-index order.
     let rows: Vec<RunRow> = chunks.into_values().flatten().collect();
-    write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance, args.format)?;
+    write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance, format)?;
     journal.remove().map_err(run_err)?;
     let timings_path = out.join("timings.csv");
     let previous = std::fs::read_to_string(&timings_path).unwrap_or_default();

@@ -27,6 +27,26 @@ pub struct CampaignStatus {
     pub complete: bool,
     /// The scenario hash and seed (shards of one campaign share them).
     pub campaign: (String, u64),
+    /// Whether a despin process is writing it now (it holds the lock).
+    pub live: bool,
+}
+
+impl CampaignStatus {
+    /// Where it stands: complete, running, or stopped (and how to go on).
+    pub fn state(&self) -> String {
+        if self.complete {
+            "complete".into()
+        } else if self.live {
+            "running (a despin process holds its lock)".into()
+        } else {
+            format!(
+                "stopped: no despin is running it; `despin run {} -o {} --resume{}` continues it",
+                self.dir.join("scenario.toml").display(),
+                self.dir.display(),
+                if self.shard.n > 1 { format!(" --shard {}", self.shard) } else { String::new() }
+            )
+        }
+    }
 }
 
 /// Reads the state of the campaign directory `dir` from its manifest,
@@ -47,6 +67,7 @@ pub fn campaign_status(dir: &Path) -> Result<CampaignStatus, Failure> {
         failed,
         complete,
         campaign: (m.scenario_hash, m.seed),
+        live: super::directory::is_live(dir),
     })
 }
 
@@ -75,14 +96,14 @@ pub fn status_command(dir: &Path) -> Result<(), Failure> {
     if shard_dirs.is_empty() {
         let s = campaign_status(dir)?;
         crate::outln!(
-            "{}: shard {}/{}: {}/{} runs finished, {} failed{}",
+            "{}: shard {}/{}: {}/{} runs finished, {} failed, {}",
             dir.display(),
             s.shard.k,
             s.shard.n,
             s.finished,
             s.runs,
             s.failed,
-            if s.complete { ", complete" } else { "" }
+            s.state()
         );
         return Ok(());
     }
@@ -101,7 +122,7 @@ pub fn status_command(dir: &Path) -> Result<(), Failure> {
             s.finished,
             s.runs,
             s.failed,
-            if s.complete { "complete" } else { "not complete" }
+            if s.complete { "complete".into() } else { format!("not complete, {}", s.state()) }
         );
         runs += s.runs;
         finished += s.finished;

@@ -146,6 +146,16 @@ impl Scenario {
     pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
         let mut scenario: Scenario = toml::from_str(text).map_err(|e| from_toml_error(&e, text, file))?;
         scenario.check_precision(text, file)?;
+        // A group named as the aggregate would be merged into it.
+        let reserved =
+            |v: Option<&toml::Value>| v.and_then(toml::Value::as_str) == Some(super::AGGREGATE_GROUP);
+        if let Some(i) = scenario.cells.iter().position(|c| reserved(c.get("label"))) {
+            let e = Self::err(text, file, "label", super::reserved_group_message());
+            return Err(ScenarioError { message: format!("cells[{i}]: {}", e.message), ..e });
+        }
+        if scenario.name == super::AGGREGATE_GROUP {
+            return Err(Self::err(text, file, "name", super::reserved_group_message()));
+        }
         let cells = if scenario.population.is_some() {
             scenario.object_cells(text, file)?
         } else if scenario.cells.is_empty() {

@@ -50,6 +50,15 @@ pub mod population;
 mod toml_errors;
 
 pub use expand::MAX_RUNS;
+
+/// The group name of the aggregate over every group in the tables
+/// (analysis's `tables::ALL`): no scenario, cell or object may take it.
+pub const AGGREGATE_GROUP: &str = "all";
+
+/// Why a group may not be named [`AGGREGATE_GROUP`].
+pub(crate) fn reserved_group_message() -> String {
+    format!("`{AGGREGATE_GROUP}` names the aggregate of every group in the tables; choose another name")
+}
 pub use format::*;
 pub use growth::{Size, with_count};
 pub use population::ObjectInfo;

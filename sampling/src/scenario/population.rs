@@ -102,10 +102,14 @@ pub(super) fn object_cells(
     draws: u64,
 ) -> Result<Vec<(ObjectInfo, toml::Table)>, RowError> {
     let mut out: Vec<(ObjectInfo, toml::Table)> = Vec::with_capacity(rows.len());
+    let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for (i, row) in rows.iter().enumerate() {
         let info = info_of(i, row)?;
-        if let Some(j) = out.iter().position(|(o, _)| o.id == info.id) {
+        if let Some(j) = seen.insert(info.id.clone(), i) {
             return Err(RowError::new(i, "id", format!("`{}` is also the id of row {}", info.id, j + 1)));
+        }
+        if info.id == super::AGGREGATE_GROUP {
+            return Err(RowError::new(i, "id", super::reserved_group_message()));
         }
         let mut cell = base.clone();
         apply(i, row, &mut cell)?;
