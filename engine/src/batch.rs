@@ -29,7 +29,7 @@ pub enum LaneWidth {
     Scalar,
     /// 4 lanes of AVX2 (x86-64 with AVX2).
     Avx2x4,
-    /// 8 lanes of AVX-512 (x86-64 with AVX-512F and DQ).
+    /// 8 lanes of AVX-512 (x86-64 with AVX-512F, DQ and VL).
     Avx512x8,
 }
 
@@ -40,21 +40,23 @@ impl LaneWidth {
         *Self::supported().last().expect("scalar is always supported")
     }
 
-    /// Every width this CPU can run, narrowest first.
+    /// Every width this CPU can run, narrowest first: those whose every
+    /// compiled feature ([`LaneWidth::features`]) the CPU has.
     pub fn supported() -> Vec<Self> {
-        let mut out = vec![LaneWidth::Scalar];
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                out.push(LaneWidth::Avx2x4);
-            }
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512dq")
-            {
-                out.push(LaneWidth::Avx512x8);
-            }
+        [LaneWidth::Scalar, LaneWidth::Avx2x4, LaneWidth::Avx512x8]
+            .into_iter()
+            .filter(|w| w.features().iter().all(|f| cpu_has(f)))
+            .collect()
+    }
+
+    /// The CPU features its functions are compiled with (their
+    /// `#[target_feature]`), all of which it needs at run time.
+    pub fn features(self) -> &'static [&'static str] {
+        match self {
+            LaneWidth::Scalar => &[],
+            LaneWidth::Avx2x4 => &["avx2"],
+            LaneWidth::Avx512x8 => &["avx512f", "avx512dq", "avx512vl"],
         }
-        out
     }
 
     /// Runs per batch.
@@ -69,6 +71,25 @@ impl LaneWidth {
     /// Whether this CPU can run it.
     pub fn is_supported(self) -> bool {
         Self::supported().contains(&self)
+    }
+}
+
+/// Whether this CPU has `feature` (one of [`LaneWidth::features`]).
+fn cpu_has(feature: &str) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match feature {
+            "avx2" => std::arch::is_x86_feature_detected!("avx2"),
+            "avx512f" => std::arch::is_x86_feature_detected!("avx512f"),
+            "avx512dq" => std::arch::is_x86_feature_detected!("avx512dq"),
+            "avx512vl" => std::arch::is_x86_feature_detected!("avx512vl"),
+            _ => false,
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = feature;
+        false
     }
 }
 
@@ -234,5 +255,28 @@ mod x86 {
     #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
     pub(super) unsafe fn kernel_avx512x8(inputs: &[&RunInput], kernel: Kernel, n: u64) -> f64 {
         kernel_loop::<F64x8>(inputs, kernel, n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LaneWidth;
+
+    #[test]
+    fn every_feature_a_lane_function_is_compiled_with_is_detected_at_run_time() {
+        // AVX-512 code was compiled with avx512vl while only F and DQ were
+        // detected: each #[target_feature] here must be a width's features.
+        let source = include_str!("batch.rs");
+        let widths = [LaneWidth::Avx2x4, LaneWidth::Avx512x8];
+        let mut seen = 0;
+        for line in source.lines().filter(|l| l.trim_start().starts_with("#[target_feature(enable = \"")) {
+            let enabled = line.split('"').nth(1).unwrap();
+            assert!(
+                widths.iter().any(|w| w.features().join(",") == enabled),
+                "{enabled}: not the features of any lane width"
+            );
+            seen += 1;
+        }
+        assert_eq!(seen, 4, "the four lane functions");
     }
 }

@@ -27,6 +27,12 @@ pub fn days_from_civil(year: i64, month: u32, day: u32) -> i64 {
     era * 146_097 + doe - 719_468
 }
 
+/// The years an epoch may name: the proleptic Gregorian calendar from
+/// year 0 to 9999 (ISO 8601's four digits).
+pub const EARLIEST_YEAR: i64 = 0;
+/// See [`EARLIEST_YEAR`].
+pub const LATEST_YEAR: i64 = 9999;
+
 /// Days from 1970-01-01 to J2000's date, 2000-01-01.
 const J2000_DAY: i64 = 10_957;
 
@@ -52,6 +58,11 @@ impl Epoch {
             return Err(bad());
         };
         let year: i64 = y.parse().map_err(|_| bad())?;
+        // Beyond these the day count overflows (and no field model or
+        // ephemeris reaches them): refused here, before any arithmetic.
+        if !(EARLIEST_YEAR..=LATEST_YEAR).contains(&year) {
+            return Err(format!("`{text}`: the year must be within {EARLIEST_YEAR}..{LATEST_YEAR}"));
+        }
         let month: u32 = m.parse().map_err(|_| bad())?;
         let day: u32 = d.parse().map_err(|_| bad())?;
         let leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
@@ -130,6 +141,21 @@ mod tests {
         }
         assert!(Epoch::parse("2012-02-29").is_ok());
         assert_eq!(Epoch::parse("2013-06-01T10:00").unwrap(), Epoch::parse("2013-06-01T10:00:00Z").unwrap());
+    }
+
+    #[test]
+    fn a_year_outside_0_to_9999_is_refused_before_the_day_count_overflows() {
+        // 9223372036854775807 made days_from_civil overflow (a wrong date in
+        // release, a panic in debug).
+        for text in ["9223372036854775807-06-01", "10000-01-01", "99999999999-12-31T00:00:00Z"] {
+            let err = Epoch::parse(text).unwrap_err();
+            assert!(err.contains("the year must be within 0..9999"), "{text}: {err}");
+        }
+        // The ends of the range are dates, a day apart from their neighbours.
+        let last = Epoch::parse("9999-12-31").unwrap().seconds_since_j2000;
+        let before = Epoch::parse("9999-12-30").unwrap().seconds_since_j2000;
+        assert_eq!(last - before, 86_400.0);
+        assert!(Epoch::parse("0000-03-01").is_ok());
     }
 
     #[test]

@@ -68,6 +68,13 @@ fn mixed_runs(field: DipoleField, switches: ModelSwitches) -> Vec<RunInput> {
 }
 
 fn check_every_width(inputs: &[RunInput]) {
+    // Which widths this check ran, past the harness's capture, for the log.
+    {
+        use std::io::Write;
+        let widths: Vec<String> = LaneWidth::supported().iter().map(|w| w.to_string()).collect();
+        let _ =
+            writeln!(std::io::stderr(), "lanes: checked against the scalar path at {}", widths.join(", "));
+    }
     let scalar: Vec<String> =
         inputs.iter().map(|i| bits(&simulate(&i.params, &i.initial_state, &i.config))).collect();
     for width in LaneWidth::supported() {
@@ -191,9 +198,24 @@ fn runs_parked_mid_way_and_resumed_in_other_lanes_give_the_scalar_bits() {
 }
 
 #[test]
-fn the_detected_width_is_supported_and_parses_back() {
+fn the_widths_detected_are_those_whose_features_the_cpu_reports() {
+    // An independent source: the kernel's list of the CPU's flags.
+    let Ok(cpuinfo) = std::fs::read_to_string("/proc/cpuinfo") else {
+        use std::io::Write;
+        let _ = writeln!(std::io::stderr(), "skipped: no /proc/cpuinfo to check the detected widths against");
+        return;
+    };
+    let flags: Vec<&str> = cpuinfo
+        .lines()
+        .find(|l| l.starts_with("flags"))
+        .map(|l| l.split_whitespace().collect())
+        .unwrap_or_default();
+    for width in [LaneWidth::Scalar, LaneWidth::Avx2x4, LaneWidth::Avx512x8] {
+        let reported = width.features().iter().all(|f| flags.contains(f));
+        assert_eq!(width.is_supported(), reported, "{width}: features {:?}", width.features());
+    }
     let width = LaneWidth::detect();
-    assert!(width.is_supported());
+    assert_eq!(Some(&width), LaneWidth::supported().last(), "detect gives the widest");
     assert_eq!(width.to_string().parse::<LaneWidth>(), Ok(width));
     assert_eq!("auto".parse::<LaneWidth>(), Ok(width));
     assert_eq!("1".parse::<LaneWidth>(), Ok(LaneWidth::Scalar));

@@ -117,6 +117,26 @@ fn sobol_points_are_a_net_in_every_projection() {
 }
 
 #[test]
+fn sobol_designs_take_all_64_bits_of_the_seed() {
+    // Seeds that differ only above bit 32 used to share one scramble.
+    let altitudes = |seed: u64| -> Vec<f64> {
+        let text = scenario("sobol", 16, "{ rho_deg = 30, sigma_deg = 10 }")
+            .replace("seed = 99", &format!("seed = {seed}"));
+        Scenario::parse(&text, "sobol.toml")
+            .unwrap()
+            .runs()
+            .iter()
+            .map(|r| factor(r, "orbit.altitude_km"))
+            .collect()
+    };
+    let base = altitudes(99);
+    for high in [1u64 << 32, 1 << 40, 1 << 62] {
+        assert_ne!(altitudes(99 + high), base, "seed 99 + {high}");
+    }
+    assert_eq!(altitudes(99), base, "the same seed, the same design");
+}
+
+#[test]
 fn saltelli_rows_are_a_b_and_their_mixes() {
     let n = 8;
     let s = Scenario::parse(&scenario("saltelli", n, "\"isotropic\""), "saltelli.toml").unwrap();

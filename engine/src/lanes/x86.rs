@@ -355,10 +355,17 @@ fn check_against_scalar<R: Real>(make: impl Fn(&[f64]) -> R) {
 mod tests {
     use super::*;
 
+    /// Says on the test's stderr, past the harness's capture, that a test
+    /// did not run, so that a log shows it.
+    fn skipped(test: &str, why: &str) {
+        use std::io::Write;
+        let _ = writeln!(std::io::stderr(), "skipped: {test}: {why}");
+    }
+
     #[test]
     fn avx2_lanes_compute_the_scalar_bits() {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            eprintln!("skipped: no AVX2 on this CPU");
+        if !crate::LaneWidth::Avx2x4.is_supported() {
+            skipped("avx2_lanes_compute_the_scalar_bits", "no AVX2 on this CPU");
             return;
         }
         // SAFETY: the CPU has AVX2.
@@ -367,13 +374,11 @@ mod tests {
 
     #[test]
     fn avx512_lanes_compute_the_scalar_bits() {
-        if !(std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx512dq"))
-        {
-            eprintln!("skipped: no AVX-512 on this CPU");
+        if !crate::LaneWidth::Avx512x8.is_supported() {
+            skipped("avx512_lanes_compute_the_scalar_bits", "no AVX-512 (F, DQ and VL) on this CPU");
             return;
         }
-        // SAFETY: the CPU has AVX-512F.
+        // SAFETY: the CPU has AVX-512F, DQ and VL.
         check_against_scalar(|v| F64x8(unsafe { _mm512_loadu_pd(v.as_ptr()) }));
     }
 }

@@ -377,7 +377,7 @@ impl Scenario {
         let d = self.dimension();
         let n = self.sampling.runs.unwrap_or(0) as usize;
         // Scrambles differ by cell; the design stream is disjoint from runs.
-        let scramble = (seed ^ cell.wrapping_mul(0x9e37_79b9_7f4a_7c15)) as u32;
+        let scramble = sobol_scramble(seed, cell);
         match self.sampling.design {
             Design::LatinHypercube => {
                 let mut rng = stream(seed, DESIGN_STREAM - cell);
@@ -816,6 +816,18 @@ impl Cell {
     pub(super) fn run_count(&self) -> u64 {
         self.scenario.points() as u64 * self.directions.len() as u64
     }
+}
+
+/// The 32-bit scramble seed of cell `cell`'s Sobol' points from all 64 bits
+/// of the scenario seed: the low word and the cell as before 0.7.0, with
+/// the high word mixed in (splitmix64's finaliser, which keeps 0 at 0, so
+/// every seed below 2^32 keeps its design).
+pub(super) fn sobol_scramble(seed: u64, cell: u64) -> u32 {
+    let mut z = seed >> 32;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^= z >> 31;
+    (seed ^ cell.wrapping_mul(0x9e37_79b9_7f4a_7c15)) as u32 ^ (z ^ (z >> 32)) as u32
 }
 
 /// Point `k` of the Owen-scrambled Sobol' sequence in dimensions
