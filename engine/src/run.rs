@@ -34,6 +34,16 @@ pub struct RunConfig {
     pub integrator: Dop853Options,
     /// Give up after this many accepted steps. Default: 10^9.
     pub max_steps: u64,
+    /// Whether [`RunResult::samples`] keeps the samples. The run steps
+    /// onto the sample times either way (so it is the same steps, and the
+    /// same bits, with or without them); a campaign keeps them only for
+    /// the runs whose trajectory it writes. Default: true.
+    #[serde(default = "keep_samples_default")]
+    pub keep_samples: bool,
+}
+
+fn keep_samples_default() -> bool {
+    true
 }
 
 impl Default for RunConfig {
@@ -43,6 +53,7 @@ impl Default for RunConfig {
             sample_interval_days: Some(1.0),
             integrator: Dop853Options::default(),
             max_steps: 1_000_000_000,
+            keep_samples: true,
         }
     }
 }
@@ -103,7 +114,8 @@ impl Outcome {
 pub struct RunResult {
     /// Why it stopped.
     pub outcome: Outcome,
-    /// Instantaneous observables at t = 0, dt, 2 dt, ... (empty if not asked).
+    /// Instantaneous observables at t = 0, dt, 2 dt, ... (empty if not
+    /// asked, or not kept: [`RunConfig::keep_samples`]).
     pub samples: Vec<Observables>,
     /// Per-orbit statistics over the whole run.
     pub per_orbit: PerOrbitSeries,
@@ -225,6 +237,7 @@ struct LaneRun {
     min_spacing: f64,
     last_observed: f64,
     max_steps: u64,
+    keep_samples: bool,
     samples: Vec<Observables>,
     per_orbit: PerOrbitSeries,
     /// The sample and orbit-boundary times of the step being attempted.
@@ -247,7 +260,9 @@ impl LaneRun {
         let mut samples = Vec::new();
         let mut next_sample = 0u64;
         if sample_dt.is_some() {
-            samples.push(first);
+            if config.keep_samples {
+                samples.push(first);
+            }
             next_sample = 1;
         }
         // Reserve for the whole run, within reason (a huge horizon just grows).
@@ -264,6 +279,7 @@ impl LaneRun {
             min_spacing: period / OBSERVATIONS_PER_ORBIT,
             last_observed: t,
             max_steps: config.max_steps,
+            keep_samples: config.keep_samples,
             samples,
             per_orbit: PerOrbitSeries { period_s: period, orbits: Vec::with_capacity(capacity) },
             stops: (f64::INFINITY, f64::INFINITY),
@@ -324,7 +340,9 @@ impl LaneRun {
         self.last_observed = t;
         self.observations += 1;
         if self.at_sample() {
-            self.samples.push(obs.lane(i, t));
+            if self.keep_samples {
+                self.samples.push(obs.lane(i, t));
+            }
             self.next_sample += 1;
         }
         if self.at_orbit_end() {

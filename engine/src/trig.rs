@@ -11,7 +11,9 @@
 //! kernels on [-pi/4, pi/4] with plain multiplications and additions: within
 //! an ulp or two of libm, several times faster, and bit-identical on every
 //! platform (no libm, no fused multiply-add), which the determinism contract
-//! likes. Larger arguments fall back to the standard library, lane by lane.
+//! likes. Larger arguments, lane by lane, are reduced in four parts (exact
+//! products up to [`OWN_LIMIT`], 2e8 rad: every angle a run of centuries
+//! reaches) with the same kernels; only beyond that, the standard library.
 //!
 //! [`atan2`] turns the point to the nearest multiple of pi/4 with one
 //! division and evaluates fdlibm's arc-tangent polynomial: within 2 ulp of
@@ -159,10 +161,41 @@ pub fn atan2<R: Real>(y: R, x: R) -> R {
     R::blend(y.lt_bits(zero), angle, -angle)
 }
 
+/// The largest argument despin's own `sin_cos` reduces (about 2.1e8 rad:
+/// the argument of latitude of 5,000 years at 200 km); beyond it the
+/// standard library's.
+pub const OWN_LIMIT: f64 = 2.0e8;
+
+/// pi/2 in four parts (Cody-Waite): three of at most 26 significant bits,
+/// so that `n * part` is exact for |n| < 2^27, and the rest. Together they
+/// hold pi/2 to 131 bits.
+const PIO2_PARTS: [f64; 4] = [
+    f64::from_bits(0x3ff9_21fb_5000_0000), // 1.5707963109016418
+    f64::from_bits(0x3e51_10b4_6000_0000), // 1.5893254712295857e-8
+    f64::from_bits(0x3c91_a626_3000_0000), // 6.123233932053594e-17
+    f64::from_bits(0x3ae8_a2e0_3707_344a), // 6.36831716351095e-25
+];
+
+/// `(sin x, cos x)` past the fast range: reduced by pi/2 in four parts
+/// (every product exact), then the same kernels; beyond [`OWN_LIMIT`], and
+/// for NaN, the standard library's. Scalar (a lane at a time): despin's own
+/// bits on every platform up to the limit.
 #[cold]
 #[inline(never)]
 fn large_sin_cos(x: f64) -> (f64, f64) {
-    x.sin_cos()
+    if !(x.abs() < OWN_LIMIT) {
+        return x.sin_cos();
+    }
+    let shifted = x * INV_PIO2 + ROUND;
+    let n = shifted - ROUND;
+    let r = PIO2_PARTS.iter().fold(x, |r, part| r - n * part);
+    let (s, c) = (kernel_sin(r), kernel_cos(r));
+    match (shifted.to_bits() & 3) as u8 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
 }
 
 #[cfg(test)]
@@ -193,8 +226,34 @@ mod tests {
             check(k as f64 * std::f64::consts::FRAC_PI_4);
         }
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
-        assert_eq!(sin_cos(2e6), 2e6f64.sin_cos());
-        assert!(sin_cos(f64::NAN).0.is_nan());
+        assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
+        assert_eq!(sin_cos(3e8), 3e8f64.sin_cos(), "past the limit, the standard library's");
+    }
+
+    #[test]
+    fn every_angle_of_a_century_at_200_km_stays_in_despins_own_code() {
+        // The argument of latitude after 100 years at 200 km, any
+        // inclination (the draconic rate, largest on the equator, stays
+        // below 1.01 n), plus a full turn of u0.
+        let orbit = crate::Orbit::new(&crate::OrbitElements { altitude_km: 200.0, ..Default::default() });
+        let largest = 1.01 * orbit.mean_motion * 100.0 * 365.25 * 86_400.0 + std::f64::consts::TAU;
+        assert!(largest > 3.6e6 && largest < OWN_LIMIT, "{largest:e}");
+        // Against the standard library over the range the fast path does not
+        // cover, up to that angle and a little past it; and near multiples
+        // of pi/2, where the reduction cancels most.
+        let mut x = 0.314_159_265_358_979f64;
+        for _ in 0..100_000 {
+            x = (x * 1.618_033_988_749_895 + 0.577_215_664_901_532_9).fract();
+            check(FAST_LIMIT + x * (1.5 * largest - FAST_LIMIT));
+        }
+        for k in [1_018_592i64, 1_500_000, 2_345_678, 4_000_001] {
+            let near = k as f64 * std::f64::consts::FRAC_PI_2;
+            for step in -3i64..=3 {
+                check(f64::from_bits((near.to_bits() as i64 + step) as u64));
+            }
+        }
+        check(largest);
+        check(-largest);
     }
 
     #[test]

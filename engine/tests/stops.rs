@@ -109,3 +109,15 @@ proptest! {
         assert_completes(&run(horizon_days, dt_days), horizon_days, dt_days);
     }
 }
+
+#[test]
+fn a_run_that_keeps_no_samples_takes_the_same_steps_to_the_same_state() {
+    // A campaign keeps the samples only for the trajectories it writes.
+    let (params, y0) = typical();
+    let config = RunConfig { horizon_days: 3.0, sample_interval_days: Some(0.1), ..RunConfig::default() };
+    let kept = simulate(&params, &y0, &config);
+    let dropped = simulate(&params, &y0, &RunConfig { keep_samples: false, ..config });
+    assert_eq!(kept.samples.len(), 31);
+    assert!(dropped.samples.is_empty());
+    assert_eq!(format!("{:?}", RunResult { samples: vec![], ..kept }), format!("{dropped:?}"));
+}

@@ -97,6 +97,12 @@ pub struct RunSpec {
 }
 
 impl RunSpec {
+    /// How a campaign integrates it: its config, keeping the samples only
+    /// where its trajectory is written (the same steps either way).
+    pub fn campaign_config(&self) -> RunConfig {
+        RunConfig { keep_samples: self.write_trajectory, ..self.config.clone() }
+    }
+
     /// The engine's validated parameters of the run.
     pub fn params(&self) -> Result<Params, ParamsError> {
         Params::new(&self.elements, self.body.clone(), self.field.clone(), self.switches.clone())

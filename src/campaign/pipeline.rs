@@ -88,7 +88,7 @@ pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Pro
             // The integration always steps onto the sample times, wanted or
             // not, so that a run is the same steps (and, chaotic as it may
             // be, the same trajectory) in a campaign and in `despin simulate`.
-            engine::simulate(&params, &spec.initial_state, &spec.config)
+            engine::simulate(&params, &spec.initial_state, &spec.campaign_config())
         }))
         .map_err(internal_error),
         Err(e) => Err(format!("invalid parameters: {e}")),

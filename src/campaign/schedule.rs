@@ -209,7 +209,7 @@ impl Schedule {
                                     let input = RunInput {
                                         params,
                                         initial_state: spec.initial_state,
-                                        config: spec.config.clone(),
+                                        config: spec.campaign_config(),
                                     };
                                     self.specs.lock().expect("specs").insert(id, (spec, Instant::now()));
                                     in_batch.borrow_mut().insert(id);

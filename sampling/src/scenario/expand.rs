@@ -770,6 +770,7 @@ impl Scenario {
                 ..defaults
             },
             max_steps: self.integrator.max_steps.unwrap_or(RunConfig::default().max_steps),
+            keep_samples: true,
         };
         let group = if r.label.is_empty() {
             self.name.clone()
