@@ -183,7 +183,7 @@ const PIO2_PARTS: [f64; 4] = [
 #[cold]
 #[inline(never)]
 fn large_sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < OWN_LIMIT) {
+    if x.is_nan() || x.abs() >= OWN_LIMIT {
         return x.sin_cos();
     }
     let shifted = x * INV_PIO2 + ROUND;
