@@ -29,8 +29,13 @@ pub struct Simulated {
 }
 
 /// Integrates run `run` of `loaded` with its trajectory. A run that fails
-/// numerically is not an error here: see [`Simulated::failure`].
-pub fn simulate_run(loaded: &LoadedScenario, run: u64) -> Result<Simulated, Failure> {
+/// numerically is not an error here: see [`Simulated::failure`]. Setting
+/// `cancel` stops it within a step ([`Failure::Interrupted`]).
+pub fn simulate_run(
+    loaded: &LoadedScenario,
+    run: u64,
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Result<Simulated, Failure> {
     let scenario = &loaded.scenario;
     let count = scenario.run_count();
     let spec = scenario.run(run).ok_or_else(|| {
@@ -41,7 +46,10 @@ pub fn simulate_run(loaded: &LoadedScenario, run: u64) -> Result<Simulated, Fail
     }
     let start = Instant::now();
     let params = spec.params().map_err(|e| Failure::Input(format!("run {run}: {e}")))?;
-    let result = engine::simulate(&params, &spec.initial_state, &spec.config);
+    let result = engine::simulate_cancellable(&params, &spec.initial_state, &spec.config, cancel)
+        .ok_or_else(|| {
+            Failure::Interrupted(format!("interrupted: run {run} of {} was stopped", loaded.source))
+        })?;
     let wall = start.elapsed().as_secs_f64();
     let status = result.outcome.reason().unwrap_or_else(|| "completed".into());
     let c = result.outcome.reason().is_none().then(|| {
@@ -110,7 +118,7 @@ pub fn simulate_command(
             spec.config.horizon_days / engine::constants::DAYS_PER_YEAR
         );
     }
-    let done = simulate_run(&loaded, run)?;
+    let done = simulate_run(&loaded, run, &std::sync::atomic::AtomicBool::new(false))?;
     let written = write_table_files(output, std::slice::from_ref(&done.trajectory), format)
         .map_err(|e| Failure::Run(e.to_string()))?;
     if let Some(path) = orbits {

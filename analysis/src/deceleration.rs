@@ -21,8 +21,10 @@
 //!
 //! A run that starts at or below `end_omega` has no deceleration stage: it
 //! ends at 0 with no e-folding time. A run that never reaches `end_omega`
-//! within the horizon is still decelerating: both are null (its regime is
-//! `decelerating`).
+//! within the horizon is still decelerating: its end is null (its regime is
+//! `decelerating`), while its e-folding time is fitted over the whole run,
+//! since the braking rate is known even where the stage has not ended (the
+//! time tables' `efold` columns count such runs).
 
 use engine::stats::PerOrbitSeries;
 

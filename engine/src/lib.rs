@@ -79,4 +79,7 @@ pub use field::{DipoleField, DipoleKind};
 pub use kernel::BatchKind;
 pub use model::ModelSwitches;
 pub use orbit::{Orbit, OrbitElements, OrbitState};
-pub use run::{Outcome, ParkedRun, RunConfig, RunInput, RunResult, Work, simulate, simulate_observed};
+pub use run::{
+    Outcome, ParkedRun, RunConfig, RunInput, RunResult, Work, simulate, simulate_cancellable,
+    simulate_observed,
+};

@@ -168,6 +168,28 @@ pub fn simulate_observed(
     result.expect("the run was integrated")
 }
 
+/// Like [`simulate`], but stops within a step once `cancel` is set: None
+/// then (how an interactive caller lets Ctrl-C end a long run).
+pub fn simulate_cancellable(
+    params: &Params,
+    y0: &StateVector,
+    config: &RunConfig,
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Option<RunResult> {
+    use std::sync::atomic::Ordering;
+    let mut input = Some(RunInput { params: params.clone(), initial_state: *y0, config: config.clone() });
+    let mut result = None;
+    run_lanes::<f64>(
+        &mut || input.take().map(|i| Work::Start(0, i)),
+        &mut |_, r| result = Some(r),
+        None,
+        &mut |_| cancel.load(Ordering::SeqCst),
+        // Parked on cancellation: dropped, as no one goes on with it.
+        &mut |_| {},
+    );
+    result
+}
+
 /// The next run for a batch: its token (returned with its result) and input.
 pub type NextRun<'a> = dyn FnMut() -> Option<(u64, RunInput)> + 'a;
 /// The next work for a batch: a run to start, or a parked run to go on with.

@@ -306,7 +306,9 @@ def sensitivity(
     ``despin sensitivity`` does. Returns ``(indices, campaign)``: the
     sensitivity table (``output``, ``factor``, ``s1``, ``s1_low``,
     ``s1_high``, ``st``, ``st_low``, ``st_high``, ``n``, ``s1_given``,
-    ``s1_given_low``, ``s1_given_high``) and the :class:`Campaign`."""
+    ``s1_given_low``, ``s1_given_high``) and the :class:`Campaign`.
+    ``out_dir``, ``threads``, ``resume``, ``progress`` and ``format`` are
+    :func:`run`'s."""
     c = _run(scenario, out_dir, threads, resume, None, progress, format, True)
     return c.sensitivity, c
 
@@ -325,7 +327,9 @@ def extend(
     one run at that size from the start. A Sobol' design grows by powers of
     two; a factorial, Latin hypercube or saltelli design raises
     :class:`CampaignError` with the reason. Interrupted, it is continued by
-    the same call. Returns the :class:`Campaign`."""
+    the same call. ``threads``, ``progress`` and ``format`` are
+    :func:`run`'s (the format the campaign remembers unless given).
+    Returns the :class:`Campaign`."""
     mode, callback = _progress(progress)
     _despin.extend_campaign(os.fspath(out_dir), runs, draws_per_object, threads, format, mode, callback)
     return Campaign(out_dir)
@@ -342,6 +346,7 @@ def open_campaign(out_dir: Union[str, "os.PathLike[str]"]) -> Campaign:
 def analyze(out_dir: Union[str, "os.PathLike[str]"], format: Optional[str] = None) -> Campaign:
     """Recomputes a finished campaign's aggregate tables (and a Saltelli
     campaign's Sobol' indices) from its runs.arrow alone, as ``despin
-    analyze`` does, and returns the :class:`Campaign`."""
+    analyze`` does, and returns the :class:`Campaign`. ``format``: as for
+    :func:`run` (None keeps the campaign's)."""
     _despin.analyze(os.fspath(out_dir), format)
     return Campaign(out_dir)

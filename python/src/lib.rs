@@ -104,7 +104,12 @@ fn interruptible<T: Send + 'static>(
                 return result.map_err(|f| failure(py, f));
             }
             Err(RecvTimeoutError::Disconnected) => {
-                return Err(error(py, "RunFailure", ("the worker thread ended without a result (a panic)",)));
+                // The worker panicked (a defect): its message, not a guess.
+                let why = match handle.join() {
+                    Err(panic) => despin::campaign::pipeline::internal_error(panic),
+                    Ok(()) => "internal error: the worker thread ended without a result".into(),
+                };
+                return Err(error(py, "RunFailure", (why,)));
             }
             Err(RecvTimeoutError::Timeout) => {}
         }
@@ -122,6 +127,14 @@ fn interruptible<T: Send + 'static>(
             return Err(interrupt);
         }
     }
+}
+
+/// For the tests: a worker that panics with `message` inside
+/// [`interruptible`], as a defect in the library would; Python sees a
+/// RunFailure with the panic's message.
+#[pyfunction]
+fn _worker_panic_for_tests(py: Python<'_>, message: String) -> PyResult<()> {
+    interruptible(py, move || -> Result<(), Failure> { panic!("{message}") }, None, None)
 }
 
 /// A scenario, loaded and checked: what `despin.Scenario` wraps.
@@ -225,7 +238,10 @@ fn simulate(
     run: u64,
 ) -> PyResult<(Py<PyAny>, Py<PyAny>, Option<String>)> {
     let loaded = scenario.loaded.clone();
-    let done = interruptible(py, move || despin::simulate::simulate_run(&loaded, run), None, None)?;
+    let cancel = Arc::new(AtomicBool::new(false));
+    let stop = cancel.clone();
+    let done =
+        interruptible(py, move || despin::simulate::simulate_run(&loaded, run, &stop), Some(cancel), None)?;
     Ok((batch_table(py, done.trajectory)?, batch_table(py, done.per_orbit)?, done.failure))
 }
 
@@ -394,5 +410,6 @@ fn _despin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_table, m)?)?;
     m.add_function(wrap_pyfunction!(check_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(zero_copy_probe, m)?)?;
+    m.add_function(wrap_pyfunction!(_worker_panic_for_tests, m)?)?;
     Ok(())
 }

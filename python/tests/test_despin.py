@@ -261,26 +261,73 @@ def test_keyboard_interrupt_stops_within_seconds_and_resume_continues(tmp_path):
     assert (out / "runs.arrow").read_bytes() == (tmp_path / "cli" / "runs.arrow").read_bytes()
 
 
+SIMULATE_INTERRUPT = """
+import despin, sys, time
+try:
+    despin.simulate(despin.Scenario.from_file(sys.argv[1]), run=0)
+except KeyboardInterrupt as e:
+    # The run stopped with it: no CPU is spent on it afterwards.
+    before = time.process_time()
+    time.sleep(1.5)
+    print(f"interrupted: {e}; cpu after {time.process_time() - before:.3f}", flush=True)
+"""
+
+
+def test_keyboard_interrupt_stops_a_simulate_too(tmp_path):
+    # One run of 40 years: minutes of work, interrupted after a second.
+    text = SMALL.replace("horizon_years = 0.055", "horizon_years = 40").replace("omega_deg_s = 2.0", "omega_deg_s = 30.0")
+    scenario = tmp_path / "long.toml"
+    scenario.write_text(text)
+    child = subprocess.Popen([sys.executable, "-c", SIMULATE_INTERRUPT, str(scenario)],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)
+    sent = time.time()
+    child.send_signal(signal.SIGINT)
+    out, err = child.communicate(timeout=30)
+    assert "interrupted: interrupted: run 0" in out, (out, err)
+    cpu = float(out.rsplit("cpu after ", 1)[1])
+    assert cpu < 0.3, f"the run went on after Ctrl-C: {cpu} s of CPU in 1.5 s"
+    assert time.time() - sent < 5.0
+
+
+def test_a_worker_panic_reaches_python_with_its_message():
+    with pytest.raises(despin.RunFailure, match="internal error: a defect, said plainly"):
+        despin._despin._worker_panic_for_tests("a defect, said plainly")
+
+
 def test_help_reads_like_the_readme():
-    doc = despin.run.__doc__
-    for phrase in ["despin run SCENARIO -o OUT_DIR", "byte-identical runs.arrow", "KeyboardInterrupt", "resume=True"]:
-        assert phrase in doc
+    # README's table gives despin.run's signature: the same parameters, in
+    # order, with the same defaults, as the function has.
+    import ast
+    import inspect
+
+    readme = (HERE.parents[1] / "README.md").read_text()
+    call = re.search(r"`c = (despin\.run\([^`]*\))`", readme).group(1)
+    documented = ast.parse(call).body[0].value.keywords
+    actual = [p for p in inspect.signature(despin.run).parameters.values() if p.name != "scenario"]
+    assert [k.arg for k in documented] == [p.name for p in actual]
+    for k, p in zip(documented, actual):
+        if k.arg != "out_dir":  # README writes DIR for it
+            assert ast.literal_eval(k.value) == p.default, (k.arg, p.default)
+    # Every keyword of run, sensitivity, extend and analyze is named in its docstring.
+    for f in (despin.run, despin.sensitivity, despin.extend, despin.analyze):
+        for name in inspect.signature(f).parameters:
+            if name not in ("scenario", "out_dir", "runs", "draws_per_object"):
+                assert f"``{name}``" in f.__doc__, (f.__name__, name)
     for name in despin.__all__:
         assert getattr(despin, name).__doc__, name
 
 
-def test_the_envisat_example_fits_each_runs_spin_down(tmp_path):
-    # The example's own functions on a short version of its scenario (two
-    # runs, three days), so that it never goes stale.
+def test_the_envisat_example_gives_readmes_published_spin_down(tmp_path):
+    # The example's own functions on the embedded scenario as README ran it
+    # (32 runs of 30 days under IGRF-14 to degree 13, about 8 s on two
+    # cores): README's 91.4 [73.6, 107.7] ms/day, to its printed digits.
     import importlib.util
 
     path = HERE.parents[1] / "examples" / "envisat_spin_down.py"
     spec = importlib.util.spec_from_file_location("envisat_spin_down", path)
     example = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(example)
-    text = despin.Scenario.embedded("envisat").text
-    short = text.replace("runs = 32", "runs = 2").replace("horizon_years = 0.0821355", "horizon_years = 0.00821355")
-    median, low, high, rates = example.spin_down(despin.Scenario.from_text(short), tmp_path / "c")
-    assert len(rates) == 2 and low <= median <= high
-    # The period grows (the spin slows) at tens of ms per day.
-    assert all(10.0 < r < 300.0 for r in rates), rates
+    median, low, high, rates = example.spin_down(despin.Scenario.embedded("envisat"), tmp_path / "c")
+    assert len(rates) == 32
+    assert (round(median, 1), round(low, 1), round(high, 1)) == (91.4, 73.6, 107.7), (median, low, high)
