@@ -138,6 +138,10 @@ fn bad_rows_and_misplaced_keys_are_refused_with_their_row_and_column() {
         (e.key.as_str(), e.message.as_str()),
         ("population.objects[2].id", "row 3 (a): `a` is also the id of row 1")
     );
+    // `all` names the aggregate of every object in the tables.
+    let e = error(&good.replace("id = \"b\"", "id = \"all\""));
+    assert_eq!(e.key, "population.objects[1].id");
+    assert!(e.message.contains("`all` names the aggregate of every group"), "{}", e.message);
     let e = error(&good.replace("inertia_z_kg_m2 = 2000,", ""));
     assert_eq!(e.key, "population.objects[1].inertia_z_kg_m2");
     let e = error(&good.replace("inertia_z_kg_m2 = 2000", "inertia_z_kg_m2 = 9000"));
