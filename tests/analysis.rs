@@ -12,7 +12,7 @@ use engine::{Orbit, OrbitElements};
 
 const KNOWN: &str = include_str!("fixtures/known_regimes.toml");
 
-fn run_known(name: &str) -> std::path::PathBuf {
+fn run_known(name: &str) -> common::TempDir {
     let dir = temp_dir(name);
     std::fs::write(dir.join("known.toml"), KNOWN).unwrap();
     let out = despin(&["run", "known.toml", "-o", "out", "--threads", "2"], &dir);

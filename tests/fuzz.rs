@@ -6,7 +6,7 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
 
 use common::{despin, temp_dir};
@@ -45,10 +45,18 @@ trajectories = [1]
 "#;
 
 /// A finished campaign, made once for all cases: (its directory, the
-/// bytes of its runs.arrow).
-fn campaign() -> &'static (PathBuf, Vec<u8>) {
-    static CAMPAIGN: OnceLock<(PathBuf, Vec<u8>)> = OnceLock::new();
+/// bytes of its runs.arrow). A static is never dropped, so the directory
+/// is removed when the test process exits.
+fn campaign() -> &'static (common::TempDir, Vec<u8>) {
+    static CAMPAIGN: OnceLock<(common::TempDir, Vec<u8>)> = OnceLock::new();
+    extern "C" fn remove_campaign() {
+        if let Some((dir, _)) = CAMPAIGN.get() {
+            let _ = std::fs::remove_dir_all(dir);
+        }
+    }
     CAMPAIGN.get_or_init(|| {
+        // SAFETY: registers a plain function with no arguments to run at exit.
+        unsafe { libc::atexit(remove_campaign) };
         let dir = temp_dir("fuzz-campaign");
         std::fs::write(dir.join("s.toml"), SCENARIO).unwrap();
         let out = despin(&["run", "s.toml", "-o", "c"], &dir);
@@ -109,8 +117,7 @@ proptest! {
     fn mutated_scenarios_parse_or_are_refused_naming_the_file(
         edits in proptest::collection::vec((0usize..2000, 0usize..12, 0usize..16), 1..4)
     ) {
-        let dir = std::env::temp_dir().join(format!("despin-fuzz-scenario-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = common::temp_dir("fuzz-scenario");
         let path = dir.join("mutant.toml");
         std::fs::write(&path, mutate(SCENARIO, &edits)).unwrap();
         let loaded = std::panic::catch_unwind(|| despin::load_scenario(path.to_str().unwrap()));
@@ -235,8 +242,7 @@ proptest! {
         arrow in any::<bool>(),
         flips in proptest::collection::vec((0usize..4000, 0u8..8), 1..4),
     ) {
-        let dir = std::env::temp_dir().join(format!("despin-fuzz-objects-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = common::temp_dir("fuzz-objects");
         let path = dir.join("pop.toml");
         if arrow {
             // A valid Arrow table, bit-flipped.

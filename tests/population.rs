@@ -56,7 +56,7 @@ fn ok(out: &std::process::Output) {
     assert!(out.status.success(), "despin failed: {}", String::from_utf8_lossy(&out.stderr));
 }
 
-fn setup(name: &str) -> std::path::PathBuf {
+fn setup(name: &str) -> common::TempDir {
     let dir = temp_dir(name);
     std::fs::create_dir_all(dir.join("in")).unwrap();
     std::fs::write(dir.join("in/pop.toml"), SCENARIO).unwrap();

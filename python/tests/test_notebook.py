@@ -10,7 +10,10 @@ from nbclient import NotebookClient
 NOTEBOOK = Path(__file__).resolve().parents[2] / "examples" / "campaign.ipynb"
 
 
-def test_the_example_notebook_runs_and_shows_its_results(tmp_path):
+def test_the_example_notebook_runs_and_shows_its_results(tmp_path, monkeypatch):
+    # The notebook's campaign goes to a temporary directory (out_dir=None):
+    # the kernel makes it under tmp_path, which pytest cleans up.
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
     nb = nbformat.read(NOTEBOOK, as_version=4)
     NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
     outputs = [o for cell in nb.cells if cell.cell_type == "code" for o in cell.get("outputs", [])]
@@ -23,3 +26,4 @@ def test_the_example_notebook_runs_and_shows_its_results(tmp_path):
     # The bar was shown in the notebook and ended at every run done.
     plain = [o.get("data", {}).get("text/plain", "") for o in outputs]
     assert any("96/96 runs" in p for p in plain), plain
+    assert len(list(tmp_path.glob("despin-*"))) == 1, "the campaign went under tmp_path"
