@@ -218,7 +218,20 @@ pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenanc
             dir.display()
         )));
     }
-    let (rows, metadata) = read_runs(&path).map_err(Failure::Input)?;
+    let (rows, metadata) = read_runs(&path).map_err(|e| {
+        // A damaged runs.arrow of a campaign whose chunks are on disk is
+        // written again by a resume.
+        let rebuild = dir.join("manifest.toml").is_file() && dir.join("chunks").is_dir();
+        Failure::Input(if rebuild {
+            format!(
+                "{e}; `despin run {} -o {} --resume` writes it again from chunks/",
+                dir.join("scenario.toml").display(),
+                dir.display()
+            )
+        } else {
+            e
+        })
+    })?;
     let field = |key: &str| {
         metadata
             .get(key)

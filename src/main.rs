@@ -53,8 +53,8 @@ enum Command {
         /// The campaign directory.
         #[arg(short = 'o', long = "output", default_value = "despin-out")]
         output: PathBuf,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
+        /// Worker threads, at least 1 (default: all cores).
+        #[arg(long, value_parser = at_least_one)]
         threads: Option<usize>,
         /// Continue the campaign already in DIR (nothing finished is redone).
         #[arg(long)]
@@ -62,7 +62,9 @@ enum Command {
         /// Run only shard K of N: the runs whose index i has i mod N = K - 1.
         #[arg(long)]
         shard: Option<campaign::Shard>,
-        /// Runs per chunk on disk (a crash loses at most the chunk in flight).
+        /// Runs per chunk file: how finished runs are gathered on disk (a
+        /// kill loses only the runs in flight, whatever the chunk: each run
+        /// is journaled the moment it finishes).
         #[arg(long, default_value_t = campaign::DEFAULT_CHUNK)]
         chunk: u64,
         /// Also draw the campaign's figures into DIR/figures.
@@ -106,8 +108,8 @@ enum Command {
         /// A population's new draws per object.
         #[arg(long)]
         draws_per_object: Option<u64>,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
+        /// Worker threads, at least 1 (default: all cores).
+        #[arg(long, value_parser = at_least_one)]
         threads: Option<usize>,
         /// Runs side by side in SIMD lanes per thread (speed only).
         #[arg(long, default_value = "auto")]
@@ -126,8 +128,8 @@ enum Command {
         /// The campaign directory.
         #[arg(short = 'o', long = "output", default_value = "despin-sensitivity")]
         output: PathBuf,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
+        /// Worker threads, at least 1 (default: all cores).
+        #[arg(long, value_parser = at_least_one)]
         threads: Option<usize>,
         /// Continue the campaign already in DIR.
         #[arg(long)]
@@ -181,6 +183,16 @@ enum Command {
         #[arg(long, value_name = "NAME")]
         show: Option<String>,
     },
+}
+
+/// A count of at least 1 (`--threads 0` would mean "all cores" to the
+/// thread pool; leaving the option out says that).
+fn at_least_one(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(0) => Err("must be at least 1 (leave --threads out for all cores)".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(e.to_string()),
+    }
 }
 
 fn list_scenarios() {

@@ -37,7 +37,8 @@ pub struct SlurmArgs {
     /// Slurm account to charge.
     #[arg(long)]
     pub account: Option<String>,
-    /// Runs per chunk on disk (what a killed task can lose).
+    /// Runs per chunk file (a killed task loses only its runs in flight:
+    /// each run is journaled the moment it finishes).
     #[arg(long, default_value_t = crate::campaign::DEFAULT_CHUNK)]
     pub chunk: u64,
     /// Submit both jobs with sbatch (else print the lines to run).

@@ -215,3 +215,22 @@ fn the_aggregate_group_name_is_reserved_for_it() {
     assert_eq!(sampling::AGGREGATE_GROUP, analysis::tables::ALL);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn threads_0_is_refused_and_a_damaged_runs_arrow_says_how_to_rebuild_it() {
+    let dir = temp_dir("messages");
+    std::fs::write(dir.join("s.toml"), small(1)).unwrap();
+    let out = despin(&["run", "s.toml", "-o", "c", "--threads", "0"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("must be at least 1 (leave --threads out for all cores)"), "{err}");
+    assert!(!dir.join("c").exists());
+    ok(&despin(&["run", "s.toml", "-o", "c"], &dir));
+    let full = std::fs::read(dir.join("c/runs.arrow")).unwrap();
+    std::fs::write(dir.join("c/runs.arrow"), &full[..full.len() / 2]).unwrap();
+    let err = refused(&despin(&["analyze", "c"], &dir));
+    assert!(err.contains("`despin run c/scenario.toml -o c --resume` writes it again from chunks/"), "{err}");
+    // And it does.
+    ok(&despin(&["run", "c/scenario.toml", "-o", "c", "--resume"], &dir));
+    assert_eq!(std::fs::read(dir.join("c/runs.arrow")).unwrap(), full);
+}

@@ -205,14 +205,31 @@ def _run(scenario, out_dir, threads, resume, shard, progress, format, sensitivit
     s = _scenario(scenario)
     out = _out_dir(out_dir)
     mode, callback = _progress(progress)
-    try:
+    with _in_pythons_words():
         _despin.run_campaign(s._native, os.fspath(out), threads, resume, shard, format, mode, callback, sensitivity)
-    except CampaignError as e:
-        message = str(e)
-        if "--resume" not in message:
-            raise
-        raise CampaignError(message.replace("add --resume", "pass resume=True").replace("--resume", "resume=True")) from None
     return Campaign(out)
+
+
+class _in_pythons_words:
+    """Re-raises a CampaignError in Python's words: the command line's
+    message says ``--resume`` and ``-o`` where Python says ``resume=True``
+    and ``out_dir``."""
+
+    WORDS = [("add --resume", "pass resume=True"), ("--resume", "resume=True"),
+             ("another -o", "another out_dir"), ("for -o", "for out_dir"),
+             ("--draws-per-object N", "draws_per_object=N"), ("--runs N", "runs=N")]
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, value, traceback):
+        if kind is not None and issubclass(kind, CampaignError):
+            message = str(value)
+            for cli, python in self.WORDS:
+                message = message.replace(cli, python)
+            if message != str(value):
+                raise CampaignError(message) from None
+        return False
 
 
 def _out_dir(out_dir) -> Path:
@@ -331,7 +348,8 @@ def extend(
     :func:`run`'s (the format the campaign remembers unless given).
     Returns the :class:`Campaign`."""
     mode, callback = _progress(progress)
-    _despin.extend_campaign(os.fspath(out_dir), runs, draws_per_object, threads, format, mode, callback)
+    with _in_pythons_words():
+        _despin.extend_campaign(os.fspath(out_dir), runs, draws_per_object, threads, format, mode, callback)
     return Campaign(out_dir)
 
 

@@ -13,16 +13,17 @@ class ScenarioError(DespinError, ValueError):
     a non-physical value, an impossible inertia, a missing file or an
     unknown embedded name.
 
-    Attributes: ``message`` (what the command line prints), ``path`` (the
-    file, or ``embedded:NAME``, or ``<text>``), ``line`` (1-based, or None)
-    and ``key`` (the full dotted key, such as ``body.inertia_kg_m2``, or
-    None for a syntax error).
+    ``str(e)`` is what the command line prints (``path:line: key: why``).
+    Attributes: ``message`` (the why alone, without the path, line and
+    key), ``path`` (the file as given, or ``embedded:NAME``, or
+    ``<text>``), ``line`` (1-based, or None) and ``key`` (the full dotted
+    key, such as ``body.inertia_kg_m2``, or None for a syntax error).
     """
 
-    def __init__(self, message: str, path: Optional[str] = None, line: Optional[int] = None,
-                 key: Optional[str] = None):
-        super().__init__(message)
-        self.message = message
+    def __init__(self, text: str, path: Optional[str] = None, line: Optional[int] = None,
+                 key: Optional[str] = None, message: Optional[str] = None):
+        super().__init__(text)
+        self.message = text if message is None else message
         self.path = path
         self.line = line
         self.key = key

@@ -51,7 +51,7 @@ fn failure(py: Python<'_>, f: Failure) -> PyErr {
 /// A scenario's error as a ScenarioError with its path, line and key.
 fn scenario_error(py: Python<'_>, e: &sampling::ScenarioError) -> PyErr {
     let key = (!e.key.is_empty()).then(|| e.key.clone());
-    error(py, "ScenarioError", (e.to_string(), e.file.clone(), e.line, key))
+    error(py, "ScenarioError", (e.to_string(), e.file.clone(), e.line, key, e.message.clone()))
 }
 
 /// A table (batches of one schema) as a pyarrow.Table, without a copy.

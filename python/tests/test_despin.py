@@ -94,7 +94,10 @@ def test_a_scenario_error_carries_its_path_line_and_key(tmp_path):
     # The message is the command line's.
     cli = subprocess.run([binary(), "run", str(bad), "-o", str(tmp_path / "x")], capture_output=True, text=True)
     assert cli.returncode == 2
-    assert cli.stderr.strip() == f"despin: {e.message}"
+    assert cli.stderr.strip() == f"despin: {e}"
+    # Its message is the why alone; the path, line and key are its fields.
+    assert str(e) == f"{bad}:{line}: body.inertia_kg_m2: {e.message}"
+    assert str(bad) not in e.message and "triangle" in e.message
     with pytest.raises(despin.ScenarioError) as caught:
         despin.Scenario.from_text("name = 'x'\n[orbit]\naltitude_kn = 3\n")
     assert caught.value.key == "orbit.altitude_kn" and caught.value.line == 3
@@ -151,7 +154,7 @@ def test_results_go_on_to_pandas_and_polars(tmp_path, small):
 
 def test_a_refused_resume_raises_with_its_reason(tmp_path, small):
     despin.run(small, out_dir=tmp_path / "c", progress=False)
-    with pytest.raises(despin.CampaignError, match="already holds a campaign: pass resume=True to continue it"):
+    with pytest.raises(despin.CampaignError, match="already holds a campaign: pass resume=True to continue it, or choose another out_dir"):
         despin.run(small, out_dir=tmp_path / "c", progress=False)
     other = despin.Scenario.from_text(SMALL.replace("seed = 11", "seed = 12"))
     with pytest.raises(despin.CampaignError, match="was started with a different scenario"):
@@ -193,7 +196,7 @@ def test_a_population_runs_from_its_table_and_grows_like_the_command_line(tmp_pa
     subprocess.run([binary(), "run", str(tmp_path / "pop5.toml"), "-o", str(tmp_path / "cli")], check=True, capture_output=True)
     for name in ["runs", "regimes", "population"]:
         assert (tmp_path / "py" / f"{name}.arrow").read_bytes() == (tmp_path / "cli" / f"{name}.arrow").read_bytes(), name
-    with pytest.raises(despin.CampaignError, match="is a population: give --draws-per-object N"):
+    with pytest.raises(despin.CampaignError, match="is a population: give draws_per_object=N"):
         despin.extend(tmp_path / "py", runs=20, progress=False)
     (tmp_path / "objects.csv").write_text(POPULATION_TABLE.replace("780,", "-1,"))
     with pytest.raises(despin.ScenarioError) as e:

@@ -125,10 +125,22 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
         (
             "scale_s_m4 = 62.5e3",
             "scale_s_m4 = -5.0",
-            "bad.toml:8:|body.magnetic_tensor|positive semi-definite",
+            // At the value's own line, not its table's.
+            "bad.toml:10:|body.magnetic_tensor.scale_s_m4|positive semi-definite",
         ),
         ("rho_deg = 30", "rho_deg = 190", "bad.toml:16:|initial.direction|rho_deg"),
-        ("altitude_km = 770", "altitude_km = [770", "bad.toml:5:|missing comma"),
+        // An array left open: reported at the line that opened it, where
+        // the parser stopped only at the next line's key.
+        (
+            "altitude_km = 770",
+            "altitude_km = [770",
+            "bad.toml:4:|orbit.altitude_km|the `[` opened here is not closed|stopped at line 5|missing comma",
+        ),
+        (
+            "altitude_km = 770",
+            "altitude_km = { levels = [700, 800 }",
+            "bad.toml:4:|orbit.altitude_km|missing comma",
+        ),
         ("name = \"t\"", "", "bad.toml:1:|name|missing field"),
     ];
     for (from, to, expected) in cases {

@@ -306,6 +306,23 @@ impl Scenario {
         }
     }
 
+    /// The key whose line a refusal of `key` points at: the tensor's own
+    /// value (`scale_s_m4`, `diagonal_s_m4` or `full_s_m4`) for a tensor
+    /// that is not positive semi-definite, where no `scale_factor` shares
+    /// the blame; `key` itself otherwise.
+    pub(super) fn written_key(&self, key: &str) -> String {
+        let t = &self.body.magnetic_tensor;
+        if key != "body.magnetic_tensor" || t.scale_factor.is_some() {
+            return key.to_string();
+        }
+        let value = match t.kind {
+            TensorKind::Spherical => "scale_s_m4",
+            TensorKind::Diagonal => "diagonal_s_m4",
+            TensorKind::Full => "full_s_m4",
+        };
+        format!("{key}.{value}")
+    }
+
     /// The physical checks of one run's values: `Err((key, why))`.
     pub(super) fn validate(&self, r: &Resolved) -> Result<(), (String, String)> {
         let e = |key: &str, msg: String| Err((key.to_string(), msg));

@@ -212,6 +212,7 @@ impl Scenario {
             };
             for point in 0..checked {
                 if let Some((key, message)) = scenario.try_run(c, point * dirs).refused {
+                    let key = if population { key } else { c.scenario.written_key(&key) };
                     return Err(locate(i, Self::err(text, file, &key, message), &scenario));
                 }
             }

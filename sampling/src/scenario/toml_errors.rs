@@ -6,8 +6,19 @@ use super::format::ScenarioError;
 /// A toml error as a [`ScenarioError`]: its line from the span, its key
 /// from the message where serde names one.
 pub(super) fn from_toml_error(e: &toml::de::Error, text: &str, file: &str) -> ScenarioError {
-    let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+    let line_of = |offset: usize| text[..offset.min(text.len())].matches('\n').count() + 1;
+    let mut line = e.span().map(|s| line_of(s.start));
     let mut message = e.message().trim().to_string();
+    // A bracket or brace left open runs into the next lines, and the parser
+    // stops there: report the line that opened it.
+    if let Some(open) = e.span().and_then(|s| unclosed_before(text, s.start)) {
+        let stopped = line.unwrap_or(0);
+        line = Some(line_of(open));
+        let what = &text[open..open + 1];
+        message = format!(
+            "the `{what}` opened here is not closed (the parser stopped at line {stopped}: {message})"
+        );
+    }
     if message.contains("invalid type: map") {
         message.push_str(" (this key takes a plain value, not levels or a distribution)");
     }
@@ -33,6 +44,61 @@ pub(super) fn from_toml_error(e: &toml::de::Error, text: &str, file: &str) -> Sc
         message.push_str(&format!(" (in the table header `{header}`)"));
     }
     ScenarioError { file: file.into(), line, key, message }
+}
+
+/// The offset of the innermost `[` or `{` of a value still open at
+/// `offset`, where a later line before `offset` starts a new assignment
+/// (`key = ...`): then the bracket was never closed on its own lines. None
+/// where every bracket is closed, or where the error lies inside a
+/// multi-line array that is still going (its own line is the right one).
+fn unclosed_before(text: &str, offset: usize) -> Option<usize> {
+    let head = &text[..offset.min(text.len())];
+    let mut open: Vec<usize> = Vec::new();
+    let mut chars = head.char_indices().peekable();
+    let mut line_start = true;
+    while let Some((i, c)) = chars.next() {
+        match c {
+            '#' => {
+                while chars.peek().is_some_and(|&(_, c)| c != '\n') {
+                    chars.next();
+                }
+            }
+            '"' | '\'' => {
+                // A string on one line (a scenario has no multi-line strings
+                // worth tracking here); an escaped quote stays inside.
+                while let Some((_, d)) = chars.next() {
+                    if d == '\\' && c == '"' {
+                        chars.next();
+                    } else if d == c || d == '\n' {
+                        break;
+                    }
+                }
+            }
+            // A table header is no value: `[a]` or `[[a]]` at a line's start.
+            '[' if line_start && open.is_empty() => {
+                while chars.peek().is_some_and(|&(_, c)| c != '\n') {
+                    chars.next();
+                }
+            }
+            '[' | '{' => open.push(i),
+            ']' | '}' => {
+                open.pop();
+            }
+            _ => {}
+        }
+        line_start = c == '\n' || (line_start && c.is_whitespace());
+    }
+    let innermost = *open.last()?;
+    // Through the end of the line where the parser stopped.
+    let end = text[head.len()..].find('\n').map_or(text.len(), |n| head.len() + n);
+    let after = text[innermost..end].split_once('\n')?.1;
+    let assignment = |l: &str| {
+        let l = l.trim_start();
+        l.split_once('=').is_some_and(|(k, _)| {
+            !k.trim().is_empty() && k.trim().chars().all(|c| c.is_alphanumeric() || "_-.\"".contains(c))
+        })
+    };
+    after.lines().any(assignment).then_some(innermost)
 }
 
 /// The dotted key assigned on 1-based line `line`: the table header in
