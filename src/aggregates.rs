@@ -58,7 +58,7 @@ impl Writer<'_> {
 }
 
 /// Every table a campaign directory may hold, by its Arrow name.
-fn campaign_tables() -> impl Iterator<Item = &'static str> {
+pub fn campaign_tables() -> impl Iterator<Item = &'static str> {
     ["runs.arrow"].into_iter().chain(FILES).chain(["sensitivity.arrow"])
 }
 

@@ -111,11 +111,23 @@ pub fn write_sensitivity(
         "{:<w$} {:<f$} {:>22} {:>22} {:>22} {:>6}\n",
         "output", "factor", "S1 [95% CI]", "ST [95% CI]", "S1 given data [CI]", "n"
     );
+    let t = analysis::report::three_decimals;
     for r in &table {
         let (i, g) = (&r.index, &r.given);
         text += &format!(
             "{:<w$} {:<f$} {:>6.3} [{:>6.3},{:>6.3}] {:>6.3} [{:>6.3},{:>6.3}] {:>6.3} [{:>6.3},{:>6.3}] {:>6}\n",
-            r.output, r.factor, i.s1, i.s1_low, i.s1_high, i.st, i.st_low, i.st_high, g.0, g.1, g.2, r.n
+            r.output,
+            r.factor,
+            t(i.s1),
+            t(i.s1_low),
+            t(i.s1_high),
+            t(i.st),
+            t(i.st_low),
+            t(i.st_high),
+            t(g.0),
+            t(g.1),
+            t(g.2),
+            r.n
         );
     }
     text += &ranking(&table);

@@ -6,6 +6,12 @@ use std::fmt::Write;
 use crate::regimes::Regime;
 use crate::tables::{CrossCell, PopulationCount, RankCorrelation, RegimeCount, TimeSummary};
 
+/// `x` as printed to three decimals, without the sign of a value that
+/// rounds to zero (never `-0.000`).
+pub fn three_decimals(x: f64) -> f64 {
+    if x.abs() < 5e-4 { 0.0 } else { x }
+}
+
 /// A time with the precision that suits it: 1234, 12.3, 0.123.
 fn short(x: f64) -> String {
     if x.abs() >= 100.0 {
@@ -13,7 +19,7 @@ fn short(x: f64) -> String {
     } else if x.abs() >= 1.0 {
         format!("{x:.1}")
     } else {
-        format!("{x:.3}")
+        format!("{:.3}", three_decimals(x))
     }
 }
 
@@ -275,7 +281,7 @@ pub fn rank_correlations(rows: &[RankCorrelation]) -> String {
         return s;
     }
     let _ = writeln!(s, "  {:<w$} {:<f$} {:>9} {:>9} {:>6}", "output", "factor", "spearman", "prcc", "n");
-    let number = |x: f64| if x.is_finite() { format!("{x:.3}") } else { "-".into() };
+    let number = |x: f64| if x.is_finite() { format!("{:.3}", three_decimals(x)) } else { "-".into() };
     let mut undefined = false;
     for r in rows {
         undefined |= !r.prcc.is_finite() || !r.spearman.is_finite();
@@ -298,6 +304,16 @@ pub fn rank_correlations(rows: &[RankCorrelation]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_value_that_rounds_to_zero_prints_without_a_sign() {
+        for x in [-0.0004, -0.0, -1e-12, 0.0004] {
+            assert_eq!(format!("{:.3}", three_decimals(x)), "0.000", "{x}");
+        }
+        assert_eq!(format!("{:.3}", three_decimals(-0.0006)), "-0.001");
+        assert_eq!(format!("{:.3}", three_decimals(-0.313)), "-0.313");
+        assert_eq!(short(-0.0001), "0.000");
+    }
     use crate::runs::{RunRow, RunStatus};
     use crate::tables;
 

@@ -89,8 +89,10 @@ pub fn merge_command(out: &Path, shards: &[PathBuf], format: Option<TableFormat>
             }
         }
     }
-    summary(&rows, 0.0, 0, rows.len() as u64, out);
+    summary(&rows, 0.0, 0, rows.len() as u64);
     let info = super::pipeline::campaign_info(&loaded.scenario);
     crate::out!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance, format)?);
-    crate::aggregates::remove_dropped(&dropped, format)
+    crate::aggregates::remove_dropped(&dropped, format)?;
+    super::say_written(out);
+    Ok(())
 }

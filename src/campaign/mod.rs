@@ -196,7 +196,11 @@ pub fn run_campaign(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failu
         let rows = run_rows(loaded, args)?;
         finish(loaded, args, &rows)?;
     }
-    crate::aggregates::remove_dropped(&dropped, format)
+    crate::aggregates::remove_dropped(&dropped, format)?;
+    if !args.quiet {
+        say_written(&args.out);
+    }
+    Ok(())
 }
 
 /// The aggregate tables of an unsharded campaign's `rows` and their report.
@@ -355,18 +359,26 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
         if previous.is_empty() { timings } else { previous + timings.trim_start_matches("run_id,wall_s\n") };
     write_text(&timings_path, &merged, false)?;
     if !args.quiet {
-        summary(&rows, progress.elapsed(), progress.computed, resumed, out);
+        summary(&rows, progress.elapsed(), progress.computed, resumed);
     }
     Ok(rows)
 }
 
 /// The closing lines on stderr: runs, failures, the mean final omega of
 /// every group.
-pub fn summary(rows: &[RunRow], wall: f64, computed: u64, resumed: u64, out: &Path) {
+pub fn summary(rows: &[RunRow], wall: f64, computed: u64, resumed: u64) {
     let failed: Vec<&RunRow> = rows.iter().filter(|r| !r.is_ok()).collect();
-    let mut by_group: BTreeMap<&str, (usize, f64)> = BTreeMap::new();
+    // The groups in the order the tables on stdout give them (run order).
+    let mut by_group: Vec<(&str, (usize, f64))> = Vec::new();
     for r in rows.iter().filter(|r| r.is_ok()) {
-        let e = by_group.entry(r.group.as_str()).or_default();
+        let at = match by_group.iter().position(|(g, _)| *g == r.group) {
+            Some(at) => at,
+            None => {
+                by_group.push((r.group.as_str(), (0, 0.0)));
+                by_group.len() - 1
+            }
+        };
+        let e = &mut by_group[at].1;
         e.0 += 1;
         e.1 += r.final_omega_mean.unwrap_or(f64::NAN);
     }
@@ -375,8 +387,8 @@ pub fn summary(rows: &[RunRow], wall: f64, computed: u64, resumed: u64, out: &Pa
         rows.len(),
         failed.len()
     );
-    for (group, (n, sum)) in &by_group {
-        crate::errln!("  {group}: {n} ok, mean final omega/omega_0 {:.3}", sum / *n as f64);
+    for (group, (n, sum)) in by_group {
+        crate::errln!("  {group}: {n} ok, mean final omega/omega_0 {:.3}", sum / n as f64);
     }
     for r in failed.iter().take(10) {
         crate::errln!("  run {} failed: {}", r.run_id, r.error.as_deref().unwrap_or("?"));
@@ -384,5 +396,10 @@ pub fn summary(rows: &[RunRow], wall: f64, computed: u64, resumed: u64, out: &Pa
     if failed.len() > 10 {
         crate::errln!("  ... and {} more failures (see the status and error columns)", failed.len() - 10);
     }
-    crate::errln!("despin: wrote {}", out.join("runs.arrow").display());
+}
+
+/// The closing line: every table file the campaign directory `out` holds.
+pub fn say_written(out: &Path) {
+    let files = crate::aggregates::written(out, crate::aggregates::campaign_tables());
+    crate::errln!("despin: wrote {} in {}", files.join(", "), out.display());
 }
