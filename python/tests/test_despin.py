@@ -298,19 +298,19 @@ def test_a_worker_panic_reaches_python_with_its_message():
         despin._despin._worker_panic_for_tests("a defect, said plainly")
 
 
-def test_help_reads_like_the_readme():
-    # README's table gives despin.run's signature: the same parameters, in
-    # order, with the same defaults, as the function has.
+def test_help_reads_like_the_documentation():
+    # docs/python.md's table gives despin.run's signature: the same
+    # parameters, in order, with the same defaults, as the function has.
     import ast
     import inspect
 
-    readme = (HERE.parents[1] / "README.md").read_text()
+    readme = (HERE.parents[1] / "docs" / "python.md").read_text()
     call = re.search(r"`c = (despin\.run\([^`]*\))`", readme).group(1)
     documented = ast.parse(call).body[0].value.keywords
     actual = [p for p in inspect.signature(despin.run).parameters.values() if p.name != "scenario"]
     assert [k.arg for k in documented] == [p.name for p in actual]
     for k, p in zip(documented, actual):
-        if k.arg != "out_dir":  # README writes DIR for it
+        if k.arg != "out_dir":  # the table writes DIR for it
             assert ast.literal_eval(k.value) == p.default, (k.arg, p.default)
     # Every keyword of run, sensitivity, extend and analyze is named in its docstring.
     for f in (despin.run, despin.sensitivity, despin.extend, despin.analyze):
