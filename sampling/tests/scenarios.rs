@@ -387,3 +387,25 @@ fn a_run_whose_draws_are_all_impossible_past_the_checked_points_is_refused_with_
     assert!(why.contains("1000 re-draws all impossible"), "{why}");
     assert!(refused.iter().all(|r| r.run_id >= 64), "the first points are checked when the scenario is read");
 }
+
+#[test]
+fn a_runs_batch_kind_is_its_cells_model_without_building_the_run() {
+    // Cells of two IGRF epochs and a switched-off torque: three kinds.
+    let text = format!(
+        "{}[model]\nfield = \"igrf\"\nigrf_degree = 2\n[[cells]]\nlabel = \"a\"\n[[cells]]\nlabel = \"b\"\n\
+         orbit.epoch = \"2020-01-01\"\n[[cells]]\nlabel = \"c\"\nmodel.gravity_gradient = false\n",
+        GOOD.replace("altitude_km = 770", "altitude_km = 770\nepoch = \"2013-06-01\"")
+    );
+    let s = Scenario::parse(&text, "kinds.toml").unwrap();
+    let mut kinds = Vec::new();
+    for id in 0..s.run_count() {
+        let run = s.run(id).unwrap();
+        let kind = s.batch_kind(id).unwrap();
+        assert_eq!(kind, engine::BatchKind::of(&run.field, &run.switches), "run {id}");
+        if !kinds.contains(&kind) {
+            kinds.push(kind);
+        }
+    }
+    assert_eq!(kinds.len(), 3);
+    assert_eq!(s.batch_kind(s.run_count()), None);
+}

@@ -83,8 +83,7 @@ impl Schedule {
         let mut index: HashMap<BatchKind, usize> = HashMap::new();
         let mut kinds: Vec<KindQueue> = Vec::new();
         for &id in ids {
-            let spec = scenario.run(id).expect("in range");
-            let kind = BatchKind::of(&spec.field, &spec.switches);
+            let kind = scenario.batch_kind(id).expect("in range");
             let k = *index.entry(kind).or_insert_with(|| {
                 kinds.push(KindQueue { ids: Vec::new(), next: AtomicUsize::new(0) });
                 kinds.len() - 1

@@ -715,29 +715,13 @@ impl Scenario {
         position: DesignPosition,
         redraws: u32,
     ) -> RunSpec {
-        let m = &self.model;
         let elements = OrbitElements {
             altitude_km: r.altitude_km,
             inclination_deg: r.inclination_deg,
             raan0_deg: r.raan_deg,
             u0_deg: r.u0_deg,
         };
-        let igrf = (m.field == super::format::FieldKind::Igrf).then(|| engine::field::IgrfChoice {
-            epoch: self.orbit.epoch.clone().unwrap_or_default(),
-            degree: m.igrf_degree,
-        });
-        let field = DipoleField {
-            kind: m.dipole,
-            sign: m.dipole_sign,
-            tilt_longitude_deg: m.dipole_longitude_deg,
-            igrf,
-        };
-        let switches = ModelSwitches {
-            gravity_gradient: m.gravity_gradient,
-            residual_moment: m.residual_moment,
-            eddy_currents: m.eddy_currents,
-            eddy_orbital_terms: m.eddy_orbital_terms,
-        };
+        let (field, switches) = self.model_of_cell();
         let body = self.body(&r);
         let i = &self.initial;
         let (initial_state, omega_initial_deg_s, rho0_deg, sigma0_deg) =
@@ -801,6 +785,37 @@ impl Scenario {
                 TrajectorySelection::Runs(ids) => ids.contains(&run_id),
             },
         }
+    }
+
+    /// This cell's field and switches: the same in every run of it (they
+    /// are the scenario's model, not sampled).
+    fn model_of_cell(&self) -> (DipoleField, ModelSwitches) {
+        let m = &self.model;
+        let igrf = (m.field == super::format::FieldKind::Igrf).then(|| engine::field::IgrfChoice {
+            epoch: self.orbit.epoch.clone().unwrap_or_default(),
+            degree: m.igrf_degree,
+        });
+        let field = DipoleField {
+            kind: m.dipole,
+            sign: m.dipole_sign,
+            tilt_longitude_deg: m.dipole_longitude_deg,
+            igrf,
+        };
+        let switches = ModelSwitches {
+            gravity_gradient: m.gravity_gradient,
+            residual_moment: m.residual_moment,
+            eddy_currents: m.eddy_currents,
+            eddy_orbital_terms: m.eddy_orbital_terms,
+        };
+        (field, switches)
+    }
+
+    /// The model kind of run `run_id` (what runs must share to share SIMD
+    /// lanes), without building the run: that of its cell.
+    pub fn batch_kind(&self, run_id: u64) -> Option<engine::BatchKind> {
+        let (cell, _) = self.locate(run_id)?;
+        let (field, switches) = cell.scenario.model_of_cell();
+        Some(engine::BatchKind::of(&field, &switches))
     }
 
     pub(super) fn err(text: &str, file: &str, key: &str, message: impl Into<String>) -> ScenarioError {
