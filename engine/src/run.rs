@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::constants::SECONDS_PER_DAY;
 use crate::dynamics::{Params, STATE_DIM, StateVector};
 use crate::integrator::{
-    Attempt, Controller, Dop853Options, OdeSystem, StepError, StepStats, Verdict, attempt, coincides,
+    Attempt, Controller, Dop853Options, OdeSystem, StepError, StepStats, Verdict, attempt, reached_from,
 };
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
@@ -262,8 +262,11 @@ struct LaneRun {
     keep_samples: bool,
     samples: Vec<Observables>,
     per_orbit: PerOrbitSeries,
-    /// The sample and orbit-boundary times of the step being attempted.
-    stops: (f64, f64),
+    /// When the sample and orbit-boundary stops of the step being
+    /// attempted count as reached ([`reached_from`]: a stop a few ulp
+    /// ahead is reached), and the horizon likewise.
+    reach: (f64, f64),
+    horizon_reach: f64,
     observations: u64,
 }
 
@@ -304,7 +307,8 @@ impl LaneRun {
             keep_samples: config.keep_samples,
             samples,
             per_orbit: PerOrbitSeries { period_s: period, orbits: Vec::with_capacity(capacity) },
-            stops: (f64::INFINITY, f64::INFINITY),
+            reach: (f64::INFINITY, f64::INFINITY),
+            horizon_reach: reached_from(horizon),
             observations: 1,
         };
         (run, model, f0, first)
@@ -315,7 +319,7 @@ impl LaneRun {
     #[inline]
     fn propose(&mut self) -> Result<Attempt, Outcome> {
         let t = self.t;
-        if coincides(t, self.horizon) {
+        if t >= self.horizon_reach {
             return Err(Outcome::Completed);
         }
         if self.controller.stats().steps >= self.max_steps {
@@ -326,7 +330,7 @@ impl LaneRun {
         let within = |stop: f64| if stop <= self.horizon { stop } else { f64::INFINITY };
         let t_sample = within(self.sample_dt.map_or(f64::INFINITY, |dt| self.next_sample as f64 * dt));
         let t_orbit = within(self.next_orbit as f64 * self.period);
-        self.stops = (t_sample, t_orbit);
+        self.reach = (reached_from(t_sample), reached_from(t_orbit));
         self.controller.propose(t, self.horizon.min(t_sample).min(t_orbit)).map_err(Outcome::of_step_error)
     }
 
@@ -343,13 +347,13 @@ impl LaneRun {
     /// Whether the accepted step that ended at `self.t` is at a sample time.
     #[inline]
     fn at_sample(&self) -> bool {
-        coincides(self.t, self.stops.0)
+        self.t >= self.reach.0
     }
 
     /// Whether the accepted step that ended at `self.t` is at an orbit's end.
     #[inline]
     fn at_orbit_end(&self) -> bool {
-        coincides(self.t, self.stops.1)
+        self.t >= self.reach.1
     }
 
     /// Records lane `i`'s observation of the accepted step that ended at

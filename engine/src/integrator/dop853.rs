@@ -228,7 +228,17 @@ pub fn step_floor(t: f64) -> f64 {
 /// other are one stop and never ask for a step the controller refuses.
 #[inline]
 pub fn coincides(t: f64, stop: f64) -> bool {
-    stop - t <= step_floor(t)
+    t >= reached_from(stop)
+}
+
+/// The earliest time at which the stop `stop` counts as reached
+/// ([`coincides`]): `stop` less its step floor, computed once per stop so
+/// that the test after every step is one comparison. The floor is taken at
+/// the stop (at least the floor at any earlier time), so every step the
+/// controller would refuse is caught; an infinite stop is never reached.
+#[inline]
+pub fn reached_from(stop: f64) -> f64 {
+    if stop.is_finite() { stop - step_floor(stop) } else { stop }
 }
 
 /// One lane's step-size control: Hairer's controller with its memory.

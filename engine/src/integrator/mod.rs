@@ -13,7 +13,8 @@ mod dop853;
 pub mod tableau;
 
 pub use dop853::{
-    Attempt, Controller, Dop853, Dop853Options, Trial, Verdict, attempt, coincides, initial_step, step_floor,
+    Attempt, Controller, Dop853, Dop853Options, Trial, Verdict, attempt, coincides, initial_step,
+    reached_from, step_floor,
 };
 
 use crate::lanes::Real;
