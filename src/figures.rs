@@ -498,6 +498,10 @@ impl Campaign {
     }
 }
 
+/// The colour of what is drawn only for reference (a regime's upper bound
+/// in a group where no run reached it): a light grey.
+const MUTED: RGBColor = RGBColor(0xbb, 0xbb, 0xbb);
+
 fn present_regimes(rows: &[RunRow]) -> Vec<Regime> {
     Regime::ALL.into_iter().filter(|r| rows.iter().any(|row| row.regime == Some(*r))).collect()
 }
@@ -514,7 +518,8 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
         .x_label_area_size(45)
         .y_label_area_size(label_width.min(420))
         // Room above the first group for the legend, so that it covers no interval.
-        .build_cartesian_2d(0.0..1.0, -0.5..(n as f64 - 0.5 + 0.33 * regimes.len() as f64 + 0.2))
+        // A little past 1, so that a point at p = 1 sits clear of the frame.
+        .build_cartesian_2d(0.0..1.03, -0.5..(n as f64 - 0.5 + 0.33 * regimes.len() as f64 + 0.2))
         .map_err(err)?;
     category_axis(&mut chart, &names, "probability", 14)?;
     let width = 0.7 / regimes.len().max(1) as f64;
@@ -525,6 +530,7 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
         let style = colour(*regime);
         let mut points = Vec::new();
         let mut bars = Vec::new();
+        let mut empty = Vec::new();
         for (i, per_group) in table.chunks(Regime::ALL.len()).enumerate() {
             let row = &per_group[regime.index()];
             if row.runs == 0 {
@@ -532,9 +538,17 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
             }
             // The first group on top.
             let y = (n - 1 - i) as f64 + 0.35 - width * (j as f64 + 0.5);
+            if row.count == 0 {
+                // No run of the group reached it: only its upper bound, muted.
+                empty.push([(0.0, y), (row.ci_high, y)]);
+                continue;
+            }
             points.push((row.probability, y));
             bars.push([(row.ci_low, y), (row.ci_high, y)]);
         }
+        chart
+            .draw_series(empty.into_iter().map(|b| PathElement::new(b, MUTED.stroke_width(1))))
+            .map_err(err)?;
         chart
             .draw_series(bars.into_iter().map(|b| PathElement::new(b, style.stroke_width(2))))
             .map_err(err)?;

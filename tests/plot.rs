@@ -63,7 +63,8 @@ const COLOURS: [(&str, &str, [u8; 3]); 6] = [
 ];
 
 /// Checks that the regimes figure draws regimes.arrow: one point per group
-/// and regime at its probability (the x axis linear in it, to a pixel),
+/// and regime that some run of the group reached, at its probability (the
+/// x axis linear in it, to a pixel; none for a regime no run reached),
 /// the groups top to bottom in the table's order, then one legend entry
 /// per regime; and that the PNG has the colours of the regimes drawn and
 /// not of the others.
@@ -90,16 +91,28 @@ fn check_regimes_figure(dir: &Path) {
             assert!(drawn.is_empty(), "{name} is drawn but no run is in it");
             continue;
         }
+        // A point for every group that some run of it reached (the others
+        // show only their upper bound, muted), and a legend entry.
         let expected: Vec<f64> = (0..batch.num_rows())
-            .filter(|&i| regime.value(i) == name && runs.value(i) > 0)
+            .filter(|&i| regime.value(i) == name && runs.value(i) > 0 && count.value(i) > 0)
             .map(|i| p.value(i))
             .collect();
-        assert_eq!(drawn.len(), expected.len() + 1, "{name}: a point per group and a legend entry");
+        assert_eq!(drawn.len(), expected.len() + 1, "{name}: a point per group reached and a legend entry");
         for pair in drawn[..expected.len()].windows(2) {
             assert!(pair[0].1 < pair[1].1, "{name}: groups top to bottom in the table's order");
         }
         fit.extend(drawn.iter().zip(&expected).map(|(c, p)| (*p, c.0)));
     }
+    // A regime some run reached, in a group where none did: its upper bound
+    // alone, muted (one grey line each), never a coloured bar.
+    let present = |name: &str| (0..batch.num_rows()).any(|i| regime.value(i) == name && count.value(i) > 0);
+    let muted = (0..batch.num_rows())
+        .filter(|&i| {
+            regime.value(i) != "all" && present(regime.value(i)) && runs.value(i) > 0 && count.value(i) == 0
+        })
+        .count();
+    assert!(muted > 0, "the case has regimes that some groups never reach");
+    assert_eq!(svg.matches("stroke=\"#BBBBBB\"").count(), muted, "the muted upper bounds");
     // cx = a + b p through the points.
     let n = fit.len() as f64;
     let (mp, mx) = (fit.iter().map(|f| f.0).sum::<f64>() / n, fit.iter().map(|f| f.1).sum::<f64>() / n);
