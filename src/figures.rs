@@ -238,10 +238,19 @@ fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,
 ) -> DrawResult {
+    legend_sized(chart, position, 14)
+}
+
+/// [`legend`] with labels of `font` pixels (smaller where there are many).
+fn legend_sized<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    font: u32,
+) -> DrawResult {
     chart
         .configure_series_labels()
         .position(position)
-        .label_font(("sans-serif", 14))
+        .label_font(("sans-serif", font))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
@@ -777,7 +786,9 @@ fn draw_deceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Camp
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
-    let many = groups.len() > 12;
+    // Every group is labelled; with many, in a smaller font (the legend sits
+    // lower right, under the curves' ends, where they have all risen).
+    let font = if groups.len() > 12 { 11 } else { 14 };
     for (i, (group, members)) in groups.iter().enumerate() {
         let data: Vec<(f64, bool)> = members
             .iter()
@@ -810,22 +821,18 @@ fn draw_deceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Camp
             } else {
                 chart.draw_series(LineSeries::new(steps, style)).map_err(err)?
             };
-            if !many {
-                // Coordinates relative to the legend entry's anchor.
-                series.label(label).legend(move |(x, y)| {
-                    let (first, second) = if line.dashed {
-                        ([(0, 0), (9, 0)], [(15, 0), (24, 0)])
-                    } else {
-                        ([(0, 0), (24, 0)], [(0, 0); 2])
-                    };
-                    EmptyElement::at((x, y))
-                        + PathElement::new(first, style)
-                        + PathElement::new(second, style)
-                });
-            }
+            // Coordinates relative to the legend entry's anchor.
+            series.label(label).legend(move |(x, y)| {
+                let (first, second) = if line.dashed {
+                    ([(0, 0), (9, 0)], [(15, 0), (24, 0)])
+                } else {
+                    ([(0, 0), (24, 0)], [(0, 0); 2])
+                };
+                EmptyElement::at((x, y)) + PathElement::new(first, style) + PathElement::new(second, style)
+            });
         }
     }
-    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+    legend_sized(&mut chart, SeriesLabelPosition::LowerRight, font)?;
     Ok(())
 }
 

@@ -207,3 +207,21 @@ fn plot_refuses_what_it_cannot_draw() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("no runs.arrow"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_deceleration_figure_labels_every_group_even_when_there_are_many() {
+    // 16 cells and the aggregate: 0.6.0 dropped the legend past 12 curves.
+    let dir = temp_dir("plot-many-groups");
+    let cells: String = (1..=16).map(|k| format!("[[cells]]\nlabel = \"cell{k:02}\"\n")).collect();
+    let text = format!(
+        "name = \"many\"\nseed = 1\nhorizon_years = 0.01\n{}[initial]\nomega_deg_s = 2.0\n\
+         direction = {{ rho_deg = 30, sigma_deg = 120 }}\n{cells}",
+        common::TYPICAL
+    );
+    std::fs::write(dir.join("many.toml"), text).unwrap();
+    ok(&despin(&["run", "many.toml", "-o", "out", "--plots"], &dir));
+    let labels: Vec<String> = (1..=16).map(|k| format!("cell{k:02}")).collect();
+    let mut wanted: Vec<&str> = labels.iter().map(String::as_str).collect();
+    wanted.push("all runs");
+    check_svg(&dir.join("out/figures/deceleration.svg"), &wanted);
+}
