@@ -272,13 +272,23 @@ pub fn analyze(dir: &Path, format: TableFormat) -> Result<String, Failure> {
 /// `despin analyze DIR`, writing the tables in `format` (None: the
 /// format the campaign remembers).
 pub fn analyze_command(dir: &Path, format: Option<TableFormat>) -> Result<(), Failure> {
+    crate::out!("{}", analyze_campaign(dir, format)?);
+    let written = written(dir, FILES.iter().chain(&["sensitivity.arrow"]).copied());
+    crate::errln!("despin: wrote {} in {}", written.join(", "), dir.display());
+    Ok(())
+}
+
+/// [`analyze`] as `despin analyze DIR` and Python's `analyze` do it: in
+/// the format asked for or the one the campaign remembers, which is kept in
+/// its manifest; the files of a dropped format are removed and named.
+/// Returns the report.
+pub fn analyze_campaign(dir: &Path, format: Option<TableFormat>) -> Result<String, Failure> {
     // Read before anything is written: a directory that is no campaign is
     // refused as it is.
     read_campaign(dir)?;
     let format = settle_format(dir, format)?;
     let dropped = dropped_files(dir, format);
-    crate::out!("{}", analyze(dir, format)?);
-    let written = written(dir, FILES.iter().chain(&["sensitivity.arrow"]).copied());
-    crate::errln!("despin: wrote {} in {}", written.join(", "), dir.display());
-    remove_dropped(&dropped, format)
+    let report = analyze(dir, format)?;
+    remove_dropped(&dropped, format)?;
+    Ok(report)
 }

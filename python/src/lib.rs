@@ -358,11 +358,7 @@ fn extend_campaign(
 #[pyo3(signature = (dir, format=None))]
 fn analyze(py: Python<'_>, dir: PathBuf, format: Option<&str>) -> PyResult<()> {
     let format: Option<TableFormat> = format.map(str::parse).transpose().map_err(PyValueError::new_err)?;
-    py.detach(|| {
-        let format = despin::aggregates::settle_format(&dir, format)?;
-        despin::aggregates::analyze(&dir, format).map(|_| ())
-    })
-    .map_err(|f| failure(py, f))
+    py.detach(|| despin::aggregates::analyze_campaign(&dir, format).map(|_| ())).map_err(|f| failure(py, f))
 }
 
 /// A table file (Arrow IPC, or Parquet by its name) as a pyarrow.Table.

@@ -138,6 +138,15 @@ def test_a_campaign_is_the_command_lines_byte_for_byte(tmp_path, small):
     assert again.regimes.equals(c.regimes, check_metadata=True)
     (tmp_path / "py" / "regimes.arrow").unlink()
     assert despin.analyze(tmp_path / "py").regimes.equals(c.regimes, check_metadata=True)
+    # A format asked for is remembered, and one dropped is removed, as on
+    # the command line.
+    despin.analyze(tmp_path / "py", format="both")
+    assert (tmp_path / "py" / "regimes.parquet").is_file()
+    assert 'format = "both"' in (tmp_path / "py" / "manifest.toml").read_text()
+    despin.analyze(tmp_path / "py")
+    assert (tmp_path / "py" / "regimes.parquet").is_file(), "kept without a format"
+    despin.analyze(tmp_path / "py", format="arrow")
+    assert not list((tmp_path / "py").glob("*.parquet"))
 
 
 def test_results_go_on_to_pandas_and_polars(tmp_path, small):
