@@ -46,12 +46,7 @@ impl Writer<'_> {
     /// (so that no stale table is left).
     fn remove(&self, name: &str) -> Result<(), Failure> {
         for file in analysis::io::table_files(&self.out.join(name)) {
-            match std::fs::remove_file(&file) {
-                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                    return Err(Failure::Run(format!("{}: {e}", file.display())));
-                }
-                _ => {}
-            }
+            analysis::io::remove_if_present(&file).map_err(|e| Failure::Run(e.to_string()))?;
         }
         Ok(())
     }
@@ -82,8 +77,8 @@ pub fn dropped_files(dir: &Path, format: TableFormat) -> Vec<std::path::PathBuf>
 /// tables were written in `format`) and says which files went: the
 /// campaign's tables are then in its format only.
 pub fn remove_dropped(dropped: &[std::path::PathBuf], format: TableFormat) -> Result<(), Failure> {
-    for f in dropped.iter().filter(|f| f.exists()) {
-        std::fs::remove_file(f).map_err(|e| Failure::Run(format!("{}: {e}", f.display())))?;
+    for f in dropped {
+        analysis::io::remove_if_present(f).map_err(|e| Failure::Run(e.to_string()))?;
     }
     let gone: Vec<String> =
         dropped.iter().map(|f| f.file_name().unwrap_or_default().to_string_lossy().into_owned()).collect();
@@ -96,14 +91,16 @@ pub fn remove_dropped(dropped: &[std::path::PathBuf], format: TableFormat) -> Re
     Ok(())
 }
 
-/// The table format of the campaign in `dir` ([`campaign_format`]), kept in
-/// its manifest from now on where `asked` changes it.
+/// The table format of the campaign in `dir` (as
+/// [`campaign_format`] gives it), kept in its manifest from now on where
+/// `asked` changes it.
 ///
 /// [`campaign_format`]: crate::campaign::directory::campaign_format
 pub fn settle_format(dir: &Path, asked: Option<TableFormat>) -> Result<TableFormat, Failure> {
-    use crate::campaign::directory::{Manifest, campaign_format, write_text};
-    let format = campaign_format(dir, asked);
-    if let Ok(m) = Manifest::read(dir)
+    use crate::campaign::directory::{Manifest, write_text};
+    let found = Manifest::read(dir).ok();
+    let format = asked.or(found.as_ref().map(|m| m.format)).unwrap_or_default();
+    if let Some(m) = found
         && m.format != format
     {
         write_text(&dir.join("manifest.toml"), &Manifest { format, ..m }.text(), false)?;

@@ -389,15 +389,20 @@ pub fn write_table(
 ) -> Result<Vec<PathBuf>, IoError> {
     for (ext, file) in TableFormat::Both.extensions().iter().zip(table_files(path)) {
         if !format.extensions().contains(ext) {
-            match std::fs::remove_file(&file) {
-                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                    return Err(IoError::Io { path: file, source: e });
-                }
-                _ => {}
-            }
+            remove_if_present(&file)?;
         }
     }
     write_table_files(path, batches, format)
+}
+
+/// Removes `path` if it is there; its absence is no error.
+pub fn remove_if_present(path: &Path) -> Result<(), IoError> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            Err(IoError::Io { path: path.to_path_buf(), source: e })
+        }
+        _ => Ok(()),
+    }
 }
 
 /// The files a table named `path` (its `.arrow` name) may be held in, in

@@ -155,17 +155,8 @@ pub fn simulate_observed(
     config: &RunConfig,
     mut on_step: impl FnMut(f64, &StateVector),
 ) -> RunResult {
-    let mut input = Some(RunInput { params: params.clone(), initial_state: *y0, config: config.clone() });
-    let mut result = None;
     let mut observer = |_: u64, t: f64, y: &StateVector| on_step(t, y);
-    run_lanes::<f64>(
-        &mut || input.take().map(|i| Work::Start(0, i)),
-        &mut |_, r| result = Some(r),
-        Some(&mut observer),
-        &mut |_| false,
-        &mut |_| unreachable!("nothing parks"),
-    );
-    result.expect("the run was integrated")
+    simulate_one(params, y0, config, Some(&mut observer), &mut |_| false).expect("the run was integrated")
 }
 
 /// Like [`simulate`], but stops within a step once `cancel` is set: None
@@ -177,14 +168,26 @@ pub fn simulate_cancellable(
     cancel: &std::sync::atomic::AtomicBool,
 ) -> Option<RunResult> {
     use std::sync::atomic::Ordering;
+    simulate_one(params, y0, config, None, &mut |_| cancel.load(Ordering::SeqCst))
+}
+
+/// One run on the scalar path, observed after every step by `on_step`,
+/// dropped (None) once `stop` says so.
+fn simulate_one(
+    params: &Params,
+    y0: &StateVector,
+    config: &RunConfig,
+    on_step: Option<&mut StepObserver<'_>>,
+    stop: &mut ShouldPark<'_>,
+) -> Option<RunResult> {
     let mut input = Some(RunInput { params: params.clone(), initial_state: *y0, config: config.clone() });
     let mut result = None;
     run_lanes::<f64>(
         &mut || input.take().map(|i| Work::Start(0, i)),
         &mut |_, r| result = Some(r),
-        None,
-        &mut |_| cancel.load(Ordering::SeqCst),
-        // Parked on cancellation: dropped, as no one goes on with it.
+        on_step,
+        stop,
+        // Parked only when stopped: dropped, as no one goes on with it.
         &mut |_| {},
     );
     result

@@ -189,13 +189,7 @@ fn large_sin_cos(x: f64) -> (f64, f64) {
     let shifted = x * INV_PIO2 + ROUND;
     let n = shifted - ROUND;
     let r = PIO2_PARTS.iter().fold(x, |r, part| r - n * part);
-    let (s, c) = (kernel_sin(r), kernel_cos(r));
-    match (shifted.to_bits() & 3) as u8 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    <f64 as Real>::quadrant(shifted, kernel_sin(r), kernel_cos(r))
 }
 
 #[cfg(test)]

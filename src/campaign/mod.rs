@@ -370,14 +370,12 @@ pub fn summary(rows: &[RunRow], wall: f64, computed: u64, resumed: u64) {
     let failed: Vec<&RunRow> = rows.iter().filter(|r| !r.is_ok()).collect();
     // The groups in the order the tables on stdout give them (run order).
     let mut by_group: Vec<(&str, (usize, f64))> = Vec::new();
+    let mut index: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
     for r in rows.iter().filter(|r| r.is_ok()) {
-        let at = match by_group.iter().position(|(g, _)| *g == r.group) {
-            Some(at) => at,
-            None => {
-                by_group.push((r.group.as_str(), (0, 0.0)));
-                by_group.len() - 1
-            }
-        };
+        let at = *index.entry(r.group.as_str()).or_insert_with(|| {
+            by_group.push((r.group.as_str(), (0, 0.0)));
+            by_group.len() - 1
+        });
         let e = &mut by_group[at].1;
         e.0 += 1;
         e.1 += r.final_omega_mean.unwrap_or(f64::NAN);

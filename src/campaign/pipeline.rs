@@ -98,12 +98,16 @@ pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Pro
 
 /// The reason of a caught panic.
 pub fn internal_error(panic: Box<dyn std::any::Any + Send>) -> String {
-    let why = panic
+    format!("internal error: {}", panic_message(panic.as_ref()))
+}
+
+/// A panic's message (its `&str` or `String` payload).
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
         .downcast_ref::<&str>()
         .map(|s| s.to_string())
-        .or_else(|| panic.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into());
-    format!("internal error: {why}")
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
 }
 
 /// Every run of `loaded`'s design with its parameters, none integrated:
