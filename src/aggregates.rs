@@ -6,6 +6,7 @@
 
 use std::path::Path;
 
+use analysis::groups::{Face, Names};
 use analysis::io::{Column, Provenance, TableFormat, table_batch, write_table};
 use analysis::runs::{CampaignInfo, RunRow, campaign_info, factor_columns, read_runs};
 use analysis::{report, tables};
@@ -145,11 +146,12 @@ pub fn write_aggregates(
     w.write(FILES[1], grouped(tables::regime_columns(&over_time, true)))?;
     w.write(FILES[2], grouped(tables::deceleration_columns(&decel)))?;
     w.write(FILES[3], grouped(tables::settling_columns(&settled)))?;
+    let names = Names::new(&info.name, &info.objects, Face::Plain);
     let mut text = [
-        report::final_regimes(&finals),
-        report::regimes_over_time(&over_time),
-        report::deceleration(&decel),
-        report::settling(&settled),
+        report::final_regimes(&finals, &names),
+        report::regimes_over_time(&over_time, &names),
+        report::deceleration(&decel, &names),
+        report::settling(&settled, &names),
     ]
     .join("\n");
     if info.objects.is_empty() {

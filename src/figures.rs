@@ -97,85 +97,7 @@ fn group_line(i: usize) -> GroupLine {
 
 /// A tick label without trailing zeros: 35, 0.25, 1.9, 1e-4.
 fn tick(x: &f64) -> String {
-    let v = *x;
-    if v == 0.0 || !v.is_finite() {
-        return if v == 0.0 { "0".into() } else { String::new() };
-    }
-    if v.abs() < 1e-3 {
-        return format!("{v:.0e}");
-    }
-    let s = format!("{v:.3}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.into() }
-}
-
-/// `x` as a multiple of a unit named `unit`: "F0" for 1, "2 F0", "1.5 F0".
-fn multiple(x: f64, unit: &str) -> String {
-    let k = tick(&x);
-    if k == "1" { unit.into() } else { format!("{k} {unit}") }
-}
-
-/// How a figure names a group: "all runs", or [`display_group`].
-fn group_name(group: &str, campaign: &str) -> String {
-    if group == tables::ALL { "all runs".into() } else { display_group(group, campaign) }
-}
-
-/// A group's label in the scenario's terms, for a figure: the campaign's
-/// name left out (the title has it), the tensor scale as a multiple of
-/// F0 = 62.5e3 S m^4 and the residual moment's magnitude of mu_S = 10 A m^2
-/// (the paper's units), a direction as "along x", and the units written
-/// out. What the labels do not recognise (a cell's own label) is kept.
-fn display_group(label: &str, campaign: &str) -> String {
-    const F0: f64 = 62.5e3;
-    const MU_S: f64 = 10.0;
-    let rest = label.strip_prefix(campaign).map(str::trim_start).unwrap_or(label);
-    if rest.is_empty() {
-        return label.into();
-    }
-    // Phrases: a run of plain words (a cell's label) is one.
-    let mut words: Vec<String> = Vec::new();
-    let mut plain = false;
-    for token in rest.split(' ').filter(|t| !t.is_empty()) {
-        let Some((key, value)) = token.split_once('=') else {
-            match words.last_mut() {
-                Some(last) if plain => *last = format!("{last} {token}"),
-                _ => words.push(token.into()),
-            }
-            plain = true;
-            continue;
-        };
-        plain = false;
-        let number = value.parse::<f64>().ok();
-        let axis = |k: &str| match k.trim_end_matches(']').rsplit('[').next() {
-            Some("0") => "x",
-            Some("1") => "y",
-            _ => "z",
-        };
-        let word = match (key, number) {
-            ("scale_s_m4", Some(v)) => format!("F = {}", multiple(v / F0, "F\u{2080}")),
-            ("magnitude_a_m2", Some(v)) => format!("|m| = {}", multiple(v / MU_S, "\u{3bc}\u{209b}")),
-            ("direction", _) if words.last().is_some_and(|w| w.starts_with("|m|")) => {
-                let m = words.pop().unwrap_or_default();
-                format!("{m} along {value}")
-            }
-            ("direction", _) => format!("m along {value}"),
-            ("altitude_km", Some(v)) => format!("h = {} km", tick(&v)),
-            ("inclination_deg", Some(v)) => format!("i = {}\u{b0}", tick(&v)),
-            ("raan_deg", Some(v)) => format!("\u{3a9} = {}\u{b0}", tick(&v)),
-            ("u0_deg", Some(v)) => format!("u\u{2080} = {}\u{b0}", tick(&v)),
-            ("omega_deg_s", Some(v)) => format!("\u{3c9}\u{2080} = {} \u{b0}/s", tick(&v)),
-            (k, Some(v)) if k.starts_with("diagonal_s_m4") => {
-                let a = axis(k);
-                format!("F{a}{a} = {}", multiple(v / F0, "F\u{2080}"))
-            }
-            (k, Some(v)) if k.starts_with("inertia_kg_m2") => {
-                format!("I{} = {} kg m\u{b2}", axis(k), tick(&v))
-            }
-            _ => token.into(),
-        };
-        words.push(word);
-    }
-    words.join(", ")
+    analysis::groups::number_text(*x)
 }
 
 /// A drawn RGB buffer as the bytes of a PNG file.
@@ -495,15 +417,15 @@ struct Campaign {
     name: String,
     /// A population's objects (their names label the groups).
     objects: Vec<analysis::runs::ObjectName>,
+    /// The groups' names.
+    names: analysis::groups::Names,
 }
 
 impl Campaign {
-    /// How the figures name `group`: an object's name, or [`group_name`].
+    /// How the figures name `group`: as the printed tables do
+    /// ([`analysis::groups::Names`]), typeset.
     fn label(&self, group: &str) -> String {
-        match self.objects.iter().find(|o| o.id == group) {
-            Some(o) => o.name.clone(),
-            None => group_name(group, &self.name),
-        }
+        self.names.of(group)
     }
 }
 
@@ -983,7 +905,14 @@ fn draw_sensitivity<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[I
 pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<Vec<PathBuf>, Failure> {
     register_font();
     let (rows, info, _) = crate::aggregates::read_campaign(dir)?;
-    let c = Campaign { window_days: info.window_days, name: info.name.clone(), rows, objects: info.objects };
+    let names = analysis::groups::Names::new(&info.name, &info.objects, analysis::groups::Face::Typeset);
+    let c = Campaign {
+        window_days: info.window_days,
+        name: info.name.clone(),
+        rows,
+        objects: info.objects,
+        names,
+    };
     let figures = out.map(Path::to_path_buf).unwrap_or_else(|| dir.join("figures"));
     std::fs::create_dir_all(&figures).map_err(|e| Failure::Input(format!("{}: {e}", figures.display())))?;
     let n_groups = groups(&c.rows).len();
@@ -1056,20 +985,6 @@ mod tests {
         let ticks = |lo, hi| log_ticks(lo, hi).iter().map(tick).collect::<Vec<_>>();
         assert_eq!(ticks(0.7, 40.0), ["1", "2", "5", "10", "20"]);
         assert_eq!(ticks(0.65, 2.9), ["0.7", "1", "1.5", "2"]);
-    }
-
-    #[test]
-    fn groups_are_named_in_the_papers_units() {
-        let label = "paper-sso scale_s_m4=125000 magnitude_a_m2=10 direction=x";
-        assert_eq!(display_group(label, "paper-sso"), "F = 2 F\u{2080}, |m| = \u{3bc}\u{209b} along x");
-        assert_eq!(display_group("s scale_s_m4=62500", "s"), "F = F\u{2080}");
-        // A cell's own label is kept as one phrase; numbers get their units.
-        assert_eq!(
-            display_group("20 A m^2 along x altitude_km=700 inclination_deg=98.5", "quick"),
-            "20 A m^2 along x, h = 700 km, i = 98.5\u{b0}"
-        );
-        assert_eq!(display_group("quick", "quick"), "quick");
-        assert_eq!(group_name(tables::ALL, "quick"), "all runs");
     }
 
     #[test]

@@ -197,3 +197,57 @@ fn analyze_refuses_a_directory_without_runs() {
     assert!(err.contains("nothing-here: no runs.arrow here"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The printed tables and the closing lines name a group as a reader does
+/// (the cell's words, the tensor's scale in F0, with units), while the
+/// files keep its key, which scripts select on.
+#[test]
+fn printed_groups_read_with_units_and_files_keep_the_key() {
+    let dir = temp_dir("group-names");
+    let scenario = r#"
+name = "names"
+seed = 3
+horizon_years = 0.02
+sample_interval_days = 1
+[sampling]
+design = "factorial"
+[orbit]
+altitude_km = 770
+inclination_deg = 98.3
+[body]
+inertia_kg_m2 = [2750, 2570, 4070]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = { levels = [3.125e5, 6.25e5] }
+[body.residual_moment]
+magnitude_a_m2 = 0
+direction = "x"
+[initial]
+omega_deg_s = 2.0
+direction = { fibonacci = 2 }
+[analysis]
+window_years = 0.005
+[[cells]]
+label = "no moment"
+[[cells]]
+label = "moment"
+body.residual_moment.magnitude_a_m2 = 20
+"#;
+    std::fs::write(dir.join("names.toml"), scenario).unwrap();
+    let out = despin(&["run", "names.toml", "-o", "out", "--threads", "2"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    for name in ["no moment, F = 5 F0", "no moment, F = 10 F0", "moment, F = 5 F0", "moment, F = 10 F0"] {
+        // Once in each of the four per-group tables, and in the closing lines.
+        let lines = stdout.lines().filter(|l| l.trim_start().starts_with(&format!("{name} "))).count();
+        assert_eq!(lines, 5, "{name} in\n{stdout}");
+        assert!(stderr.contains(&format!("  {name}: 2 ok")), "{stderr}");
+    }
+    assert!(stdout.lines().any(|l| l.trim_start().starts_with("all runs ")), "{stdout}");
+    assert!(!stdout.contains("scale_s_m4="), "{stdout}");
+    let (regimes, _) = read_table(&dir.join("out/regimes.arrow"));
+    let groups = strings(&regimes, "group");
+    assert!(groups.contains(&"no moment scale_s_m4=312500".to_string()), "{groups:?}");
+    assert!(groups.contains(&"moment scale_s_m4=625000".to_string()), "{groups:?}");
+}

@@ -14,12 +14,15 @@
 //!   is done with failed and censored runs;
 //! - [`sensitivity`]: Sobol' indices (Saltelli 2010 first order, Jansen
 //!   total) with bootstrap intervals, Spearman and PRCC;
+//! - [`groups`]: a group's key taken apart, and the name a reader sees
+//!   (the same in the printed tables and the figures, with units);
 //! - [`stats`]: Wilson intervals, Kaplan-Meier, quantiles;
 //! - [`io`] and [`runs`]: Arrow IPC files with the schema metadata that makes
 //!   every file citable, written to a temporary name and renamed, and the
 //!   per-run table runs.arrow, written and read back.
 
 pub mod deceleration;
+pub mod groups;
 pub mod io;
 pub mod outputs;
 pub mod regimes;

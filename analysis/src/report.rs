@@ -3,6 +3,7 @@
 
 use std::fmt::Write;
 
+use crate::groups::Names;
 use crate::regimes::Regime;
 use crate::tables::{CrossCell, PopulationCount, RankCorrelation, RegimeCount, TimeSummary};
 
@@ -39,16 +40,16 @@ pub const FEW_RUNS: u64 = 10;
 pub const WIDE_INTERVAL: f64 = 0.5;
 
 /// The width of the group column: the longest name, at least 12.
-fn group_width<'a>(groups: impl Iterator<Item = &'a str>) -> usize {
-    groups.map(str::len).max().unwrap_or(0).max(12)
+fn group_width(names: &Names, groups: impl Iterator<Item = String>) -> usize {
+    groups.map(|g| names.of(&g).chars().count()).max().unwrap_or(0).max(12)
 }
 
 /// Regime counts per group (one line each) and the probabilities over all
 /// runs with their intervals.
-pub fn final_regimes(table: &[RegimeCount]) -> String {
+pub fn final_regimes(table: &[RegimeCount], names: &Names) -> String {
     let mut s = String::new();
     let horizon = table.first().map_or(0.0, |r| r.t_years);
-    let g = group_width(table.iter().map(|r| r.group.as_str()));
+    let g = group_width(names, table.iter().map(|r| r.group.clone()));
     let _ = writeln!(s, "Final regimes at {} years (counts; failed runs are left out):", short(horizon));
     let _ = write!(s, "  {:<g$} {:>5} {:>6}", "group", "runs", "failed");
     for r in Regime::ALL {
@@ -56,7 +57,7 @@ pub fn final_regimes(table: &[RegimeCount]) -> String {
     }
     s.push('\n');
     for chunk in table.chunks(Regime::ALL.len()) {
-        let _ = write!(s, "  {:<g$} {:>5} {:>6}", chunk[0].group, chunk[0].runs, chunk[0].failed);
+        let _ = write!(s, "  {:<g$} {:>5} {:>6}", names.of(&chunk[0].group), chunk[0].runs, chunk[0].failed);
         for c in chunk {
             let _ = write!(s, " {:>8}", c.count);
         }
@@ -69,7 +70,7 @@ pub fn final_regimes(table: &[RegimeCount]) -> String {
     let mut wide = false;
     for chunk in table.chunks(Regime::ALL.len()) {
         if chunk[0].runs == 0 {
-            let _ = writeln!(s, "  {:<g$} no finished run", chunk[0].group);
+            let _ = writeln!(s, "  {:<g$} no finished run", names.of(&chunk[0].group));
             continue;
         }
         let parts: Vec<String> = chunk
@@ -81,7 +82,7 @@ pub fn final_regimes(table: &[RegimeCount]) -> String {
                 format!("{} {:.2} [{:.2}, {:.2}]{flag}", c.regime.short(), c.probability, c.ci_low, c.ci_high)
             })
             .collect();
-        let _ = writeln!(s, "  {:<g$} {}", chunk[0].group, parts.join(", "));
+        let _ = writeln!(s, "  {:<g$} {}", names.of(&chunk[0].group), parts.join(", "));
     }
     if wide {
         let _ = writeln!(s, "  (* too few runs in the group to pin that probability down)");
@@ -90,9 +91,9 @@ pub fn final_regimes(table: &[RegimeCount]) -> String {
 }
 
 /// The share of each regime over time, for every group.
-pub fn regimes_over_time(table: &[RegimeCount]) -> String {
+pub fn regimes_over_time(table: &[RegimeCount], names: &Names) -> String {
     let mut s = String::new();
-    let g = group_width(table.iter().map(|r| r.group.as_str()));
+    let g = group_width(names, table.iter().map(|r| r.group.clone()));
     let _ = writeln!(s, "Regimes over time (share of the runs reaching each time, %):");
     let _ = write!(s, "  {:<g$} {:>7} {:>5}", "group", "years", "runs");
     for r in Regime::ALL {
@@ -100,7 +101,13 @@ pub fn regimes_over_time(table: &[RegimeCount]) -> String {
     }
     s.push('\n');
     for chunk in table.chunks(Regime::ALL.len()) {
-        let _ = write!(s, "  {:<g$} {:>7} {:>5}", chunk[0].group, short(chunk[0].t_years), chunk[0].runs);
+        let _ = write!(
+            s,
+            "  {:<g$} {:>7} {:>5}",
+            names.of(&chunk[0].group),
+            short(chunk[0].t_years),
+            chunk[0].runs
+        );
         for c in chunk {
             let p = if c.runs == 0 { "-".to_string() } else { format!("{:.1}", 100.0 * c.probability) };
             let _ = write!(s, " {p:>8}");
@@ -141,9 +148,9 @@ pub fn population(table: &[PopulationCount], objects: usize) -> String {
 }
 
 /// Deceleration times per group.
-pub fn deceleration(table: &[TimeSummary]) -> String {
+pub fn deceleration(table: &[TimeSummary], names: &Names) -> String {
     let mut s = String::new();
-    let g = group_width(table.iter().map(|r| r.group.as_str()));
+    let g = group_width(names, table.iter().map(|r| r.group.clone()));
     let _ = writeln!(
         s,
         "Deceleration stage (days; mean..p95 over the runs whose stage ended; KM: Kaplan-Meier over all runs, the others censored at the horizon):"
@@ -158,7 +165,7 @@ pub fn deceleration(table: &[TimeSummary]) -> String {
         let _ = writeln!(
             s,
             "  {:<g$} {:>5} {:>5} {:>7} {:>6} {:>6} {:>6} {:>6} {:>7} {:>7} {:>7}{}",
-            r.group,
+            names.of(&r.group),
             r.runs,
             r.ended,
             days(r.mean),
@@ -179,9 +186,9 @@ pub fn deceleration(table: &[TimeSummary]) -> String {
 }
 
 /// When the final regime set in, per group.
-pub fn settling(table: &[TimeSummary]) -> String {
+pub fn settling(table: &[TimeSummary], names: &Names) -> String {
     let mut s = String::new();
-    let g = group_width(table.iter().map(|r| r.group.as_str()));
+    let g = group_width(names, table.iter().map(|r| r.group.clone()));
     let _ = writeln!(
         s,
         "Time to the final regime (years; over the runs that settled; KM: all runs, chaos and decelerating censored at the horizon):"
@@ -196,7 +203,7 @@ pub fn settling(table: &[TimeSummary]) -> String {
         let _ = writeln!(
             s,
             "  {:<g$} {:>5} {:>7} {:>6} {:>6} {:>6} {:>7} {:>7}{}",
-            r.group,
+            names.of(&r.group),
             r.runs,
             r.ended,
             years(r.quantiles[2]),
@@ -334,13 +341,14 @@ mod tests {
     #[test]
     fn few_runs_are_said_so_never_printed_as_bare_nan() {
         let few = rows(4);
-        let text = final_regimes(&tables::final_regimes(&few));
+        let text = final_regimes(&tables::final_regimes(&few), &Names::keys());
         assert!(
             text.contains("  g            mag-rot 0.50 [0.15, 0.85]*, chaos 0.50 [0.15, 0.85]*"),
             "{text}"
         );
         assert!(text.contains("too few runs in the group"), "{text}");
-        let decel = deceleration(&tables::time_summaries(&few, |r| r.deceleration_days, |_| None));
+        let decel =
+            deceleration(&tables::time_summaries(&few, |r| r.deceleration_days, |_| None), &Names::keys());
         assert!(decel.contains("(few)") && decel.contains("fewer than 10 runs"), "{decel}");
         let names = ["f".to_string()];
         let factors: Vec<Vec<f64>> = (0..4).map(|i| vec![i as f64]).collect();
@@ -350,9 +358,10 @@ mod tests {
 
         // Enough runs: nothing flagged.
         let many = rows(200);
-        let text = final_regimes(&tables::final_regimes(&many));
+        let text = final_regimes(&tables::final_regimes(&many), &Names::keys());
         assert!(!text.contains("]*") && text.contains("chaos 0.50 [0.43, 0.57]"), "{text}");
-        let decel = deceleration(&tables::time_summaries(&many, |r| r.deceleration_days, |_| None));
+        let decel =
+            deceleration(&tables::time_summaries(&many, |r| r.deceleration_days, |_| None), &Names::keys());
         assert!(!decel.contains("(few)"), "{decel}");
     }
 }

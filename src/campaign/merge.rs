@@ -89,8 +89,9 @@ pub fn merge_command(out: &Path, shards: &[PathBuf], format: Option<TableFormat>
             }
         }
     }
-    summary(&rows, 0.0, 0, rows.len() as u64);
     let info = super::pipeline::campaign_info(&loaded.scenario);
+    let names = analysis::groups::Names::new(&info.name, &info.objects, analysis::groups::Face::Plain);
+    summary(&rows, &names, 0.0, 0, rows.len() as u64);
     crate::out!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance, format)?);
     crate::aggregates::remove_dropped(&dropped, format)?;
     super::say_written(out);

@@ -359,14 +359,16 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
         if previous.is_empty() { timings } else { previous + timings.trim_start_matches("run_id,wall_s\n") };
     write_text(&timings_path, &merged, false)?;
     if !args.quiet {
-        summary(&rows, progress.elapsed(), progress.computed, resumed);
+        let info = pipeline::campaign_info(scenario);
+        let names = analysis::groups::Names::new(&info.name, &info.objects, analysis::groups::Face::Plain);
+        summary(&rows, &names, progress.elapsed(), progress.computed, resumed);
     }
     Ok(rows)
 }
 
 /// The closing lines on stderr: runs, failures, the mean final omega of
-/// every group.
-pub fn summary(rows: &[RunRow], wall: f64, computed: u64, resumed: u64) {
+/// every group (by its `names`).
+pub fn summary(rows: &[RunRow], names: &analysis::groups::Names, wall: f64, computed: u64, resumed: u64) {
     let failed: Vec<&RunRow> = rows.iter().filter(|r| !r.is_ok()).collect();
     // The groups in the order the tables on stdout give them (run order).
     let mut by_group: Vec<(&str, (usize, f64))> = Vec::new();
@@ -386,7 +388,7 @@ pub fn summary(rows: &[RunRow], wall: f64, computed: u64, resumed: u64) {
         failed.len()
     );
     for (group, (n, sum)) in by_group {
-        crate::errln!("  {group}: {n} ok, mean final omega/omega_0 {:.3}", sum / n as f64);
+        crate::errln!("  {}: {n} ok, mean final omega/omega_0 {:.3}", names.of(group), sum / n as f64);
     }
     for r in failed.iter().take(10) {
         crate::errln!("  run {} failed: {}", r.run_id, r.error.as_deref().unwrap_or("?"));
