@@ -179,6 +179,28 @@ fn legend_sized<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
         .map_err(err)
 }
 
+/// The height of a [`legend_row`] under a figure, pixels.
+const LEGEND_ROW: u32 = 36;
+
+/// The regimes' key as one row of points and names, centred in `area` (a
+/// strip under the plot), so that no legend box covers what is drawn.
+fn legend_row<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, regimes: &[Regime]) -> DrawResult {
+    let font: TextStyle = ("sans-serif", 15).into_font().into();
+    let widths: Vec<i32> = regimes
+        .iter()
+        .map(|r| area.estimate_text_size(r.name(), &font).map_or(120, |(w, _)| w as i32) + 44)
+        .collect();
+    let (w, h) = area.dim_in_pixel();
+    let mut x = (w as i32 - widths.iter().sum::<i32>()).max(0) / 2;
+    let y = h as i32 / 2;
+    for (regime, width) in regimes.iter().zip(widths) {
+        area.draw(&Circle::new((x + 8, y), 4, colour(*regime).filled())).map_err(err)?;
+        area.draw(&Text::new(regime.name(), (x + 18, y - 8), font.clone())).map_err(err)?;
+        x += width;
+    }
+    Ok(())
+}
+
 /// A y axis of categories at 0, 1, ...: the mesh with `names` as labels.
 fn category_axis<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
@@ -443,14 +465,15 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
     let n = groups.len();
     let names: Vec<String> = groups.iter().rev().map(|(g, _)| c.label(g)).collect();
     let label_width = names.iter().map(|g| g.chars().count()).max().unwrap_or(4) as u32 * 8 + 20;
-    let mut chart = ChartBuilder::on(root)
+    let (plot, key) = root.split_vertically(root.dim_in_pixel().1 - LEGEND_ROW);
+    let mut chart = ChartBuilder::on(&plot)
         .caption(format!("{}: final regimes per group (95% Wilson intervals)", c.name), ("sans-serif", 22))
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(label_width.min(420))
-        // Room above the first group for the legend, so that it covers no interval.
-        // A little past 1, so that a point at p = 1 sits clear of the frame.
-        .build_cartesian_2d(0.0..1.03, -0.5..(n as f64 - 0.5 + 0.33 * regimes.len() as f64 + 0.2))
+        // The key is under the plot, so the groups fill it; a little past
+        // 1, so that a point at p = 1 sits clear of the frame.
+        .build_cartesian_2d(0.0..1.03, -0.5..n as f64 - 0.5)
         .map_err(err)?;
     category_axis(&mut chart, &names, "probability", 14)?;
     let width = 0.7 / regimes.len().max(1) as f64;
@@ -483,14 +506,9 @@ fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign)
         chart
             .draw_series(bars.into_iter().map(|b| PathElement::new(b, style.stroke_width(2))))
             .map_err(err)?;
-        chart
-            .draw_series(points.into_iter().map(|p| Circle::new(p, 4, style.filled())))
-            .map_err(err)?
-            .label(regime.name())
-            .legend(move |(x, y)| Circle::new((x + 8, y), 4, style.filled()));
+        chart.draw_series(points.into_iter().map(|p| Circle::new(p, 4, style.filled()))).map_err(err)?;
     }
-    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
-    Ok(())
+    legend_row(&key, &regimes)
 }
 
 fn draw_over_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign) -> DrawResult {
@@ -758,54 +776,88 @@ fn draw_deceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Camp
     Ok(())
 }
 
+/// The height of final_omega.png: a row per group.
+fn final_omega_height(groups: usize) -> u32 {
+    (150 + 40 * groups as u32).clamp(500, 2400)
+}
+
+/// Each group's runs as one row of points (the first group on top, its
+/// runs spread across the row in their order), the final omega on a log
+/// axis across, the regimes' levels as vertical dashed lines.
 fn draw_final_omega<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign) -> DrawResult {
-    let ok: Vec<&RunRow> = c.rows.iter().filter(|r| r.final_omega_mean.is_some_and(|w| w > 0.0)).collect();
-    let (lo, hi) = omega_range(ok.iter().filter_map(|r| r.final_omega_mean));
-    let n = c.rows.iter().map(|r| r.run_id).max().unwrap_or(0) as f64 + 1.0;
-    let mut chart = ChartBuilder::on(root)
+    let mut groups = groups(&c.rows);
+    groups.retain(|(g, _)| g != tables::ALL);
+    let n = groups.len();
+    let names: Vec<String> = groups.iter().rev().map(|(g, _)| c.label(g)).collect();
+    let label_width = names.iter().map(|g| g.chars().count()).max().unwrap_or(4) as u32 * 8 + 20;
+    let settled = |r: &&RunRow| r.final_omega_mean.is_some_and(|w| w > 0.0);
+    let (lo, hi) = omega_range(c.rows.iter().filter(settled).filter_map(|r| r.final_omega_mean));
+    let (plot, key) = root.split_vertically(root.dim_in_pixel().1 - LEGEND_ROW);
+    let mut chart = ChartBuilder::on(&plot)
         .caption(
             format!(
-                "{}: final \u{3c9}/\u{3c9}\u{2080} of every run (mean over the last window; dashed: the regimes' levels)",
+                "{}: final \u{3c9}/\u{3c9}\u{2080} of every run by group (mean over the last window; dashed: the regimes' levels)",
                 c.name
             ),
             ("sans-serif", 20),
         )
         .margin(15)
         .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(-0.5..n - 0.5, (lo..hi).log_scale().with_key_points(log_ticks(lo, hi)))
+        .y_label_area_size(label_width.min(420))
+        .build_cartesian_2d((lo..hi).log_scale().with_key_points(log_ticks(lo, hi)), -0.5..n as f64 - 0.5)
         .map_err(err)?;
+    let label = |y: &f64| {
+        let k = y.round();
+        if (y - k).abs() < 1e-6 && k >= 0.0 {
+            names.get(k as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
     chart
         .configure_mesh()
         .light_line_style(WHITE)
-        .x_label_formatter(&|x| if x.fract() == 0.0 { tick(x) } else { String::new() })
-        .y_label_formatter(&tick)
-        .x_desc("run")
-        .y_desc("\u{3c9}/\u{3c9}\u{2080} (log scale)")
+        .x_label_formatter(&tick)
+        .y_labels(n.max(2) * 4 + 1)
+        .y_label_formatter(&label)
+        .disable_y_mesh()
+        .x_desc("\u{3c9}/\u{3c9}\u{2080} (log scale)")
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
+    // The rows' boundaries.
+    for k in 1..n {
+        let y = k as f64 - 0.5;
+        chart.draw_series([PathElement::new([(lo, y), (hi, y)], MUTED.stroke_width(1))]).map_err(err)?;
+    }
     for (level, regime) in LEVELS {
         let style = colour(regime).mix(0.6).stroke_width(1);
         chart
-            .draw_series(DashedLineSeries::new([(-0.5, level), (n - 0.5, level)], 10, 6, style))
+            .draw_series(DashedLineSeries::new([(level, -0.5), (level, n as f64 - 0.5)], 10, 6, style))
             .map_err(err)?;
     }
-    for regime in present_regimes(&c.rows) {
-        let style = colour(regime);
-        let points: Vec<(f64, f64)> = ok
-            .iter()
-            .filter(|r| r.regime == Some(regime))
-            .map(|r| (r.run_id as f64, r.final_omega_mean.unwrap()))
-            .collect();
-        chart
-            .draw_series(points.into_iter().map(|p| Circle::new(p, 3, style.filled())))
-            .map_err(err)?
-            .label(regime.name())
-            .legend(move |(x, y)| Circle::new((x + 8, y), 4, style.filled()));
+    // Where each run sits: its group's row, spread by its place in the group.
+    let mut at: std::collections::HashMap<u64, f64> = std::collections::HashMap::new();
+    for (i, (_, members)) in groups.iter().enumerate() {
+        let row = (n - 1 - i) as f64;
+        let k = members.len().max(1) as f64;
+        for (j, r) in members.iter().enumerate() {
+            at.insert(r.run_id, row + 0.35 - 0.7 * (j as f64 + 0.5) / k);
+        }
     }
-    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
-    Ok(())
+    let regimes = present_regimes(&c.rows);
+    for regime in &regimes {
+        let style = colour(*regime);
+        let points: Vec<(f64, f64)> = c
+            .rows
+            .iter()
+            .filter(settled)
+            .filter(|r| r.regime == Some(*regime))
+            .map(|r| (r.final_omega_mean.unwrap(), at[&r.run_id]))
+            .collect();
+        chart.draw_series(points.into_iter().map(|p| Circle::new(p, 3, style.filled()))).map_err(err)?;
+    }
+    legend_row(&key, &regimes)
 }
 
 // ------------------------------------------------------------ sensitivity
@@ -926,7 +978,8 @@ pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<V
     ));
     written.extend(render!(&figures.join("regimes_over_time"), (1200, 700), format, draw_over_time, &c));
     written.extend(render!(&figures.join("deceleration"), (1200, 700), format, draw_deceleration, &c));
-    written.extend(render!(&figures.join("final_omega"), (1200, 650), format, draw_final_omega, &c));
+    let size = (1200, final_omega_height(n_groups - 1));
+    written.extend(render!(&figures.join("final_omega"), size, format, draw_final_omega, &c));
     if !c.objects.is_empty() {
         let size = (1200, POPULATION_TOP + POPULATION_ROW * c.objects.len() as u32 + POPULATION_BOTTOM);
         written.extend(render!(&figures.join("population"), size, format, draw_population, &c));

@@ -159,8 +159,11 @@ fn a_run_and_its_campaign_are_drawn() {
         &figures.join("deceleration.svg"),
         &["deceleration time (days)", "years", "eddy only", "magnetic lock", "all runs"],
     );
-    check_png(&figures.join("final_omega.png"), (1200, 650), 0.01);
-    check_svg(&figures.join("final_omega.svg"), &["\u{3c9}/\u{3c9}\u{2080} (log scale)", "run"]);
+    check_png(&figures.join("final_omega.png"), (1200, 500), 0.01);
+    check_svg(
+        &figures.join("final_omega.svg"),
+        &["\u{3c9}/\u{3c9}\u{2080} (log scale)", "eddy only", "magnetic lock"],
+    );
     // No sensitivity study, no sensitivity figure; no temporary files left.
     assert!(!figures.join("sensitivity.png").exists());
     let names: Vec<String> = std::fs::read_dir(&figures)
@@ -224,4 +227,77 @@ fn the_deceleration_figure_labels_every_group_even_when_there_are_many() {
     let mut wanted: Vec<&str> = labels.iter().map(String::as_str).collect();
     wanted.push("all runs");
     check_svg(&dir.join("out/figures/deceleration.svg"), &wanted);
+}
+
+/// final_omega.png draws each group's runs as a row (0.7.0 put every run
+/// on one axis of run indices, with no groups): a point per settled run at
+/// its final omega on a log axis, the rows in the table's order with each
+/// group's runs in its own band, the group named at its row.
+#[test]
+fn the_final_omega_figure_shows_each_group_as_a_row() {
+    let dir = temp_dir("plot-final-omega");
+    // Each cell its own spin, so that the rows spread across the axis.
+    let cells: String = [("none", 0.5), ("x", 1.0), ("z", 2.0)]
+        .iter()
+        .map(|(d, omega)| {
+            let m = if *d == "none" { 0 } else { 20 };
+            let axis = if *d == "none" { "x" } else { d };
+            format!(
+                "[[cells]]\nlabel = \"m {d}\"\nbody.residual_moment.magnitude_a_m2 = {m}\n\
+                 body.residual_moment.direction = \"{axis}\"\ninitial.omega_deg_s = {omega}\n"
+            )
+        })
+        .collect();
+    let text = format!(
+        "name = \"rows\"\nseed = 2\nhorizon_years = 0.01\n{}[analysis]\nwindow_years = 0.002\n\
+         [initial]\nomega_deg_s = 2.0\ndirection = {{ fibonacci = 5 }}\n{cells}",
+        common::TYPICAL
+    );
+    std::fs::write(dir.join("rows.toml"), text).unwrap();
+    ok(&despin(&["run", "rows.toml", "-o", "out", "--plots"], &dir));
+    let svg = std::fs::read_to_string(dir.join("out/figures/final_omega.svg")).unwrap();
+    for name in ["m none", "m x", "m z"] {
+        assert!(svg.lines().any(|l| l.trim() == name), "no row label {name}");
+    }
+    assert!(!svg.lines().any(|l| l.trim() == "run"), "the axis of run indices is gone");
+    let (rows, _) = analysis::runs::read_runs(&dir.join("out/runs.arrow")).unwrap();
+    let settled: Vec<&analysis::runs::RunRow> =
+        rows.iter().filter(|r| r.final_omega_mean.is_some_and(|w| w > 0.0)).collect();
+    assert_eq!(settled.len(), 15);
+    // The runs' points (radius 3; the key's are 4): one per settled run.
+    let points: Vec<(f64, f64)> = svg
+        .split("<circle")
+        .skip(1)
+        .filter(|t| t.contains(" r=\"3\""))
+        .map(|t| {
+            let get = |name: &str| -> f64 {
+                let at = t.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+                t[at..].split('"').next().unwrap().parse().unwrap()
+            };
+            (get("cx"), get("cy"))
+        })
+        .collect();
+    assert_eq!(points.len(), settled.len());
+    // Rows: top to bottom in the runs' group order, five points each, every
+    // band clear of the next.
+    let mut ys: Vec<f64> = points.iter().map(|p| p.1).collect();
+    ys.sort_by(f64::total_cmp);
+    let bands: Vec<&[f64]> = ys.chunks(5).collect();
+    for pair in bands.windows(2) {
+        assert!(pair[0][4] < pair[1][0], "rows overlap: {ys:?}");
+    }
+    // Across: log omega, to a pixel (cx = a + b ln omega through the points,
+    // matched by rank).
+    let mut xs: Vec<f64> = points.iter().map(|p| p.0).collect();
+    xs.sort_by(f64::total_cmp);
+    let mut ln: Vec<f64> = settled.iter().map(|r| r.final_omega_mean.unwrap().ln()).collect();
+    ln.sort_by(f64::total_cmp);
+    let n = ln.len() as f64;
+    let (ml, mx) = (ln.iter().sum::<f64>() / n, xs.iter().sum::<f64>() / n);
+    let b = ln.iter().zip(&xs).map(|(l, x)| (l - ml) * (x - mx)).sum::<f64>()
+        / ln.iter().map(|l| (l - ml).powi(2)).sum::<f64>();
+    for (l, x) in ln.iter().zip(&xs) {
+        assert!((mx + b * (l - ml) - x).abs() <= 1.5, "a point at {x} px for ln omega {l}");
+    }
+    assert!(b > 100.0, "the axis is logarithmic in omega and spans the figure: {b} px per e-fold");
 }
