@@ -168,6 +168,10 @@ enum Command {
     Plot {
         /// A trajectory file (from simulate) or a campaign directory (with runs.arrow).
         input: PathBuf,
+        /// The run's per-orbit statistics (from `simulate --orbits`): omega and
+        /// the angles drawn as per-orbit envelopes rather than samples.
+        #[arg(long)]
+        orbits: Option<PathBuf>,
         /// Where the figures go (default: beside the trajectory, or DIR/figures).
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
@@ -218,8 +222,13 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate { scenario, run, output, orbits, format, plots } => {
             simulate::simulate_command(&scenario, run, &output, orbits.as_deref(), format).and_then(
-                |written| {
-                    if plots { plot::plot_command(&written[0], None, plot::Format::Both) } else { Ok(()) }
+                |(written, per_orbit)| {
+                    if plots {
+                        let figures =
+                            plot::plot_run(&written[0], Some(&[per_orbit]), None, plot::Format::Both)?;
+                        plot::say_written(&figures);
+                    }
+                    Ok(())
                 },
             )
         }
@@ -235,7 +244,11 @@ fn main() -> ExitCode {
                 ..campaign::RunArgs::new(&scenario, &output)
             })
             .and_then(|_| {
-                if plots && !sharded { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }
+                if plots && !sharded {
+                    plot::plot_command(&output, None, None, plot::Format::Both)
+                } else {
+                    Ok(())
+                }
             })
         }
         Command::Extend { dir, runs, draws_per_object, threads, lanes, format } => {
@@ -250,14 +263,16 @@ fn main() -> ExitCode {
         Command::Merge { output, shards, format } => campaign::merge::merge_command(&output, &shards, format),
         Command::Sensitivity { scenario, output, threads, resume, plots, format } => {
             sensitivity::sensitivity_command(&scenario, &output, threads, resume, format).and_then(|_| {
-                if plots { plot::plot_command(&output, None, plot::Format::Both) } else { Ok(()) }
+                if plots { plot::plot_command(&output, None, None, plot::Format::Both) } else { Ok(()) }
             })
         }
         Command::Analyze { dir, format } => aggregates::analyze_command(&dir, format),
         Command::Slurm(args) => slurm::slurm_command(&args),
         Command::Field(args) => despin::field::field_command(&args),
         Command::Status { dir } => campaign::status::status_command(&dir),
-        Command::Plot { input, output, format } => plot::plot_command(&input, output.as_deref(), format),
+        Command::Plot { input, orbits, output, format } => {
+            plot::plot_command(&input, orbits.as_deref(), output.as_deref(), format)
+        }
         Command::Scenarios { show: None } => {
             list_scenarios();
             Ok(())

@@ -86,14 +86,15 @@ pub fn simulate_run(
 
 /// Runs `run` of `scenario_arg` and writes its trajectory to `output` (and
 /// its per-orbit statistics to `orbits`), in `format` (by default the one
-/// `output`'s extension names). Returns the trajectory files written.
+/// `output`'s extension names). Returns the trajectory files written and
+/// the per-orbit statistics (for the figure).
 pub fn simulate_command(
     scenario_arg: &str,
     run: u64,
     output: &Path,
     orbits: Option<&Path>,
     format: Option<TableFormat>,
-) -> Result<Vec<PathBuf>, Failure> {
+) -> Result<(Vec<PathBuf>, RecordBatch), Failure> {
     let format = format.unwrap_or_else(|| format_of(output));
     let loaded = load_scenario(scenario_arg)?;
     let scenario = &loaded.scenario;
@@ -133,5 +134,5 @@ pub fn simulate_command(
             "run {run} failed: {reason} (the trajectory up to then is in the file)"
         )));
     }
-    Ok(written)
+    Ok((written, done.per_orbit))
 }

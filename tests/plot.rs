@@ -301,3 +301,44 @@ fn the_final_omega_figure_shows_each_group_as_a_row() {
     }
     assert!(b > 100.0, "the axis is logarithmic in omega and spans the figure: {b} px per e-fold");
 }
+
+/// A run's figure draws omega and the angles as per-orbit envelopes when it
+/// has the per-orbit statistics (a band and a mean line each: 0.7.0 drew
+/// daily samples, which alias into clouds), puts years on top of a long
+/// run, keeps sigma's samples to at most 4000 points, and without the
+/// statistics draws the samples as before.
+#[test]
+fn a_runs_figure_draws_per_orbit_envelopes() {
+    let dir = temp_dir("plot-envelopes");
+    let text = format!(
+        "name = \"env\"\nseed = 4\nhorizon_years = 1\nsample_interval_days = 0.05\n{}\
+         [initial]\nomega_deg_s = 2.0\ndirection = {{ rho_deg = 30, sigma_deg = 120 }}\n",
+        common::TYPICAL
+    );
+    std::fs::write(dir.join("env.toml"), text).unwrap();
+    ok(&despin(&["simulate", "env.toml", "-o", "run.arrow", "--orbits", "orbits.arrow", "--plots"], &dir));
+    let svg = std::fs::read_to_string(dir.join("run.svg")).unwrap();
+    // omega, rho, delta_m and theta: a band each; sigma: samples.
+    assert_eq!(svg.matches("<polygon").count(), 4, "one band per enveloped panel");
+    let circles = svg.matches("<circle").count();
+    assert!(circles > 3000 && circles <= 4000, "sigma's samples, thinned to at most 4000: {circles}");
+    assert!(svg.contains("per orbit: the mean (line)"), "the caption says what is drawn");
+    assert!(svg.lines().any(|l| l.trim() == "years"), "a years axis on a year-long run");
+    assert!(svg.len() < 1_000_000, "{} bytes", svg.len());
+    // The same from the files, and from the per-orbit file alone.
+    ok(&despin(&["plot", "run.arrow", "--orbits", "orbits.arrow", "-o", "again", "--format", "svg"], &dir));
+    assert_eq!(std::fs::read_to_string(dir.join("again/run.svg")).unwrap(), svg);
+    ok(&despin(&["plot", "orbits.arrow", "-o", "alone", "--format", "svg"], &dir));
+    let alone = std::fs::read_to_string(dir.join("alone/orbits.svg")).unwrap();
+    assert_eq!(alone.matches("<polygon").count(), 4, "the per-orbit file alone: its four envelopes");
+    assert_eq!(alone.matches("<circle").count(), 0, "no samples to draw");
+    // Without the statistics: the samples, no bands.
+    ok(&despin(&["plot", "run.arrow", "-o", "samples", "--format", "svg"], &dir));
+    let samples = std::fs::read_to_string(dir.join("samples/run.svg")).unwrap();
+    assert_eq!(samples.matches("<polygon").count(), 0);
+    assert!(samples.matches("<circle").count() > 3 * 3000, "rho, delta_m, theta and sigma as samples");
+    // --orbits with a campaign is refused, by its name.
+    let out = despin(&["plot", ".", "--orbits", "orbits.arrow"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--orbits goes with a trajectory file"));
+}
