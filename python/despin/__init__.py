@@ -36,7 +36,9 @@ __all__ = [
     "ScenarioError",
     "analyze",
     "extend",
+    "field",
     "open_campaign",
+    "plot",
     "run",
     "scenarios",
     "sensitivity",
@@ -266,8 +268,58 @@ class Campaign:
                 return _despin.read_table(os.fspath(path))
         return None
 
+    def plot(self, out_dir: Union[None, str, "os.PathLike[str]"] = None, format: str = "png") -> List[Path]:
+        """Draws the campaign's figures, as ``despin plot DIR`` does (the
+        same files: regimes, regimes_over_time, deceleration, final_omega,
+        and population or sensitivity where there are such tables), into
+        ``out_dir`` (default: the campaign's ``figures/``), as ``"png"``,
+        ``"svg"`` or ``"both"``. Returns the paths written; in a notebook,
+        ``IPython.display.Image(path)`` shows one."""
+        return plot(self.out_dir, out_dir=out_dir, format=format)
+
     def __repr__(self) -> str:
         return f"Campaign({os.fspath(self.out_dir)!r}, runs={self.runs.num_rows})"
+
+
+def plot(
+    path: Union[str, "os.PathLike[str]"],
+    orbits: Union[None, str, "os.PathLike[str]"] = None,
+    out_dir: Union[None, str, "os.PathLike[str]"] = None,
+    format: str = "png",
+) -> List[Path]:
+    """Draws the figures of a campaign directory or of one run's trajectory
+    file, as ``despin plot`` does, and returns the paths written. For a
+    trajectory, ``orbits`` is its per-orbit statistics file (omega and the
+    angles are then drawn per orbit, as envelopes); the figure goes beside
+    the file unless ``out_dir`` says where. ``format``: ``"png"``,
+    ``"svg"`` or ``"both"``. A path that is neither raises
+    :class:`CampaignError`."""
+    written = _despin.plot(
+        os.fspath(path),
+        None if orbits is None else os.fspath(orbits),
+        None if out_dir is None else os.fspath(out_dir),
+        format,
+    )
+    return [Path(p) for p in written]
+
+
+def field(
+    epoch: str,
+    lat_deg: float,
+    lon_deg: float,
+    alt_km: float,
+    model: str = "igrf",
+    degree: int = 13,
+) -> Dict[str, Any]:
+    """The geomagnetic field at one point as the engine sees it, as
+    ``despin field`` gives it: ``epoch`` in UTC (``"2013-06-01T00:00:00Z"``),
+    geocentric latitude and east longitude in degrees, altitude above the
+    6371.2 km sphere in km; ``model`` ``"igrf"`` (IGRF-14 to ``degree``) or
+    ``"dipole"`` (the paper's centred dipole). Returns a dict: ``north_nt``,
+    ``east_nt``, ``down_nt``, ``total_nt`` and ``gradient_nt_per_km``
+    (rows: north, east, down of B; columns: along north, east, down). A
+    value out of range raises ValueError naming the argument."""
+    return _despin.field(epoch, lat_deg, lon_deg, alt_km, model, degree)
 
 
 def run(

@@ -377,6 +377,94 @@ fn check_campaign(py: Python<'_>, dir: PathBuf) -> PyResult<PathBuf> {
         .map_err(|f| failure(py, f))
 }
 
+/// Draws the figures of a campaign directory or a trajectory file (with its
+/// per-orbit statistics `orbits`), as `despin plot` does: the paths written.
+#[pyfunction]
+#[pyo3(signature = (input, orbits=None, out_dir=None, format="png"))]
+fn plot(
+    py: Python<'_>,
+    input: PathBuf,
+    orbits: Option<PathBuf>,
+    out_dir: Option<PathBuf>,
+    format: &str,
+) -> PyResult<Vec<PathBuf>> {
+    use clap::ValueEnum;
+    let format = despin::figures::Format::from_str(format, true).map_err(|_| {
+        PyValueError::new_err(format!("format={format:?}: expected \"png\", \"svg\" or \"both\""))
+    })?;
+    py.detach(|| {
+        if input.is_dir() {
+            if orbits.is_some() {
+                return Err(Failure::Input(format!(
+                    "orbits=: {} is a campaign; orbits= goes with a trajectory file",
+                    input.display()
+                )));
+            }
+            despin::figures::plot_campaign(&input, out_dir.as_deref(), format)
+        } else if input.is_file() {
+            let per_orbit = match &orbits {
+                Some(path) => Some(analysis::io::read_table(path).map_err(Failure::Input)?.1),
+                None => None,
+            };
+            despin::figures::plot_run(&input, per_orbit.as_deref(), out_dir.as_deref(), format)
+        } else {
+            Err(Failure::Input(format!("{}: no such file or directory", input.display())))
+        }
+    })
+    .map_err(|f| failure(py, f))
+}
+
+/// The geomagnetic field at a point, as `despin field` gives it: a dict of
+/// the north, east and down components and the total (nT), and the
+/// gradient in those axes (nT/km).
+#[pyfunction]
+#[pyo3(signature = (epoch, lat_deg, lon_deg, alt_km, model="igrf", degree=13))]
+fn field(
+    py: Python<'_>,
+    epoch: &str,
+    lat_deg: f64,
+    lon_deg: f64,
+    alt_km: f64,
+    model: &str,
+    degree: usize,
+) -> PyResult<Py<PyDict>> {
+    use clap::ValueEnum;
+    let model = despin::field::FieldModel::from_str(model, true)
+        .map_err(|_| PyValueError::new_err(format!("model={model:?}: expected \"igrf\" or \"dipole\"")))?;
+    let args = despin::field::FieldArgs {
+        model,
+        degree,
+        epoch: epoch.to_string(),
+        lat: lat_deg,
+        lon: lon_deg,
+        alt_km,
+        json: false,
+    };
+    let f = despin::field::evaluate(&args).map_err(|e| {
+        // The command line's option names in Python's words.
+        let mut m = e.message().to_string();
+        for (cli, python) in [
+            ("--epoch/--degree", "epoch/degree"),
+            ("--epoch", "epoch"),
+            ("--lat", "lat_deg"),
+            ("--lon", "lon_deg"),
+            ("--alt-km", "alt_km"),
+        ] {
+            m = m.replace(cli, python);
+        }
+        PyValueError::new_err(m)
+    })?;
+    let [n, e, d] = f.ned;
+    let out = PyDict::new(py);
+    out.set_item("model", if model == despin::field::FieldModel::Igrf { "igrf" } else { "dipole" })?;
+    out.set_item("north_nt", n)?;
+    out.set_item("east_nt", e)?;
+    out.set_item("down_nt", d)?;
+    out.set_item("total_nt", (n * n + e * e + d * d).sqrt())?;
+    out.set_item("gradient_nt_per_km", f.gradient.map(|row| row.to_vec()).to_vec())?;
+    Ok(out.unbind())
+}
+
 /// For the tests of the zero-copy route: a table of one Float64 column of
 /// `n` values made here, exported as every result is, and the address of
 /// its values' buffer on the Rust side.
@@ -405,6 +493,8 @@ fn _despin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analyze, m)?)?;
     m.add_function(wrap_pyfunction!(read_table, m)?)?;
     m.add_function(wrap_pyfunction!(check_campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(plot, m)?)?;
+    m.add_function(wrap_pyfunction!(field, m)?)?;
     m.add_function(wrap_pyfunction!(zero_copy_probe, m)?)?;
     m.add_function(wrap_pyfunction!(_worker_panic_for_tests, m)?)?;
     Ok(())

@@ -5,6 +5,7 @@ and tables that cross from Rust without a copy.
 The despin binary these tests compare with is $DESPIN_BIN (tests/python.sh
 sets it to the release build), else `despin` on PATH."""
 
+import json
 import os
 import re
 import shutil
@@ -343,3 +344,53 @@ def test_the_envisat_example_gives_readmes_published_spin_down(tmp_path):
     median, low, high, rates = example.spin_down(despin.Scenario.embedded("envisat"), tmp_path / "c")
     assert len(rates) == 32
     assert (round(median, 1), round(low, 1), round(high, 1)) == (91.4, 73.6, 107.7), (median, low, high)
+
+
+def test_plot_draws_the_command_lines_figures(tmp_path, small):
+    c = despin.run(small, out_dir=tmp_path / "c", progress=False)
+    written = c.plot(format="svg")
+    names = sorted(p.name for p in written)
+    assert names == ["deceleration.svg", "final_omega.svg", "regimes.svg", "regimes_over_time.svg"]
+    assert all(p.parent == tmp_path / "c" / "figures" for p in written)
+    subprocess.run([binary(), "plot", str(tmp_path / "c"), "-o", str(tmp_path / "cli"), "--format", "svg"],
+                   check=True, capture_output=True)
+    for p in written:
+        assert p.read_text() == (tmp_path / "cli" / p.name).read_text(), p.name
+    # A run's figure, with its per-orbit envelopes, beside the trajectory.
+    subprocess.run(
+        [binary(), "simulate", str(small), "--run", "1", "-o", str(tmp_path / "t.arrow"),
+         "--orbits", str(tmp_path / "o.arrow")],
+        check=True, capture_output=True,
+    )
+    (png,) = despin.plot(tmp_path / "t.arrow", orbits=tmp_path / "o.arrow")
+    assert png == tmp_path / "t.png" and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(despin.CampaignError, match="no such file or directory"):
+        despin.plot(tmp_path / "missing.arrow")
+    with pytest.raises(despin.CampaignError, match="orbits= goes with a trajectory file"):
+        despin.plot(tmp_path / "c", orbits=tmp_path / "o.arrow")
+    with pytest.raises(ValueError, match='format="jpeg"'):
+        despin.plot(tmp_path / "c", format="jpeg")
+
+
+def test_field_is_the_command_lines(tmp_path):
+    out = subprocess.run(
+        [binary(), "field", "--epoch", "2013-06-01T00:00:00Z", "--lat", "51.5", "--lon", "-0.1",
+         "--alt-km", "770", "--json"],
+        check=True, capture_output=True, text=True,
+    ).stdout
+    cli = json.loads(out)
+    f = despin.field("2013-06-01T00:00:00Z", 51.5, -0.1, 770)
+    for key in ["north_nt", "east_nt", "down_nt", "total_nt"]:
+        assert f[key] == pytest.approx(cli[key], rel=1e-12), key
+    for ours, theirs in zip(f["gradient_nt_per_km"], cli["gradient_nt_per_km"]):
+        assert ours == pytest.approx(theirs, rel=1e-9)
+    # The dipole at the equator points north, with mu_0 mu_E / (4 pi r^3)
+    # there (docs/model.md's mu_0 = 1.257e-6, mu_E = 7.94e22 A m^2).
+    d = despin.field("2013-06-01T00:00:00Z", 0.0, 0.0, 0.0, model="dipole")
+    assert d["down_nt"] == pytest.approx(0.0, abs=1e-6) and d["east_nt"] == pytest.approx(0.0, abs=1e-6)
+    mu0_over_4pi, mu_e, r = 1.257e-6 / (4 * 3.141592653589793), 7.94e22, 6371.2e3
+    assert d["north_nt"] == pytest.approx(mu0_over_4pi * mu_e / r**3 * 1e9, rel=1e-9)
+    with pytest.raises(ValueError, match="lat_deg 95"):
+        despin.field("2013-06-01T00:00:00Z", 95.0, 0.0, 770)
+    with pytest.raises(ValueError, match='model="sun"'):
+        despin.field("2013-06-01T00:00:00Z", 0.0, 0.0, 770, model="sun")
