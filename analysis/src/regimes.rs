@@ -260,6 +260,18 @@ pub struct Thresholds {
     pub tumbling_rho_max_deg: f64,
 }
 
+/// The steady levels of omega/omega_0 of the locked regimes (docs/model.md):
+/// the gravity-gradient lock at 1, 9:5 at 1.8, 19:10 at 1.9 and the
+/// magnetic rotation at 2 (in orbital rates). The figures draw them; each
+/// lies in its regime's band of [`Thresholds`] (tested), the one place
+/// both are defined.
+pub const LEVELS: [(f64, Regime); 4] = [
+    (1.0, Regime::GravitationalStabilization),
+    (1.8, Regime::EddyCurrentRotation),
+    (1.9, Regime::Resonance19To10),
+    (2.0, Regime::MagneticRotation),
+];
+
 impl Default for Thresholds {
     fn default() -> Self {
         Thresholds {

@@ -287,3 +287,17 @@ fn regime_names_round_trip() {
         ]
     );
 }
+
+#[test]
+fn each_level_the_figures_draw_lies_in_its_regimes_band() {
+    use analysis::regimes::{LEVELS, Thresholds};
+    let th = Thresholds::default();
+    for (level, regime) in LEVELS {
+        let band = th.band(regime).unwrap_or_else(|| panic!("{regime:?} has no band"));
+        assert!(band.contains(level), "{regime:?}: level {level} outside [{}, {})", band.low, band.high);
+    }
+    assert_eq!(th.band(Regime::Chaos), None);
+    // The levels are the model's: the 9:5 and 19:10 resonances and twice
+    // the orbital rate, to the bands' precision.
+    assert_eq!(LEVELS.map(|(l, _)| l), [1.0, 1.8, 1.9, 2.0]);
+}
