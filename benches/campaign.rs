@@ -13,30 +13,17 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
+/// The typical satellite of tests/fixtures, its tensor, moment and spin
+/// drawn: `runs` Monte Carlo runs of `days`.
 fn scenario(runs: u64, days: f64) -> String {
+    let body = include_str!("../tests/fixtures/typical_satellite.toml")
+        .replace("scale_s_m4 = 62.5e3", "scale_s_m4 = { uniform = [62.5e3, 125e3] }")
+        .replace("magnitude_a_m2 = 10", "magnitude_a_m2 = { uniform = [0, 20] }")
+        .replace("direction = \"x\"", "direction = \"isotropic\"");
     format!(
-        r#"name = "bench"
-seed = 3
-horizon_years = {}
-sample_interval_days = 1
-[sampling]
-design = "monte-carlo"
-runs = {runs}
-[orbit]
-altitude_km = 770
-inclination_deg = 98.3
-[body]
-inertia_kg_m2 = [2750, 2570, 4070]
-[body.magnetic_tensor]
-kind = "spherical"
-scale_s_m4 = {{ uniform = [62.5e3, 125e3] }}
-[body.residual_moment]
-magnitude_a_m2 = {{ uniform = [0, 20] }}
-direction = "isotropic"
-[initial]
-omega_deg_s = {{ uniform = [0.1, 2.0] }}
-direction = "isotropic"
-"#,
+        "name = \"bench\"\nseed = 3\nhorizon_years = {}\nsample_interval_days = 1\n[sampling]\n\
+         design = \"monte-carlo\"\nruns = {runs}\n{body}[initial]\nomega_deg_s = {{ uniform = [0.1, 2.0] }}\n\
+         direction = \"isotropic\"\n",
         days / 365.25
     )
 }

@@ -15,10 +15,10 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use engine::bench::{Kernel, time_kernel};
 use engine::integrator::Dop853Options;
 use engine::{
-    Kernel, LaneWidth, ModelSwitches, Params, RunConfig, RunInput, RunResult, initial::flat_spin, run_batch,
-    simulate, time_kernel,
+    LaneWidth, ModelSwitches, Params, RunConfig, RunInput, RunResult, initial::flat_spin, run_batch, simulate,
 };
 
 fn median(mut v: Vec<f64>) -> f64 {

@@ -53,9 +53,8 @@ enum Command {
         /// The campaign directory.
         #[arg(short = 'o', long = "output", default_value = "despin-out")]
         output: PathBuf,
-        /// Worker threads, at least 1 (default: all cores).
-        #[arg(long, value_parser = at_least_one)]
-        threads: Option<usize>,
+        #[command(flatten)]
+        workers: Workers,
         /// Continue the campaign already in DIR (nothing finished is redone).
         #[arg(long)]
         resume: bool,
@@ -70,18 +69,8 @@ enum Command {
         /// Also draw the campaign's figures into DIR/figures.
         #[arg(long)]
         plots: bool,
-        /// Runs integrated side by side in SIMD lanes per thread: auto (the
-        /// widest this CPU has), 1, 4 (AVX2) or 8 (AVX-512). Speed only:
-        /// every width writes the same bytes.
-        #[arg(long, default_value = "auto")]
-        lanes: engine::LaneWidth,
-        /// Table files: arrow (Arrow IPC), parquet, or both (the same
-        /// columns and provenance). runs.arrow is always written.
-        /// Default: the format the campaign remembers (arrow for a new one);
-        /// a format given is remembered, and the files of a format dropped
-        /// are removed (and named).
-        #[arg(long, value_name = "arrow|parquet|both")]
-        format: Option<TableFormat>,
+        #[command(flatten)]
+        tables: Tables,
     },
     /// Merges finished shard directories into DIR, as an unsharded run would have written it.
     Merge {
@@ -90,13 +79,8 @@ enum Command {
         output: PathBuf,
         /// The shard directories (all N of them).
         shards: Vec<PathBuf>,
-        /// Table files: arrow (Arrow IPC), parquet, or both (the same
-        /// columns and provenance). runs.arrow is always written.
-        /// Default: the format the campaign remembers (arrow for a new one);
-        /// a format given is remembered, and the files of a format dropped
-        /// are removed (and named).
-        #[arg(long, value_name = "arrow|parquet|both")]
-        format: Option<TableFormat>,
+        #[command(flatten)]
+        tables: Tables,
     },
     /// Grows a finished Monte Carlo (or Sobol') campaign, keeping every run: as if run at the new size from the start.
     Extend {
@@ -108,18 +92,10 @@ enum Command {
         /// A population's new draws per object.
         #[arg(long)]
         draws_per_object: Option<u64>,
-        /// Worker threads, at least 1 (default: all cores).
-        #[arg(long, value_parser = at_least_one)]
-        threads: Option<usize>,
-        /// Runs side by side in SIMD lanes per thread (speed only).
-        #[arg(long, default_value = "auto")]
-        lanes: engine::LaneWidth,
-        /// Table files: arrow (Arrow IPC), parquet, or both.
-        /// Default: the format the campaign remembers (arrow for a new one);
-        /// a format given is remembered, and the files of a format dropped
-        /// are removed (and named).
-        #[arg(long, value_name = "arrow|parquet|both")]
-        format: Option<TableFormat>,
+        #[command(flatten)]
+        workers: Workers,
+        #[command(flatten)]
+        tables: Tables,
     },
     /// Runs a Saltelli scenario and writes Sobol' indices to DIR/sensitivity.arrow.
     Sensitivity {
@@ -128,34 +104,23 @@ enum Command {
         /// The campaign directory.
         #[arg(short = 'o', long = "output", default_value = "despin-sensitivity")]
         output: PathBuf,
-        /// Worker threads, at least 1 (default: all cores).
-        #[arg(long, value_parser = at_least_one)]
-        threads: Option<usize>,
+        #[command(flatten)]
+        workers: Workers,
         /// Continue the campaign already in DIR.
         #[arg(long)]
         resume: bool,
         /// Also draw the indices and the campaign's figures into DIR/figures.
         #[arg(long)]
         plots: bool,
-        /// Table files: arrow (Arrow IPC), parquet, or both (the same
-        /// columns and provenance). runs.arrow is always written.
-        /// Default: the format the campaign remembers (arrow for a new one);
-        /// a format given is remembered, and the files of a format dropped
-        /// are removed (and named).
-        #[arg(long, value_name = "arrow|parquet|both")]
-        format: Option<TableFormat>,
+        #[command(flatten)]
+        tables: Tables,
     },
     /// Recomputes the aggregate tables of a campaign from DIR/runs.arrow alone.
     Analyze {
         /// The campaign directory.
         dir: PathBuf,
-        /// Table files: arrow (Arrow IPC), parquet, or both (the same
-        /// columns and provenance). runs.arrow is always written.
-        /// Default: the format the campaign remembers (arrow for a new one);
-        /// a format given is remembered, and the files of a format dropped
-        /// are removed (and named).
-        #[arg(long, value_name = "arrow|parquet|both")]
-        format: Option<TableFormat>,
+        #[command(flatten)]
+        tables: Tables,
     },
     /// Writes (and with --submit, submits) a campaign as a Slurm array job plus a merge job.
     Slurm(slurm::SlurmArgs),
@@ -187,6 +152,32 @@ enum Command {
         #[arg(long, value_name = "NAME")]
         show: Option<String>,
     },
+}
+
+/// How many runs at once: the worker threads and the SIMD lanes of each,
+/// as every command that integrates a campaign takes them.
+#[derive(clap::Args, Debug)]
+struct Workers {
+    /// Worker threads, at least 1 (default: all cores).
+    #[arg(long, value_parser = at_least_one)]
+    threads: Option<usize>,
+    /// Runs integrated side by side in SIMD lanes per thread: auto (the
+    /// widest this CPU has), 1, 4 (AVX2) or 8 (AVX-512). Speed only:
+    /// every width writes the same bytes.
+    #[arg(long, default_value = "auto")]
+    lanes: engine::LaneWidth,
+}
+
+/// The table files' format, as every command that writes tables takes it.
+#[derive(clap::Args, Debug)]
+struct Tables {
+    /// Table files: arrow (Arrow IPC), parquet, or both (the same columns
+    /// and provenance). runs.arrow is always written. Default: the format
+    /// the campaign remembers (arrow for a new one); a format given is
+    /// remembered, and the files of a format dropped are removed (and
+    /// named).
+    #[arg(long, value_name = "arrow|parquet|both")]
+    format: Option<TableFormat>,
 }
 
 /// A count of at least 1 (`--threads 0` would mean "all cores" to the
@@ -232,15 +223,15 @@ fn main() -> ExitCode {
                 },
             )
         }
-        Command::Run { scenario, output, threads, resume, shard, chunk, plots, lanes, format } => {
+        Command::Run { scenario, output, workers, resume, shard, chunk, plots, tables } => {
             let sharded = shard.is_some_and(|s| s.n > 1);
             campaign::run_command(&campaign::RunArgs {
-                threads,
+                threads: workers.threads,
                 resume,
                 shard,
                 chunk,
-                lanes,
-                format,
+                lanes: workers.lanes,
+                format: tables.format,
                 ..campaign::RunArgs::new(&scenario, &output)
             })
             .and_then(|_| {
@@ -251,22 +242,36 @@ fn main() -> ExitCode {
                 }
             })
         }
-        Command::Extend { dir, runs, draws_per_object, threads, lanes, format } => {
+        Command::Extend { dir, runs, draws_per_object, workers, tables } => {
             let extent = match (runs, draws_per_object) {
                 (Some(n), _) => campaign::grow::Extent::Runs(n),
                 (None, Some(n)) => campaign::grow::Extent::DrawsPerObject(n),
                 (None, None) => unreachable!("clap requires one"),
             };
-            let args = campaign::RunArgs { threads, lanes, format, ..campaign::RunArgs::new("", &dir) };
+            let args = campaign::RunArgs {
+                threads: workers.threads,
+                lanes: workers.lanes,
+                format: tables.format,
+                ..campaign::RunArgs::new("", &dir)
+            };
             campaign::grow::extend_command(extent, &args)
         }
-        Command::Merge { output, shards, format } => campaign::merge::merge_command(&output, &shards, format),
-        Command::Sensitivity { scenario, output, threads, resume, plots, format } => {
-            sensitivity::sensitivity_command(&scenario, &output, threads, resume, format).and_then(|_| {
+        Command::Merge { output, shards, tables } => {
+            campaign::merge::merge_command(&output, &shards, tables.format)
+        }
+        Command::Sensitivity { scenario, output, workers, resume, plots, tables } => {
+            let args = campaign::RunArgs {
+                threads: workers.threads,
+                lanes: workers.lanes,
+                resume,
+                format: tables.format,
+                ..campaign::RunArgs::new(&scenario, &output)
+            };
+            sensitivity::sensitivity_command(&args).and_then(|_| {
                 if plots { plot::plot_command(&output, None, None, plot::Format::Both) } else { Ok(()) }
             })
         }
-        Command::Analyze { dir, format } => aggregates::analyze_command(&dir, format),
+        Command::Analyze { dir, tables } => aggregates::analyze_command(&dir, tables.format),
         Command::Slurm(args) => slurm::slurm_command(&args),
         Command::Field(args) => despin::field::field_command(&args),
         Command::Status { dir } => campaign::status::status_command(&dir),

@@ -25,14 +25,9 @@ use crate::{Failure, LoadedScenario, load_scenario};
 pub const RESAMPLES: usize = 1000;
 
 /// `despin sensitivity SCENARIO [-o DIR]`.
-pub fn sensitivity_command(
-    scenario_arg: &str,
-    out: &Path,
-    threads: Option<usize>,
-    resume: bool,
-    format: Option<TableFormat>,
-) -> Result<(), Failure> {
-    let text = run_sensitivity(&RunArgs { threads, resume, format, ..RunArgs::new(scenario_arg, out) })?;
+pub fn sensitivity_command(args: &RunArgs) -> Result<(), Failure> {
+    let out = &args.out;
+    let text = run_sensitivity(args)?;
     crate::out!("{text}");
     crate::errln!(
         "despin: wrote {} in {}",

@@ -9,32 +9,14 @@ use std::path::Path;
 
 use common::{despin, temp_dir};
 
-/// A Monte Carlo scenario of `runs` short runs (`extra` lines under
-/// [sampling]).
+/// A Monte Carlo scenario of `runs` short runs of the typical satellite of
+/// tests/fixtures, its tensor drawn (`extra` lines under [sampling]).
 fn scenario(design: &str, runs: u64, extra: &str) -> String {
+    let body = common::TYPICAL.replace("scale_s_m4 = 62.5e3", "scale_s_m4 = { uniform = [1e6, 2e6] }");
     format!(
-        r#"name = "mc"
-seed = 9
-horizon_years = 0.3
-sample_interval_days = 2
-[sampling]
-design = "{design}"
-runs = {runs}
-{extra}
-[orbit]
-altitude_km = 770
-inclination_deg = 98.3
-[body]
-inertia_kg_m2 = [2750, 2570, 4070]
-[body.magnetic_tensor]
-kind = "spherical"
-scale_s_m4 = {{ uniform = [1e6, 2e6] }}
-[initial]
-omega_deg_s = 1
-direction = "isotropic"
-[analysis]
-window_years = 0.1
-"#
+        "name = \"mc\"\nseed = 9\nhorizon_years = 0.3\nsample_interval_days = 2\n[sampling]\n\
+         design = \"{design}\"\nruns = {runs}\n{extra}\n{body}[initial]\nomega_deg_s = 1\n\
+         direction = \"isotropic\"\n[analysis]\nwindow_years = 0.1\n"
     )
 }
 

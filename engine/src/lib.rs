@@ -72,7 +72,15 @@ pub mod time;
 mod torques;
 mod trig;
 
-pub use batch::{Kernel, LaneWidth, run_batch, run_batch_parking, time_kernel};
+pub use batch::{LaneWidth, run_batch, run_batch_parking};
+
+/// Pieces of the hot loop timed alone, for `cargo bench` (benches/engine.rs).
+/// Not part of the library's API: hidden from its documentation, and free
+/// to change with the benchmarks.
+#[doc(hidden)]
+pub mod bench {
+    pub use crate::batch::{Kernel, time_kernel};
+}
 pub use body::{Body, BodyError, TYPICAL_TENSOR_SCALE};
 pub use dynamics::{Params, ParamsError, StateVector};
 pub use field::{DipoleField, DipoleKind};

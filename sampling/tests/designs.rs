@@ -3,30 +3,16 @@
 use sampling::Scenario;
 use sampling::{Factor, SaltelliPosition, SaltelliRow, Value};
 
-/// A scenario with two uncertain numbers and a design.
+/// The typical satellite of tests/fixtures with three uncertain numbers
+/// (altitude, tensor, moment) and a design.
 fn scenario(design: &str, runs: u64, direction: &str) -> String {
+    let body = include_str!("../../tests/fixtures/typical_satellite.toml")
+        .replace("altitude_km = 770", "altitude_km = { uniform = [700, 900] }")
+        .replace("scale_s_m4 = 62.5e3", "scale_s_m4 = { log_uniform = [3e4, 3e5] }")
+        .replace("magnitude_a_m2 = 10", "magnitude_a_m2 = { choice = [0, 10, 20] }");
     format!(
-        r#"name = "d"
-seed = 99
-horizon_years = 1
-[sampling]
-design = "{design}"
-runs = {runs}
-[orbit]
-altitude_km = {{ uniform = [700, 900] }}
-inclination_deg = 98.3
-[body]
-inertia_kg_m2 = [2750, 2570, 4070]
-[body.magnetic_tensor]
-kind = "spherical"
-scale_s_m4 = {{ log_uniform = [3e4, 3e5] }}
-[body.residual_moment]
-magnitude_a_m2 = {{ choice = [0, 10, 20] }}
-direction = "x"
-[initial]
-omega_deg_s = 2.0
-direction = {direction}
-"#
+        "name = \"d\"\nseed = 99\nhorizon_years = 1\n[sampling]\ndesign = \"{design}\"\nruns = {runs}\n\
+         {body}[initial]\nomega_deg_s = 2.0\ndirection = {direction}\n"
     )
 }
 

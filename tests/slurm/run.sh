@@ -120,29 +120,16 @@ say "one-node cluster up on $HOST ($CPUS CPUs)"
 # to be cancelled in the middle. Paths with spaces check the quoting.
 mkdir -p "$WORK/my scenarios"
 SCENARIO="$WORK/my scenarios/slurm test.toml"
-cat >"$SCENARIO" <<'EOF'
-name = "slurm-test"
-seed = 11
-horizon_years = 0.5
-[sampling]
-design = "factorial"
-[orbit]
-altitude_km = 770
-inclination_deg = 98.3
-[body]
-inertia_kg_m2 = [2750, 2570, 4070]
-[body.magnetic_tensor]
-kind = "spherical"
-scale_s_m4 = { levels = [62.5e3, 125e3] }
-[body.residual_moment]
-magnitude_a_m2 = { levels = [10, 20] }
-direction = { levels = ["x", "y", "z"] }
-[initial]
-omega_deg_s = 2.0
-direction = { fibonacci = 5 }
-[analysis]
-window_years = 0.1
-EOF
+# The typical satellite of tests/fixtures, its tensor and moment as levels.
+{
+    printf 'name = "slurm-test"\nseed = 11\nhorizon_years = 0.5\n[sampling]\ndesign = "factorial"\n'
+    sed -e 's/^scale_s_m4 = 62.5e3$/scale_s_m4 = { levels = [62.5e3, 125e3] }/' \
+        -e 's/^magnitude_a_m2 = 10$/magnitude_a_m2 = { levels = [10, 20] }/' \
+        -e 's/^direction = "x"$/direction = { levels = ["x", "y", "z"] }/' \
+        "$ROOT/tests/fixtures/typical_satellite.toml"
+    printf '[initial]\nomega_deg_s = 2.0\ndirection = { fibonacci = 5 }\n[analysis]\nwindow_years = 0.1\n'
+} >"$SCENARIO"
+grep -q 'levels = \["x", "y", "z"\]' "$SCENARIO" || fail "the fixture changed: $SCENARIO has no moment levels"
 
 say "local reference run"
 "$DESPIN" run "$SCENARIO" -o "$WORK/local" --threads "$CPUS" >"$WORK/local.log" 2>&1 || fail "local run failed"
