@@ -230,7 +230,7 @@ fn bench_against_ode_solvers(params: &Params) {
 /// 770 km polar orbit (one orbit, the Earth turning under it) at the 2013
 /// epoch, RMS and largest, in nT and relative to the field.
 fn bench_igrf() {
-    use engine::igrf::{Igrf, REFERENCE_RADIUS_M};
+    use engine::field::igrf::{Igrf, REFERENCE_RADIUS_M};
     let epoch = engine::time::Epoch::parse("2013-06-01T00:00:00Z").unwrap();
     let r = REFERENCE_RADIUS_M + 770e3;
     let period = std::f64::consts::TAU * (r.powi(3) / engine::constants::MU_EARTH).sqrt();
@@ -252,7 +252,7 @@ fn bench_igrf() {
         let igrf = Igrf::at(&epoch, degree).unwrap();
         // What the right-hand side calls: the field and its rate along the
         // orbit, in inertial axes.
-        let sampled = engine::igrf::IgrfField::new(&epoch, degree).unwrap();
+        let sampled = engine::field::igrf::IgrfField::new(&epoch, degree).unwrap();
         let v = [0.0, 7.4e3, 0.0];
         let (secs, _) = time(5, || {
             let mut acc = 0.0;

@@ -5,7 +5,7 @@
 //! radius) plus the altitude.
 
 use engine::constants::DIPOLE_CONSTANT;
-use engine::igrf::{Igrf, REFERENCE_RADIUS_M};
+use engine::field::igrf::{Igrf, REFERENCE_RADIUS_M};
 use engine::time::Epoch;
 
 use crate::Failure;

@@ -41,10 +41,12 @@ pub enum ParamsError {
 }
 
 /// The IGRF of `field`, if it asks for one, built and checked.
-fn igrf_of(field: &DipoleField) -> Result<Option<std::sync::Arc<crate::igrf::IgrfField>>, ParamsError> {
+fn igrf_of(
+    field: &DipoleField,
+) -> Result<Option<std::sync::Arc<crate::field::igrf::IgrfField>>, ParamsError> {
     let Some(choice) = &field.igrf else { return Ok(None) };
     let epoch = crate::time::Epoch::parse(&choice.epoch).map_err(ParamsError::Igrf)?;
-    let model = crate::igrf::IgrfField::new(&epoch, choice.degree).map_err(ParamsError::Igrf)?;
+    let model = crate::field::igrf::IgrfField::new(&epoch, choice.degree).map_err(ParamsError::Igrf)?;
     Ok(Some(std::sync::Arc::new(model)))
 }
 
@@ -57,7 +59,7 @@ pub struct Params {
     body: Body,
     field: DipoleField,
     /// The field's model when `field` asks for IGRF-14.
-    igrf: Option<std::sync::Arc<crate::igrf::IgrfField>>,
+    igrf: Option<std::sync::Arc<crate::field::igrf::IgrfField>>,
     switches: ModelSwitches,
 }
 
@@ -109,7 +111,7 @@ impl Params {
     }
 
     /// IGRF-14 as the run samples it, when the field is the IGRF.
-    pub fn igrf(&self) -> Option<&std::sync::Arc<crate::igrf::IgrfField>> {
+    pub fn igrf(&self) -> Option<&std::sync::Arc<crate::field::igrf::IgrfField>> {
         self.igrf.as_ref()
     }
 

@@ -49,7 +49,7 @@ pub struct ModelLanes<R> {
     /// The dipole.
     pub dipole: DipoleLanes<R>,
     /// IGRF-14 in place of the dipole (the same model in every lane).
-    pub igrf: Option<std::sync::Arc<crate::igrf::IgrfField>>,
+    pub igrf: Option<std::sync::Arc<crate::field::igrf::IgrfField>>,
     /// 3 mu_G / R_O^3, 1/s^2.
     pub three_mu_over_r3: R,
     /// Principal moments, kg m^2.

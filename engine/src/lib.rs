@@ -58,7 +58,7 @@ mod body;
 pub mod constants;
 pub mod dynamics;
 pub mod field;
-pub mod igrf;
+
 pub mod initial;
 pub mod integrator;
 mod kernel;

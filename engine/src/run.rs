@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 use crate::constants::SECONDS_PER_DAY;
 use crate::dynamics::{Params, STATE_DIM, StateVector};
 use crate::integrator::{
-    Attempt, Controller, Dop853Options, OdeSystem, StepError, StepStats, Verdict, attempt, reached_from,
+    Attempt, Controller, Dop853Options, OdeSystem, StepError, StepStats, Trial, Verdict, attempt,
+    reached_from,
 };
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
@@ -422,7 +423,9 @@ pub(crate) fn set_state_lane<R: Real>(y: &mut [R; STATE_DIM], i: usize, v: &Stat
 /// refilled with the next run at once. Every lane steps on its own (its own
 /// time, step size, acceptance, stops and outcome); the lanes only share
 /// the arithmetic. All runs must share one model kind
-/// ([`ModelLanes::same_kind`]).
+/// ([`ModelLanes::same_kind`]). Each pass is the scheme: refill the empty
+/// lanes, every live lane proposes its step, one attempt for all, each
+/// lane concludes its own, and the accepted lanes observe.
 #[inline(always)]
 pub(crate) fn run_lanes<R: Real>(
     next: &mut NextWork<'_>,
@@ -431,27 +434,97 @@ pub(crate) fn run_lanes<R: Real>(
     should_park: &mut ShouldPark<'_>,
     park: &mut Park<'_>,
 ) {
-    let w = R::LANES;
-    let mut runs: Vec<Option<LaneRun>> = (0..w).map(|_| None).collect();
-    let mut models: Vec<Option<ModelLanes<f64>>> = vec![None; w];
-    let mut model: Option<ModelLanes<R>> = None;
-    let mut attempts: Vec<Option<Attempt>> = vec![None; w];
-    assert!(w <= MAX_LANES);
-    let mut y = [R::splat(0.0); STATE_DIM];
-    let mut k = [[R::splat(0.0); STATE_DIM]; 12];
-    let (mut rtol, mut atol) = (R::splat(0.0), R::splat(0.0));
-    let (mut t_lanes, mut h_lanes) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
-    let mut acc = OrbitAccumulator::<R>::new();
-    let mut exhausted = false;
+    let mut batch = Batch::<R>::new();
     loop {
-        // Refill the empty lanes.
+        let refilled = batch.refill(next, on_step.as_deref_mut());
+        // The caller may want the runs in flight elsewhere (when it has
+        // nothing left to start and another thread is idle, or fewer lanes
+        // would do).
+        let live = batch.live();
+        if live > 0 && should_park(live) {
+            batch.park_all(park);
+            return;
+        }
+        if refilled {
+            batch.gather_model();
+        }
+        if batch.model.is_none() {
+            return;
+        }
+        if !batch.propose(done) {
+            if batch.exhausted && batch.live() == 0 {
+                return;
+            }
+            continue;
+        }
+        let trial = batch.attempt();
+        let accepted = batch.conclude(&trial, done);
+        if accepted == 0 {
+            continue;
+        }
+        batch.keep(accepted, &trial);
+        batch.observe(accepted, on_step.as_deref_mut());
+    }
+}
+
+/// The lanes of [`run_lanes`]: each lane's run, its model and its proposed
+/// attempt, and the shared vectors (state, stages, tolerances, the orbit
+/// accumulator) that hold every lane's values side by side.
+struct Batch<R: Real> {
+    runs: Vec<Option<LaneRun>>,
+    models: Vec<Option<ModelLanes<f64>>>,
+    /// The lanes' models side by side, rebuilt when a lane is refilled.
+    model: Option<ModelLanes<R>>,
+    attempts: Vec<Option<Attempt>>,
+    y: [R; STATE_DIM],
+    k: [[R; STATE_DIM]; 12],
+    rtol: R,
+    atol: R,
+    t: [f64; MAX_LANES],
+    h: [f64; MAX_LANES],
+    acc: OrbitAccumulator<R>,
+    /// `next` has nothing more to hand out.
+    exhausted: bool,
+}
+
+// The lanes are indices into several per-lane arrays at once.
+#[allow(clippy::needless_range_loop)]
+impl<R: Real> Batch<R> {
+    fn new() -> Self {
+        let w = R::LANES;
+        assert!(w <= MAX_LANES);
+        Batch {
+            runs: (0..w).map(|_| None).collect(),
+            models: vec![None; w],
+            model: None,
+            attempts: vec![None; w],
+            y: [R::splat(0.0); STATE_DIM],
+            k: [[R::splat(0.0); STATE_DIM]; 12],
+            rtol: R::splat(0.0),
+            atol: R::splat(0.0),
+            t: [0.0; MAX_LANES],
+            h: [0.0; MAX_LANES],
+            acc: OrbitAccumulator::<R>::new(),
+            exhausted: false,
+        }
+    }
+
+    /// The lanes with a run.
+    fn live(&self) -> usize {
+        self.runs.iter().filter(|r| r.is_some()).count()
+    }
+
+    /// Fills the empty lanes with the work `next` hands out (a new run, or
+    /// a parked one with every bit it had); whether any lane was filled.
+    #[inline(always)]
+    fn refill(&mut self, next: &mut NextWork<'_>, mut on_step: Option<&mut StepObserver<'_>>) -> bool {
         let mut refilled = false;
-        for i in 0..w {
-            if runs[i].is_some() || exhausted {
+        for i in 0..R::LANES {
+            if self.runs[i].is_some() || self.exhausted {
                 continue;
             }
             let Some(work) = next() else {
-                exhausted = true;
+                self.exhausted = true;
                 break;
             };
             let parked = match work {
@@ -464,75 +537,83 @@ pub(crate) fn run_lanes<R: Real>(
                 }
                 Work::Resume(parked) => *parked,
             };
-            let ParkedRun { run, model: run_model, y: y_i, f0, rtol: rtol_i, atol: atol_i, accumulator } =
-                parked;
-            acc.put_lane(i, &accumulator);
-            set_state_lane(&mut y, i, &y_i);
-            set_state_lane(&mut k[0], i, &f0);
-            rtol.set_lane(i, rtol_i);
-            atol.set_lane(i, atol_i);
-            models[i] = Some(run_model);
-            runs[i] = Some(run);
+            let ParkedRun { run, model, y, f0, rtol, atol, accumulator } = parked;
+            self.acc.put_lane(i, &accumulator);
+            set_state_lane(&mut self.y, i, &y);
+            set_state_lane(&mut self.k[0], i, &f0);
+            self.rtol.set_lane(i, rtol);
+            self.atol.set_lane(i, atol);
+            self.models[i] = Some(model);
+            self.runs[i] = Some(run);
             refilled = true;
         }
-        // The caller may want the runs in flight elsewhere (when it has
-        // nothing left to start and another thread is idle, or fewer lanes
-        // would do).
-        let live = runs.iter().filter(|r| r.is_some()).count();
-        if live > 0 && should_park(live) {
-            for i in 0..w {
-                if let Some(run) = runs[i].take() {
-                    park(Box::new(ParkedRun {
-                        run,
-                        model: models[i].clone().expect("a live lane has its model"),
-                        y: state_lane(&y, i),
-                        f0: state_lane(&k[0], i),
-                        rtol: rtol.lane(i),
-                        atol: atol.lane(i),
-                        accumulator: acc.take_lane(i),
-                    }));
-                }
-            }
-            return;
-        }
-        if refilled {
-            // A lane that has never had a run computes a copy of a live one.
-            let live = models.iter().flatten().next().expect("a lane was just filled").clone();
-            let all: Vec<ModelLanes<f64>> =
-                models.iter().map(|m| m.clone().unwrap_or_else(|| live.clone())).collect();
-            model = Some(ModelLanes::gather(&all));
-        }
-        let Some(model) = model.as_ref() else { return };
+        refilled
+    }
 
-        // Every live lane proposes its attempt, or ends.
+    /// Hands every run in flight to `park`, every bit kept.
+    fn park_all(&mut self, park: &mut Park<'_>) {
+        for i in 0..R::LANES {
+            if let Some(run) = self.runs[i].take() {
+                park(Box::new(ParkedRun {
+                    run,
+                    model: self.models[i].clone().expect("a live lane has its model"),
+                    y: state_lane(&self.y, i),
+                    f0: state_lane(&self.k[0], i),
+                    rtol: self.rtol.lane(i),
+                    atol: self.atol.lane(i),
+                    accumulator: self.acc.take_lane(i),
+                }));
+            }
+        }
+    }
+
+    /// The lanes' models side by side (a lane that has never had a run
+    /// computes a copy of a live one).
+    fn gather_model(&mut self) {
+        let live = self.models.iter().flatten().next().expect("a lane was just filled").clone();
+        let all: Vec<ModelLanes<f64>> =
+            self.models.iter().map(|m| m.clone().unwrap_or_else(|| live.clone())).collect();
+        self.model = Some(ModelLanes::gather(&all));
+    }
+
+    /// Every live lane proposes its attempt, or ends (its result to
+    /// `done`); whether any lane proposed one.
+    #[inline(always)]
+    fn propose(&mut self, done: &mut RunDone<'_>) -> bool {
         let mut any = false;
-        for i in 0..w {
-            attempts[i] = None;
-            let Some(run) = runs[i].as_mut() else { continue };
+        for i in 0..R::LANES {
+            self.attempts[i] = None;
+            let Some(run) = self.runs[i].as_mut() else { continue };
             match run.propose() {
                 Ok(a) => {
-                    t_lanes[i] = run.t;
-                    h_lanes[i] = a.h;
-                    attempts[i] = Some(a);
+                    self.t[i] = run.t;
+                    self.h[i] = a.h;
+                    self.attempts[i] = Some(a);
                     any = true;
                 }
                 Err(outcome) => {
-                    let run = runs[i].take().expect("live");
-                    done(run.token, run.finish(outcome, state_lane(&y, i), i, &mut acc));
+                    let run = self.runs[i].take().expect("live");
+                    done(run.token, run.finish(outcome, state_lane(&self.y, i), i, &mut self.acc));
                 }
             }
         }
-        if !any {
-            if exhausted && runs.iter().all(Option::is_none) {
-                return;
-            }
-            continue;
-        }
+        any
+    }
 
-        let trial = attempt(model, &mut k, R::load(&t_lanes), &y, R::load(&h_lanes), rtol, atol);
+    /// One DOP853 attempt for every lane at once, each from its own time
+    /// with its own step.
+    #[inline(always)]
+    fn attempt(&mut self) -> Trial<R, STATE_DIM> {
+        let model = self.model.as_ref().expect("a model for the live lanes");
+        attempt(model, &mut self.k, R::load(&self.t), &self.y, R::load(&self.h), self.rtol, self.atol)
+    }
 
-        // Every lane accepts or rejects its own attempt. The derivative is
-        // finite where f - f is 0 in every component (NaN otherwise).
+    /// Every lane accepts or rejects its own attempt (a failed one ends,
+    /// its result to `done`); the mask of the lanes that accepted. The
+    /// derivative is finite where f - f is 0 in every component (NaN
+    /// otherwise).
+    #[inline(always)]
+    fn conclude(&mut self, trial: &Trial<R, STATE_DIM>, done: &mut RunDone<'_>) -> u32 {
         let (mut err, mut root8) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
         trial.err.store(&mut err);
         trial.err.sqrt().sqrt().sqrt().store(&mut root8);
@@ -544,62 +625,73 @@ pub(crate) fn run_lanes<R: Real>(
         let mut finite = [0.0; MAX_LANES];
         probe.store(&mut finite);
         let mut accepted = 0u32;
-        for i in 0..w {
-            let Some(a) = attempts[i] else { continue };
-            let run = runs[i].as_mut().expect("live");
+        for i in 0..R::LANES {
+            let Some(a) = self.attempts[i] else { continue };
+            let run = self.runs[i].as_mut().expect("live");
             match run.controller.conclude(&a, err[i], root8[i], finite[i] == 0.0, &mut run.t) {
                 Verdict::Accepted => accepted |= 1 << i,
                 Verdict::Rejected => {}
                 Verdict::Failed(e) => {
-                    let run = runs[i].take().expect("live");
-                    done(run.token, run.finish(Outcome::of_step_error(e), state_lane(&y, i), i, &mut acc));
+                    let run = self.runs[i].take().expect("live");
+                    let y = state_lane(&self.y, i);
+                    done(run.token, run.finish(Outcome::of_step_error(e), y, i, &mut self.acc));
                 }
             }
         }
-        if accepted == 0 {
-            continue;
-        }
+        accepted
+    }
+
+    /// The accepted lanes take the attempt's state and first stage.
+    #[inline(always)]
+    fn keep(&mut self, accepted: u32, trial: &Trial<R, STATE_DIM>) {
         for c in 0..STATE_DIM {
-            y[c] = R::blend(accepted, y[c], trial.y_kept[c]);
-            k[0][c] = R::blend(accepted, k[0][c], trial.f_kept[c]);
+            self.y[c] = R::blend(accepted, self.y[c], trial.y_kept[c]);
+            self.k[0][c] = R::blend(accepted, self.k[0][c], trial.f_kept[c]);
         }
-        // The observations of the accepted lanes that need one, all lanes at once.
+    }
+
+    /// The observations of the accepted lanes that need one, all lanes at
+    /// once, into their per-orbit statistics and samples; and the step to
+    /// `on_step`.
+    #[inline(always)]
+    fn observe(&mut self, accepted: u32, mut on_step: Option<&mut StepObserver<'_>>) {
         let mut observing = 0u32;
         let mut with_sigma = false;
-        for i in 0..w {
+        for i in 0..R::LANES {
             if accepted >> i & 1 != 0 {
-                let run = runs[i].as_ref().expect("live");
+                let run = self.runs[i].as_ref().expect("live");
                 if run.observes() {
                     observing |= 1 << i;
                     with_sigma |= run.at_sample();
                 }
-                t_lanes[i] = run.t;
+                self.t[i] = run.t;
             }
         }
         if observing == 0 && on_step.is_none() {
-            continue;
+            return;
         }
-        let t_now = R::load(&t_lanes);
-        let observed = (observing != 0).then(|| observe_lanes(model, t_now, &y, with_sigma));
+        let model = self.model.as_ref().expect("a model for the live lanes");
+        let t_now = R::load(&self.t);
+        let observed = (observing != 0).then(|| observe_lanes(model, t_now, &self.y, with_sigma));
         if let Some(o) = observed.as_ref() {
-            acc.add(observing, t_now, o);
+            self.acc.add(observing, t_now, o);
         }
         let mut states = [[0.0; MAX_LANES]; STATE_DIM];
         if on_step.is_some() {
             for c in 0..STATE_DIM {
-                y[c].store(&mut states[c]);
+                self.y[c].store(&mut states[c]);
             }
         }
-        for i in 0..w {
+        for i in 0..R::LANES {
             if accepted >> i & 1 == 0 {
                 continue;
             }
-            let run = runs[i].as_mut().expect("live");
+            let run = self.runs[i].as_mut().expect("live");
             if let Some(observer) = on_step.as_deref_mut() {
                 observer(run.token, run.t, &std::array::from_fn(|c| states[c][i]));
             }
             if let Some(o) = observed.as_ref().filter(|_| observing >> i & 1 != 0) {
-                run.record(i, &mut acc, o);
+                run.record(i, &mut self.acc, o);
             }
         }
     }

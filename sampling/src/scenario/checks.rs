@@ -234,14 +234,14 @@ impl Scenario {
                         .into(),
                 );
             };
-            if !(1..=engine::igrf::MAX_DEGREE).contains(&self.model.igrf_degree) {
+            if !(1..=engine::field::igrf::MAX_DEGREE).contains(&self.model.igrf_degree) {
                 return e(
                     "model.igrf_degree",
                     format!("IGRF-14 has degrees 1 to 13, got {}", self.model.igrf_degree),
                 );
             }
             let epoch = engine::time::Epoch::parse(epoch).expect("checked above");
-            if let Err(m) = engine::igrf::Igrf::at(&epoch, 1) {
+            if let Err(m) = engine::field::igrf::Igrf::at(&epoch, 1) {
                 return e("orbit.epoch", m);
             }
         }

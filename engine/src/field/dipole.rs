@@ -1,4 +1,4 @@
-//! The geomagnetic field: a centred dipole, aligned with the Earth's axis or
+//! The centred dipole, aligned with the Earth's axis or
 //! tilted and turning with the Earth, and its rate of change along the orbit.
 //!
 //! `B(R) = C [3 R (k . R) / |R|^5 - k / |R|^3]`, C = mu_0 mu_E / (4 pi), with

@@ -30,7 +30,7 @@ const SIZE: usize = (MAX_DEGREE + 1) * (MAX_DEGREE + 2) / 2;
 
 type Coefficients = [f64; SIZE];
 
-static SHC: &str = include_str!("../data/IGRF14.shc");
+static SHC: &str = include_str!("../../data/IGRF14.shc");
 
 /// The index of (n, m) in a triangular array, n = 0..=N, m = 0..=n.
 fn index(n: usize, m: usize) -> usize {
@@ -529,7 +529,7 @@ mod tests {
     /// ppigrf 2.1.0 (`igrf_gc`, the same coefficients) at points over the
     /// globe and 300-1500 km: (date, r km, colatitude deg, east longitude
     /// deg, B_r, B_theta, B_phi nT).
-    const PPIGRF: &[(&str, f64, f64, f64, [f64; 3])] = &include!("../tests/data/ppigrf_values.in");
+    const PPIGRF: &[(&str, f64, f64, f64, [f64; 3])] = &include!("../../tests/data/ppigrf_values.in");
 
     #[test]
     fn the_field_matches_ppigrf_over_the_globe() {
