@@ -12,6 +12,7 @@ use analysis::runs::{CampaignInfo, RunRow, campaign_info, factor_columns, read_r
 use analysis::{report, tables};
 
 use crate::Failure;
+use crate::notes::{Note, Notes};
 
 /// The aggregate files (by their Arrow names: with `--format parquet`
 /// each is NAME.parquet), in the order they are written.
@@ -77,17 +78,21 @@ pub fn dropped_files(dir: &Path, format: TableFormat) -> Vec<std::path::PathBuf>
 /// Removes what is left of `dropped` ([`dropped_files`], found before the
 /// tables were written in `format`) and says which files went: the
 /// campaign's tables are then in its format only.
-pub fn remove_dropped(dropped: &[std::path::PathBuf], format: TableFormat) -> Result<(), Failure> {
+pub fn remove_dropped(
+    dropped: &[std::path::PathBuf],
+    format: TableFormat,
+    notes: &Notes,
+) -> Result<(), Failure> {
     for f in dropped {
         analysis::io::remove_if_present(f).map_err(|e| Failure::Run(e.to_string()))?;
     }
     let gone: Vec<String> =
         dropped.iter().map(|f| f.file_name().unwrap_or_default().to_string_lossy().into_owned()).collect();
     if !gone.is_empty() {
-        crate::errln!(
-            "despin: removed {} (the campaign's tables are now {format}, as --format asked)",
+        notes.warn(format!(
+            "removed {} (the campaign's tables are now {format}, as --format asked)",
             gone.join(", ")
-        );
+        ));
     }
     Ok(())
 }
@@ -231,6 +236,17 @@ pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenanc
             e
         })
     })?;
+    let (info, provenance) = described(&path, &metadata)?;
+    analysis::runs::check_windows(&path, &rows, info.window_days).map_err(Failure::Input)?;
+    Ok((rows, info, provenance))
+}
+
+/// What the metadata of the runs.arrow at `path` says of its campaign: what
+/// its readers need, and its provenance (no scenario parsed).
+pub fn described(
+    path: &Path,
+    metadata: &std::collections::HashMap<String, String>,
+) -> Result<(CampaignInfo, Provenance), Failure> {
     let field = |key: &str| {
         metadata
             .get(key)
@@ -241,17 +257,16 @@ pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenanc
     let seed: u64 = field("despin.seed")?
         .parse()
         .map_err(|e| Failure::Input(format!("{}: despin.seed: {e}", path.display())))?;
-    let info = campaign_info(&path, &metadata).map_err(Failure::Input)?;
-    analysis::runs::check_windows(&path, &rows, info.window_days).map_err(Failure::Input)?;
+    let info = campaign_info(path, metadata).map_err(Failure::Input)?;
     let provenance =
         Provenance { version: field("despin.version")?, scenario: text, seed, extra: info.entries() };
-    Ok((rows, info, provenance))
+    Ok((info, provenance))
 }
 
 /// Recomputes the tables of the finished campaign in `dir` from its
 /// runs.arrow alone, in `format`: the aggregates and, for a Saltelli
 /// campaign, the Sobol' indices. Returns the report to print.
-pub fn analyze(dir: &Path, format: TableFormat) -> Result<String, Failure> {
+pub fn analyze(dir: &Path, format: TableFormat, notes: &Notes) -> Result<String, Failure> {
     let (rows, info, provenance) = read_campaign(dir)?;
     let mut report = write_aggregates(dir, &rows, &info, &provenance, format)?;
     if crate::sensitivity::is_saltelli(&rows) {
@@ -263,6 +278,7 @@ pub fn analyze(dir: &Path, format: TableFormat) -> Result<String, Failure> {
             &provenance.scenario,
             provenance.seed,
             format,
+            notes,
         )?;
     }
     Ok(report)
@@ -271,9 +287,10 @@ pub fn analyze(dir: &Path, format: TableFormat) -> Result<String, Failure> {
 /// `despin analyze DIR`, writing the tables in `format` (None: the
 /// format the campaign remembers).
 pub fn analyze_command(dir: &Path, format: Option<TableFormat>) -> Result<(), Failure> {
-    crate::out!("{}", analyze_campaign(dir, format)?);
+    let notes = Notes::printing();
+    notes.say(Note::Report(analyze_campaign(dir, format, &notes)?));
     let written = written(dir, FILES.iter().chain(&["sensitivity.arrow"]).copied());
-    crate::errln!("despin: wrote {} in {}", written.join(", "), dir.display());
+    notes.summary(format!("despin: wrote {} in {}", written.join(", "), dir.display()));
     Ok(())
 }
 
@@ -281,13 +298,13 @@ pub fn analyze_command(dir: &Path, format: Option<TableFormat>) -> Result<(), Fa
 /// the format asked for or the one the campaign remembers, which is kept in
 /// its manifest; the files of a dropped format are removed and named.
 /// Returns the report.
-pub fn analyze_campaign(dir: &Path, format: Option<TableFormat>) -> Result<String, Failure> {
+pub fn analyze_campaign(dir: &Path, format: Option<TableFormat>, notes: &Notes) -> Result<String, Failure> {
     // Read before anything is written: a directory that is no campaign is
     // refused as it is.
     read_campaign(dir)?;
     let format = settle_format(dir, format)?;
     let dropped = dropped_files(dir, format);
-    let report = analyze(dir, format)?;
-    remove_dropped(&dropped, format)?;
+    let report = analyze(dir, format, notes)?;
+    remove_dropped(&dropped, format, notes)?;
     Ok(report)
 }

@@ -55,6 +55,7 @@ pub mod failure;
 pub mod field;
 pub mod figures;
 pub mod load;
+pub mod notes;
 pub mod population;
 pub mod sensitivity;
 pub mod simulate;

@@ -19,6 +19,7 @@ use analysis::sensitivity::{SaltelliOutputs, first_order_given_data, input_bins,
 use sampling::scenario::Design;
 
 use crate::campaign::{RunArgs, run_campaign};
+use crate::notes::{Note, Notes};
 use crate::{Failure, LoadedScenario, load_scenario};
 
 /// Bootstrap resamples for the intervals.
@@ -28,12 +29,12 @@ pub const RESAMPLES: usize = 1000;
 pub fn sensitivity_command(args: &RunArgs) -> Result<(), Failure> {
     let out = &args.out;
     let text = run_sensitivity(args)?;
-    crate::out!("{text}");
-    crate::errln!(
+    args.notes.say(Note::Report(text));
+    args.notes.summary(format!(
         "despin: wrote {} in {}",
         crate::aggregates::written(out, ["sensitivity.arrow"]).join(", "),
         out.display()
-    );
+    ));
     Ok(())
 }
 
@@ -62,7 +63,7 @@ pub fn run_sensitivity_of(loaded: &LoadedScenario, args: &RunArgs) -> Result<Str
     run_campaign(loaded, args)?;
     let (rows, _) = read_runs(&args.out.join("runs.arrow")).map_err(Failure::Run)?;
     let format = crate::campaign::directory::campaign_format(&args.out, args.format);
-    write_sensitivity(&args.out, &rows, &loaded.text, s.seed, format)
+    write_sensitivity(&args.out, &rows, &loaded.text, s.seed, format, &args.notes)
 }
 
 /// Whether `rows` are the runs of a Saltelli design (each with its base
@@ -81,13 +82,14 @@ pub fn write_sensitivity(
     scenario_text: &str,
     seed: u64,
     format: TableFormat,
+    notes: &Notes,
 ) -> Result<String, Failure> {
-    let table = indices(rows, seed)?;
+    let table = indices(rows, seed, notes)?;
     let censored = analysis::outputs::censored(rows);
     if censored > 0 {
-        crate::errln!(
-            "despin: {censored} runs still braking at the horizon count with the horizon in deceleration_days"
-        );
+        notes.warn(format!(
+            "{censored} runs still braking at the horizon count with the horizon in deceleration_days"
+        ));
     }
     let provenance = Provenance {
         version: env!("CARGO_PKG_VERSION").into(),
@@ -147,7 +149,9 @@ fn coordinates(row: &RunRow, input: &str) -> Option<Vec<f64>> {
 
 /// The Sobol' indices of every output, from the rows of a Saltelli
 /// campaign alone: their base points, rows (A, B, A_B^i) and factor values.
-pub fn indices(rows: &[RunRow], seed: u64) -> Result<Vec<SensitivityRow>, Failure> {
+/// An output without indices (too few complete base points, or no
+/// variance) is left out, and `notes` says why.
+pub fn indices(rows: &[RunRow], seed: u64, notes: &Notes) -> Result<Vec<SensitivityRow>, Failure> {
     // The inputs, in the order of the A_B rows of the first base point.
     let mut inputs: Vec<String> = Vec::new();
     let mut blocks: BTreeMap<u64, Vec<(DesignRow, usize)>> = BTreeMap::new();
@@ -198,13 +202,13 @@ pub fn indices(rows: &[RunRow], seed: u64) -> Result<Vec<SensitivityRow>, Failur
         }
         let n = o.a.len() as u64;
         if n < 2 {
-            crate::errln!("despin: {name}: fewer than two complete base points, no indices");
+            notes.warn(format!("{name}: fewer than two complete base points, no indices"));
             continue;
         }
         let all = o.a.iter().chain(&o.b).chain(o.ab.iter().flatten());
         let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
         if lo == hi {
-            crate::errln!("despin: {name}: the same ({lo}) in every run, no variance to share");
+            notes.warn(format!("{name}: the same ({lo}) in every run, no variance to share"));
             continue;
         }
         let y: Vec<f64> = points.iter().map(|p| p.0).collect();

@@ -195,8 +195,11 @@ fn merge_names_a_bad_scenario_by_its_whole_path() {
     let text = std::fs::read_to_string(dir.join("s1/scenario.toml")).unwrap();
     std::fs::write(dir.join("s1/scenario.toml"), text.replace("horizon_years = 0.02", "horizon_years = -1"))
         .unwrap();
+    // Merge reads the runs, not the scenario: a scenario.toml changed since
+    // its shard ran is refused by its whole path, and nothing is written.
     let err = refused(&despin(&["merge", "-o", "m", "s1", "s2"], &dir));
-    assert!(err.contains("s1/scenario.toml:3: horizon_years"), "{err}");
+    assert!(err.contains("s1/scenario.toml: not the scenario its shard ran"), "{err}");
+    assert!(!dir.join("m/runs.arrow").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

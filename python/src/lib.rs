@@ -16,6 +16,7 @@ use arrow::array::{Float64Array, RecordBatch};
 use arrow::datatypes::SchemaRef;
 use arrow_pyarrow::IntoPyArrow;
 use despin::campaign::{ProgressMode, RunArgs, Shard, Snapshot};
+use despin::notes::{Note, Notes};
 use despin::{Failure, LoadedScenario};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
@@ -274,7 +275,7 @@ fn run_args(
         shard,
         format,
         progress: mode,
-        quiet: true,
+        notes: Notes::kept(),
         cancel: Some(cancel),
         ..RunArgs::new(source, out_dir)
     };
@@ -312,7 +313,8 @@ fn run_campaign(
     )?;
     let loaded = scenario.loaded.clone();
     let watch = shared.zip(on_progress);
-    interruptible(
+    let notes = args.notes.clone();
+    let done = interruptible(
         py,
         move || {
             if sensitivity {
@@ -323,7 +325,24 @@ fn run_campaign(
         },
         Some(cancel),
         watch,
-    )
+    );
+    warn(py, &notes)?;
+    done
+}
+
+/// The library's warnings (a damaged file removed, a dropped format's
+/// files, censored runs, an output without indices) as Python warnings
+/// (`UserWarning`); its report and closing lines are dropped (Python has
+/// the tables).
+fn warn(py: Python<'_>, notes: &Notes) -> PyResult<()> {
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    for note in notes.taken() {
+        if let Note::Warning(line) = note {
+            let message = std::ffi::CString::new(line).map_err(|e| PyValueError::new_err(e.to_string()))?;
+            PyErr::warn(py, &category, &message, 1)?;
+        }
+    }
+    Ok(())
 }
 
 /// Grows the campaign in `out_dir` to `runs` (or a population's
@@ -349,7 +368,11 @@ fn extend_campaign(
     let cancel = Arc::new(AtomicBool::new(false));
     let (args, shared) = run_args("", &out_dir, threads, true, None, format, progress, cancel.clone())?;
     let watch = shared.zip(on_progress);
-    interruptible(py, move || despin::campaign::grow::extend_command(extent, &args), Some(cancel), watch)
+    let notes = args.notes.clone();
+    let done =
+        interruptible(py, move || despin::campaign::grow::extend_command(extent, &args), Some(cancel), watch);
+    warn(py, &notes)?;
+    done
 }
 
 /// Recomputes a finished campaign's aggregate tables (and Sobol' indices)
@@ -358,7 +381,10 @@ fn extend_campaign(
 #[pyo3(signature = (dir, format=None))]
 fn analyze(py: Python<'_>, dir: PathBuf, format: Option<&str>) -> PyResult<()> {
     let format: Option<TableFormat> = format.map(str::parse).transpose().map_err(PyValueError::new_err)?;
-    py.detach(|| despin::aggregates::analyze_campaign(&dir, format).map(|_| ())).map_err(|f| failure(py, f))
+    let notes = Notes::kept();
+    let done = py.detach(|| despin::aggregates::analyze_campaign(&dir, format, &notes).map(|_| ()));
+    warn(py, &notes)?;
+    done.map_err(|f| failure(py, f))
 }
 
 /// A table file (Arrow IPC, or Parquet by its name) as a pyarrow.Table.

@@ -146,7 +146,10 @@ def test_a_campaign_is_the_command_lines_byte_for_byte(tmp_path, small):
     assert 'format = "both"' in (tmp_path / "py" / "manifest.toml").read_text()
     despin.analyze(tmp_path / "py")
     assert (tmp_path / "py" / "regimes.parquet").is_file(), "kept without a format"
-    despin.analyze(tmp_path / "py", format="arrow")
+    # The files of the dropped format are removed, and Python is told so
+    # (the library's warnings become Python warnings).
+    with pytest.warns(UserWarning, match=r"removed .*regimes\.parquet.* now arrow"):
+        despin.analyze(tmp_path / "py", format="arrow")
     assert not list((tmp_path / "py").glob("*.parquet"))
 
 
@@ -220,7 +223,9 @@ def test_sensitivity_returns_the_indices_and_the_campaign(tmp_path):
     text = text.replace("{ levels = [312500, 625000] }", "{ uniform = [312500, 625000] }")
     text = text.replace('direction = { levels = ["x", "z"] }', 'direction = "isotropic"')
     text = text.replace("direction = { fibonacci = 4 }", 'direction = "isotropic"')
-    indices, c = despin.sensitivity(despin.Scenario.from_text(text), out_dir=tmp_path / "s", progress=False)
+    # 20 days: every run still braking, which the library says, as a warning.
+    with pytest.warns(UserWarning, match="40 runs still braking at the horizon"):
+        indices, c = despin.sensitivity(despin.Scenario.from_text(text), out_dir=tmp_path / "s", progress=False)
     assert c.sensitivity.equals(indices)
     factors = set(indices.column("factor").to_pylist())
     assert factors == {"body.magnetic_tensor.scale_s_m4", "body.residual_moment.direction", "initial.direction"}

@@ -178,14 +178,14 @@ pub fn rounds(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failure> {
         } else {
             format!("{} runs", rows.len())
         };
-        crate::errln!(
-            "despin: round {round}: {what}, widest 95% half-width {widest:.4} ({group}, {regime}), target {target}"
-        );
+        args.notes.say(crate::notes::Note::Progress(format!(
+            "round {round}: {what}, widest 95% half-width {widest:.4} ({group}, {regime}), target {target}"
+        )));
         if widest <= target || size.count >= cap {
             if widest > target {
-                crate::errln!(
-                    "despin: stopped at max_runs = {max_runs}: the target {target} is not reached ({widest:.4} in {group}, {regime})"
-                );
+                args.notes.warn(format!(
+                    "stopped at max_runs = {max_runs}: the target {target} is not reached ({widest:.4} in {group}, {regime})"
+                ));
             }
             return finish(&loaded, &args, &rows);
         }

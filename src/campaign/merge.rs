@@ -5,15 +5,28 @@ use std::path::{Path, PathBuf};
 
 use analysis::io::TableFormat;
 use analysis::runs::read_runs;
-use sampling::Scenario;
 
 use super::directory::{Lock, Manifest, write_text};
 use super::{RUNS_BATCH_ROWS, Shard, input, run_err, summary, write_runs};
-use crate::{Failure, LoadedScenario};
+use crate::Failure;
+use crate::notes::{Note, Notes};
 
 /// `despin merge -o DIR SHARD_DIR...`, writing the tables in `format`.
 /// None: the format the shards remember.
 pub fn merge_command(out: &Path, shards: &[PathBuf], format: Option<TableFormat>) -> Result<(), Failure> {
+    merge(out, shards, format, &Notes::printing())
+}
+
+/// Merges the finished `shards` into `out`, from their runs.arrow files
+/// alone (the scenario is copied, never parsed again): runs.arrow and the
+/// tables, as an unsharded run of the campaign writes them; its report and
+/// closing lines to `notes`.
+pub fn merge(
+    out: &Path,
+    shards: &[PathBuf],
+    format: Option<TableFormat>,
+    notes: &Notes,
+) -> Result<(), Failure> {
     if shards.is_empty() {
         return Err(input("merge needs the shard directories".into()));
     }
@@ -43,9 +56,14 @@ pub fn merge_command(out: &Path, shards: &[PathBuf], format: Option<TableFormat>
     let text = std::fs::read_to_string(&scenario_path)
         .map_err(|e| input(format!("{}: {e}", scenario_path.display())))?;
     let mut rows = Vec::new();
+    let mut described = None;
     for (m, dir) in manifests.iter().zip(shards) {
         let path = dir.join("runs.arrow");
-        let (shard_rows, _) = read_runs(&path).map_err(|e| input(format!("{e} (is the shard finished?)")))?;
+        let (shard_rows, metadata) =
+            read_runs(&path).map_err(|e| input(format!("{e} (is the shard finished?)")))?;
+        if described.is_none() {
+            described = Some(crate::aggregates::described(&path, &metadata)?);
+        }
         let expected: Vec<u64> = m.shard.runs(0..m.runs).collect();
         if !shard_rows.iter().map(|r| r.run_id).eq(expected.iter().copied()) {
             return Err(input(format!("{}: shard {}/{} is incomplete", dir.display(), m.shard.k, m.shard.n)));
@@ -53,6 +71,17 @@ pub fn merge_command(out: &Path, shards: &[PathBuf], format: Option<TableFormat>
         rows.extend(shard_rows);
     }
     rows.sort_by_key(|r| r.run_id);
+    // What the runs' readers need, and their provenance, as the shards'
+    // runs.arrow carry them; written by this version, as a run would be.
+    let (info, shard_provenance) = described.expect("at least one shard");
+    if super::directory::text_hash(&text) != first.scenario_hash || shard_provenance.scenario != text {
+        return Err(input(format!(
+            "{}: not the scenario its shard ran (changed since, by its hash in the manifest): put the shard's own back, or run the shards again",
+            scenario_path.display()
+        )));
+    }
+    let provenance =
+        analysis::io::Provenance { version: env!("CARGO_PKG_VERSION").into(), ..shard_provenance };
     // Into a new or empty directory, an earlier merge of these shards, or
     // the directory `despin slurm` wrote for them (its scenario.toml is
     // theirs).
@@ -63,17 +92,10 @@ pub fn merge_command(out: &Path, shards: &[PathBuf], format: Option<TableFormat>
     }
     std::fs::create_dir_all(out).map_err(|e| input(format!("{}: {e}", out.display())))?;
     let _lock = Lock::take(out)?;
-    let loaded = LoadedScenario {
-        scenario: Scenario::parse(&text, &scenario_path.display().to_string())
-            .map_err(|e| input(e.to_string()))?,
-        source: scenario_path.display().to_string(),
-        text: text.clone(),
-    };
     write_text(&out.join("scenario.toml"), &text, false)?;
     let dropped = crate::aggregates::dropped_files(out, format);
     let manifest = Manifest { shard: Shard::ALL, format, ..first.clone() };
     write_text(&out.join("manifest.toml"), &manifest.text(), false)?;
-    let provenance = super::pipeline::provenance(&loaded);
     write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance, format)?;
     // The shards' trajectories (their names hold the run id, so they cannot clash).
     for dir in shards {
@@ -89,11 +111,10 @@ pub fn merge_command(out: &Path, shards: &[PathBuf], format: Option<TableFormat>
             }
         }
     }
-    let info = super::pipeline::campaign_info(&loaded.scenario);
     let names = analysis::groups::Names::new(&info.name, &info.objects, analysis::groups::Face::Plain);
-    summary(&rows, &names, 0.0, 0, rows.len() as u64);
-    crate::out!("{}", crate::aggregates::write_aggregates(out, &rows, &info, &provenance, format)?);
-    crate::aggregates::remove_dropped(&dropped, format)?;
-    super::say_written(out);
+    summary(&rows, &names, (0.0, 0, rows.len() as u64), notes);
+    notes.say(Note::Report(crate::aggregates::write_aggregates(out, &rows, &info, &provenance, format)?));
+    crate::aggregates::remove_dropped(&dropped, format, notes)?;
+    super::say_written(out, notes);
     Ok(())
 }

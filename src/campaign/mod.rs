@@ -30,6 +30,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use analysis::io::{Provenance, TableFormat};
 use analysis::runs::{RunRow, runs_batches};
 
+use crate::notes::{Note, Notes};
 use crate::{Failure, LoadedScenario, load_scenario};
 use directory::{Finished, Lock, Manifest, chunk_path, text_hash, write_text};
 use journal::Journal;
@@ -69,9 +70,9 @@ pub struct RunArgs {
     pub format: Option<TableFormat>,
     /// How the progress is shown.
     pub progress: ProgressMode,
-    /// Print nothing but the progress (no report, no summary): for callers
-    /// that read the tables themselves.
-    pub quiet: bool,
+    /// Where the report, the closing lines and the warnings go (the
+    /// command line prints them; Python keeps them).
+    pub notes: Notes,
     /// Set by the caller to stop: no run is started after it, the runs in
     /// flight are dropped within a step, every finished run stays on disk,
     /// and the call returns [`Failure::Interrupted`]; `--resume` continues.
@@ -91,7 +92,7 @@ impl RunArgs {
             lanes: engine::LaneWidth::detect(),
             format: None,
             progress: ProgressMode::Auto,
-            quiet: false,
+            notes: Notes::printing(),
             cancel: None,
         }
     }
@@ -196,10 +197,8 @@ pub fn run_campaign(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failu
         let rows = run_rows(loaded, args)?;
         finish(loaded, args, &rows)?;
     }
-    crate::aggregates::remove_dropped(&dropped, format)?;
-    if !args.quiet {
-        say_written(&args.out);
-    }
+    crate::aggregates::remove_dropped(&dropped, format, &args.notes)?;
+    say_written(&args.out, &args.notes);
     Ok(())
 }
 
@@ -211,11 +210,9 @@ fn finish(loaded: &LoadedScenario, args: &RunArgs, rows: &[RunRow]) -> Result<()
         let provenance = pipeline::provenance(loaded);
         let format = args.format.unwrap_or_default();
         let report = crate::aggregates::write_aggregates(&args.out, rows, &info, &provenance, format)?;
-        if !args.quiet {
-            crate::out!("{report}");
-        }
-    } else if !args.quiet {
-        crate::errln!("despin: shard {shard} done; `despin merge` writes the aggregate tables");
+        args.notes.say(Note::Report(report));
+    } else {
+        args.notes.summary(format!("despin: shard {shard} done; `despin merge` writes the aggregate tables"));
     }
     Ok(())
 }
@@ -283,10 +280,10 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
     let on_disk = Finished::read(out, &manifest)?;
     for (path, why) in &on_disk.damaged {
         std::fs::remove_file(path).map_err(|e| run_err(format!("{}: {e}", path.display())))?;
-        crate::errln!("despin: removed {} ({why}); its runs are redone", path.display());
+        args.notes.warn(format!("removed {} ({why}); its runs are redone", path.display()));
     }
     if on_disk.torn {
-        crate::errln!("despin: the journal ended in a torn record (a crash mid-write); that run is redone");
+        args.notes.warn("the journal ended in a torn record (a crash mid-write); that run is redone");
     }
     for row in on_disk.rows() {
         progress.add(row, false);
@@ -358,17 +355,20 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
     let merged =
         if previous.is_empty() { timings } else { previous + timings.trim_start_matches("run_id,wall_s\n") };
     write_text(&timings_path, &merged, false)?;
-    if !args.quiet {
-        let info = pipeline::campaign_info(scenario);
-        let names = analysis::groups::Names::new(&info.name, &info.objects, analysis::groups::Face::Plain);
-        summary(&rows, &names, progress.elapsed(), progress.computed, resumed);
-    }
+    let info = pipeline::campaign_info(scenario);
+    let names = analysis::groups::Names::new(&info.name, &info.objects, analysis::groups::Face::Plain);
+    summary(&rows, &names, (progress.elapsed(), progress.computed, resumed), &args.notes);
     Ok(rows)
 }
 
 /// The closing lines on stderr: runs, failures, the mean final omega of
 /// every group (by its `names`).
-pub fn summary(rows: &[RunRow], names: &analysis::groups::Names, wall: f64, computed: u64, resumed: u64) {
+pub fn summary(
+    rows: &[RunRow],
+    names: &analysis::groups::Names,
+    (wall, computed, resumed): (f64, u64, u64),
+    notes: &Notes,
+) {
     let failed: Vec<&RunRow> = rows.iter().filter(|r| !r.is_ok()).collect();
     // The groups in the order the tables on stdout give them (run order).
     let mut by_group: Vec<(&str, (usize, f64))> = Vec::new();
@@ -382,24 +382,31 @@ pub fn summary(rows: &[RunRow], names: &analysis::groups::Names, wall: f64, comp
         e.0 += 1;
         e.1 += r.final_omega_mean.unwrap_or(f64::NAN);
     }
-    crate::errln!(
+    notes.summary(format!(
         "despin: {} runs ({computed} computed, {resumed} resumed from disk), {} failed, in {wall:.1} s",
         rows.len(),
         failed.len()
-    );
+    ));
     for (group, (n, sum)) in by_group {
-        crate::errln!("  {}: {n} ok, mean final omega/omega_0 {:.3}", names.of(group), sum / n as f64);
+        notes.summary(format!(
+            "  {}: {n} ok, mean final omega/omega_0 {:.3}",
+            names.of(group),
+            sum / n as f64
+        ));
     }
     for r in failed.iter().take(10) {
-        crate::errln!("  run {} failed: {}", r.run_id, r.error.as_deref().unwrap_or("?"));
+        notes.summary(format!("  run {} failed: {}", r.run_id, r.error.as_deref().unwrap_or("?")));
     }
     if failed.len() > 10 {
-        crate::errln!("  ... and {} more failures (see the status and error columns)", failed.len() - 10);
+        notes.summary(format!(
+            "  ... and {} more failures (see the status and error columns)",
+            failed.len() - 10
+        ));
     }
 }
 
 /// The closing line: every table file the campaign directory `out` holds.
-pub fn say_written(out: &Path) {
+pub fn say_written(out: &Path, notes: &Notes) {
     let files = crate::aggregates::written(out, crate::aggregates::campaign_tables());
-    crate::errln!("despin: wrote {} in {}", files.join(", "), out.display());
+    notes.summary(format!("despin: wrote {} in {}", files.join(", "), out.display()));
 }
