@@ -40,14 +40,27 @@ pub enum ParamsError {
     Igrf(String),
 }
 
-/// The IGRF of `field`, if it asks for one, built and checked.
+/// The IGRF of `field`, if it asks for one, built and checked: one model
+/// per distinct epoch and degree in the process, shared by every run that
+/// asks for it (a campaign of 10,000 runs at one epoch builds it once).
 fn igrf_of(
     field: &DipoleField,
 ) -> Result<Option<std::sync::Arc<crate::field::igrf::IgrfField>>, ParamsError> {
+    use std::collections::HashMap;
+    use std::sync::{Arc, Mutex, OnceLock};
+    type Models = Mutex<HashMap<(u64, usize), Arc<crate::field::igrf::IgrfField>>>;
+    static MODELS: OnceLock<Models> = OnceLock::new();
     let Some(choice) = &field.igrf else { return Ok(None) };
     let epoch = crate::time::Epoch::parse(&choice.epoch).map_err(ParamsError::Igrf)?;
-    let model = crate::field::igrf::IgrfField::new(&epoch, choice.degree).map_err(ParamsError::Igrf)?;
-    Ok(Some(std::sync::Arc::new(model)))
+    let key = (epoch.seconds_since_j2000.to_bits(), choice.degree);
+    let models = MODELS.get_or_init(Default::default);
+    if let Some(model) = models.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+        return Ok(Some(model.clone()));
+    }
+    let model =
+        Arc::new(crate::field::igrf::IgrfField::new(&epoch, choice.degree).map_err(ParamsError::Igrf)?);
+    let mut models = models.lock().unwrap_or_else(|e| e.into_inner());
+    Ok(Some(models.entry(key).or_insert(model).clone()))
 }
 
 /// Everything fixed during one run: the model's parameters (SI inside).

@@ -140,6 +140,33 @@ fn the_igrf_gives_the_scalar_bits_in_every_width() {
     check_every_width(&runs);
 }
 
+/// Lanes whose times lie in different five-year intervals of IGRF-14 (a
+/// run refilled at t = 0 beside runs past 2015-01-01) take each its own
+/// interval's coefficients in the lanes; 0.7.0 fell back to the scalar
+/// path lane by lane. The bits are the scalar path's either way.
+#[test]
+fn the_igrf_across_an_interval_boundary_gives_the_scalar_bits() {
+    let choice = engine::field::IgrfChoice { epoch: "2014-12-31T00:00:00Z".into(), degree: 6 };
+    let igrf = DipoleField { igrf: Some(choice.clone()), ..DipoleField::default() };
+    let runs = mixed_runs(igrf.clone(), ModelSwitches::default());
+    assert!(runs.iter().any(|r| r.config.horizon_days > 1.5), "some run crosses 2015-01-01");
+    check_every_width(&runs);
+    // One model per epoch and degree, shared by every run that asks for it.
+    let params = |field: &DipoleField| {
+        Params::new(
+            &OrbitElements::default(),
+            engine::Body::default(),
+            field.clone(),
+            ModelSwitches::default(),
+        )
+        .unwrap()
+    };
+    let (a, b) = (params(&igrf), params(&igrf));
+    assert!(std::sync::Arc::ptr_eq(a.igrf().unwrap(), b.igrf().unwrap()));
+    let other = DipoleField { igrf: Some(engine::field::IgrfChoice { degree: 5, ..choice }), ..igrf };
+    assert!(!std::sync::Arc::ptr_eq(a.igrf().unwrap(), params(&other).igrf().unwrap()));
+}
+
 #[test]
 fn runs_parked_mid_way_and_resumed_in_other_lanes_give_the_scalar_bits() {
     let inputs = mixed_runs(DipoleField::default(), ModelSwitches::default());

@@ -25,6 +25,9 @@ pub const REFERENCE_RADIUS_M: f64 = 6_371.2e3;
 /// The highest degree (and order) of IGRF-14.
 pub const MAX_DEGREE: usize = 13;
 
+/// The widest lanes an evaluation takes each lane's own coefficients for.
+const MAX_LANES: usize = 16;
+
 /// Coefficients (n, m) with n <= 13: the triangle's size.
 const SIZE: usize = (MAX_DEGREE + 1) * (MAX_DEGREE + 2) / 2;
 
@@ -112,12 +115,6 @@ fn project(v: [f64; 3], basis: &[[f64; 3]; 3]) -> [f64; 3] {
     basis.map(|u| u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
 }
 
-/// Lane `i` of a vector, as one f64 lane.
-fn scalar<R: Real>(v: V3<R>, i: usize) -> V3<f64> {
-    let [x, y, z] = v.lane(i);
-    V3::new(x, y, z)
-}
-
 /// 1 January of `year` (a whole year of the table), 00:00 UTC.
 fn new_year(year: f64) -> Epoch {
     Epoch::from_civil(year as i64, 1, 1, 0.0)
@@ -187,7 +184,6 @@ impl Igrf {
     /// components' derivatives and those of their basis vectors. Plain
     /// arithmetic only, so every lane is the scalar evaluation's bits.
     #[inline(always)]
-    #[allow(clippy::needless_range_loop)]
     pub(crate) fn earth_fixed_lanes<R: Real>(
         &self,
         dt: R,
@@ -195,111 +191,7 @@ impl Igrf {
         gradient: bool,
         rate: bool,
     ) -> (V3<R>, [[R; 3]; 3], V3<R>) {
-        let rec = recursion();
-        let n_max = self.degree;
-        let zero = R::splat(0.0);
-        let rho = (r.x * r.x + r.y * r.y).sqrt();
-        let radius = (rho * rho + r.z * r.z).sqrt();
-        // The longitude's cosine and sine from the true distance to the axis
-        // (longitude 0 on it); sin(theta) kept off zero by a hair: at a pole
-        // the sin(theta) of B_phi's denominator is also in every P_n^m with
-        // m > 0, and the limit holds.
-        let on_axis = rho.le_bits(zero);
-        let rho_phi = rho.one_where_not_positive();
-        let (sp, cp) = (r.y / rho_phi, R::blend(on_axis, r.x / rho_phi, R::splat(1.0)));
-        let (s, c) = (rho.max(R::splat(1e-12) * radius) / radius, r.z / radius);
-        let mut p = [zero; SIZE];
-        let mut dp = [zero; SIZE];
-        p[0] = R::splat(1.0);
-        for n in 1..=n_max {
-            for m in 0..n {
-                let i = index(n, m);
-                let j = index(n - 1, m);
-                let (a, b) = (R::splat(rec.a[i]), R::splat(rec.b[i]));
-                let (pk, dpk) =
-                    if m + 2 <= n { (p[index(n - 2, m)], dp[index(n - 2, m)]) } else { (zero, zero) };
-                p[i] = a * c * p[j] - b * pk;
-                dp[i] = a * (c * dp[j] - s * p[j]) - b * dpk;
-            }
-            let (i, j) = (index(n, n), index(n - 1, n - 1));
-            let d = R::splat(rec.diag[n]);
-            p[i] = d * s * p[j];
-            dp[i] = d * (s * dp[j] + c * p[j]);
-        }
-        let mut cos_m = [zero; MAX_DEGREE + 1];
-        let mut sin_m = [zero; MAX_DEGREE + 1];
-        cos_m[0] = R::splat(1.0);
-        for m in 1..=n_max {
-            cos_m[m] = cos_m[m - 1] * cp - sin_m[m - 1] * sp;
-            sin_m[m] = sin_m[m - 1] * cp + cos_m[m - 1] * sp;
-        }
-        let ratio = R::splat(REFERENCE_RADIUS_M) / radius;
-        let mut power = ratio * ratio;
-        let (mut b, mut d, mut sv) = ([zero; 3], [[zero; 3]; 3], [zero; 3]);
-        let inv_s = R::splat(1.0) / s;
-        for n in 1..=n_max {
-            power = power * ratio; // (a/r)^(n+2)
-            let nf = R::splat(n as f64);
-            let n1 = R::splat((n + 1) as f64);
-            let k = R::splat((n + 2) as f64) / radius;
-            for m in 0..=n {
-                let i = index(n, m);
-                let mf = R::splat(m as f64);
-                let (gr, hr) = (R::splat(self.g_rate[i]), R::splat(self.h_rate[i]));
-                let g = R::splat(self.g[i]) + gr * dt;
-                let h = R::splat(self.h[i]) + hr * dt;
-                let sv0 = g * cos_m[m] + h * sin_m[m]; // S
-                let sv1 = mf * (h * cos_m[m] - g * sin_m[m]); // dS/dphi
-                let a = power;
-                b[0] = b[0] + n1 * a * sv0 * p[i];
-                b[1] = b[1] - a * sv0 * dp[i];
-                b[2] = b[2] - a * sv1 * p[i] * inv_s;
-                if gradient {
-                    let d2p = -(c * inv_s) * dp[i] - (nf * n1 - mf * mf * inv_s * inv_s) * p[i];
-                    d[0][0] = d[0][0] - k * n1 * a * sv0 * p[i];
-                    d[0][1] = d[0][1] + n1 * a * sv0 * dp[i];
-                    d[0][2] = d[0][2] + n1 * a * sv1 * p[i];
-                    d[1][0] = d[1][0] + k * a * sv0 * dp[i];
-                    d[1][1] = d[1][1] - a * sv0 * d2p;
-                    d[1][2] = d[1][2] - a * sv1 * dp[i];
-                    d[2][0] = d[2][0] + k * a * sv1 * p[i] * inv_s;
-                    d[2][1] = d[2][1] - a * sv1 * (dp[i] * s - p[i] * c) * inv_s * inv_s;
-                    d[2][2] = d[2][2] + a * mf * mf * sv0 * p[i] * inv_s;
-                }
-                if rate {
-                    let s_rate = gr * cos_m[m] + hr * sin_m[m];
-                    let s1_rate = mf * (hr * cos_m[m] - gr * sin_m[m]);
-                    sv[0] = sv[0] + n1 * a * s_rate * p[i];
-                    sv[1] = sv[1] - a * s_rate * dp[i];
-                    sv[2] = sv[2] - a * s1_rate * p[i] * inv_s;
-                }
-            }
-        }
-        let r_hat = V3::new(s * cp, s * sp, c);
-        let t_hat = V3::new(c * cp, c * sp, -s);
-        let p_hat = V3::new(-sp, cp, zero);
-        let cart = |v: [R; 3]| r_hat.scale(v[0]).plus(t_hat.scale(v[1])).plus(p_hat.scale(v[2]));
-        let field = cart(b);
-        let secular = if rate { cart(sv) } else { V3::new(zero, zero, zero) };
-        if !gradient {
-            return (field, [[zero; 3]; 3], secular);
-        }
-        let [br, bt, bp] = b;
-        // dB/dq as Cartesian vectors, with the basis vectors' derivatives:
-        // dr/dtheta = t, dr/dphi = sin(theta) p, dt/dtheta = -r,
-        // dt/dphi = cos(theta) p, dp/dphi = -(sin(theta) r + cos(theta) t).
-        let db_dr = cart([d[0][0], d[1][0], d[2][0]]);
-        let db_dt = cart([d[0][1] - bt, d[1][1] + br, d[2][1]]);
-        let db_dp = cart([d[0][2] - bp * s, d[1][2] - bp * c, d[2][2] + br * s + bt * c]);
-        // grad q: grad r = r, grad theta = t / r, grad phi = p / (r sin theta).
-        let (gt, gp) = (t_hat.scale(R::splat(1.0) / radius), p_hat.scale(R::splat(1.0) / (radius * s)));
-        let comp = |v: V3<R>| [v.x, v.y, v.z];
-        let (dr, dtt, dpp) = (comp(db_dr), comp(db_dt), comp(db_dp));
-        let (rh, gth, gph) = (comp(r_hat), comp(gt), comp(gp));
-        let g = std::array::from_fn(|i| {
-            std::array::from_fn(|j| dr[i] * rh[j] + dtt[i] * gth[j] + dpp[i] * gph[j])
-        });
-        (field, g, secular)
+        earth_fixed_with(self.degree, self, dt, r, gradient, rate)
     }
 
     /// The field (B_r, B_theta, B_phi), nT, at radius `r_m` (metres),
@@ -343,6 +235,174 @@ impl Igrf {
         let (b, g, sv) = self.earth_fixed_lanes::<f64>(dt, V3::new(r[0], r[1], r[2]), gradient, rate);
         ([b.x, b.y, b.z], g, [sv.x, sv.y, sv.z])
     }
+}
+
+/// Where the evaluation takes each coefficient (n, m) at index `i`, lane by
+/// lane: g, h (nT) and their rates (nT/s).
+pub(crate) trait CoefficientLanes<R: Real> {
+    fn at(&self, i: usize) -> (R, R, R, R);
+}
+
+impl<R: Real> CoefficientLanes<R> for Igrf {
+    /// One model for every lane.
+    #[inline(always)]
+    fn at(&self, i: usize) -> (R, R, R, R) {
+        (R::splat(self.g[i]), R::splat(self.h[i]), R::splat(self.g_rate[i]), R::splat(self.h_rate[i]))
+    }
+}
+
+/// Each lane's own model: the coefficients of the interval its time lies
+/// in, read lane by lane as the evaluation asks for them.
+pub(crate) struct PerLane<'a> {
+    models: [&'a Igrf; MAX_LANES],
+}
+
+impl<'a> PerLane<'a> {
+    /// Lane `i` from `models[i]`.
+    fn new(models: [&'a Igrf; MAX_LANES]) -> Self {
+        PerLane { models }
+    }
+
+    /// One coefficient of every lane's model, side by side.
+    #[inline(always)]
+    fn lanes<R: Real>(&self, get: impl Fn(&Igrf) -> f64) -> R {
+        let mut values = [0.0; MAX_LANES];
+        for (v, m) in values.iter_mut().zip(&self.models).take(R::LANES) {
+            *v = get(m);
+        }
+        R::load(&values)
+    }
+}
+
+impl<R: Real> CoefficientLanes<R> for PerLane<'_> {
+    #[inline(always)]
+    fn at(&self, i: usize) -> (R, R, R, R) {
+        (
+            self.lanes(|m| m.g[i]),
+            self.lanes(|m| m.h[i]),
+            self.lanes(|m| m.g_rate[i]),
+            self.lanes(|m| m.h_rate[i]),
+        )
+    }
+}
+
+/// The one evaluation, over lanes, with the coefficients of degree
+/// `n_max` from `coefficients` moved `dt` seconds on along their rates:
+/// see [`Igrf::earth_fixed_lanes`]. Plain arithmetic only, so every lane is
+/// the scalar evaluation's bits, wherever its coefficients come from.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+fn earth_fixed_with<R: Real, C: CoefficientLanes<R>>(
+    n_max: usize,
+    coefficients: &C,
+    dt: R,
+    r: V3<R>,
+    gradient: bool,
+    rate: bool,
+) -> (V3<R>, [[R; 3]; 3], V3<R>) {
+    let rec = recursion();
+
+    let zero = R::splat(0.0);
+    let rho = (r.x * r.x + r.y * r.y).sqrt();
+    let radius = (rho * rho + r.z * r.z).sqrt();
+    // The longitude's cosine and sine from the true distance to the axis
+    // (longitude 0 on it); sin(theta) kept off zero by a hair: at a pole
+    // the sin(theta) of B_phi's denominator is also in every P_n^m with
+    // m > 0, and the limit holds.
+    let on_axis = rho.le_bits(zero);
+    let rho_phi = rho.one_where_not_positive();
+    let (sp, cp) = (r.y / rho_phi, R::blend(on_axis, r.x / rho_phi, R::splat(1.0)));
+    let (s, c) = (rho.max(R::splat(1e-12) * radius) / radius, r.z / radius);
+    let mut p = [zero; SIZE];
+    let mut dp = [zero; SIZE];
+    p[0] = R::splat(1.0);
+    for n in 1..=n_max {
+        for m in 0..n {
+            let i = index(n, m);
+            let j = index(n - 1, m);
+            let (a, b) = (R::splat(rec.a[i]), R::splat(rec.b[i]));
+            let (pk, dpk) = if m + 2 <= n { (p[index(n - 2, m)], dp[index(n - 2, m)]) } else { (zero, zero) };
+            p[i] = a * c * p[j] - b * pk;
+            dp[i] = a * (c * dp[j] - s * p[j]) - b * dpk;
+        }
+        let (i, j) = (index(n, n), index(n - 1, n - 1));
+        let d = R::splat(rec.diag[n]);
+        p[i] = d * s * p[j];
+        dp[i] = d * (s * dp[j] + c * p[j]);
+    }
+    let mut cos_m = [zero; MAX_DEGREE + 1];
+    let mut sin_m = [zero; MAX_DEGREE + 1];
+    cos_m[0] = R::splat(1.0);
+    for m in 1..=n_max {
+        cos_m[m] = cos_m[m - 1] * cp - sin_m[m - 1] * sp;
+        sin_m[m] = sin_m[m - 1] * cp + cos_m[m - 1] * sp;
+    }
+    let ratio = R::splat(REFERENCE_RADIUS_M) / radius;
+    let mut power = ratio * ratio;
+    let (mut b, mut d, mut sv) = ([zero; 3], [[zero; 3]; 3], [zero; 3]);
+    let inv_s = R::splat(1.0) / s;
+    for n in 1..=n_max {
+        power = power * ratio; // (a/r)^(n+2)
+        let nf = R::splat(n as f64);
+        let n1 = R::splat((n + 1) as f64);
+        let k = R::splat((n + 2) as f64) / radius;
+        for m in 0..=n {
+            let i = index(n, m);
+            let mf = R::splat(m as f64);
+            let (g0, h0, gr, hr) = coefficients.at(i);
+            let g = g0 + gr * dt;
+            let h = h0 + hr * dt;
+            let sv0 = g * cos_m[m] + h * sin_m[m]; // S
+            let sv1 = mf * (h * cos_m[m] - g * sin_m[m]); // dS/dphi
+            let a = power;
+            b[0] = b[0] + n1 * a * sv0 * p[i];
+            b[1] = b[1] - a * sv0 * dp[i];
+            b[2] = b[2] - a * sv1 * p[i] * inv_s;
+            if gradient {
+                let d2p = -(c * inv_s) * dp[i] - (nf * n1 - mf * mf * inv_s * inv_s) * p[i];
+                d[0][0] = d[0][0] - k * n1 * a * sv0 * p[i];
+                d[0][1] = d[0][1] + n1 * a * sv0 * dp[i];
+                d[0][2] = d[0][2] + n1 * a * sv1 * p[i];
+                d[1][0] = d[1][0] + k * a * sv0 * dp[i];
+                d[1][1] = d[1][1] - a * sv0 * d2p;
+                d[1][2] = d[1][2] - a * sv1 * dp[i];
+                d[2][0] = d[2][0] + k * a * sv1 * p[i] * inv_s;
+                d[2][1] = d[2][1] - a * sv1 * (dp[i] * s - p[i] * c) * inv_s * inv_s;
+                d[2][2] = d[2][2] + a * mf * mf * sv0 * p[i] * inv_s;
+            }
+            if rate {
+                let s_rate = gr * cos_m[m] + hr * sin_m[m];
+                let s1_rate = mf * (hr * cos_m[m] - gr * sin_m[m]);
+                sv[0] = sv[0] + n1 * a * s_rate * p[i];
+                sv[1] = sv[1] - a * s_rate * dp[i];
+                sv[2] = sv[2] - a * s1_rate * p[i] * inv_s;
+            }
+        }
+    }
+    let r_hat = V3::new(s * cp, s * sp, c);
+    let t_hat = V3::new(c * cp, c * sp, -s);
+    let p_hat = V3::new(-sp, cp, zero);
+    let cart = |v: [R; 3]| r_hat.scale(v[0]).plus(t_hat.scale(v[1])).plus(p_hat.scale(v[2]));
+    let field = cart(b);
+    let secular = if rate { cart(sv) } else { V3::new(zero, zero, zero) };
+    if !gradient {
+        return (field, [[zero; 3]; 3], secular);
+    }
+    let [br, bt, bp] = b;
+    // dB/dq as Cartesian vectors, with the basis vectors' derivatives:
+    // dr/dtheta = t, dr/dphi = sin(theta) p, dt/dtheta = -r,
+    // dt/dphi = cos(theta) p, dp/dphi = -(sin(theta) r + cos(theta) t).
+    let db_dr = cart([d[0][0], d[1][0], d[2][0]]);
+    let db_dt = cart([d[0][1] - bt, d[1][1] + br, d[2][1]]);
+    let db_dp = cart([d[0][2] - bp * s, d[1][2] - bp * c, d[2][2] + br * s + bt * c]);
+    // grad q: grad r = r, grad theta = t / r, grad phi = p / (r sin theta).
+    let (gt, gp) = (t_hat.scale(R::splat(1.0) / radius), p_hat.scale(R::splat(1.0) / (radius * s)));
+    let comp = |v: V3<R>| [v.x, v.y, v.z];
+    let (dr, dtt, dpp) = (comp(db_dr), comp(db_dt), comp(db_dp));
+    let (rh, gth, gph) = (comp(r_hat), comp(gt), comp(gp));
+    let g =
+        std::array::from_fn(|i| std::array::from_fn(|j| dr[i] * rh[j] + dtt[i] * gth[j] + dpp[i] * gph[j]));
+    (field, g, secular)
 }
 
 /// The recursion constants of the Schmidt functions: for m < n,
@@ -451,27 +511,32 @@ impl IgrfField {
     }
 
     /// [`IgrfField::sample`] over lanes, each lane the scalar bits. Lanes
-    /// in one five-year interval (nearly always) share one evaluation;
-    /// otherwise each lane is evaluated on its own.
+    /// in one five-year interval (nearly always, in a short campaign) share
+    /// one model; otherwise each lane takes its own interval's coefficients
+    /// and the evaluation stays in the lanes (the same arithmetic, lane by
+    /// lane, as the scalar path).
     #[inline(always)]
     pub(crate) fn sample_lanes<R: Real>(&self, t: R, r: V3<R>, v: V3<R>, with_rate: bool) -> (V3<R>, V3<R>) {
         let k = self.interval_index(t.lane(0));
-        if R::LANES > 1 && (1..R::LANES).any(|i| self.interval_index(t.lane(i)) != k) {
-            let (mut b, mut rate) = (V3::splat([0.0; 3]), V3::splat([0.0; 3]));
-            for i in 0..R::LANES {
-                let (bi, ri) = self.sample_lanes::<f64>(t.lane(i), scalar(r, i), scalar(v, i), with_rate);
-                b.set_lane(i, [bi.x, bi.y, bi.z]);
-                rate.set_lane(i, [ri.x, ri.y, ri.z]);
-            }
-            return (b, rate);
-        }
-        let (start, model) = &self.intervals[k];
+        let degree = self.degree();
         let w = R::splat(crate::constants::EARTH_ROTATION_RAD_S);
         let (s, c) = crate::trig::sin_cos(R::splat(self.theta0) + w * t);
         let to_earth = |x: V3<R>| V3::new(c * x.x + s * x.y, c * x.y - s * x.x, x.z);
         let to_inertial = |x: V3<R>| V3::new(c * x.x - s * x.y, s * x.x + c * x.y, x.z);
+        let (be, g, sv) = if R::LANES > 1 && (1..R::LANES).any(|i| self.interval_index(t.lane(i)) != k) {
+            let mut start = R::splat(0.0);
+            let mut models: [&Igrf; MAX_LANES] = [&self.intervals[k].1; MAX_LANES];
+            for (i, model) in models.iter_mut().enumerate().take(R::LANES) {
+                let (s_i, m_i) = &self.intervals[self.interval_index(t.lane(i))];
+                start.set_lane(i, *s_i);
+                *model = m_i;
+            }
+            earth_fixed_with(degree, &PerLane::new(models), t - start, to_earth(r), with_rate, with_rate)
+        } else {
+            let (start, model) = &self.intervals[k];
+            model.earth_fixed_lanes(t - R::splat(*start), to_earth(r), with_rate, with_rate)
+        };
         let nano = R::splat(1e-9);
-        let (be, g, sv) = model.earth_fixed_lanes(t - R::splat(*start), to_earth(r), with_rate, with_rate);
         let b = to_inertial(be).scale(nano);
         if !with_rate {
             return (b, V3::new(R::splat(0.0), R::splat(0.0), R::splat(0.0)));
