@@ -4,6 +4,8 @@
 //!   `despin simulate` of the typical satellite;
 //! - throughput of `despin run` on 1 and 2 threads for short runs, and peak
 //!   memory for 10,000 short runs;
+//! - with `--igrf`, the real field's cost per run against the dipole's,
+//!   per degree, within one five-year interval and across one;
 //! - with `--paper`, the wall time of the paper's four scenarios (440 runs
 //!   of 40 years) on two threads.
 //!
@@ -85,6 +87,45 @@ fn bench_paper(dir: &Path) {
     );
 }
 
+/// The real field's cost in a campaign (`-- --igrf`): CPU seconds per run
+/// of 32 typical-satellite runs of `days` under the dipole and under
+/// IGRF-14 of several degrees, from an epoch whose runs stay within one
+/// five-year interval (2012-01-01) and from one whose runs cross 2015-01-01
+/// a third of the way in (lanes then hold runs on both sides), on two
+/// threads; each the median of three, and the ratio to the dipole's.
+fn bench_igrf(dir: &Path) {
+    let days = 219.0;
+    let base = scenario(32, days);
+    let with_field = |epoch: &str, degree: Option<usize>| {
+        let field = degree.map_or(String::new(), |d| format!("field = \"igrf\"\nigrf_degree = {d}\n"));
+        base.replace("inclination_deg = 98.3\n", &format!("inclination_deg = 98.3\nepoch = \"{epoch}\"\n"))
+            + &format!("[model]\n{field}")
+    };
+    let cpu_per_run = |name: &str, text: String| {
+        std::fs::write(dir.join(format!("{name}.toml")), text).unwrap();
+        let cpu: Vec<f64> = (0..3)
+            .map(|i| {
+                let out = format!("{name}-{i}");
+                let _ = std::fs::remove_dir_all(dir.join(&out));
+                run_timed(dir, &["run", &format!("{name}.toml"), "-o", &out, "--threads", "2"]).1 / 32.0
+            })
+            .collect();
+        median(cpu)
+    };
+    let dipole = cpu_per_run("dipole", with_field("2012-01-01", None));
+    println!("the real field in a campaign: 32 runs of {days} days, 2 threads, CPU-s per run (ratio to the dipole's)");
+    println!("  dipole: {dipole:.3}");
+    for degree in [4, 8, 13] {
+        let within = cpu_per_run(&format!("igrf{degree}"), with_field("2012-01-01", Some(degree)));
+        let across = cpu_per_run(&format!("igrf{degree}x"), with_field("2014-09-01", Some(degree)));
+        println!(
+            "  IGRF-14 degree {degree:>2}: within one interval {within:.3} ({:.1}x), across 2015-01-01 {across:.3} ({:.1}x)",
+            within / dipole,
+            across / dipole
+        );
+    }
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.partial_cmp(b).unwrap());
     v[v.len() / 2]
@@ -94,6 +135,11 @@ fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let dir = std::env::temp_dir().join(format!("despin-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    if std::env::args().any(|a| a == "--igrf") {
+        bench_igrf(&dir);
+        std::fs::remove_dir_all(&dir).unwrap();
+        return;
+    }
     if std::env::args().any(|a| a == "--paper") {
         bench_paper(&dir);
         std::fs::remove_dir_all(&dir).unwrap();

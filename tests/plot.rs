@@ -51,7 +51,7 @@ fn circles(svg: &str) -> Vec<(f64, f64, String)> {
         .collect()
 }
 
-/// The regime colours of the figures (src/figures.rs), as SVG fills (all
+/// The regime colours of the figures (src/figures/style.rs), as SVG fills (all
 /// but chaos, whose grey the text shares).
 const COLOURS: [(&str, &str, [u8; 3]); 6] = [
     ("gravitational_stabilization", "#009E73", [0x00, 0x9e, 0x73]),

@@ -1,6 +1,6 @@
 """Writes ppigrf_values.in: IGRF-14 reference values from ppigrf 2.1.0 (an
 independent implementation with the same coefficients), for the engine's
-test of its own evaluation (engine/src/igrf.rs). Run: python ppigrf_values.py"""
+test of its own evaluation (engine/src/field/igrf.rs). Run: python ppigrf_values.py"""
 
 import datetime
 from pathlib import Path
