@@ -113,7 +113,9 @@ fn bench_igrf(dir: &Path) {
         median(cpu)
     };
     let dipole = cpu_per_run("dipole", with_field("2012-01-01", None));
-    println!("the real field in a campaign: 32 runs of {days} days, 2 threads, CPU-s per run (ratio to the dipole's)");
+    println!(
+        "the real field in a campaign: 32 runs of {days} days, 2 threads, CPU-s per run (ratio to the dipole's)"
+    );
     println!("  dipole: {dipole:.3}");
     for degree in [4, 8, 13] {
         let within = cpu_per_run(&format!("igrf{degree}"), with_field("2012-01-01", Some(degree)));

@@ -12,7 +12,7 @@ use analysis::runs::{CampaignInfo, RunRow, campaign_info, factor_columns, read_r
 use analysis::{report, tables};
 
 use crate::Failure;
-use crate::notes::{Note, Notes};
+use crate::notes::Notes;
 
 /// The aggregate files (by their Arrow names: with `--format parquet`
 /// each is NAME.parquet), in the order they are written.
@@ -95,23 +95,6 @@ pub fn remove_dropped(
         ));
     }
     Ok(())
-}
-
-/// The table format of the campaign in `dir` (as
-/// [`campaign_format`] gives it), kept in its manifest from now on where
-/// `asked` changes it.
-///
-/// [`campaign_format`]: crate::campaign::directory::campaign_format
-pub fn settle_format(dir: &Path, asked: Option<TableFormat>) -> Result<TableFormat, Failure> {
-    use crate::campaign::directory::{Manifest, write_text};
-    let found = Manifest::read(dir).ok();
-    let format = asked.or(found.as_ref().map(|m| m.format)).unwrap_or_default();
-    if let Some(m) = found
-        && m.format != format
-    {
-        write_text(&dir.join("manifest.toml"), &Manifest { format, ..m }.text(), false)?;
-    }
-    Ok(format)
 }
 
 /// The table files of `names` that `dir` holds (in either format).
@@ -261,50 +244,4 @@ pub fn described(
     let provenance =
         Provenance { version: field("despin.version")?, scenario: text, seed, extra: info.entries() };
     Ok((info, provenance))
-}
-
-/// Recomputes the tables of the finished campaign in `dir` from its
-/// runs.arrow alone, in `format`: the aggregates and, for a Saltelli
-/// campaign, the Sobol' indices. Returns the report to print.
-pub fn analyze(dir: &Path, format: TableFormat, notes: &Notes) -> Result<String, Failure> {
-    let (rows, info, provenance) = read_campaign(dir)?;
-    let mut report = write_aggregates(dir, &rows, &info, &provenance, format)?;
-    if crate::sensitivity::is_saltelli(&rows) {
-        // A Saltelli campaign's indices, from the same rows alone.
-        report.push('\n');
-        report += &crate::sensitivity::write_sensitivity(
-            dir,
-            &rows,
-            &provenance.scenario,
-            provenance.seed,
-            format,
-            notes,
-        )?;
-    }
-    Ok(report)
-}
-
-/// `despin analyze DIR`, writing the tables in `format` (None: the
-/// format the campaign remembers).
-pub fn analyze_command(dir: &Path, format: Option<TableFormat>) -> Result<(), Failure> {
-    let notes = Notes::printing();
-    notes.say(Note::Report(analyze_campaign(dir, format, &notes)?));
-    let written = written(dir, FILES.iter().chain(&["sensitivity.arrow"]).copied());
-    notes.summary(format!("despin: wrote {} in {}", written.join(", "), dir.display()));
-    Ok(())
-}
-
-/// [`analyze`] as `despin analyze DIR` and Python's `analyze` do it: in
-/// the format asked for or the one the campaign remembers, which is kept in
-/// its manifest; the files of a dropped format are removed and named.
-/// Returns the report.
-pub fn analyze_campaign(dir: &Path, format: Option<TableFormat>, notes: &Notes) -> Result<String, Failure> {
-    // Read before anything is written: a directory that is no campaign is
-    // refused as it is.
-    read_campaign(dir)?;
-    let format = settle_format(dir, format)?;
-    let dropped = dropped_files(dir, format);
-    let report = analyze(dir, format, notes)?;
-    remove_dropped(&dropped, format, notes)?;
-    Ok(report)
 }

@@ -8,9 +8,13 @@
 //! ([`aggregates`]), the Sobol' indices ([`sensitivity`]) and the figures
 //! ([`figures`]), which read runs.arrow alone.
 //!
-//! Where to start: [`campaign::run_command`] runs a campaign as
-//! `despin run` does; [`simulate::simulate_command`] one run with its
-//! trajectory; [`aggregates::read_campaign`] reads a finished campaign back.
+//! Where to start: [`commands`] holds what each command does, on top of
+//! the stages ([`commands::run::run_command`] runs a campaign as `despin
+//! run` does); [`campaign::run_campaign`] runs a loaded scenario,
+//! [`simulate::simulate_run`] one run with its trajectory, and
+//! [`aggregates::read_campaign`] reads a finished campaign back. The stages
+//! print nothing: what they have to say goes to the caller's
+//! [`notes::Notes`].
 //! Every error is a [`Failure`], which says whether the input or the run
 //! was at fault.
 //!
@@ -51,6 +55,7 @@ macro_rules! errln {
 
 pub mod aggregates;
 pub mod campaign;
+pub mod commands;
 pub mod failure;
 pub mod field;
 pub mod figures;

@@ -9,8 +9,8 @@ use std::process::ExitCode;
 use analysis::io::TableFormat;
 use clap::{Parser, Subcommand};
 use despin::figures as plot;
-use despin::{aggregates, campaign, sensitivity, simulate, slurm};
-use sampling::embedded::{DEFAULT_SCENARIO, EMBEDDED};
+use despin::{campaign, commands, slurm};
+use sampling::embedded::DEFAULT_SCENARIO;
 
 /// Predicts how defunct satellites end up rotating.
 #[derive(Parser, Debug)]
@@ -190,15 +190,6 @@ fn at_least_one(s: &str) -> Result<usize, String> {
     }
 }
 
-fn list_scenarios() {
-    for (name, text) in EMBEDDED {
-        let description = despin::load::from_text(text, &format!("embedded:{name}"))
-            .map(|s| s.scenario.description)
-            .unwrap_or_default();
-        despin::outln!("{name:<16} {description}");
-    }
-}
-
 fn main() -> ExitCode {
     // A panic is a defect; the user sees one line that says so, never a
     // backtrace (RUST_BACKTRACE asks for one, for a developer).
@@ -212,12 +203,12 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate { scenario, run, output, orbits, format, plots } => {
-            simulate::simulate_command(&scenario, run, &output, orbits.as_deref(), format).and_then(
+            commands::simulate::simulate_command(&scenario, run, &output, orbits.as_deref(), format).and_then(
                 |(written, per_orbit)| {
                     if plots {
                         let figures =
                             plot::plot_run(&written[0], Some(&[per_orbit]), None, plot::Format::Both)?;
-                        plot::say_written(&figures);
+                        commands::plot::say_written(&figures);
                     }
                     Ok(())
                 },
@@ -225,7 +216,7 @@ fn main() -> ExitCode {
         }
         Command::Run { scenario, output, workers, resume, shard, chunk, plots, tables } => {
             let sharded = shard.is_some_and(|s| s.n > 1);
-            campaign::run_command(&campaign::RunArgs {
+            commands::run::run_command(&campaign::RunArgs {
                 threads: workers.threads,
                 resume,
                 shard,
@@ -236,7 +227,7 @@ fn main() -> ExitCode {
             })
             .and_then(|_| {
                 if plots && !sharded {
-                    plot::plot_command(&output, None, None, plot::Format::Both)
+                    commands::plot::plot_command(&output, None, None, plot::Format::Both)
                 } else {
                     Ok(())
                 }
@@ -257,7 +248,7 @@ fn main() -> ExitCode {
             campaign::grow::extend_command(extent, &args)
         }
         Command::Merge { output, shards, tables } => {
-            campaign::merge::merge_command(&output, &shards, tables.format)
+            commands::merge::merge_command(&output, &shards, tables.format)
         }
         Command::Sensitivity { scenario, output, workers, resume, plots, tables } => {
             let args = campaign::RunArgs {
@@ -267,24 +258,26 @@ fn main() -> ExitCode {
                 format: tables.format,
                 ..campaign::RunArgs::new(&scenario, &output)
             };
-            sensitivity::sensitivity_command(&args).and_then(|_| {
-                if plots { plot::plot_command(&output, None, None, plot::Format::Both) } else { Ok(()) }
+            commands::sensitivity::sensitivity_command(&args).and_then(|_| {
+                if plots {
+                    commands::plot::plot_command(&output, None, None, plot::Format::Both)
+                } else {
+                    Ok(())
+                }
             })
         }
-        Command::Analyze { dir, tables } => aggregates::analyze_command(&dir, tables.format),
-        Command::Slurm(args) => slurm::slurm_command(&args),
-        Command::Field(args) => despin::field::field_command(&args),
-        Command::Status { dir } => campaign::status::status_command(&dir),
+        Command::Analyze { dir, tables } => commands::analyze::analyze_command(&dir, tables.format),
+        Command::Slurm(args) => commands::slurm::slurm_command(&args),
+        Command::Field(args) => commands::field::field_command(&args),
+        Command::Status { dir } => commands::status::status_command(&dir),
         Command::Plot { input, orbits, output, format } => {
-            plot::plot_command(&input, orbits.as_deref(), output.as_deref(), format)
+            commands::plot::plot_command(&input, orbits.as_deref(), output.as_deref(), format)
         }
         Command::Scenarios { show: None } => {
-            list_scenarios();
+            commands::scenarios::list();
             Ok(())
         }
-        Command::Scenarios { show: Some(name) } => {
-            despin::load::embedded_text(&name).map(|text| despin::out!("{text}"))
-        }
+        Command::Scenarios { show: Some(name) } => commands::scenarios::show(&name),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

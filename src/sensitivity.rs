@@ -1,5 +1,6 @@
-//! `despin sensitivity`: runs a Saltelli campaign and estimates Sobol'
-//! indices of its outputs, written to DIR/sensitivity.arrow and printed.
+//! Sobol' indices of a Saltelli campaign's outputs, from its rows alone,
+//! written to DIR/sensitivity.arrow (`commands::sensitivity` runs the
+//! campaign first).
 //!
 //! Outputs: those of [`analysis::outputs`] (final omega/omega_0, the
 //! deceleration time with runs still braking counted at the horizon, its
@@ -14,57 +15,14 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use analysis::io::{Provenance, SensitivityRow, TableFormat, sensitivity_batch, write_table};
-use analysis::runs::{DesignRow, RunRow, read_runs};
+use analysis::runs::{DesignRow, RunRow};
 use analysis::sensitivity::{SaltelliOutputs, first_order_given_data, input_bins, sobol_indices};
-use sampling::scenario::Design;
 
-use crate::campaign::{RunArgs, run_campaign};
-use crate::notes::{Note, Notes};
-use crate::{Failure, LoadedScenario, load_scenario};
+use crate::Failure;
+use crate::notes::Notes;
 
 /// Bootstrap resamples for the intervals.
 pub const RESAMPLES: usize = 1000;
-
-/// `despin sensitivity SCENARIO [-o DIR]`.
-pub fn sensitivity_command(args: &RunArgs) -> Result<(), Failure> {
-    let out = &args.out;
-    let text = run_sensitivity(args)?;
-    args.notes.say(Note::Report(text));
-    args.notes.summary(format!(
-        "despin: wrote {} in {}",
-        crate::aggregates::written(out, ["sensitivity.arrow"]).join(", "),
-        out.display()
-    ));
-    Ok(())
-}
-
-/// Runs the Saltelli campaign `args` asks for (as `despin run` does), then
-/// estimates its Sobol' indices into DIR/sensitivity.arrow; returns the
-/// table and ranking to print.
-pub fn run_sensitivity(args: &RunArgs) -> Result<String, Failure> {
-    run_sensitivity_of(&load_scenario(&args.scenario)?, args)
-}
-
-/// [`run_sensitivity`] on a scenario already loaded.
-pub fn run_sensitivity_of(loaded: &LoadedScenario, args: &RunArgs) -> Result<String, Failure> {
-    let s = &loaded.scenario;
-    if s.sampling.design != Design::Saltelli {
-        return Err(Failure::Input(format!(
-            "{}: sampling.design must be \"saltelli\" for sensitivity indices (it is {:?}); rank correlations of other designs come with `despin analyze`",
-            loaded.source, s.sampling.design
-        )));
-    }
-    if s.group_count() > 1 {
-        return Err(Failure::Input(format!(
-            "{}: cells: a Saltelli design's indices are those of one population; run each cell as a scenario of its own",
-            loaded.source
-        )));
-    }
-    run_campaign(loaded, args)?;
-    let (rows, _) = read_runs(&args.out.join("runs.arrow")).map_err(Failure::Run)?;
-    let format = crate::campaign::directory::campaign_format(&args.out, args.format);
-    write_sensitivity(&args.out, &rows, &loaded.text, s.seed, format, &args.notes)
-}
 
 /// Whether `rows` are the runs of a Saltelli design (each with its base
 /// point and row), whose Sobol' indices [`write_sensitivity`] estimates.

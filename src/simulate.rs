@@ -1,13 +1,13 @@
 //! `despin simulate`: one run of a scenario, its full trajectory to a file.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
-use analysis::io::{TableFormat, per_orbit_batch, trajectory_batch, write_table_files};
+use analysis::io::{TableFormat, per_orbit_batch, trajectory_batch};
 use arrow::array::RecordBatch;
 
 use crate::campaign::pipeline;
-use crate::{Failure, LoadedScenario, load_scenario};
+use crate::{Failure, LoadedScenario};
 
 /// The format a file named `path` asks for when none is given: Parquet for
 /// a name ending in `.parquet`, else Arrow.
@@ -82,57 +82,4 @@ pub fn simulate_run(
         result.samples.last().map_or(f64::NAN, |s| s.omega_ratio),
     );
     Ok(Simulated { trajectory, per_orbit, report, failure: result.outcome.reason() })
-}
-
-/// Runs `run` of `scenario_arg` and writes its trajectory to `output` (and
-/// its per-orbit statistics to `orbits`), in `format` (by default the one
-/// `output`'s extension names). Returns the trajectory files written and
-/// the per-orbit statistics (for the figure).
-pub fn simulate_command(
-    scenario_arg: &str,
-    run: u64,
-    output: &Path,
-    orbits: Option<&Path>,
-    format: Option<TableFormat>,
-) -> Result<(Vec<PathBuf>, RecordBatch), Failure> {
-    let format = format.unwrap_or_else(|| format_of(output));
-    let loaded = load_scenario(scenario_arg)?;
-    let scenario = &loaded.scenario;
-    for path in std::iter::once(output).chain(orbits) {
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
-            && !parent.is_dir()
-        {
-            return Err(Failure::Input(format!(
-                "{}: the directory {} does not exist",
-                path.display(),
-                parent.display()
-            )));
-        }
-    }
-    if let Some(spec) = scenario.run(run) {
-        crate::errln!(
-            "despin: simulating run {run} of {} ({} runs): rho0 {:.2} deg, sigma0 {:.2} deg, {:.1} years",
-            loaded.source,
-            scenario.run_count(),
-            spec.rho0_deg,
-            spec.sigma0_deg,
-            spec.config.horizon_days / engine::constants::DAYS_PER_YEAR
-        );
-    }
-    let done = simulate_run(&loaded, run, &std::sync::atomic::AtomicBool::new(false))?;
-    let written = write_table_files(output, std::slice::from_ref(&done.trajectory), format)
-        .map_err(|e| Failure::Run(e.to_string()))?;
-    if let Some(path) = orbits {
-        write_table_files(path, std::slice::from_ref(&done.per_orbit), format)
-            .map_err(|e| Failure::Run(e.to_string()))?;
-    }
-    crate::errln!("despin: {}", done.report);
-    let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
-    crate::errln!("despin: wrote {} ({} samples)", names.join(" and "), done.trajectory.num_rows());
-    if let Some(reason) = done.failure {
-        return Err(Failure::Run(format!(
-            "run {run} failed: {reason} (the trajectory up to then is in the file)"
-        )));
-    }
-    Ok((written, done.per_orbit))
 }

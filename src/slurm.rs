@@ -12,7 +12,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::{Failure, load_scenario};
+use crate::Failure;
 
 /// What `despin slurm` was asked (its command-line arguments).
 #[derive(Clone, Debug, clap::Args)]
@@ -137,13 +137,13 @@ pub fn submit_lines(dir: &Path) -> [String; 2] {
     ]
 }
 
-fn input(msg: String) -> Failure {
+pub(crate) fn input(msg: String) -> Failure {
     Failure::Input(msg)
 }
 
 /// Runs sbatch with `args`; its job id (the --parsable output, without a
 /// cluster name).
-fn sbatch(args: &[String]) -> Result<String, Failure> {
+pub(crate) fn sbatch(args: &[String]) -> Result<String, Failure> {
     let out = Command::new("sbatch").args(args).output().map_err(|e| {
         Failure::Run(format!(
             "sbatch: {e} (is Slurm installed here? without --submit, despin prints the lines to run)"
@@ -158,83 +158,6 @@ fn sbatch(args: &[String]) -> Result<String, Failure> {
     }
     let text = String::from_utf8_lossy(&out.stdout);
     Ok(text.trim().split(';').next().unwrap_or_default().to_string())
-}
-
-/// `despin slurm`.
-pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
-    if args.tasks == 0 {
-        return Err(input("--tasks must be at least 1".into()));
-    }
-    if args.threads_per_task == 0 {
-        return Err(input("--threads-per-task must be at least 1".into()));
-    }
-    if args.chunk == 0 {
-        return Err(input("--chunk must be at least 1".into()));
-    }
-    let loaded = load_scenario(&args.scenario)?;
-    if loaded.scenario.sampling.target_halfwidth.is_some() {
-        return Err(input(format!(
-            "{}: precision rounds (sampling.target_halfwidth) need every run between rounds, which an array job does not have: run a fixed size here, merge, and `despin extend` the merged campaign",
-            loaded.source
-        )));
-    }
-    let runs = loaded.scenario.run_count();
-    if args.tasks > runs {
-        return Err(input(format!("--tasks {}: the scenario has only {runs} runs", args.tasks)));
-    }
-    std::fs::create_dir_all(args.out.join("logs"))
-        .and_then(|_| std::fs::create_dir_all(args.out.join("shards")))
-        .map_err(|e| input(format!("{}: {e}", args.out.display())))?;
-    let dir = std::fs::canonicalize(&args.out).map_err(|e| input(format!("{}: {e}", args.out.display())))?;
-    let scenario_path = dir.join("scenario.toml");
-    match std::fs::read_to_string(&scenario_path) {
-        Ok(existing) if existing != loaded.text => {
-            return Err(input(format!(
-                "{} holds another scenario: choose another -o, or remove it",
-                scenario_path.display()
-            )));
-        }
-        Ok(_) => {}
-        Err(_) => crate::campaign::directory::write_text(&scenario_path, &loaded.text, false)?,
-    }
-    let exe = std::env::current_exe()
-        .and_then(std::fs::canonicalize)
-        .map_err(|e| Failure::Run(format!("where is this despin binary? {e}")))?;
-    let scripts = scripts(args, &dir, &exe, &loaded.scenario.name);
-    crate::campaign::directory::write_text(&dir.join("array.sbatch"), &scripts.array, true)?;
-    crate::campaign::directory::write_text(&dir.join("merge.sbatch"), &scripts.merge, true)?;
-    crate::errln!(
-        "despin: {runs} runs of {} in {} array task{} of {} thread{}: wrote {} and {}",
-        loaded.source,
-        args.tasks,
-        if args.tasks == 1 { "" } else { "s" },
-        args.threads_per_task,
-        if args.threads_per_task == 1 { "" } else { "s" },
-        dir.join("array.sbatch").display(),
-        dir.join("merge.sbatch").display()
-    );
-    if !args.submit {
-        crate::outln!("# submit the campaign (the merge waits for every task to succeed):");
-        for line in submit_lines(&dir) {
-            crate::outln!("{line}");
-        }
-        return Ok(());
-    }
-    let array_id = sbatch(&["--parsable".into(), dir.join("array.sbatch").to_string_lossy().into_owned()])?;
-    let merge_id = sbatch(&[
-        "--parsable".into(),
-        format!("--dependency=afterok:{array_id}"),
-        dir.join("merge.sbatch").to_string_lossy().into_owned(),
-    ])?;
-    crate::outln!("array job {array_id} ({} tasks), merge job {merge_id}", args.tasks);
-    crate::outln!(
-        "watch: squeue -j {array_id},{merge_id}   and   despin status {}",
-        shell_quote(&dir.to_string_lossy())
-    );
-    crate::outln!(
-        "if a task fails or is cancelled: scancel {merge_id}, then run this command again (finished shards resume at once)"
-    );
-    Ok(())
 }
 
 #[cfg(test)]

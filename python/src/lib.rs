@@ -318,7 +318,7 @@ fn run_campaign(
         py,
         move || {
             if sensitivity {
-                despin::sensitivity::run_sensitivity_of(&loaded, &args).map(Some)
+                despin::commands::sensitivity::run_sensitivity_of(&loaded, &args).map(Some)
             } else {
                 despin::campaign::run_campaign(&loaded, &args).map(|_| None)
             }
@@ -382,7 +382,7 @@ fn extend_campaign(
 fn analyze(py: Python<'_>, dir: PathBuf, format: Option<&str>) -> PyResult<()> {
     let format: Option<TableFormat> = format.map(str::parse).transpose().map_err(PyValueError::new_err)?;
     let notes = Notes::kept();
-    let done = py.detach(|| despin::aggregates::analyze_campaign(&dir, format, &notes).map(|_| ()));
+    let done = py.detach(|| despin::commands::analyze::analyze_campaign(&dir, format, &notes).map(|_| ()));
     warn(py, &notes)?;
     done.map_err(|f| failure(py, f))
 }

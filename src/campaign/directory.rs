@@ -338,3 +338,16 @@ pub fn is_live(dir: &Path) -> bool {
 pub fn write_text(path: &Path, text: &str, executable: bool) -> Result<(), Failure> {
     analysis::io::write_file(path, text.as_bytes(), executable).map_err(|e| Failure::Run(e.to_string()))
 }
+/// The table format of the campaign in `dir` (as
+/// [`campaign_format`] gives it), kept in its manifest from now on where
+/// `asked` changes it.
+pub fn settle_format(dir: &Path, asked: Option<TableFormat>) -> Result<TableFormat, Failure> {
+    let found = Manifest::read(dir).ok();
+    let format = asked.or(found.as_ref().map(|m| m.format)).unwrap_or_default();
+    if let Some(m) = found
+        && m.format != format
+    {
+        write_text(&dir.join("manifest.toml"), &Manifest { format, ..m }.text(), false)?;
+    }
+    Ok(format)
+}

@@ -11,12 +11,6 @@ use super::{RUNS_BATCH_ROWS, Shard, input, run_err, summary, write_runs};
 use crate::Failure;
 use crate::notes::{Note, Notes};
 
-/// `despin merge -o DIR SHARD_DIR...`, writing the tables in `format`.
-/// None: the format the shards remember.
-pub fn merge_command(out: &Path, shards: &[PathBuf], format: Option<TableFormat>) -> Result<(), Failure> {
-    merge(out, shards, format, &Notes::printing())
-}
-
 /// Merges the finished `shards` into `out`, from their runs.arrow files
 /// alone (the scenario is copied, never parsed again): runs.arrow and the
 /// tables, as an unsharded run of the campaign writes them; its report and

@@ -31,7 +31,7 @@ use analysis::io::{Provenance, TableFormat};
 use analysis::runs::{RunRow, runs_batches};
 
 use crate::notes::{Note, Notes};
-use crate::{Failure, LoadedScenario, load_scenario};
+use crate::{Failure, LoadedScenario};
 use directory::{Finished, Lock, Manifest, chunk_path, text_hash, write_text};
 use journal::Journal;
 use progress::Progress;
@@ -175,13 +175,6 @@ fn close_chunk(
     write_runs(&chunk_path(out, c), &rows, RUNS_BATCH_ROWS, provenance, TableFormat::Arrow)?;
     chunks.insert(c, rows);
     Ok(true)
-}
-
-/// `despin run`: prepares or resumes the campaign directory, integrates
-/// every run not yet finished, and writes runs.arrow and (unsharded) the
-/// aggregate tables.
-pub fn run_command(args: &RunArgs) -> Result<(), Failure> {
-    run_campaign(&load_scenario(&args.scenario)?, args)
 }
 
 /// [`run_command`] on a scenario already loaded (`args.scenario` is not

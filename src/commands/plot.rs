@@ -1,0 +1,49 @@
+//! `despin plot`: the figures of a trajectory file or a campaign directory.
+
+use crate::Failure;
+use crate::figures::*;
+use std::path::{Path, PathBuf};
+
+/// `despin plot INPUT [--orbits FILE]`: a trajectory file (with its
+/// per-orbit statistics) or a campaign directory.
+pub fn plot_command(
+    input: &Path,
+    orbits: Option<&Path>,
+    out: Option<&Path>,
+    format: Format,
+) -> Result<(), Failure> {
+    if orbits.is_some() && input.is_dir() {
+        return Err(Failure::Input(format!(
+            "--orbits: {} is a campaign; --orbits goes with a trajectory file",
+            input.display()
+        )));
+    }
+    let per_orbit = match orbits {
+        Some(path) => Some(analysis::io::read_table(path).map_err(Failure::Input)?.1),
+        None => None,
+    };
+    let written = if input.is_dir() {
+        plot_campaign(input, out, format)?
+    } else if input.is_file() && input.file_name().is_some_and(|n| n == "runs.arrow" || n == "runs.parquet") {
+        // Not a trajectory: the campaign it belongs to.
+        let dir = input.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        return Err(Failure::Input(format!(
+            "{}: a campaign's runs, not a trajectory: `despin plot {}` draws the campaign",
+            input.display(),
+            dir.display()
+        )));
+    } else if input.is_file() {
+        plot_run(input, per_orbit.as_deref(), out, format)?
+    } else {
+        return Err(Failure::Input(format!("{}: no such file or directory", input.display())));
+    };
+    say_written(&written);
+    Ok(())
+}
+
+/// One line on stderr per figure file written.
+pub fn say_written(written: &[PathBuf]) {
+    for p in written {
+        crate::errln!("despin: wrote {}", p.display());
+    }
+}

@@ -1,0 +1,21 @@
+//! `despin scenarios [--show NAME]`: the embedded scenarios, or one's text.
+
+use sampling::embedded::EMBEDDED;
+
+use crate::Failure;
+
+/// `despin scenarios`: every embedded scenario's name and description.
+pub fn list() {
+    for (name, text) in EMBEDDED {
+        let description = crate::load::from_text(text, &format!("embedded:{name}"))
+            .map(|s| s.scenario.description)
+            .unwrap_or_default();
+        crate::outln!("{name:<16} {description}");
+    }
+}
+
+/// `despin scenarios --show NAME`: the text of an embedded scenario (or
+/// objects table), to copy and change.
+pub fn show(name: &str) -> Result<(), Failure> {
+    crate::load::embedded_text(name).map(|text| crate::out!("{text}"))
+}
