@@ -223,9 +223,12 @@ def test_sensitivity_returns_the_indices_and_the_campaign(tmp_path):
     text = text.replace("{ levels = [312500, 625000] }", "{ uniform = [312500, 625000] }")
     text = text.replace('direction = { levels = ["x", "z"] }', 'direction = "isotropic"')
     text = text.replace("direction = { fibonacci = 4 }", 'direction = "isotropic"')
-    # 20 days: every run still braking, which the library says, as a warning.
-    with pytest.warns(UserWarning, match="40 runs still braking at the horizon"):
+    # 20 days: every run still braking, which the library says, as warnings.
+    with pytest.warns(UserWarning) as said:
         indices, c = despin.sensitivity(despin.Scenario.from_text(text), out_dir=tmp_path / "s", progress=False)
+    said = [str(w.message) for w in said]
+    assert any("40 runs still braking at the horizon" in m for m in said), said
+    assert any(m.startswith("deceleration_days: the same") and "no variance" in m for m in said), said
     assert c.sensitivity.equals(indices)
     factors = set(indices.column("factor").to_pylist())
     assert factors == {"body.magnetic_tensor.scale_s_m4", "body.residual_moment.direction", "initial.direction"}

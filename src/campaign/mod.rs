@@ -5,7 +5,7 @@
 //! manifest and lock), [`journal`] (finished runs, durable at once),
 //! [`pipeline`] (one run: integrate, classify, make its row), [`schedule`]
 //! (the runs over threads and SIMD lanes), [`progress`], [`shard`] (which
-//! runs a shard owns), [`merge`] and [`status`]. [`run_command`] puts them
+//! runs a shard owns), [`merge`] and [`status`]. [`crate::commands::run::run_command`] puts them
 //! together for `despin run`.
 //!
 //! runs.arrow holds every row in run-index order, in batches of
@@ -177,7 +177,7 @@ fn close_chunk(
     Ok(true)
 }
 
-/// [`run_command`] on a scenario already loaded (`args.scenario` is not
+/// [`crate::commands::run::run_command`] on a scenario already loaded (`args.scenario` is not
 /// read): how the Python package runs a scenario made from text. A
 /// scenario with `target_halfwidth` grows in rounds ([`grow::rounds`]).
 pub fn run_campaign(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failure> {
