@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use analysis::io::{Provenance, SensitivityRow, TableFormat, sensitivity_batch, write_table};
-use analysis::runs::{DesignRow, RunRow};
+use analysis::runs::{DesignRow, FactorId, RunRow};
 use analysis::sensitivity::{SaltelliOutputs, first_order_given_data, input_bins, sobol_indices};
 
 use crate::Failure;
@@ -96,8 +96,15 @@ fn coordinates(row: &RunRow, input: &str) -> Option<Vec<f64>> {
     if let Some(x) = row.factor(input) {
         return Some(vec![x]);
     }
-    let prefix = format!("{input}.");
-    let v: Vec<f64> = row.factors.iter().filter(|(c, _)| c.starts_with(&prefix)).map(|(_, x)| *x).collect();
+    // A direction: its three components, in their columns' order.
+    let v: Vec<f64> = row
+        .factors
+        .iter()
+        .filter(|(c, _)| {
+            FactorId::of_column(c).and_then(FactorId::direction).is_some_and(|(key, _)| key == input)
+        })
+        .map(|(_, x)| *x)
+        .collect();
     (v.len() == 3).then(|| {
         let polar = v[0].hypot(v[1]).atan2(v[2]).to_degrees();
         let azimuth = v[1].atan2(v[0]).to_degrees().rem_euclid(360.0);

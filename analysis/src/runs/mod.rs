@@ -1,5 +1,6 @@
 //! `runs.arrow`: one row per run, README's columns, and reading it back.
 
+mod factor;
 mod info;
 mod read;
 mod row;
@@ -12,6 +13,7 @@ mod write;
 /// design position), rather than guess what its rows mean.
 pub const RUNS_FORMAT: u32 = 2;
 
+pub use factor::*;
 pub use info::*;
 pub use read::*;
 pub use row::*;

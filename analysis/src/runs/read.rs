@@ -84,8 +84,13 @@ pub(super) fn read_runs_unguarded<R: std::io::Read + std::io::Seek>(
         reader.schema().metadata().clone().into_iter().collect();
     check_format(path, &metadata)?;
     let by = writer(&metadata);
-    let factors: Vec<String> =
-        reader.schema().fields().iter().map(|f| f.name().clone()).filter(|n| n.contains('.')).collect();
+    let factors: Vec<String> = reader
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.name().clone())
+        .filter(|n| FactorId::is_column(n))
+        .collect();
     let mut rows = Vec::new();
     for batch in reader {
         let b = batch.map_err(|e| err(&e))?;
@@ -174,18 +179,11 @@ pub(super) fn read_runs_unguarded<R: std::io::Read + std::io::Seek>(
     Ok((rows, metadata))
 }
 
-/// The components of a direction factor's unit vector: `.x .y .z` in body
-/// axes, `.n .p .h` in the orbit's basis.
-pub(super) const DIRECTION_AXES: [[&str; 3]; 2] = [["x", "y", "z"], ["n", "p", "h"]];
-
 /// Checks that every direction among a row's factor values (a key ending
 /// in `.direction`) has its three components and is a unit vector.
 pub(super) fn check_directions(factors: &[(String, f64)]) -> Result<(), String> {
     for (name, _) in factors {
-        let Some((key, axis)) = name.rsplit_once('.') else { continue };
-        if !key.ends_with(".direction") {
-            continue;
-        }
+        let Some((key, axis)) = FactorId::of_column(name).and_then(FactorId::direction) else { continue };
         let Some(axes) = DIRECTION_AXES.iter().find(|a| a.contains(&axis)) else { continue };
         let columns = axes.map(|a| format!("{key}.{a}"));
         let v: Vec<f64> =

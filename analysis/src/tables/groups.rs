@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 
 use crate::io::Column;
-use crate::runs::RunRow;
+use crate::runs::{FactorId, RunRow};
 
 /// The name of the group of every run.
 pub const ALL: &str = "all";
@@ -62,7 +62,7 @@ pub fn group_factors(rows: &[RunRow]) -> Vec<(String, BTreeMap<String, f64>)> {
     // spherical tensor's scale fixes f_xx, f_yy, f_zz); one that tells
     // apart groups of equal factors (cells with different moments) stays.
     let factors: Vec<&BTreeMap<String, f64>> =
-        out.iter().filter(|(n, _)| n.contains('.')).map(|(_, v)| v).collect();
+        out.iter().filter(|(n, _)| FactorId::is_column(n)).map(|(_, v)| v).collect();
     let key =
         |g: &String| -> Vec<u64> { factors.iter().map(|v| v.get(g).map_or(0, |x| x.to_bits())).collect() };
     let determined = |values: &BTreeMap<String, f64>| {
@@ -70,7 +70,7 @@ pub fn group_factors(rows: &[RunRow]) -> Vec<(String, BTreeMap<String, f64>)> {
         values.iter().all(|(g, v)| *seen.entry(key(g)).or_insert(v.to_bits()) == v.to_bits())
     };
     let keep: Vec<bool> =
-        out.iter().map(|(n, v)| n.contains('.') || factors.is_empty() || !determined(v)).collect();
+        out.iter().map(|(n, v)| FactorId::is_column(n) || factors.is_empty() || !determined(v)).collect();
     out.into_iter().zip(keep).filter(|(_, k)| *k).map(|(c, _)| c).collect()
 }
 
