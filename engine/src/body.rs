@@ -56,7 +56,25 @@ impl Default for Body {
     }
 }
 
+/// Index (0, 1, 2 for x, y, z) of the smallest of `inertia`; the first on
+/// ties.
+pub(crate) fn smallest_axis_of(inertia: &Vector3<f64>) -> usize {
+    let mut best = 0;
+    for i in 1..3 {
+        if inertia[i] < inertia[best] {
+            best = i;
+        }
+    }
+    best
+}
+
 impl Body {
+    /// Index (0, 1, 2 for x, y, z) of the smallest principal moment; the
+    /// first on ties. Body y for the typical satellite.
+    pub fn smallest_axis(&self) -> usize {
+        smallest_axis_of(&self.inertia)
+    }
+
     /// Checks that the body can exist: finite values, positive moments that
     /// satisfy the triangle inequality, a symmetric positive semi-definite tensor.
     pub fn validate(&self) -> Result<(), BodyError> {

@@ -18,10 +18,7 @@ use crate::kernel::ModelLanes;
 use crate::model::ModelSwitches;
 use crate::orbit::{Orbit, OrbitElements};
 
-/// Dimension of the state vector.
-pub const STATE_DIM: usize = 7;
-/// The state vector `[omega (3), q (4)]`.
-pub type StateVector = [f64; STATE_DIM];
+pub use crate::state::{STATE_DIM, StateVector};
 
 /// Why the parameters of a run are not physical.
 #[derive(Debug, Error, PartialEq)]
@@ -186,6 +183,37 @@ pub fn omega_of(y: &StateVector) -> Vector3<f64> {
 #[inline]
 pub fn quaternion_of(y: &StateVector) -> Quat {
     [y[3], y[4], y[5], y[6]]
+}
+
+/// The model of one run, lane by lane (on one lane).
+impl ModelLanes<f64> {
+    /// The model of one run.
+    pub fn from_params(p: &Params) -> Self {
+        let r = p.orbit().radius_m;
+        let scale = crate::constants::DIPOLE_CONSTANT / r.powi(3);
+        let b = p.body();
+        let f = &b.magnetic_tensor;
+        use crate::field::DipoleLanes;
+        use crate::lanes::{Sym3, V3};
+        use crate::orbit::OrbitLanes;
+        let v = |v: &nalgebra::Vector3<f64>| V3::new(v.x, v.y, v.z);
+        Self {
+            orbit: OrbitLanes::from_orbit(p.orbit()),
+            dipole: DipoleLanes::from_field(p.field(), scale, r),
+            igrf: p.igrf().cloned(),
+            three_mu_over_r3: 3.0 * (crate::constants::MU_EARTH / r.powi(3)),
+            inertia: v(&b.inertia),
+            inverse_inertia: v(&b.inertia.map(|j| 1.0 / j)),
+            tensor: Sym3 {
+                diagonal: V3::new(f[(0, 0)], f[(1, 1)], f[(2, 2)]),
+                off: V3::new(f[(0, 1)], f[(0, 2)], f[(1, 2)]),
+            },
+            moment: v(&b.residual_moment),
+            mean_motion: p.orbit().mean_motion,
+            smallest_axis: v(&nalgebra::Vector3::ith(b.smallest_axis(), 1.0)),
+            switches: p.switches().clone(),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -14,13 +14,12 @@
 //! body, tensor, moment) is per lane.
 
 use crate::attitude::{attitude_matrix, quaternion_rate_lanes};
-use crate::constants::MU_EARTH;
-use crate::dynamics::{Params, STATE_DIM};
 use crate::field::DipoleLanes;
 use crate::integrator::OdeSystem;
 use crate::lanes::{Real, Sym3, V3};
 use crate::model::ModelSwitches;
 use crate::orbit::{OrbitLanes, OrbitPoint};
+use crate::state::STATE_DIM;
 use crate::torques::{eddy_current_torque, gravity_gradient_torque, residual_dipole_torque};
 
 /// What the runs of one batch must share: the model switches and the
@@ -69,31 +68,6 @@ pub struct ModelLanes<R> {
 }
 
 impl ModelLanes<f64> {
-    /// The model of one run.
-    pub fn from_params(p: &Params) -> Self {
-        let r = p.orbit().radius_m;
-        let scale = crate::constants::DIPOLE_CONSTANT / r.powi(3);
-        let b = p.body();
-        let f = &b.magnetic_tensor;
-        let v = |v: &nalgebra::Vector3<f64>| V3::new(v.x, v.y, v.z);
-        Self {
-            orbit: OrbitLanes::from_orbit(p.orbit()),
-            dipole: DipoleLanes::from_field(p.field(), scale, r),
-            igrf: p.igrf().cloned(),
-            three_mu_over_r3: 3.0 * (MU_EARTH / r.powi(3)),
-            inertia: v(&b.inertia),
-            inverse_inertia: v(&b.inertia.map(|j| 1.0 / j)),
-            tensor: Sym3 {
-                diagonal: V3::new(f[(0, 0)], f[(1, 1)], f[(2, 2)]),
-                off: V3::new(f[(0, 1)], f[(0, 2)], f[(1, 2)]),
-            },
-            moment: v(&b.residual_moment),
-            mean_motion: p.orbit().mean_motion,
-            smallest_axis: v(&nalgebra::Vector3::ith(crate::observables::smallest_axis(&b.inertia), 1.0)),
-            switches: p.switches().clone(),
-        }
-    }
-
     /// Whether a batch of this model's kind can hold `other` (the same
     /// switches and dipole kind).
     pub fn same_kind(&self, other: &Self) -> bool {
@@ -249,6 +223,7 @@ impl<R: Real> OdeSystem<R, STATE_DIM> for ModelLanes<R> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::Params;
     use crate::initial::flat_spin;
     use crate::lanes::Lanes;
 

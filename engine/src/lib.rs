@@ -67,6 +67,7 @@ mod model;
 pub mod observables;
 mod orbit;
 mod run;
+mod state;
 pub mod stats;
 pub mod time;
 mod torques;

@@ -52,15 +52,9 @@ pub fn wrap_degrees(deg: f64) -> f64 {
 }
 
 /// Index (0, 1, 2 for x, y, z) of the smallest principal moment; the first
-/// on ties. Body y for the typical satellite.
+/// on ties ([`crate::Body::smallest_axis`]).
 pub fn smallest_axis(inertia: &Vector3<f64>) -> usize {
-    let mut best = 0;
-    for i in 1..3 {
-        if inertia[i] < inertia[best] {
-            best = i;
-        }
-    }
-    best
+    crate::body::smallest_axis_of(inertia)
 }
 
 /// The observables of state `y` at time `t` (s): [`observe_lanes`] on one lane.
