@@ -195,6 +195,11 @@ fn main() -> ExitCode {
     // backtrace (RUST_BACKTRACE asks for one, for a developer).
     if std::env::var_os("RUST_BACKTRACE").is_none() {
         std::panic::set_hook(Box::new(|info| {
+            if analysis::io::reading_untrusted() {
+                // A reader of a malformed file fell over; the caller refuses
+                // the file by name.
+                return;
+            }
             let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
             let what = despin::campaign::pipeline::panic_message(info.payload());
             despin::errln!("despin: internal error{at}: {what} (a defect in despin: please report it)");

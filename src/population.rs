@@ -176,8 +176,16 @@ fn csv_rows(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
 }
 
 /// The rows of an Arrow IPC file: text columns as strings, numeric
-/// columns as numbers, nulls for "not given".
+/// columns as numbers, nulls for "not given". A malformed file that the
+/// Arrow reader panics on (it does on some damaged buffers) is refused as
+/// not an Arrow IPC file, like any other it cannot read.
 fn arrow_rows(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
+    analysis::io::guarded(|| arrow_rows_unguarded(bytes)).unwrap_or_else(|| {
+        Err(TableError::new(None, None, "", "not an Arrow IPC file: malformed contents".into()))
+    })
+}
+
+fn arrow_rows_unguarded(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
     let reader = arrow::ipc::reader::FileReader::try_new(std::io::Cursor::new(bytes.to_vec()), None)
         .map_err(|e| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}")))?;
     let schema = reader.schema();

@@ -290,3 +290,33 @@ fn arrow_table_bytes() -> Vec<u8> {
     drop(w);
     bytes
 }
+
+/// A bit-flipped objects table on which the Arrow reader itself panics
+/// (found by the property test above): refused as not an Arrow IPC file,
+/// naming the table, and the command line says so without an "internal
+/// error" line (the panic is the reader's, on bad input, not despin's).
+#[test]
+fn an_objects_table_the_arrow_reader_falls_over_on_is_refused_by_name() {
+    let dir = common::temp_dir("fuzz-objects-panic");
+    let mut damaged = arrow_table_bytes();
+    for (at, bit) in [(3395usize, 7u8), (633, 2), (454, 4)] {
+        let at = at % damaged.len();
+        damaged[at] ^= 1 << bit;
+    }
+    std::fs::write(dir.join("objects.arrow"), &damaged).unwrap();
+    std::fs::write(dir.join("pop.toml"), POPULATION.replace("objects.csv", "objects.arrow")).unwrap();
+    let loaded = std::panic::catch_unwind(|| despin::load_scenario(dir.join("pop.toml").to_str().unwrap()));
+    check_population(loaded.expect("no panic escapes the loader"), "objects");
+    // As a user runs it: without RUST_BACKTRACE (which asks for Rust's own
+    // panic report instead of despin's one line).
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_despin"))
+        .args(["run", "pop.toml", "-o", "out"])
+        .current_dir(&dir)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("objects.arrow: not an Arrow IPC file: malformed contents"), "{err}");
+    assert!(!err.contains("internal error") && !err.contains("panicked"), "{err}");
+}

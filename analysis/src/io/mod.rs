@@ -13,6 +13,27 @@ pub use provenance::*;
 pub use tables::*;
 pub use trajectory::*;
 
+thread_local! {
+    static GUARDED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `read`, a reader of a file that may be malformed, turning a panic
+/// inside it (the Arrow reader panics on some damaged buffers) into None:
+/// a file that cannot be read, not a defect of despin. While it runs,
+/// [`reading_untrusted`] is true on this thread, so that a panic hook can
+/// stay quiet about such panics.
+pub fn guarded<T>(read: impl FnOnce() -> T) -> Option<T> {
+    let before = GUARDED.with(|g| g.replace(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(read));
+    GUARDED.with(|g| g.set(before));
+    result.ok()
+}
+
+/// Whether this thread is inside [`guarded`].
+pub fn reading_untrusted() -> bool {
+    GUARDED.with(|g| g.get())
+}
+
 #[cfg(test)]
 mod tests {
     use std::fs::File;

@@ -67,8 +67,8 @@ pub(super) fn read_runs_from<R: std::io::Read + std::io::Seek>(
     path: &Path,
     file: R,
 ) -> Result<RunsFile, String> {
-    let read = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| read_runs_unguarded(path, file)));
-    read.unwrap_or_else(|_| {
+    let read = crate::io::guarded(|| read_runs_unguarded(path, file));
+    read.unwrap_or_else(|| {
         Err(format!("{}: not a readable Arrow IPC file (malformed contents)", path.display()))
     })
 }
