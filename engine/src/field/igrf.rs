@@ -382,9 +382,12 @@ fn earth_fixed_with<R: Real, C: CoefficientLanes<R>>(
     let r_hat = V3::new(s * cp, s * sp, c);
     let t_hat = V3::new(c * cp, c * sp, -s);
     let p_hat = V3::new(-sp, cp, zero);
-    let cart = |v: [R; 3]| r_hat.scale(v[0]).plus(t_hat.scale(v[1])).plus(p_hat.scale(v[2]));
-    let field = cart(b);
-    let secular = if rate { cart(sv) } else { V3::new(zero, zero, zero) };
+    // No closures and no `array::from_fn` over lanes here or below: they
+    // need not be inlined into the caller's SIMD target features, and out
+    // of line every lane operation is a call (IGRF-14's lanes ran slower
+    // than one lane at a time because of it).
+    let field = cartesian(r_hat, t_hat, p_hat, b);
+    let secular = if rate { cartesian(r_hat, t_hat, p_hat, sv) } else { V3::new(zero, zero, zero) };
     if !gradient {
         return (field, [[zero; 3]; 3], secular);
     }
@@ -392,17 +395,28 @@ fn earth_fixed_with<R: Real, C: CoefficientLanes<R>>(
     // dB/dq as Cartesian vectors, with the basis vectors' derivatives:
     // dr/dtheta = t, dr/dphi = sin(theta) p, dt/dtheta = -r,
     // dt/dphi = cos(theta) p, dp/dphi = -(sin(theta) r + cos(theta) t).
-    let db_dr = cart([d[0][0], d[1][0], d[2][0]]);
-    let db_dt = cart([d[0][1] - bt, d[1][1] + br, d[2][1]]);
-    let db_dp = cart([d[0][2] - bp * s, d[1][2] - bp * c, d[2][2] + br * s + bt * c]);
+    let db_dr = cartesian(r_hat, t_hat, p_hat, [d[0][0], d[1][0], d[2][0]]);
+    let db_dt = cartesian(r_hat, t_hat, p_hat, [d[0][1] - bt, d[1][1] + br, d[2][1]]);
+    let db_dp =
+        cartesian(r_hat, t_hat, p_hat, [d[0][2] - bp * s, d[1][2] - bp * c, d[2][2] + br * s + bt * c]);
     // grad q: grad r = r, grad theta = t / r, grad phi = p / (r sin theta).
     let (gt, gp) = (t_hat.scale(R::splat(1.0) / radius), p_hat.scale(R::splat(1.0) / (radius * s)));
-    let comp = |v: V3<R>| [v.x, v.y, v.z];
-    let (dr, dtt, dpp) = (comp(db_dr), comp(db_dt), comp(db_dp));
-    let (rh, gth, gph) = (comp(r_hat), comp(gt), comp(gp));
-    let g =
-        std::array::from_fn(|i| std::array::from_fn(|j| dr[i] * rh[j] + dtt[i] * gth[j] + dpp[i] * gph[j]));
+    let (dr, dtt, dpp) =
+        ([db_dr.x, db_dr.y, db_dr.z], [db_dt.x, db_dt.y, db_dt.z], [db_dp.x, db_dp.y, db_dp.z]);
+    let (rh, gth, gph) = ([r_hat.x, r_hat.y, r_hat.z], [gt.x, gt.y, gt.z], [gp.x, gp.y, gp.z]);
+    let mut g = [[zero; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            g[i][j] = dr[i] * rh[j] + dtt[i] * gth[j] + dpp[i] * gph[j];
+        }
+    }
     (field, g, secular)
+}
+
+/// `v`'s spherical components (r, theta, phi) as a Cartesian vector.
+#[inline(always)]
+fn cartesian<R: Real>(r_hat: V3<R>, t_hat: V3<R>, p_hat: V3<R>, v: [R; 3]) -> V3<R> {
+    r_hat.scale(v[0]).plus(t_hat.scale(v[1])).plus(p_hat.scale(v[2]))
 }
 
 /// The recursion constants of the Schmidt functions: for m < n,

@@ -108,7 +108,12 @@ pub fn attempt<R: Real, S: OdeSystem<R, N>, const N: usize>(
         k[s] = system.rhs(&base, t + dt, dt, &y_stage);
     }
     let slope = combine(k, &B);
-    let y_new: [R; N] = std::array::from_fn(|i| y[i] + h * slope[i]);
+    // A loop, not `array::from_fn`: its closure need not be inlined into
+    // the caller's SIMD target features.
+    let mut y_new = *y;
+    for i in 0..N {
+        y_new[i] = y[i] + h * slope[i];
+    }
     let err = error_norm(k, &slope, &system.tolerance_scale(y, &y_new), h, rtol, atol);
     let f_new = system.rhs(&base, t + h, h, &y_new);
     let (mut y_kept, mut f_kept) = (y_new, f_new);
