@@ -271,14 +271,7 @@ pub(super) fn draw_final_omega<DB: DrawingBackend>(
         .y_label_area_size(label_width.min(420))
         .build_cartesian_2d((lo..hi).log_scale().with_key_points(log_ticks(lo, hi)), -0.5..n as f64 - 0.5)
         .map_err(err)?;
-    let label = |y: &f64| {
-        let k = y.round();
-        if (y - k).abs() < 1e-6 && k >= 0.0 {
-            names.get(k as usize).cloned().unwrap_or_default()
-        } else {
-            String::new()
-        }
-    };
+    let label = |y: &f64| category_label(&names, *y);
     chart
         .configure_mesh()
         .light_line_style(WHITE)

@@ -99,6 +99,17 @@ pub(super) fn legend_row<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The label of a category axis at `y`: `names[k]` at a whole `k`, else
+/// nothing (the ticks between categories stay blank).
+pub(super) fn category_label(names: &[String], y: f64) -> String {
+    let k = y.round();
+    if (y - k).abs() < 1e-6 && k >= 0.0 {
+        names.get(k as usize).cloned().unwrap_or_default()
+    } else {
+        String::new()
+    }
+}
+
 /// A y axis of categories at 0, 1, ...: the mesh with `names` as labels.
 pub(super) fn category_axis<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
@@ -106,14 +117,7 @@ pub(super) fn category_axis<'a, DB: DrawingBackend + 'a>(
     x_desc: &str,
     font_size: u32,
 ) -> DrawResult {
-    let label = |y: &f64| {
-        let k = y.round();
-        if (y - k).abs() < 1e-6 && k >= 0.0 {
-            names.get(k as usize).cloned().unwrap_or_default()
-        } else {
-            String::new()
-        }
-    };
+    let label = |y: &f64| category_label(names, *y);
     chart
         .configure_mesh()
         .light_line_style(WHITE)
