@@ -114,7 +114,13 @@ fn runs_arrow_is_identical_across_threads_and_shards_and_records_failures() {
     }
     for r in &rows[20..] {
         assert_eq!(r.status.name(), "failed");
-        assert!(r.error.as_deref().unwrap().contains("step limit"), "{:?}", r.error);
+        // Read back as data: the step limit, at the time the text gives.
+        let error = r.error.clone().unwrap();
+        assert!(
+            matches!(error, analysis::runs::RunFailure::Stopped(engine::Outcome::StepLimit { .. })),
+            "{error:?}"
+        );
+        assert!(error.to_string().contains("step limit"), "{error}");
         assert_eq!(r.final_omega_mean, None);
     }
     // The summary names the failures.

@@ -97,6 +97,20 @@ impl Outcome {
         matches!(self, Outcome::Completed)
     }
 
+    /// The outcome a [`Outcome::reason`] text says (None for another text).
+    pub fn from_reason(text: &str) -> Option<Outcome> {
+        let time = |prefix: &str| -> Option<f64> {
+            text.strip_prefix(prefix)?.strip_suffix(" days")?.parse::<f64>().ok().filter(|t| t.is_finite())
+        };
+        if let Some(t_days) = time("state became non-finite at t = ") {
+            return Some(Outcome::NonFinite { t_days });
+        }
+        if let Some(t_days) = time("step size collapsed at t = ") {
+            return Some(Outcome::StepSizeCollapse { t_days });
+        }
+        time("step limit reached at t = ").map(|t_days| Outcome::StepLimit { t_days })
+    }
+
     /// A one-line reason for a run that did not complete.
     pub fn reason(&self) -> Option<String> {
         match self {

@@ -108,8 +108,11 @@ fn interruptible<T: Send + 'static>(
                 // The worker panicked (a defect): its message, not a guess.
                 let why = match handle.join() {
                     Err(panic) => despin::campaign::pipeline::internal_error(panic),
-                    Ok(()) => "internal error: the worker thread ended without a result".into(),
-                };
+                    Ok(()) => analysis::runs::RunFailure::Internal(
+                        "the worker thread ended without a result".into(),
+                    ),
+                }
+                .to_string();
                 return Err(error(py, "RunFailure", (why,)));
             }
             Err(RecvTimeoutError::Timeout) => {}

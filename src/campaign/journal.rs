@@ -157,7 +157,7 @@ mod tests {
             position: Position { cell: 0, point: id, saltelli: None },
             final_omega_mean: Some(1.0 / (id as f64 + 3.0)),
             status: if id.is_multiple_of(2) { RunStatus::Ok } else { RunStatus::Failed },
-            error: (id % 2 == 1).then(|| "why".into()),
+            error: (id % 2 == 1).then(|| analysis::runs::RunFailure::Other("why".into())),
             factors: vec![("orbit.altitude_km".into(), 700.0 + id as f64 / 3.0)],
             ..RunRow::default()
         }

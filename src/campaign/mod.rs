@@ -388,7 +388,8 @@ pub fn summary(
         ));
     }
     for r in failed.iter().take(10) {
-        notes.summary(format!("  run {} failed: {}", r.run_id, r.error.as_deref().unwrap_or("?")));
+        let why = r.error.as_ref().map_or("?".to_string(), |e| e.to_string());
+        notes.summary(format!("  run {} failed: {why}", r.run_id));
     }
     if failed.len() > 10 {
         notes.summary(format!(

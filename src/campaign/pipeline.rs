@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use analysis::io::{Provenance, write_arrow_file};
 use analysis::regimes::{Regime, RunClassification, Settings, classify_run};
-use analysis::runs::{CampaignInfo, DesignRow, Position, RunRow, RunStatus};
+use analysis::runs::{CampaignInfo, DesignRow, Position, RunFailure, RunRow, RunStatus};
 use sampling::{RunSpec, SaltelliRow, Scenario};
 
 use crate::{Failure, LoadedScenario};
@@ -82,7 +82,7 @@ pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Pro
     let result = match spec.params() {
         _ if spec.refused.is_some() => {
             let (key, why) = spec.refused.as_ref().expect("refused");
-            Err(format!("impossible values: {key}: {why}"))
+            Err(RunFailure::Impossible { key: key.clone(), why: why.clone() })
         }
         Ok(params) => std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             // The integration always steps onto the sample times, wanted or
@@ -91,14 +91,14 @@ pub fn compute_row(spec: &RunSpec, settings: &Settings, dir: Option<(&Path, &Pro
             engine::simulate(&params, &spec.initial_state, &spec.campaign_config())
         }))
         .map_err(internal_error),
-        Err(e) => Err(format!("invalid parameters: {e}")),
+        Err(e) => Err(RunFailure::InvalidParameters(e.to_string())),
     };
     finish_row(spec, settings, result, start, dir)
 }
 
 /// The reason of a caught panic.
-pub fn internal_error(panic: Box<dyn std::any::Any + Send>) -> String {
-    format!("internal error: {}", panic_message(panic.as_ref()))
+pub fn internal_error(panic: Box<dyn std::any::Any + Send>) -> RunFailure {
+    RunFailure::Internal(panic_message(panic.as_ref()))
 }
 
 /// A panic's message (its `&str` or `String` payload).
@@ -119,7 +119,7 @@ pub fn design_table(loaded: &LoadedScenario) -> Result<arrow::array::RecordBatch
     let rows: Vec<RunRow> = (0..scenario.run_count())
         .map(|i| {
             let spec = scenario.run(i).expect("in range");
-            row_of(&spec, &settings, Err("not run".into()))
+            row_of(&spec, &settings, Err(RunFailure::Other("not run".into())))
         })
         .collect();
     analysis::runs::design_batch(&rows, &provenance(loaded)).map_err(|e| Failure::Run(e.to_string()))
@@ -131,7 +131,7 @@ pub fn design_table(loaded: &LoadedScenario) -> Result<arrow::array::RecordBatch
 pub fn finish_row(
     spec: &RunSpec,
     settings: &Settings,
-    result: Result<engine::RunResult, String>,
+    result: Result<engine::RunResult, RunFailure>,
     start: Instant,
     dir: Option<(&Path, &Provenance)>,
 ) -> (RunRow, f64) {
@@ -151,7 +151,7 @@ pub fn finish_row(
             .and_then(|b| write_arrow_file(&path, &[b]).map_err(|e| e.to_string()));
         if let Err(e) = written {
             row.status = RunStatus::Failed;
-            row.error = Some(format!("trajectory not written: {e}"));
+            row.error = Some(RunFailure::TrajectoryNotWritten(e));
         }
     }
     (row, start.elapsed().as_secs_f64())
@@ -185,7 +185,7 @@ fn factor_columns_of(spec: &RunSpec) -> Vec<(String, f64)> {
 pub(crate) fn row_of(
     spec: &RunSpec,
     settings: &Settings,
-    result: Result<engine::RunResult, String>,
+    result: Result<engine::RunResult, RunFailure>,
 ) -> RunRow {
     let f = spec.body.magnetic_tensor;
     let m = spec.body.residual_moment;
@@ -216,9 +216,9 @@ pub(crate) fn row_of(
         Ok(run) => {
             row.steps = run.stats.steps;
             row.rhs_evaluations = run.stats.rhs_evaluations;
-            if let Some(reason) = run.outcome.reason() {
+            if !run.outcome.is_completed() {
                 row.status = RunStatus::Failed;
-                row.error = Some(reason);
+                row.error = Some(RunFailure::Stopped(run.outcome));
             } else {
                 let horizon = spec.config.horizon_days;
                 match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -270,7 +270,8 @@ mod tests {
         let caught = std::panic::catch_unwind(|| -> engine::RunResult { panic!("the integrator fell over") });
         let row = row_of(&spec, &Settings::default(), caught.map_err(internal_error));
         assert_eq!(row.status, RunStatus::Failed);
-        assert_eq!(row.error.as_deref(), Some("internal error: the integrator fell over"));
+        assert_eq!(row.error, Some(RunFailure::Internal("the integrator fell over".into())));
+        assert_eq!(row.error.unwrap().to_string(), "internal error: the integrator fell over");
         assert_eq!((row.run_id, row.regime, row.final_omega_mean), (3, None, None));
         // The row still says which run it was.
         assert_eq!(row.group, spec.group);
@@ -284,6 +285,8 @@ mod tests {
         let (row, _) = compute_row(&spec, &Settings::default(), None);
         assert_eq!(row.status, RunStatus::Failed);
         let error = row.error.unwrap();
+        assert!(matches!(error, RunFailure::InvalidParameters(_)), "{error:?}");
+        let error = error.to_string();
         assert!(error.starts_with("invalid parameters: ") && error.contains("triangle"), "{error}");
     }
 }

@@ -1,6 +1,7 @@
 //! `runs.arrow`: one row per run, README's columns, and reading it back.
 
 mod factor;
+mod failure;
 mod info;
 mod read;
 mod row;
@@ -14,6 +15,7 @@ mod write;
 pub const RUNS_FORMAT: u32 = 2;
 
 pub use factor::*;
+pub use failure::*;
 pub use info::*;
 pub use read::*;
 pub use row::*;
@@ -61,7 +63,7 @@ mod tests {
         let failed = RunRow {
             run_id: 4,
             status: RunStatus::Failed,
-            error: Some("why".into()),
+            error: Some(RunFailure::Other("why".into())),
             final_omega_mean: None,
             regime_windows: vec![],
             ..row.clone()

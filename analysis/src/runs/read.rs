@@ -148,7 +148,7 @@ pub(super) fn read_runs_unguarded<R: std::io::Read + std::io::Seek>(
                 position: Position { cell: cells.value(i), point: points.value(i), saltelli },
                 status: RunStatus::from_name(status_name)
                     .ok_or_else(|| err(&format_args!("row {i}: unknown status `{status_name}`")))?,
-                error: opt_s(&error, i),
+                error: opt_s(&error, i).map(|text| RunFailure::parse(&text)),
                 regime: (!regime.is_null(i)).then(|| regime_of(regime.value(i), i)).transpose()?,
                 steps: steps.value(i),
                 rhs_evaluations: rhs.value(i),

@@ -1,5 +1,6 @@
 //! One run's row: its status, its place in the design and its values.
 
+use super::RunFailure;
 use crate::regimes::Regime;
 
 /// Whether a run finished.
@@ -81,7 +82,7 @@ pub struct RunRow {
     /// Whether it finished.
     pub status: RunStatus,
     /// Why a run failed.
-    pub error: Option<String>,
+    pub error: Option<RunFailure>,
     /// Final regime (None for failed runs).
     pub regime: Option<Regime>,
     /// End of the deceleration stage, days.

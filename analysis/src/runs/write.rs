@@ -51,7 +51,9 @@ pub fn runs_batch(
         }),
     );
     columns.push(strings(|r| Some(r.status.name())));
-    columns.push(strings(|r| r.error.as_deref()));
+    // The failure's text, built as the other text columns are.
+    let errors: Vec<Option<String>> = rows.iter().map(|r| r.error.as_ref().map(|e| e.to_string())).collect();
+    columns.push(Arc::new(StringArray::from_iter(errors.iter().map(|e| e.as_deref()))) as ArrayRef);
     columns.push(strings(|r| r.regime.map(Regime::name)));
     columns.extend(RESULTS.iter().map(|(_, get, _)| opt(*get)));
     columns.push(u64s(|r| r.steps));
