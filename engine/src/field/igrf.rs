@@ -313,23 +313,6 @@ fn earth_fixed_with<R: Real, C: CoefficientLanes<R>>(
     let rho_phi = rho.one_where_not_positive();
     let (sp, cp) = (r.y / rho_phi, R::blend(on_axis, r.x / rho_phi, R::splat(1.0)));
     let (s, c) = (rho.max(R::splat(1e-12) * radius) / radius, r.z / radius);
-    let mut p = [zero; SIZE];
-    let mut dp = [zero; SIZE];
-    p[0] = R::splat(1.0);
-    for n in 1..=n_max {
-        for m in 0..n {
-            let i = index(n, m);
-            let j = index(n - 1, m);
-            let (a, b) = (R::splat(rec.a[i]), R::splat(rec.b[i]));
-            let (pk, dpk) = if m + 2 <= n { (p[index(n - 2, m)], dp[index(n - 2, m)]) } else { (zero, zero) };
-            p[i] = a * c * p[j] - b * pk;
-            dp[i] = a * (c * dp[j] - s * p[j]) - b * dpk;
-        }
-        let (i, j) = (index(n, n), index(n - 1, n - 1));
-        let d = R::splat(rec.diag[n]);
-        p[i] = d * s * p[j];
-        dp[i] = d * (s * dp[j] + c * p[j]);
-    }
     let mut cos_m = [zero; MAX_DEGREE + 1];
     let mut sin_m = [zero; MAX_DEGREE + 1];
     cos_m[0] = R::splat(1.0);
@@ -337,11 +320,32 @@ fn earth_fixed_with<R: Real, C: CoefficientLanes<R>>(
         cos_m[m] = cos_m[m - 1] * cp - sin_m[m - 1] * sp;
         sin_m[m] = sin_m[m - 1] * cp + cos_m[m - 1] * sp;
     }
+    // The Schmidt functions and their theta-derivatives, degree by degree:
+    // only the last two degrees are kept (the recursion needs no more), and
+    // each degree is summed as soon as it is made. The same values and the
+    // same order of sums as keeping the whole triangle, in a fraction of
+    // the memory (zeroing the triangle was 8% of a campaign's time).
+    let mut p = [[zero; MAX_DEGREE + 1]; 3];
+    let mut dp = [[zero; MAX_DEGREE + 1]; 3];
+    p[0][0] = R::splat(1.0);
     let ratio = R::splat(REFERENCE_RADIUS_M) / radius;
     let mut power = ratio * ratio;
     let (mut b, mut d, mut sv) = ([zero; 3], [[zero; 3]; 3], [zero; 3]);
     let inv_s = R::splat(1.0) / s;
     for n in 1..=n_max {
+        // Degree n from n - 1 (row (n - 1) % 3) and n - 2 (row (n - 2) % 3).
+        let (cur, prev, prev2) = (n % 3, (n - 1) % 3, (n + 1) % 3);
+        for m in 0..n {
+            let i = index(n, m);
+            let (a, b) = (R::splat(rec.a[i]), R::splat(rec.b[i]));
+            let (pk, dpk) = if m + 2 <= n { (p[prev2][m], dp[prev2][m]) } else { (zero, zero) };
+            p[cur][m] = a * c * p[prev][m] - b * pk;
+            dp[cur][m] = a * (c * dp[prev][m] - s * p[prev][m]) - b * dpk;
+        }
+        let dg = R::splat(rec.diag[n]);
+        p[cur][n] = dg * s * p[prev][n - 1];
+        dp[cur][n] = dg * (s * dp[prev][n - 1] + c * p[prev][n - 1]);
+        let (p, dp) = (&p[cur], &dp[cur]);
         power = power * ratio; // (a/r)^(n+2)
         let nf = R::splat(n as f64);
         let n1 = R::splat((n + 1) as f64);
@@ -355,27 +359,27 @@ fn earth_fixed_with<R: Real, C: CoefficientLanes<R>>(
             let sv0 = g * cos_m[m] + h * sin_m[m]; // S
             let sv1 = mf * (h * cos_m[m] - g * sin_m[m]); // dS/dphi
             let a = power;
-            b[0] = b[0] + n1 * a * sv0 * p[i];
-            b[1] = b[1] - a * sv0 * dp[i];
-            b[2] = b[2] - a * sv1 * p[i] * inv_s;
+            b[0] = b[0] + n1 * a * sv0 * p[m];
+            b[1] = b[1] - a * sv0 * dp[m];
+            b[2] = b[2] - a * sv1 * p[m] * inv_s;
             if gradient {
-                let d2p = -(c * inv_s) * dp[i] - (nf * n1 - mf * mf * inv_s * inv_s) * p[i];
-                d[0][0] = d[0][0] - k * n1 * a * sv0 * p[i];
-                d[0][1] = d[0][1] + n1 * a * sv0 * dp[i];
-                d[0][2] = d[0][2] + n1 * a * sv1 * p[i];
-                d[1][0] = d[1][0] + k * a * sv0 * dp[i];
+                let d2p = -(c * inv_s) * dp[m] - (nf * n1 - mf * mf * inv_s * inv_s) * p[m];
+                d[0][0] = d[0][0] - k * n1 * a * sv0 * p[m];
+                d[0][1] = d[0][1] + n1 * a * sv0 * dp[m];
+                d[0][2] = d[0][2] + n1 * a * sv1 * p[m];
+                d[1][0] = d[1][0] + k * a * sv0 * dp[m];
                 d[1][1] = d[1][1] - a * sv0 * d2p;
-                d[1][2] = d[1][2] - a * sv1 * dp[i];
-                d[2][0] = d[2][0] + k * a * sv1 * p[i] * inv_s;
-                d[2][1] = d[2][1] - a * sv1 * (dp[i] * s - p[i] * c) * inv_s * inv_s;
-                d[2][2] = d[2][2] + a * mf * mf * sv0 * p[i] * inv_s;
+                d[1][2] = d[1][2] - a * sv1 * dp[m];
+                d[2][0] = d[2][0] + k * a * sv1 * p[m] * inv_s;
+                d[2][1] = d[2][1] - a * sv1 * (dp[m] * s - p[m] * c) * inv_s * inv_s;
+                d[2][2] = d[2][2] + a * mf * mf * sv0 * p[m] * inv_s;
             }
             if rate {
                 let s_rate = gr * cos_m[m] + hr * sin_m[m];
                 let s1_rate = mf * (hr * cos_m[m] - gr * sin_m[m]);
-                sv[0] = sv[0] + n1 * a * s_rate * p[i];
-                sv[1] = sv[1] - a * s_rate * dp[i];
-                sv[2] = sv[2] - a * s1_rate * p[i] * inv_s;
+                sv[0] = sv[0] + n1 * a * s_rate * p[m];
+                sv[1] = sv[1] - a * s_rate * dp[m];
+                sv[2] = sv[2] - a * s1_rate * p[m] * inv_s;
             }
         }
     }
