@@ -1,6 +1,6 @@
 //! Resolving a scenario argument: a path, or the name of an embedded scenario.
 
-use sampling::Scenario;
+use sampling::Plan;
 use sampling::embedded::{EMBEDDED, embedded};
 
 use crate::Failure;
@@ -14,7 +14,7 @@ pub struct LoadedScenario {
     /// The file's path, or `embedded:NAME`.
     pub source: String,
     /// The parsed, validated scenario.
-    pub scenario: Scenario,
+    pub scenario: Plan,
 }
 
 /// Reads `arg` as a file if one exists there, else as an embedded name.
@@ -50,7 +50,7 @@ pub fn scenario_text(arg: &str) -> Result<(String, String), Failure> {
 /// directory) and written into the text, which is the text kept.
 pub fn from_text(text: &str, source: &str) -> Result<LoadedScenario, sampling::ScenarioError> {
     let (text, origin) = crate::population::inline_objects(text, source)?;
-    let scenario = Scenario::parse(&text, source).map_err(|e| match &origin {
+    let scenario = Plan::parse(&text, source).map_err(|e| match &origin {
         Some(origin) => crate::population::at_table(e, origin),
         None => e,
     })?;

@@ -182,12 +182,12 @@ impl Scenario {
 
     #[getter]
     fn name(&self) -> String {
-        self.loaded.scenario.name.clone()
+        self.loaded.scenario.file().name.clone()
     }
 
     #[getter]
     fn description(&self) -> String {
-        self.loaded.scenario.description.clone()
+        self.loaded.scenario.file().description.clone()
     }
 
     #[getter]
@@ -197,7 +197,7 @@ impl Scenario {
 
     #[getter]
     fn seed(&self) -> u64 {
-        self.loaded.scenario.seed
+        self.loaded.scenario.file().seed
     }
 
     #[getter]
@@ -227,7 +227,7 @@ fn scenarios(py: Python<'_>) -> PyResult<Py<PyList>> {
             .scenario;
         let d = PyDict::new(py);
         d.set_item("name", *name)?;
-        d.set_item("description", s.description.clone())?;
+        d.set_item("description", s.file().description.clone())?;
         d.set_item("runs", s.run_count())?;
         list.append(d)?;
     }

@@ -1,6 +1,6 @@
 //! The designs: what each one promises, checked on expanded scenarios.
 
-use sampling::Scenario;
+use sampling::Plan;
 use sampling::{Factor, SaltelliPosition, SaltelliRow, Value};
 
 /// The typical satellite of tests/fixtures with three uncertain numbers
@@ -26,7 +26,7 @@ fn factor(run: &sampling::RunSpec, key: &str) -> f64 {
 
 #[test]
 fn monte_carlo_draws_match_their_distributions_and_runs_expand_alone() {
-    let s = Scenario::parse(&scenario("monte-carlo", 4000, "\"isotropic\""), "mc.toml").unwrap();
+    let s = Plan::parse(&scenario("monte-carlo", 4000, "\"isotropic\""), "mc.toml").unwrap();
     assert_eq!(s.run_count(), 4000);
     let runs = s.runs();
     let alt: Vec<f64> = runs.iter().map(|r| factor(r, "orbit.altitude_km")).collect();
@@ -47,19 +47,17 @@ fn monte_carlo_draws_match_their_distributions_and_runs_expand_alone() {
     seeds.dedup();
     assert_eq!(seeds.len(), 4000);
     // A different scenario seed gives different draws.
-    let other = Scenario::parse(
-        &scenario("monte-carlo", 4000, "\"isotropic\"").replace("seed = 99", "seed = 100"),
-        "x",
-    )
-    .unwrap();
+    let other =
+        Plan::parse(&scenario("monte-carlo", 4000, "\"isotropic\"").replace("seed = 99", "seed = 100"), "x")
+            .unwrap();
     assert_ne!(factor(&other.run(0).unwrap(), "orbit.altitude_km"), alt[0]);
 }
 
 #[test]
 fn latin_hypercube_strata_each_hold_one_point() {
     let n = 50;
-    let s = Scenario::parse(&scenario("latin-hypercube", n, "{ rho_deg = 30, sigma_deg = 10 }"), "lhs.toml")
-        .unwrap();
+    let s =
+        Plan::parse(&scenario("latin-hypercube", n, "{ rho_deg = 30, sigma_deg = 10 }"), "lhs.toml").unwrap();
     let runs = s.runs();
     assert_eq!(runs.len(), n as usize);
     // Altitude: uniform strata of width 4 km over [700, 900].
@@ -84,8 +82,7 @@ fn sobol_points_are_a_net_in_every_projection() {
     // 64 Owen-scrambled Sobol' points: each one-dimensional projection has
     // exactly one point in each of 64 equal intervals, and every pair of the
     // first two coordinates one point in each of the 8 x 8 squares.
-    let s =
-        Scenario::parse(&scenario("sobol", 64, "{ rho_deg = 30, sigma_deg = 10 }"), "sobol.toml").unwrap();
+    let s = Plan::parse(&scenario("sobol", 64, "{ rho_deg = 30, sigma_deg = 10 }"), "sobol.toml").unwrap();
     let runs = s.runs();
     let u_alt: Vec<f64> = runs.iter().map(|r| (factor(r, "orbit.altitude_km") - 700.0) / 200.0).collect();
     let (a, b): (f64, f64) = (3e4, 3e5);
@@ -108,7 +105,7 @@ fn sobol_designs_take_all_64_bits_of_the_seed() {
     let altitudes = |seed: u64| -> Vec<f64> {
         let text = scenario("sobol", 16, "{ rho_deg = 30, sigma_deg = 10 }")
             .replace("seed = 99", &format!("seed = {seed}"));
-        Scenario::parse(&text, "sobol.toml")
+        Plan::parse(&text, "sobol.toml")
             .unwrap()
             .runs()
             .iter()
@@ -125,7 +122,7 @@ fn sobol_designs_take_all_64_bits_of_the_seed() {
 #[test]
 fn saltelli_rows_are_a_b_and_their_mixes() {
     let n = 8;
-    let s = Scenario::parse(&scenario("saltelli", n, "\"isotropic\""), "saltelli.toml").unwrap();
+    let s = Plan::parse(&scenario("saltelli", n, "\"isotropic\""), "saltelli.toml").unwrap();
     // The inputs: altitude, scale, magnitude, and K's direction, which is one
     // input of two unit coordinates (its polar angle and azimuth) and one
     // factor value (its unit vector).
@@ -169,7 +166,7 @@ fn saltelli_rows_are_a_b_and_their_mixes() {
     }
     // An isotropic moment direction is one input too, after the numbers.
     let text = scenario("saltelli", 4, "{ rho_deg = 10, sigma_deg = 20 }").replace("\"x\"", "\"isotropic\"");
-    let s = Scenario::parse(&text, "m.toml").unwrap();
+    let s = Plan::parse(&text, "m.toml").unwrap();
     assert_eq!(s.saltelli_inputs().last().map(|i| i.factor), Some(Factor::MomentDirection));
     assert_eq!(s.run_count(), 4 * 6);
     let runs = s.runs();
@@ -188,15 +185,14 @@ fn saltelli_rows_are_a_b_and_their_mixes() {
     }
     assert!(checked > 0);
     // A Saltelli design cannot cross a direction set.
-    let err =
-        Scenario::parse(&scenario("saltelli", 8, "\"dodecahedron\""), "s.toml").unwrap_err().to_string();
+    let err = Plan::parse(&scenario("saltelli", 8, "\"dodecahedron\""), "s.toml").unwrap_err().to_string();
     assert!(err.contains("initial.direction") && err.contains("saltelli"), "{err}");
 }
 
 #[test]
 fn factorial_designs_cross_directions_and_draw_distributions_per_run() {
     let text = scenario("factorial", 0, "{ fibonacci = 12 }").replace("runs = 0\n", "");
-    let s = Scenario::parse(&text, "f.toml").unwrap();
+    let s = Plan::parse(&text, "f.toml").unwrap();
     assert_eq!(s.run_count(), 12);
     let runs = s.runs();
     let dirs = sampling::directions::fibonacci(12);
@@ -214,7 +210,7 @@ fn impossible_draws_are_redrawn_deterministically_and_impossible_levels_refused(
         "inertia_kg_m2 = [2750, 2570, 4070]",
         "inertia_kg_m2 = [{ uniform = [500, 4000] }, 2570, 4070]",
     );
-    let s = Scenario::parse(&text, "r.toml").unwrap();
+    let s = Plan::parse(&text, "r.toml").unwrap();
     let runs = s.runs();
     assert!(runs.iter().any(|r| r.redraws > 0), "some draws must have been impossible");
     for r in &runs {
@@ -226,7 +222,7 @@ fn impossible_draws_are_redrawn_deterministically_and_impossible_levels_refused(
         "inertia_kg_m2 = [2750, 2570, 4070]",
         "inertia_kg_m2 = [{ levels = [2750, 9000] }, 2570, 4070]",
     );
-    let err = Scenario::parse(&bad, "bad.toml").unwrap_err().to_string();
+    let err = Plan::parse(&bad, "bad.toml").unwrap_err().to_string();
     assert!(err.contains("bad.toml:10: body.inertia_kg_m2:") && err.contains("triangle"), "{err}");
     assert!(!err.contains("re-draws"), "a level is refused, not re-drawn: {err}");
 }
@@ -237,7 +233,7 @@ fn random_tensor_axes_keep_the_eigenvalues() {
         "kind = \"spherical\"\nscale_s_m4 = { log_uniform = [3e4, 3e5] }",
         "kind = \"diagonal\"\ndiagonal_s_m4 = [1e4, 2e4, 4e4]\norientation = \"random\"",
     );
-    let s = Scenario::parse(&text, "t.toml").unwrap();
+    let s = Plan::parse(&text, "t.toml").unwrap();
     for r in s.runs() {
         let f = r.body.magnetic_tensor;
         let mut ev: Vec<f64> = f.symmetric_eigenvalues().iter().copied().collect();
@@ -257,7 +253,7 @@ fn run_specs_are_plain_data_that_round_trip_through_a_serialiser() {
         sampling::embedded::embedded("paper-sso").unwrap().to_string(),
     ];
     for text in texts {
-        let s = Scenario::parse(&text, "s.toml").unwrap();
+        let s = Plan::parse(&text, "s.toml").unwrap();
         for spec in s.runs().into_iter().take(40) {
             let written = toml::to_string(&spec).unwrap();
             let back: sampling::RunSpec = toml::from_str(&written).unwrap();

@@ -2,7 +2,7 @@
 //! draw by draw; relative distributions about each row's value; bad rows
 //! refused at their row and column.
 
-use sampling::Scenario;
+use sampling::Plan;
 use sampling::seeds::run_stream;
 
 /// A population of three objects with inline rows, `draws` runs each.
@@ -41,7 +41,7 @@ direction = "isotropic"
 
 #[test]
 fn objects_are_groups_of_runs_numbered_draw_by_draw() {
-    let s = Scenario::parse(&population(4, "monte-carlo"), "pop.toml").unwrap_or_else(|e| panic!("{e}"));
+    let s = Plan::parse(&population(4, "monte-carlo"), "pop.toml").unwrap_or_else(|e| panic!("{e}"));
     assert!(s.is_population());
     assert_eq!((s.run_count(), s.group_count()), (12, 3));
     let ids: Vec<&str> = s.objects().iter().map(|o| o.id.as_str()).collect();
@@ -71,7 +71,7 @@ fn objects_are_groups_of_runs_numbered_draw_by_draw() {
 
 #[test]
 fn relative_distributions_spread_about_each_rows_value() {
-    let s = Scenario::parse(&population(400, "monte-carlo"), "pop.toml").unwrap();
+    let s = Plan::parse(&population(400, "monte-carlo"), "pop.toml").unwrap();
     let runs = s.runs();
     let of = |j: u64| runs.iter().filter(move |r| r.run_id % 3 == j);
     // Object b's J_x: normal about 1000 with sd 100 (10%).
@@ -93,15 +93,15 @@ fn relative_distributions_spread_about_each_rows_value() {
 
 #[test]
 fn more_draws_keep_every_run_as_it_was() {
-    let small = Scenario::parse(&population(4, "monte-carlo"), "pop.toml").unwrap();
-    let large = Scenario::parse(&population(7, "monte-carlo"), "pop.toml").unwrap();
+    let small = Plan::parse(&population(4, "monte-carlo"), "pop.toml").unwrap();
+    let large = Plan::parse(&population(7, "monte-carlo"), "pop.toml").unwrap();
     for k in 0..small.run_count() {
         assert_eq!(small.run(k), large.run(k), "run {k}");
     }
     assert_eq!(large.run_count(), 21);
     // Sobol' points do not depend on their count either.
-    let small = Scenario::parse(&population(4, "sobol"), "pop.toml").unwrap();
-    let large = Scenario::parse(&population(8, "sobol"), "pop.toml").unwrap();
+    let small = Plan::parse(&population(4, "sobol"), "pop.toml").unwrap();
+    let large = Plan::parse(&population(8, "sobol"), "pop.toml").unwrap();
     for k in 0..small.run_count() {
         assert_eq!(small.run(k), large.run(k), "run {k}");
     }
@@ -109,7 +109,7 @@ fn more_draws_keep_every_run_as_it_was() {
 
 #[test]
 fn a_latin_hypercube_stratifies_within_each_object() {
-    let s = Scenario::parse(&population(8, "latin-hypercube"), "pop.toml").unwrap();
+    let s = Plan::parse(&population(8, "latin-hypercube"), "pop.toml").unwrap();
     for j in 0..3 {
         let mut strata: Vec<usize> = s
             .runs()
@@ -123,7 +123,7 @@ fn a_latin_hypercube_stratifies_within_each_object() {
 }
 
 fn error(text: &str) -> sampling::ScenarioError {
-    Scenario::parse(text, "pop.toml").expect_err("refused")
+    Plan::parse(text, "pop.toml").expect_err("refused")
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! Scenario files: the embedded ones parse and expand; broken ones get
 //! messages that name the file, the line and the key.
 
-use sampling::Scenario;
+use sampling::Plan;
 use sampling::embedded::EMBEDDED;
 
 #[test]
@@ -9,8 +9,8 @@ fn every_embedded_scenario_parses_and_expands() {
     // (A population with a table file is read by the runner's loader, and
     // tested there: tests/population.rs.)
     for (name, text) in EMBEDDED.iter().filter(|(_, t)| !t.contains("objects = \"")) {
-        let s = Scenario::parse(text, name).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(&s.name, name);
+        let s = Plan::parse(text, name).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(&s.file().name, name);
         let runs = s.runs();
         assert_eq!(runs.len() as u64, s.run_count());
         for (k, run) in runs.iter().enumerate() {
@@ -35,7 +35,7 @@ fn the_paper_sets_expand_exactly_as_model_md_lists_them() {
     ];
     assert_eq!(EMBEDDED.len(), expected.len() + 1, "and leo-population (tests/population.rs)");
     for (name, runs, groups) in expected {
-        let s = Scenario::parse(sampling::embedded::embedded(name).unwrap(), name).unwrap();
+        let s = Plan::parse(sampling::embedded::embedded(name).unwrap(), name).unwrap();
         assert_eq!((s.run_count(), s.group_count()), (runs, groups), "{name}");
         let all = s.runs();
         if name.starts_with("paper") {
@@ -45,22 +45,22 @@ fn the_paper_sets_expand_exactly_as_model_md_lists_them() {
         labels.dedup();
         assert_eq!(labels.len(), groups, "{name}: groups are contiguous and distinct");
     }
-    let prograde = Scenario::parse(sampling::embedded::embedded("paper-prograde").unwrap(), "p").unwrap();
+    let prograde = Plan::parse(sampling::embedded::embedded("paper-prograde").unwrap(), "p").unwrap();
     let first = prograde.run(0).unwrap();
     assert_eq!(first.body.residual_moment, nalgebra::Vector3::new(0.0, 20.0, 0.0));
     assert_eq!(first.elements.inclination_deg, 81.7);
     let second = prograde.run(20).unwrap();
     assert_eq!(second.body.magnetic_tensor[(1, 1)], 125e3);
-    let polar = Scenario::parse(sampling::embedded::embedded("paper-polar").unwrap(), "p").unwrap();
+    let polar = Plan::parse(sampling::embedded::embedded("paper-polar").unwrap(), "p").unwrap();
     assert_eq!(polar.run(5).unwrap().body.residual_moment, nalgebra::Vector3::new(0.0, 0.0, 20.0));
-    let none = Scenario::parse(sampling::embedded::embedded("paper-no-moment").unwrap(), "p").unwrap();
+    let none = Plan::parse(sampling::embedded::embedded("paper-no-moment").unwrap(), "p").unwrap();
     assert_eq!(none.run(25).unwrap().body.residual_moment, nalgebra::Vector3::zeros());
 }
 
 #[test]
 fn typical_sso_is_the_typical_satellite_over_the_dodecahedron() {
     let text = sampling::embedded::embedded("typical-sso").unwrap();
-    let s = Scenario::parse(text, "typical-sso").unwrap();
+    let s = Plan::parse(text, "typical-sso").unwrap();
     assert_eq!(s.run_count(), 20);
     let run = s.run(3).unwrap();
     assert_eq!(run.body, engine::Body::default());
@@ -82,12 +82,12 @@ direction = { rho_deg = 30, sigma_deg = 120 }
 );
 
 fn error_of(text: &str) -> String {
-    Scenario::parse(text, "bad.toml").expect_err("should be refused").to_string()
+    Plan::parse(text, "bad.toml").expect_err("should be refused").to_string()
 }
 
 #[test]
 fn the_good_base_parses_to_one_run() {
-    let s = Scenario::parse(GOOD, "good.toml").unwrap();
+    let s = Plan::parse(GOOD, "good.toml").unwrap();
     assert_eq!(s.run_count(), 1);
     assert_eq!(s.run(0).unwrap().rho0_deg, 30.0);
 }
@@ -159,7 +159,7 @@ fn levels_cross_with_each_other_and_the_directions_first_factor_slowest() {
         .replace("magnitude_a_m2 = 10", "magnitude_a_m2 = { levels = [10, 20] }")
         .replace("direction = \"x\"", "direction = { levels = [\"x\", \"y\", \"z\", \"d\"] }")
         .replace("direction = { rho_deg = 30, sigma_deg = 120 }", "direction = \"dodecahedron\"");
-    let s = Scenario::parse(&text, "f.toml").unwrap();
+    let s = Plan::parse(&text, "f.toml").unwrap();
     assert_eq!((s.run_count(), s.group_count()), (320, 16));
     let runs = s.runs();
     // Directions fastest, then the moment direction, magnitude, tensor scale.
@@ -182,7 +182,7 @@ fn levels_cross_with_each_other_and_the_directions_first_factor_slowest() {
 fn a_direction_of_k_can_be_a_vector_in_the_semi_orbital_basis() {
     let text =
         GOOD.replace("direction = { rho_deg = 30, sigma_deg = 120 }", "direction = { vector = [0, 1, 1] }");
-    let run = Scenario::parse(&text, "v.toml").unwrap().run(0).unwrap();
+    let run = Plan::parse(&text, "v.toml").unwrap().run(0).unwrap();
     assert!((run.rho0_deg - 45.0).abs() < 1e-12 && (run.sigma0_deg - 90.0).abs() < 1e-12);
     let bad =
         GOOD.replace("direction = { rho_deg = 30, sigma_deg = 120 }", "direction = { vector = [0, 0, 0] }");
@@ -193,12 +193,12 @@ fn a_direction_of_k_can_be_a_vector_in_the_semi_orbital_basis() {
 fn output_options_select_the_runs_that_write_trajectories() {
     let dodeca =
         GOOD.replace("direction = { rho_deg = 30, sigma_deg = 120 }", "direction = \"dodecahedron\"");
-    let s = Scenario::parse(&format!("{dodeca}[output]\ntrajectories = [2, 5]\n"), "o.toml").unwrap();
+    let s = Plan::parse(&format!("{dodeca}[output]\ntrajectories = [2, 5]\n"), "o.toml").unwrap();
     let chosen: Vec<u64> = s.runs().iter().filter(|r| r.write_trajectory).map(|r| r.run_id).collect();
     assert_eq!(chosen, vec![2, 5]);
-    let s = Scenario::parse(&format!("{dodeca}[output]\ntrajectories = \"all\"\n"), "o.toml").unwrap();
+    let s = Plan::parse(&format!("{dodeca}[output]\ntrajectories = \"all\"\n"), "o.toml").unwrap();
     assert!(s.runs().iter().all(|r| r.write_trajectory));
-    assert!(Scenario::parse(&dodeca, "o.toml").unwrap().runs().iter().all(|r| !r.write_trajectory));
+    assert!(Plan::parse(&dodeca, "o.toml").unwrap().runs().iter().all(|r| !r.write_trajectory));
     let msg = error_of(&format!("{dodeca}[output]\ntrajectories = \"some\"\n"));
     assert!(msg.contains("output.trajectories") && msg.contains("\"all\""), "{msg}");
 }
@@ -221,7 +221,7 @@ fn cells_override_the_base_and_label_their_groups() {
         "{}\n[[cells]]\nlabel = \"two-y\"\nbody.residual_moment.magnitude_a_m2 = 20\nbody.residual_moment.direction = \"y\"\n\n[[cells]]\nlabel = \"polar\"\norbit.inclination_deg = 90\n",
         GOOD
     );
-    let s = Scenario::parse(&text, "c.toml").unwrap();
+    let s = Plan::parse(&text, "c.toml").unwrap();
     assert_eq!(s.run_count(), 2);
     let runs = s.runs();
     assert_eq!(runs[0].group, "two-y");
@@ -241,11 +241,11 @@ fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
             + &format!("\n[model]\n{model}\n")
     };
     let epoch = "epoch = \"2013-06-01T00:00:00Z\"";
-    let ok = Scenario::parse(&with(epoch, "field = \"igrf\"\nigrf_degree = 8"), "ok.toml").unwrap();
+    let ok = Plan::parse(&with(epoch, "field = \"igrf\"\nigrf_degree = 8"), "ok.toml").unwrap();
     let field = &ok.run(0).unwrap().field;
     assert_eq!(field.igrf.as_ref().map(|c| (c.epoch.as_str(), c.degree)), Some(("2013-06-01T00:00:00Z", 8)));
     // The dipole stays the default, with or without an epoch.
-    let dipole = Scenario::parse(&with(epoch, ""), "ok.toml").unwrap();
+    let dipole = Plan::parse(&with(epoch, ""), "ok.toml").unwrap();
     assert!(dipole.run(0).unwrap().field.igrf.is_none());
     for (orbit_extra, model, expected) in [
         ("", "field = \"igrf\"", "bad.toml:|model.field|set [orbit] epoch"),
@@ -263,7 +263,7 @@ fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
 
 #[test]
 fn envisat_starts_from_its_measured_spin_and_axis() {
-    let s = Scenario::parse(sampling::embedded::embedded("envisat").unwrap(), "envisat").unwrap();
+    let s = Plan::parse(sampling::embedded::embedded("envisat").unwrap(), "envisat").unwrap();
     let axis = nalgebra::Vector3::new(-0.4716, -0.0120, -0.8818).normalize();
     for run in s.runs() {
         let igrf = run.field.igrf.as_ref().expect("IGRF-14");
@@ -285,7 +285,7 @@ fn a_tensor_scale_factor_multiplies_any_kind_of_tensor() {
         "kind = \"spherical\"\nscale_s_m4 = 62.5e3",
         "kind = \"diagonal\"\ndiagonal_s_m4 = [1e5, 2e5, 3e5]\nscale_factor = { levels = [0.5, 2] }",
     );
-    let s = Scenario::parse(&diagonal, "d.toml").unwrap_or_else(|e| panic!("{e}"));
+    let s = Plan::parse(&diagonal, "d.toml").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.group_count(), 2);
     let f =
         |k: u64| s.run(k).unwrap().body.magnetic_tensor.diagonal().into_iter().copied().collect::<Vec<f64>>();
@@ -296,7 +296,7 @@ fn a_tensor_scale_factor_multiplies_any_kind_of_tensor() {
     let drawn = GOOD
         .replace("scale_s_m4 = 62.5e3", "scale_s_m4 = 62.5e3\nscale_factor = { uniform = [0.5, 1.5] }")
         .replace("[initial]", "[sampling]\ndesign = \"monte-carlo\"\nruns = 20\n[initial]");
-    let s = Scenario::parse(&drawn, "s.toml").unwrap_or_else(|e| panic!("{e}"));
+    let s = Plan::parse(&drawn, "s.toml").unwrap_or_else(|e| panic!("{e}"));
     for run in s.runs() {
         let factor =
             run.factors.iter().find(|v| v.factor.key() == "body.magnetic_tensor.scale_factor").unwrap();
@@ -305,11 +305,9 @@ fn a_tensor_scale_factor_multiplies_any_kind_of_tensor() {
         assert_eq!(run.body.magnetic_tensor, nalgebra::Matrix3::identity() * 62.5e3 * x);
     }
     // A factor that makes the tensor indefinite is refused at its table.
-    let e = Scenario::parse(
-        &GOOD.replace("scale_s_m4 = 62.5e3", "scale_s_m4 = 62.5e3\nscale_factor = -1"),
-        "n.toml",
-    )
-    .unwrap_err();
+    let e =
+        Plan::parse(&GOOD.replace("scale_s_m4 = 62.5e3", "scale_s_m4 = 62.5e3\nscale_factor = -1"), "n.toml")
+            .unwrap_err();
     assert_eq!(e.key, "body.magnetic_tensor");
 }
 
@@ -321,7 +319,7 @@ fn a_window_too_short_for_the_horizon_is_refused_where_it_is_read() {
     assert!(msg.contains("bad.toml:") && msg.contains("analysis.window_years"), "{msg}");
     assert!(msg.contains("at most 1e6") && msg.contains("window_years >= 1e-6"), "{msg}");
     // Half a million windows are classified, as the reader allows.
-    let s = Scenario::parse(&format!("{GOOD}[analysis]\nwindow_years = 2e-6\n"), "ok.toml").unwrap();
+    let s = Plan::parse(&format!("{GOOD}[analysis]\nwindow_years = 2e-6\n"), "ok.toml").unwrap();
     assert_eq!(s.run_count(), 1);
 }
 
@@ -335,7 +333,7 @@ fn monte_carlo(runs: u64) -> String {
 #[test]
 fn a_scenario_at_the_run_cap_parses_without_expanding_its_runs_and_past_it_is_refused() {
     // Ten million runs: each is built when asked for, the last as the first.
-    let s = Scenario::parse(&monte_carlo(sampling::MAX_RUNS), "big.toml").unwrap();
+    let s = Plan::parse(&monte_carlo(sampling::MAX_RUNS), "big.toml").unwrap();
     assert_eq!(s.run_count(), sampling::MAX_RUNS);
     let last = s.run(sampling::MAX_RUNS - 1).unwrap();
     assert_eq!(last.run_id, sampling::MAX_RUNS - 1);
@@ -353,7 +351,7 @@ fn a_scenario_at_the_run_cap_parses_without_expanding_its_runs_and_past_it_is_re
 fn a_large_direction_set_expands_linearly_and_past_the_cap_is_refused_at_its_key() {
     // 200,000 directions: every run used to rebuild the whole set.
     let fib = |n: u64| GOOD.replace("{ rho_deg = 30, sigma_deg = 120 }", &format!("{{ fibonacci = {n} }}"));
-    let s = Scenario::parse(&fib(200_000), "fib.toml").unwrap();
+    let s = Plan::parse(&fib(200_000), "fib.toml").unwrap();
     assert_eq!(s.run_count(), 200_000);
     let runs: Vec<_> = (199_000..200_000).map(|k| s.run(k).unwrap()).collect();
     assert!(runs.windows(2).all(|w| (w[0].rho0_deg, w[0].sigma0_deg) != (w[1].rho0_deg, w[1].sigma0_deg)));
@@ -378,7 +376,7 @@ fn a_run_whose_draws_are_all_impossible_past_the_checked_points_is_refused_with_
         "inertia_kg_m2 = [2750, 2570, 4070]",
         "inertia_kg_m2 = [{ uniform = [1500, 746500] }, 2570, 4070]",
     );
-    let s = Scenario::parse(&text, "draws.toml").unwrap();
+    let s = Plan::parse(&text, "draws.toml").unwrap();
     let refused: Vec<_> =
         (0..s.run_count()).map(|k| s.run(k).unwrap()).filter(|r| r.refused.is_some()).collect();
     assert!(!refused.is_empty(), "the case has impossible runs");
@@ -396,7 +394,7 @@ fn a_runs_batch_kind_is_its_cells_model_without_building_the_run() {
          orbit.epoch = \"2020-01-01\"\n[[cells]]\nlabel = \"c\"\nmodel.gravity_gradient = false\n",
         GOOD.replace("altitude_km = 770", "altitude_km = 770\nepoch = \"2013-06-01\"")
     );
-    let s = Scenario::parse(&text, "kinds.toml").unwrap();
+    let s = Plan::parse(&text, "kinds.toml").unwrap();
     let mut kinds = Vec::new();
     for id in 0..s.run_count() {
         let run = s.run(id).unwrap();

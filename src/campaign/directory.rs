@@ -1,4 +1,5 @@
-//! The campaign directory: what it holds, its manifest, and its lock.
+//! The campaign directory ([`CampaignDir`]): what it holds, its manifest,
+//! its lock, and the recovery of its finished runs.
 //!
 //! - `manifest.toml`: what the campaign is (scenario hash, seed, runs,
 //!   shard, chunk size); a resume must match it;
@@ -17,10 +18,11 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
-use analysis::io::TableFormat;
+use analysis::io::{Provenance, TableFormat};
 use analysis::runs::{RunRow, read_runs};
 
 use super::journal::Journal;
+pub use super::journal::text_hash;
 use super::shard::Shard;
 use crate::Failure;
 
@@ -130,26 +132,6 @@ impl Manifest {
     }
 }
 
-/// FNV-1a, 64 bits: enough to tell two scenario texts apart.
-pub fn text_hash(text: &str) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
-
-/// The path of chunk `c` in `dir`.
-pub fn chunk_path(dir: &Path, c: u64) -> PathBuf {
-    dir.join("chunks").join(format!("chunk-{c:06}.arrow"))
-}
-
-/// The path of the journal in `dir`.
-pub fn journal_path(dir: &Path) -> PathBuf {
-    dir.join("journal.bin")
-}
-
 /// The finished runs a campaign directory holds, read without changing it.
 #[derive(Debug, Default)]
 pub struct Finished {
@@ -166,11 +148,11 @@ pub struct Finished {
 
 impl Finished {
     /// Reads the chunks and the journal of the campaign `manifest` in `dir`.
-    pub fn read(dir: &Path, manifest: &Manifest) -> Result<Finished, Failure> {
+    fn read(dir: &CampaignDir, manifest: &Manifest) -> Result<Finished, Failure> {
         let mut finished = Finished::default();
         for c in 0..manifest.chunks() {
             let ids = manifest.chunk_ids(c);
-            let path = chunk_path(dir, c);
+            let path = dir.chunk(c);
             if ids.is_empty() || !path.exists() {
                 continue;
             }
@@ -191,8 +173,8 @@ impl Finished {
                 Err(e) => finished.damaged.push((path, format!("unreadable: {e}"))),
             }
         }
-        let journal = journal_path(dir);
-        let (journaled, torn) = Journal::recover(dir).map_err(Failure::Run)?;
+        let journal = dir.journal();
+        let (journaled, torn) = Journal::recover(&journal).map_err(Failure::Run)?;
         finished.torn = torn;
         for (row, campaign) in journaled {
             // Records of 0.6.0 and earlier name no campaign.
@@ -232,70 +214,244 @@ fn not_this_campaign(path: &Path, hash: Option<&str>, manifest: &Manifest) -> Fa
 /// a new one.
 const CAMPAIGN_FILES: [&str; 3] = ["journal.bin", "runs.arrow", "scenario.toml"];
 
-/// The manifest of the campaign in `dir`, or None where `dir` holds no
-/// campaign; an error where it holds one whose manifest cannot be read
-/// (never a reason to start a new campaign over its files).
-pub fn existing_manifest(dir: &Path) -> Result<Option<Manifest>, Failure> {
-    if !dir.is_dir() {
-        // Not there yet (or not a directory: creating it says why).
-        return Ok(None);
+/// A campaign directory: where its files are, and what may be done with
+/// them (open it for a run, recover its finished runs, close a chunk,
+/// take its lock).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CampaignDir {
+    path: PathBuf,
+}
+
+impl CampaignDir {
+    /// The campaign directory at `path` (which need not exist yet).
+    pub fn at(path: &Path) -> CampaignDir {
+        CampaignDir { path: path.to_path_buf() }
     }
-    let path = dir.join("manifest.toml");
-    match std::fs::read_to_string(&path) {
-        Ok(text) => Manifest::parse(&text).map(Some).ok_or_else(|| {
-            Failure::Input(format!(
-                "{}: not a despin manifest, so the campaign in {} cannot be resumed or replaced; restore \
-                 it, or choose another -o",
-                path.display(),
-                dir.display()
-            ))
-        }),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            let chunks = std::fs::read_dir(dir.join("chunks")).map(|d| d.count() > 0).unwrap_or(false);
-            let files: Vec<&str> = CAMPAIGN_FILES.into_iter().filter(|f| dir.join(f).exists()).collect();
-            if chunks || !files.is_empty() {
-                let what = if chunks { vec!["chunks/"] } else { files }.join(", ");
-                return Err(Failure::Input(format!(
-                    "{}: holds a campaign's {what} but no manifest.toml: restore it, or choose another -o",
-                    dir.display()
-                )));
-            }
-            Ok(None)
+
+    /// Its path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The path of its manifest.
+    pub fn manifest_path(&self) -> PathBuf {
+        self.path.join("manifest.toml")
+    }
+
+    /// The path of its scenario text.
+    pub fn scenario_path(&self) -> PathBuf {
+        self.path.join("scenario.toml")
+    }
+
+    /// The path of chunk `c`.
+    pub fn chunk(&self, c: u64) -> PathBuf {
+        self.path.join("chunks").join(format!("chunk-{c:06}.arrow"))
+    }
+
+    /// The path of its journal.
+    pub fn journal(&self) -> PathBuf {
+        self.path.join("journal.bin")
+    }
+
+    /// The path of its runs.arrow.
+    pub fn runs(&self) -> PathBuf {
+        self.path.join("runs.arrow")
+    }
+
+    /// Its manifest, which must be there.
+    pub fn read_manifest(&self) -> Result<Manifest, Failure> {
+        Manifest::read(&self.path)
+    }
+
+    /// The manifest of the campaign here, or None where the directory holds
+    /// no campaign; an error where it holds one whose manifest cannot be
+    /// read (never a reason to start a new campaign over its files).
+    pub fn existing_manifest(&self) -> Result<Option<Manifest>, Failure> {
+        let dir = &self.path;
+        if !dir.is_dir() {
+            // Not there yet (or not a directory: creating it says why).
+            return Ok(None);
         }
-        Err(e) => Err(Failure::Input(format!("{}: {e}", path.display()))),
+        let path = self.manifest_path();
+        match std::fs::read_to_string(&path) {
+            Ok(text) => Manifest::parse(&text).map(Some).ok_or_else(|| {
+                Failure::Input(format!(
+                    "{}: not a despin manifest, so the campaign in {} cannot be resumed or replaced; restore \
+                     it, or choose another -o",
+                    path.display(),
+                    dir.display()
+                ))
+            }),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                let chunks = std::fs::read_dir(dir.join("chunks")).map(|d| d.count() > 0).unwrap_or(false);
+                let files: Vec<&str> = CAMPAIGN_FILES.into_iter().filter(|f| dir.join(f).exists()).collect();
+                if chunks || !files.is_empty() {
+                    let what = if chunks { vec!["chunks/"] } else { files }.join(", ");
+                    return Err(Failure::Input(format!(
+                        "{}: holds a campaign's {what} but no manifest.toml: restore it, or choose another -o",
+                        dir.display()
+                    )));
+                }
+                Ok(None)
+            }
+            Err(e) => Err(Failure::Input(format!("{}: {e}", path.display()))),
+        }
     }
-}
 
-/// Checks that `dir` can take a new campaign: it does not exist yet, or
-/// holds nothing but what an unstarted campaign leaves (its lock and empty
-/// folders). A campaign never writes beside a user's files.
-pub fn check_empty(dir: &Path) -> Result<(), Failure> {
-    let Ok(entries) = std::fs::read_dir(dir) else { return Ok(()) };
-    let mut others: Vec<String> = entries
-        .flatten()
-        .filter(|e| {
-            let name = e.file_name();
-            let empty_dir = || std::fs::read_dir(e.path()).map(|mut d| d.next().is_none()).unwrap_or(false);
-            !(name == "lock" || ((name == "chunks" || name == "trajectories") && empty_dir()))
-        })
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    if others.is_empty() {
-        return Ok(());
+    /// Checks that the directory can take a new campaign: it does not exist
+    /// yet, or holds nothing but what an unstarted campaign leaves (its lock
+    /// and empty folders). A campaign never writes beside a user's files.
+    pub fn check_empty(&self) -> Result<(), Failure> {
+        let Ok(entries) = std::fs::read_dir(&self.path) else { return Ok(()) };
+        let mut others: Vec<String> = entries
+            .flatten()
+            .filter(|e| {
+                let name = e.file_name();
+                let empty_dir =
+                    || std::fs::read_dir(e.path()).map(|mut d| d.next().is_none()).unwrap_or(false);
+                !(name == "lock" || ((name == "chunks" || name == "trajectories") && empty_dir()))
+            })
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        if others.is_empty() {
+            return Ok(());
+        }
+        others.sort();
+        let shown = others.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
+        let more = if others.len() > 5 { format!(" and {} more", others.len() - 5) } else { String::new() };
+        Err(Failure::Input(format!(
+            "{}: not empty and not a campaign (it holds {shown}{more}): choose a new or empty directory for -o",
+            self.path.display()
+        )))
     }
-    others.sort();
-    let shown = others.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
-    let more = if others.len() > 5 { format!(" and {} more", others.len() - 5) } else { String::new() };
-    Err(Failure::Input(format!(
-        "{}: not empty and not a campaign (it holds {shown}{more}): choose a new or empty directory for -o",
-        dir.display()
-    )))
-}
 
-/// The table format of the campaign in `dir`: `asked`, else what its
-/// manifest remembers, else (a new campaign) arrow.
-pub fn campaign_format(dir: &Path, asked: Option<TableFormat>) -> TableFormat {
-    asked.or_else(|| Manifest::read(dir).ok().map(|m| m.format)).unwrap_or_default()
+    /// Takes its lock, or says that a live despin holds it.
+    pub fn lock(&self) -> Result<Lock, Failure> {
+        Lock::take(&self.path)
+    }
+
+    /// Whether a live despin process holds its lock (is writing the
+    /// campaign now). Reads only: the lock file is not created, and the
+    /// lock is let go at once where it could be taken.
+    pub fn is_live(&self) -> bool {
+        let Ok(file) = std::fs::OpenOptions::new().write(true).open(self.path.join("lock")) else {
+            return false;
+        };
+        matches!(file.try_lock(), Err(std::fs::TryLockError::WouldBlock))
+    }
+
+    /// Its finished runs (complete chunks, and the journal's since), read
+    /// without changing anything.
+    pub fn finished(&self, manifest: &Manifest) -> Result<Finished, Failure> {
+        Finished::read(self, manifest)
+    }
+
+    /// Its table format: `asked`, else what its manifest remembers, else
+    /// (a new campaign) arrow.
+    pub fn format(&self, asked: Option<TableFormat>) -> TableFormat {
+        asked.or_else(|| Manifest::read(&self.path).ok().map(|m| m.format)).unwrap_or_default()
+    }
+
+    /// Its table format (as [`CampaignDir::format`] gives it), kept in its
+    /// manifest from now on where `asked` changes it.
+    pub fn settle_format(&self, asked: Option<TableFormat>) -> Result<TableFormat, Failure> {
+        let found = Manifest::read(&self.path).ok();
+        let format = asked.or(found.as_ref().map(|m| m.format)).unwrap_or_default();
+        if let Some(m) = found
+            && m.format != format
+        {
+            write_text(&self.manifest_path(), &Manifest { format, ..m }.text(), false)?;
+        }
+        Ok(format)
+    }
+
+    /// Opens the directory for a run of the campaign `wanted` (scenario
+    /// `text`): a new campaign goes into a new or empty directory, where
+    /// its scenario and manifest are written; an existing one is continued
+    /// only when `resume` is asked and it is the same campaign. Returns the
+    /// manifest in force (remembering the campaign's earlier sizes) and the
+    /// lock, held for as long as the run lives.
+    pub fn open(&self, text: &str, wanted: Manifest, resume: bool) -> Result<(Manifest, Lock), Failure> {
+        let input = |m: String| Failure::Input(m);
+        let found = self.existing_manifest()?;
+        if found.is_none() {
+            self.check_empty()?;
+        }
+        for sub in ["chunks", "trajectories"] {
+            let path = self.path.join(sub);
+            std::fs::create_dir_all(&path).map_err(|e| input(format!("{}: {e}", path.display())))?;
+        }
+        let lock = self.lock()?;
+        let mut manifest = wanted;
+        match found {
+            Some(found) => {
+                if !resume {
+                    return Err(input(format!(
+                        "{} already holds a campaign: add --resume to continue it, or choose another -o",
+                        self.path.display()
+                    )));
+                }
+                self.check_resume(&found, &manifest)?;
+                manifest.earlier = found.earlier.clone();
+                if found.format != manifest.format {
+                    write_text(&self.manifest_path(), &manifest.text(), false)?;
+                }
+            }
+            None => {
+                write_text(&self.scenario_path(), text, false)?;
+                write_text(&self.manifest_path(), &manifest.text(), false)?;
+            }
+        }
+        Ok((manifest, lock))
+    }
+
+    /// Checks `found` (on disk) against the campaign `wanted` before a resume.
+    fn check_resume(&self, found: &Manifest, wanted: &Manifest) -> Result<(), Failure> {
+        if found.same_campaign(wanted) {
+            return Ok(());
+        }
+        let what = if found.scenario_hash != wanted.scenario_hash {
+            "a different scenario".to_string()
+        } else if found.seed != wanted.seed {
+            format!("seed {} (this scenario has seed {})", found.seed, wanted.seed)
+        } else if found.shard != wanted.shard {
+            format!("shard {}", found.shard)
+        } else if found.runs != wanted.runs {
+            // The same text expanding to another design: a scenario from an
+            // earlier despin (a saltelli design before a direction became one
+            // input, say).
+            format!(
+                "{} runs (this despin expands the scenario into {}: a campaign of another version)",
+                found.runs, wanted.runs
+            )
+        } else {
+            format!("chunk size {}", found.chunk)
+        };
+        Err(Failure::Input(format!(
+            "refusing to resume: {} was started with {what}; resume it with the same scenario and options",
+            self.path.display()
+        )))
+    }
+
+    /// Moves the rows of chunk `c` from `finished` into its file and into
+    /// `chunks` once all of them are in; says whether it did.
+    pub fn close_chunk(
+        &self,
+        manifest: &Manifest,
+        c: u64,
+        finished: &mut BTreeMap<u64, RunRow>,
+        chunks: &mut BTreeMap<u64, Vec<RunRow>>,
+        provenance: &Provenance,
+    ) -> Result<bool, Failure> {
+        let ids = manifest.chunk_ids(c);
+        if ids.is_empty() || chunks.contains_key(&c) || !ids.iter().all(|id| finished.contains_key(id)) {
+            return Ok(false);
+        }
+        let rows: Vec<RunRow> = ids.iter().map(|id| finished.remove(id).expect("present")).collect();
+        super::write_runs(&self.chunk(c), &rows, super::RUNS_BATCH_ROWS, provenance, TableFormat::Arrow)?;
+        chunks.insert(c, rows);
+        Ok(true)
+    }
 }
 
 /// The lock on a campaign directory, held while it lives.
@@ -306,7 +462,7 @@ pub struct Lock {
 
 impl Lock {
     /// Takes the lock of `dir`, or says that a live despin holds it.
-    pub fn take(dir: &Path) -> Result<Lock, Failure> {
+    fn take(dir: &Path) -> Result<Lock, Failure> {
         let path = dir.join("lock");
         let file = std::fs::OpenOptions::new()
             .create(true)
@@ -326,28 +482,7 @@ impl Lock {
     }
 }
 
-/// Whether a live despin process holds the lock of `dir` (is writing the
-/// campaign now). Reads only: the lock file is not created, and the lock
-/// is let go at once where it could be taken.
-pub fn is_live(dir: &Path) -> bool {
-    let Ok(file) = std::fs::OpenOptions::new().write(true).open(dir.join("lock")) else { return false };
-    matches!(file.try_lock(), Err(std::fs::TryLockError::WouldBlock))
-}
-
 /// Writes a small text file whole, through the one atomic writer.
 pub fn write_text(path: &Path, text: &str, executable: bool) -> Result<(), Failure> {
     analysis::io::write_file(path, text.as_bytes(), executable).map_err(|e| Failure::Run(e.to_string()))
-}
-/// The table format of the campaign in `dir` (as
-/// [`campaign_format`] gives it), kept in its manifest from now on where
-/// `asked` changes it.
-pub fn settle_format(dir: &Path, asked: Option<TableFormat>) -> Result<TableFormat, Failure> {
-    let found = Manifest::read(dir).ok();
-    let format = asked.or(found.as_ref().map(|m| m.format)).unwrap_or_default();
-    if let Some(m) = found
-        && m.format != format
-    {
-        write_text(&dir.join("manifest.toml"), &Manifest { format, ..m }.text(), false)?;
-    }
-    Ok(format)
 }

@@ -15,7 +15,7 @@ use analysis::runs::RunRow;
 use analysis::tables;
 use sampling::Size;
 
-use super::directory::{Finished, Lock, Manifest, chunk_path, text_hash, write_text};
+use super::directory::{CampaignDir, Manifest, text_hash, write_text};
 use super::journal::Journal;
 use super::{RunArgs, Shard, finish, input, pipeline, run_err, run_rows};
 use crate::{Failure, LoadedScenario};
@@ -38,7 +38,8 @@ pub fn grow(out: &Path, old: &LoadedScenario, count: u64) -> Result<LoadedScenar
             )));
         }
     }
-    let _lock = Lock::take(out)?;
+    let dir = CampaignDir::at(out);
+    let _lock = dir.lock()?;
     let old_manifest = Manifest::read(out)?;
     if old_manifest.shard.n != 1 {
         return Err(input(format!(
@@ -63,17 +64,17 @@ pub fn grow(out: &Path, old: &LoadedScenario, count: u64) -> Result<LoadedScenar
     };
     // The chunks the larger size leaves incomplete (the last one): their
     // runs join the journal's, so that none is redone.
-    let on_disk = Finished::read(out, &old_manifest)?;
+    let on_disk = dir.finished(&old_manifest)?;
     let mut journal: Vec<RunRow> = on_disk.journaled.values().cloned().collect();
     let mut stale = Vec::new();
     for (c, rows) in &on_disk.chunks {
         if manifest.chunk_ids(*c).len() != rows.len() {
             journal.extend(rows.iter().cloned());
-            stale.push(chunk_path(out, *c));
+            stale.push(dir.chunk(*c));
         }
     }
     journal.sort_by_key(|r| r.run_id);
-    Journal::start(out, &journal, &pipeline::provenance(&new)).map_err(run_err)?;
+    Journal::start(&dir.journal(), &journal, &pipeline::provenance(&new)).map_err(run_err)?;
     for path in stale {
         std::fs::remove_file(&path).map_err(|e| run_err(format!("{}: {e}", path.display())))?;
     }
@@ -148,7 +149,7 @@ fn next_count(count: u64, widest: f64, target: f64, cap: u64) -> u64 {
 /// group's widest interval is above `target_halfwidth` and `max_runs`
 /// allows, printing each round's widest interval.
 pub fn rounds(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failure> {
-    let s = &loaded.scenario.sampling;
+    let s = &loaded.scenario.file().sampling;
     let (target, max_runs) = (s.target_halfwidth.expect("a target"), s.max_runs.expect("checked at parse"));
     if args.shard.unwrap_or(Shard::ALL).n != 1 {
         return Err(input(

@@ -73,33 +73,39 @@ pub fn parse(path: &Path, bytes: &[u8]) -> (Vec<Recorded>, usize) {
     (rows, at)
 }
 
+/// FNV-1a, 64 bits: enough to tell two scenario texts apart.
+pub fn text_hash(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
 impl Journal {
-    /// Reads the journal of `dir` (if any): the rows of its complete
+    /// Reads the journal at `path` (if any): the rows of its complete
     /// records, in the order written, with the campaign each names, and
     /// whether a torn or corrupt tail was dropped.
-    pub fn recover(dir: &Path) -> Result<(Vec<Recorded>, bool), String> {
-        let path = super::directory::journal_path(dir);
-        let bytes = match std::fs::read(&path) {
+    pub fn recover(path: &Path) -> Result<(Vec<Recorded>, bool), String> {
+        let bytes = match std::fs::read(path) {
             Ok(b) => b,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((vec![], false)),
             Err(e) => return Err(format!("{}: {e}", path.display())),
         };
-        let (rows, valid) = parse(&path, &bytes);
+        let (rows, valid) = parse(path, &bytes);
         Ok((rows, valid < bytes.len()))
     }
 
-    /// Starts the journal of `dir` afresh holding `rows` (written whole,
+    /// Starts the journal at `path` afresh holding `rows` (written whole,
     /// then renamed into place), open for appending.
-    pub fn start(dir: &Path, rows: &[RunRow], provenance: &Provenance) -> Result<Journal, String> {
-        let path = super::directory::journal_path(dir);
+    pub fn start(path: &Path, rows: &[RunRow], provenance: &Provenance) -> Result<Journal, String> {
+        let path = path.to_path_buf();
         // A record needs the rows' bits, not the scenario's text: that is
         // in scenario.toml and in every file made from the journal. It
         // names its campaign by the scenario's hash, which a resume checks.
         let mut extra = provenance.extra.clone();
-        extra.push((
-            CAMPAIGN_KEY.trim_start_matches("despin.").into(),
-            super::directory::text_hash(&provenance.scenario),
-        ));
+        extra.push((CAMPAIGN_KEY.trim_start_matches("despin.").into(), text_hash(&provenance.scenario)));
         let provenance = Provenance { scenario: String::new(), extra, ..provenance.clone() };
         let mut bytes = Vec::new();
         for row in rows {
@@ -171,16 +177,17 @@ mod tests {
     fn records_read_back_bit_for_bit_and_a_torn_tail_is_dropped() {
         let dir = std::env::temp_dir().join(format!("despin-journal-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let mut journal = Journal::start(&dir, &[row(0)], &provenance()).unwrap();
+        let path = super::super::directory::CampaignDir::at(&dir).journal();
+        let mut journal = Journal::start(&path, &[row(0)], &provenance()).unwrap();
         for id in 1..5 {
             journal.append(&row(id)).unwrap();
         }
         drop(journal);
-        let (rows, torn) = Journal::recover(&dir).unwrap();
+        let (rows, torn) = Journal::recover(&path).unwrap();
         let rows: Vec<RunRow> = rows
             .into_iter()
             .map(|(r, campaign)| {
-                assert_eq!(campaign.as_deref(), Some(super::super::directory::text_hash("").as_str()));
+                assert_eq!(campaign.as_deref(), Some(text_hash("").as_str()));
                 r
             })
             .collect();
@@ -188,26 +195,25 @@ mod tests {
         assert!(!torn);
         // Cut the last record short, as a crash mid-write would; then flip
         // a byte in the third record's payload.
-        let path = super::super::directory::journal_path(&dir);
         let bytes = std::fs::read(&path).unwrap();
         let one = bytes.len() / 5;
         std::fs::write(&path, &bytes[..bytes.len() - 10]).unwrap();
-        let (rows, torn) = Journal::recover(&dir).unwrap();
+        let (rows, torn) = Journal::recover(&path).unwrap();
         assert_eq!((rows.len(), torn), (4, true));
         let mut flipped = bytes.clone();
         flipped[2 * one + 100] ^= 0x40;
         std::fs::write(&path, &flipped).unwrap();
-        let (rows, torn) = Journal::recover(&dir).unwrap();
+        let (rows, torn) = Journal::recover(&path).unwrap();
         assert_eq!((rows.len(), torn), (2, true));
         let rows: Vec<RunRow> = rows.into_iter().map(|(r, _)| r).collect();
         // A fresh journal holds what it is started with, and appends after it.
-        let mut journal = Journal::start(&dir, &rows, &provenance()).unwrap();
+        let mut journal = Journal::start(&path, &rows, &provenance()).unwrap();
         journal.append(&row(9)).unwrap();
-        let (back, torn) = Journal::recover(&dir).unwrap();
+        let (back, torn) = Journal::recover(&path).unwrap();
         assert_eq!(back.into_iter().map(|(r, _)| r).collect::<Vec<_>>(), vec![row(0), row(1), row(9)]);
         assert!(!torn);
         journal.remove().unwrap();
-        assert!(Journal::recover(&dir).unwrap().0.is_empty());
+        assert!(Journal::recover(&path).unwrap().0.is_empty());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use analysis::io::TableFormat;
 use analysis::runs::read_runs;
 
-use super::directory::{Lock, Manifest, write_text};
+use super::directory::{CampaignDir, Manifest, write_text};
 use super::{RUNS_BATCH_ROWS, Shard, input, run_err, summary, write_runs};
 use crate::Failure;
 use crate::notes::{Note, Notes};
@@ -81,11 +81,12 @@ pub fn merge(
     // theirs).
     let slurm_dir = std::fs::read_to_string(out.join("scenario.toml")).is_ok_and(|t| t == text)
         && out.join("array.sbatch").is_file();
-    if !slurm_dir && super::directory::existing_manifest(out)?.is_none() {
-        super::directory::check_empty(out)?;
+    let campaign = CampaignDir::at(out);
+    if !slurm_dir && campaign.existing_manifest()?.is_none() {
+        campaign.check_empty()?;
     }
     std::fs::create_dir_all(out).map_err(|e| input(format!("{}: {e}", out.display())))?;
-    let _lock = Lock::take(out)?;
+    let _lock = campaign.lock()?;
     write_text(&out.join("scenario.toml"), &text, false)?;
     let dropped = crate::aggregates::dropped_files(out, format);
     let manifest = Manifest { shard: Shard::ALL, format, ..first.clone() };

@@ -1,8 +1,8 @@
 //! Campaigns: many runs of a scenario, in parallel, each durable the moment
 //! it finishes, resumable after any interruption, and shardable.
 //!
-//! The parts: [`directory`] (what a campaign directory holds, its
-//! manifest and lock), [`journal`] (finished runs, durable at once),
+//! The parts: [`directory`] (the [`directory::CampaignDir`]: what a
+//! campaign directory holds, its manifest, lock and recovery), [`journal`] (finished runs, durable at once),
 //! [`pipeline`] (one run: integrate, classify, make its row), [`schedule`]
 //! (the runs over threads and SIMD lanes), [`progress`], [`shard`] (which
 //! runs a shard owns), [`merge`] and [`status`]. [`crate::commands::run::run_command`] puts them
@@ -22,7 +22,6 @@ pub mod schedule;
 pub mod shard;
 pub mod status;
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -32,7 +31,7 @@ use analysis::runs::{RunRow, runs_batches};
 
 use crate::notes::{Note, Notes};
 use crate::{Failure, LoadedScenario};
-use directory::{Finished, Lock, Manifest, chunk_path, text_hash, write_text};
+use directory::{CampaignDir, Finished, Manifest, text_hash, write_text};
 use journal::Journal;
 use progress::Progress;
 pub use progress::{ProgressMode, Snapshot};
@@ -126,55 +125,7 @@ pub fn write_runs(
 /// `args` with the campaign's table format settled: the one asked for, or
 /// the one its manifest remembers, or arrow.
 pub fn with_campaign_format(args: &RunArgs) -> RunArgs {
-    RunArgs { format: Some(directory::campaign_format(&args.out, args.format)), ..args.clone() }
-}
-
-/// Checks `found` (on disk) against the campaign `wanted` before a resume.
-fn check_resume(out: &Path, found: &Manifest, wanted: &Manifest) -> Result<(), Failure> {
-    if found.same_campaign(wanted) {
-        return Ok(());
-    }
-    let what = if found.scenario_hash != wanted.scenario_hash {
-        "a different scenario".to_string()
-    } else if found.seed != wanted.seed {
-        format!("seed {} (this scenario has seed {})", found.seed, wanted.seed)
-    } else if found.shard != wanted.shard {
-        format!("shard {}", found.shard)
-    } else if found.runs != wanted.runs {
-        // The same text expanding to another design: a scenario from an
-        // earlier despin (a saltelli design before a direction became one
-        // input, say).
-        format!(
-            "{} runs (this despin expands the scenario into {}: a campaign of another version)",
-            found.runs, wanted.runs
-        )
-    } else {
-        format!("chunk size {}", found.chunk)
-    };
-    Err(input(format!(
-        "refusing to resume: {} was started with {what}; resume it with the same scenario and options",
-        out.display()
-    )))
-}
-
-/// Moves the rows of chunk `c` from `finished` into its file and into
-/// `chunks` once all of them are in; says whether it did.
-fn close_chunk(
-    out: &Path,
-    manifest: &Manifest,
-    c: u64,
-    finished: &mut BTreeMap<u64, RunRow>,
-    chunks: &mut BTreeMap<u64, Vec<RunRow>>,
-    provenance: &Provenance,
-) -> Result<bool, Failure> {
-    let ids = manifest.chunk_ids(c);
-    if ids.is_empty() || chunks.contains_key(&c) || !ids.iter().all(|id| finished.contains_key(id)) {
-        return Ok(false);
-    }
-    let rows: Vec<RunRow> = ids.iter().map(|id| finished.remove(id).expect("present")).collect();
-    write_runs(&chunk_path(out, c), &rows, RUNS_BATCH_ROWS, provenance, TableFormat::Arrow)?;
-    chunks.insert(c, rows);
-    Ok(true)
+    RunArgs { format: Some(CampaignDir::at(&args.out).format(args.format)), ..args.clone() }
 }
 
 /// [`crate::commands::run::run_command`] on a scenario already loaded (`args.scenario` is not
@@ -184,7 +135,7 @@ pub fn run_campaign(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failu
     let args = &with_campaign_format(args);
     let format = args.format.unwrap_or_default();
     let dropped = crate::aggregates::dropped_files(&args.out, format);
-    if loaded.scenario.sampling.target_halfwidth.is_some() {
+    if loaded.scenario.file().sampling.target_halfwidth.is_some() {
         grow::rounds(loaded, args)?;
     } else {
         let rows = run_rows(loaded, args)?;
@@ -220,9 +171,9 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
         return Err(input("--chunk must be at least 1".into()));
     }
     let format = args.format.unwrap_or_default();
-    let mut manifest = Manifest {
+    let manifest = Manifest {
         scenario_hash: text_hash(&loaded.text),
-        seed: scenario.seed,
+        seed: scenario.file().seed,
         runs: total,
         shard,
         chunk: args.chunk,
@@ -230,37 +181,8 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
         earlier: Vec::new(),
     };
     let out = &args.out;
-    // Never beside a user's files: a new campaign goes into an empty (or
-    // new) directory.
-    let manifest_path = out.join("manifest.toml");
-    let found = directory::existing_manifest(out)?;
-    if found.is_none() {
-        directory::check_empty(out)?;
-    }
-    for sub in ["chunks", "trajectories"] {
-        std::fs::create_dir_all(out.join(sub))
-            .map_err(|e| input(format!("{}: {e}", out.join(sub).display())))?;
-    }
-    let _lock = Lock::take(out)?;
-    match found {
-        Some(found) => {
-            if !args.resume {
-                return Err(input(format!(
-                    "{} already holds a campaign: add --resume to continue it, or choose another -o",
-                    out.display()
-                )));
-            }
-            check_resume(out, &found, &manifest)?;
-            manifest.earlier = found.earlier.clone();
-            if found.format != format {
-                write_text(&manifest_path, &manifest.text(), false)?;
-            }
-        }
-        None => {
-            write_text(&out.join("scenario.toml"), &loaded.text, false)?;
-            write_text(&manifest_path, &manifest.text(), false)?;
-        }
-    }
+    let dir = CampaignDir::at(out);
+    let (manifest, _lock) = dir.open(&loaded.text, manifest, args.resume)?;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = args.threads {
         pool = pool.num_threads(n);
@@ -270,7 +192,7 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
     let mut progress = Progress::new(shard.count(total), &args.progress);
 
     // What is on disk: complete chunks, and the journal's runs since.
-    let on_disk = Finished::read(out, &manifest)?;
+    let on_disk = dir.finished(&manifest)?;
     for (path, why) in &on_disk.damaged {
         std::fs::remove_file(path).map_err(|e| run_err(format!("{}: {e}", path.display())))?;
         args.notes.warn(format!("removed {} ({why}); its runs are redone", path.display()));
@@ -286,10 +208,11 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
     // Compaction: the chunks the journal completes go to their files; the
     // rest starts the new journal.
     for c in 0..manifest.chunks() {
-        close_chunk(out, &manifest, c, &mut finished, &mut chunks, &provenance)?;
+        dir.close_chunk(&manifest, c, &mut finished, &mut chunks, &provenance)?;
     }
     let mut journal =
-        Journal::start(out, &finished.values().cloned().collect::<Vec<_>>(), &provenance).map_err(run_err)?;
+        Journal::start(&dir.journal(), &finished.values().cloned().collect::<Vec<_>>(), &provenance)
+            .map_err(run_err)?;
 
     // Workers on the rayon pool take run ids in order from a shared queue
     // and send their rows here; each is journaled at once, and each chunk
@@ -301,15 +224,15 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
         .filter(|id| !finished.contains_key(id))
         .collect();
     let (tx, rx) = std::sync::mpsc::channel::<(RunRow, f64)>();
-    let dir = Arc::new((out.to_path_buf(), provenance.clone()));
+    let shared = Arc::new((out.to_path_buf(), provenance.clone()));
     let settings = pipeline::settings_of(&pipeline::campaign_info(scenario));
     let threads = pool.current_num_threads();
     let cancel = args.cancel.clone().unwrap_or_default();
     let schedule =
         Arc::new(Schedule::new(Arc::new(scenario.clone()), &todo, args.lanes, threads, cancel.clone()));
     for _ in 0..threads {
-        let (schedule, tx, dir) = (schedule.clone(), tx.clone(), dir.clone());
-        pool.spawn(move || schedule.work(&settings, Some((&dir.0, &dir.1)), &tx));
+        let (schedule, tx, shared) = (schedule.clone(), tx.clone(), shared.clone());
+        pool.spawn(move || schedule.work(&settings, Some((&shared.0, &shared.1)), &tx));
     }
     drop(tx);
     let mut timings = String::from("run_id,wall_s\n");
@@ -324,7 +247,7 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
             progress.show();
             let c = manifest.chunk_of(row.run_id);
             finished.insert(row.run_id, row);
-            close_chunk(out, &manifest, c, &mut finished, &mut chunks, &provenance)?;
+            dir.close_chunk(&manifest, c, &mut finished, &mut chunks, &provenance)?;
         }
     }
     progress.finish();
@@ -341,7 +264,7 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
     }
     // Every chunk into runs.arrow, in run-index order.
     let rows: Vec<RunRow> = chunks.into_values().flatten().collect();
-    write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance, format)?;
+    write_runs(&dir.runs(), &rows, RUNS_BATCH_ROWS, &provenance, format)?;
     journal.remove().map_err(run_err)?;
     let timings_path = out.join("timings.csv");
     let previous = std::fs::read_to_string(&timings_path).unwrap_or_default();

@@ -8,15 +8,15 @@ use std::time::Instant;
 use analysis::io::{Provenance, write_arrow_file};
 use analysis::regimes::{Regime, RunClassification, Settings, classify_run};
 use analysis::runs::{CampaignInfo, DesignRow, Position, RunFailure, RunRow, RunStatus};
-use sampling::{RunSpec, SaltelliRow, Scenario};
+use sampling::{Plan, RunSpec, SaltelliRow};
 
 use crate::{Failure, LoadedScenario};
 
 /// The campaign information that runs.arrow carries for its readers.
-pub fn campaign_info(scenario: &Scenario) -> CampaignInfo {
-    let a = &scenario.analysis;
+pub fn campaign_info(scenario: &Plan) -> CampaignInfo {
+    let a = &scenario.file().analysis;
     CampaignInfo {
-        name: scenario.name.clone(),
+        name: scenario.file().name.clone(),
         window_days: a.window_years * engine::constants::DAYS_PER_YEAR,
         report_years: a.report_years.clone(),
         deceleration_end_omega: a.deceleration_end_omega,
@@ -38,7 +38,7 @@ pub fn provenance(loaded: &LoadedScenario) -> Provenance {
     Provenance {
         version: env!("CARGO_PKG_VERSION").into(),
         scenario: loaded.text.clone(),
-        seed: loaded.scenario.seed,
+        seed: loaded.scenario.file().seed,
         extra: campaign_info(&loaded.scenario).entries(),
     }
 }
@@ -261,7 +261,7 @@ mod tests {
 
     fn spec() -> RunSpec {
         let text = sampling::embedded::embedded("quick").unwrap();
-        Scenario::parse(text, "quick").unwrap().run(3).unwrap()
+        Plan::parse(text, "quick").unwrap().run(3).unwrap()
     }
 
     #[test]

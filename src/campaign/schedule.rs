@@ -30,7 +30,7 @@ use analysis::io::Provenance;
 use analysis::regimes::Settings;
 use analysis::runs::RunRow;
 use engine::{BatchKind, LaneWidth, ParkedRun, RunInput, Work};
-use sampling::{RunSpec, Scenario};
+use sampling::{Plan, RunSpec};
 
 use super::pipeline::{compute_row, finish_row};
 
@@ -49,7 +49,7 @@ impl KindQueue {
 
 /// The runs of a campaign still to integrate, shared by its workers.
 pub struct Schedule {
-    scenario: Arc<Scenario>,
+    scenario: Arc<Plan>,
     /// The runs by model kind, each kind's in campaign order.
     kinds: Vec<KindQueue>,
     widest: LaneWidth,
@@ -74,7 +74,7 @@ impl Schedule {
     /// The runs `ids` of `scenario`, for `threads` workers using at most
     /// `widest` lanes; `cancel` stops them (see [`super::RunArgs::cancel`]).
     pub fn new(
-        scenario: Arc<Scenario>,
+        scenario: Arc<Plan>,
         ids: &[u64],
         widest: LaneWidth,
         threads: usize,

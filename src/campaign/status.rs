@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use analysis::runs::read_runs;
 
 use super::Shard;
-use super::directory::{Finished, Manifest};
+use super::directory::CampaignDir;
 use crate::Failure;
 
 /// What one campaign directory (a whole campaign or one shard) holds.
@@ -52,10 +52,11 @@ impl CampaignStatus {
 /// Reads the state of the campaign directory `dir` from its manifest,
 /// chunks and journal (nothing is computed, nothing written).
 pub fn campaign_status(dir: &Path) -> Result<CampaignStatus, Failure> {
-    let m = Manifest::read(dir)?;
+    let campaign = CampaignDir::at(dir);
+    let m = campaign.read_manifest()?;
     let mine = m.shard.count(m.runs);
     // A record torn by a crash does not count: its run will be redone.
-    let on_disk = Finished::read(dir, &m)?;
+    let on_disk = campaign.finished(&m)?;
     let finished = on_disk.rows().count() as u64;
     let failed = on_disk.rows().filter(|r| !r.is_ok()).count() as u64;
     let complete = read_runs(&dir.join("runs.arrow")).is_ok_and(|(rows, _)| rows.len() as u64 == mine);
@@ -67,6 +68,6 @@ pub fn campaign_status(dir: &Path) -> Result<CampaignStatus, Failure> {
         failed,
         complete,
         campaign: (m.scenario_hash, m.seed),
-        live: super::directory::is_live(dir),
+        live: campaign.is_live(),
     })
 }

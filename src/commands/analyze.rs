@@ -7,7 +7,7 @@ use analysis::io::TableFormat;
 
 use crate::Failure;
 use crate::aggregates::{FILES, dropped_files, read_campaign, remove_dropped, write_aggregates, written};
-use crate::campaign::directory::settle_format;
+use crate::campaign::directory::CampaignDir;
 use crate::notes::{Note, Notes};
 
 /// Recomputes the tables of the finished campaign in `dir` from its
@@ -49,7 +49,7 @@ pub fn analyze_campaign(dir: &Path, format: Option<TableFormat>, notes: &Notes) 
     // Read before anything is written: a directory that is no campaign is
     // refused as it is.
     read_campaign(dir)?;
-    let format = settle_format(dir, format)?;
+    let format = CampaignDir::at(dir).settle_format(format)?;
     let dropped = dropped_files(dir, format);
     let report = analyze(dir, format, notes)?;
     remove_dropped(&dropped, format, notes)?;

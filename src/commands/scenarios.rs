@@ -8,7 +8,7 @@ use crate::Failure;
 pub fn list() {
     for (name, text) in EMBEDDED {
         let description = crate::load::from_text(text, &format!("embedded:{name}"))
-            .map(|s| s.scenario.description)
+            .map(|s| s.scenario.file().description.clone())
             .unwrap_or_default();
         crate::outln!("{name:<16} {description}");
     }

@@ -32,10 +32,11 @@ pub fn run_sensitivity(args: &RunArgs) -> Result<String, Failure> {
 /// [`run_sensitivity`] on a scenario already loaded.
 pub fn run_sensitivity_of(loaded: &LoadedScenario, args: &RunArgs) -> Result<String, Failure> {
     let s = &loaded.scenario;
-    if s.sampling.design != Design::Saltelli {
+    if s.file().sampling.design != Design::Saltelli {
         return Err(Failure::Input(format!(
             "{}: sampling.design must be \"saltelli\" for sensitivity indices (it is {:?}); rank correlations of other designs come with `despin analyze`",
-            loaded.source, s.sampling.design
+            loaded.source,
+            s.file().sampling.design
         )));
     }
     if s.group_count() > 1 {
@@ -46,6 +47,6 @@ pub fn run_sensitivity_of(loaded: &LoadedScenario, args: &RunArgs) -> Result<Str
     }
     run_campaign(loaded, args)?;
     let (rows, _) = read_runs(&args.out.join("runs.arrow")).map_err(Failure::Run)?;
-    let format = crate::campaign::directory::campaign_format(&args.out, args.format);
-    write_sensitivity(&args.out, &rows, &loaded.text, s.seed, format, &args.notes)
+    let format = crate::campaign::directory::CampaignDir::at(&args.out).format(args.format);
+    write_sensitivity(&args.out, &rows, &loaded.text, s.file().seed, format, &args.notes)
 }

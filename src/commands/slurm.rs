@@ -15,7 +15,7 @@ pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
         return Err(input("--chunk must be at least 1".into()));
     }
     let loaded = load_scenario(&args.scenario)?;
-    if loaded.scenario.sampling.target_halfwidth.is_some() {
+    if loaded.scenario.file().sampling.target_halfwidth.is_some() {
         return Err(input(format!(
             "{}: precision rounds (sampling.target_halfwidth) need every run between rounds, which an array job does not have: run a fixed size here, merge, and `despin extend` the merged campaign",
             loaded.source
@@ -43,7 +43,7 @@ pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
     let exe = std::env::current_exe()
         .and_then(std::fs::canonicalize)
         .map_err(|e| Failure::Run(format!("where is this despin binary? {e}")))?;
-    let scripts = scripts(args, &dir, &exe, &loaded.scenario.name);
+    let scripts = scripts(args, &dir, &exe, &loaded.scenario.file().name);
     crate::campaign::directory::write_text(&dir.join("array.sbatch"), &scripts.array, true)?;
     crate::campaign::directory::write_text(&dir.join("merge.sbatch"), &scripts.merge, true)?;
     crate::errln!(

@@ -3,13 +3,14 @@
 
 use nalgebra::Vector3;
 
+use super::error::{ScenarioError, at_key};
 use super::expand::Resolved;
-use super::format::*;
+use super::file::*;
 
-impl Scenario {
+impl ScenarioFile {
     /// The structural checks, independent of the drawn values.
     pub(super) fn check_static(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
-        let e = |key: &str, msg: String| Err(Self::err(text, file, key, msg));
+        let e = |key: &str, msg: String| Err(at_key(text, file, key, msg));
         if !(self.horizon_years.is_finite() && self.horizon_years > 0.0) {
             return e("horizon_years", format!("must be a positive number, got {}", self.horizon_years));
         }
@@ -226,7 +227,7 @@ impl Scenario {
         {
             return e("orbit.epoch", m);
         }
-        if self.model.field == super::format::FieldKind::Igrf {
+        if self.model.field == FieldKind::Igrf {
             let Some(epoch) = &self.orbit.epoch else {
                 return e(
                     "model.field",
@@ -259,7 +260,7 @@ impl Scenario {
     /// The checks of precision on demand (`target_halfwidth`, `max_runs`),
     /// on the scenario as a whole.
     pub(super) fn check_precision(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
-        let e = |key: &str, msg: String| Err(Self::err(text, file, key, msg));
+        let e = |key: &str, msg: String| Err(at_key(text, file, key, msg));
         let s = &self.sampling;
         let Some(target) = s.target_halfwidth else {
             if s.max_runs.is_some() {

@@ -1,5 +1,7 @@
-//! From a parsed scenario to runs: cells, designs, unit points, resolving a
-//! run's values from its source, and building the run.
+//! A cell's designs and runs: its factors and levels, its unit points,
+//! resolving a run's values from their source, and building the run. Works
+//! on one cell's [`ScenarioFile`] (the base with the cell's keys set);
+//! numbering runs across cells is the plan's.
 
 use engine::initial::{dodecahedron_directions, flat_spin, state_from_attitude};
 use engine::integrator::Dop853Options;
@@ -9,17 +11,17 @@ use rand_chacha::ChaCha20Rng;
 
 use crate::directions::{fibonacci, isotropic_from_unit, uniform_rotation, unit_vector};
 use crate::factor::{Factor, FactorValue, Value};
-use crate::seeds::{DESIGN_STREAM, run_stream, stream, uniform01};
-use crate::spec::{DesignPosition, RunSpec, SaltelliPosition, SaltelliRow};
+use crate::seeds::{DESIGN_STREAM, stream, uniform01};
+use crate::spec::{DesignPosition, RunSpec};
 
-use super::format::*;
-use super::toml_errors::{from_toml_error, line_of_key, merge};
+use super::file::*;
 
 /// One cell of a scenario: its scenario and, for the stratified designs,
 /// its unit points.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct Cell {
-    pub(super) scenario: Scenario,
+    /// The base scenario with the cell's keys (or the object's row) set.
+    pub(super) file: ScenarioFile,
     /// Its index in the scenario (file order).
     pub(super) index: u32,
     /// Runs before this cell.
@@ -127,120 +129,7 @@ impl BodyDirection {
     }
 }
 
-pub(super) const MAX_REDRAWS: u32 = 1000;
-
-/// The most runs one scenario expands to: ten million (a population of
-/// 10,000 objects at 1,000 draws each). A scenario asking for more is
-/// refused at its size key; a larger study is several scenarios with their
-/// own seeds, merged by the reader.
-pub const MAX_RUNS: u64 = 10_000_000;
-
-/// The design points of a random design checked when a scenario is read
-/// (every point of a factorial is).
-const CHECKED_POINTS: u64 = 64;
-
-impl Scenario {
-    /// Parses a scenario's text; `file` names it in messages. Every cell,
-    /// every combination of levels and every run of a random design is
-    /// checked here, so a scenario that parses expands without error.
-    pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
-        let mut scenario: Scenario = toml::from_str(text).map_err(|e| from_toml_error(&e, text, file))?;
-        scenario.check_precision(text, file)?;
-        // A group named as the aggregate would be merged into it.
-        let reserved =
-            |v: Option<&toml::Value>| v.and_then(toml::Value::as_str) == Some(super::AGGREGATE_GROUP);
-        if let Some(i) = scenario.cells.iter().position(|c| reserved(c.get("label"))) {
-            let e = Self::err(text, file, "label", super::reserved_group_message());
-            return Err(ScenarioError { message: format!("cells[{i}]: {}", e.message), ..e });
-        }
-        if scenario.name == super::AGGREGATE_GROUP {
-            return Err(Self::err(text, file, "name", super::reserved_group_message()));
-        }
-        let cells = if scenario.population.is_some() {
-            scenario.object_cells(text, file)?
-        } else if scenario.cells.is_empty() {
-            vec![scenario.clone()]
-        } else {
-            (0..scenario.cells.len()).map(|i| scenario.cell(i, text, file)).collect::<Result<_, _>>()?
-        };
-        let population = !scenario.objects.is_empty();
-        // A cell's error: in a population, at the row's column when the row
-        // gave the value (the loader names the table's file and line).
-        let locate = |i: usize, e: ScenarioError, scenario: &Scenario| -> ScenarioError {
-            if population {
-                scenario.object_error(i, e, text, file)
-            } else if scenario.cells.is_empty() {
-                e
-            } else {
-                ScenarioError { message: format!("cells[{i}]: {}", e.message), ..e }
-            }
-        };
-        let mut offset = 0u64;
-        for (i, cell) in cells.iter().enumerate() {
-            cell.check_static(text, file).map_err(|e| locate(i, e, &scenario))?;
-            offset = offset.saturating_add(cell.points() as u64 * cell.direction_count());
-            if offset > MAX_RUNS {
-                let key = if population { "population.draws_per_object" } else { cell.size_key() };
-                let message = format!(
-                    "expands to more than {MAX_RUNS} runs, the most one scenario holds; split a larger \
-                     study into scenarios with their own seeds"
-                );
-                return Err(Self::err(text, file, key, message));
-            }
-        }
-        offset = 0;
-        for (i, cell) in cells.into_iter().enumerate() {
-            let units = cell.unit_points(scenario.seed, i as u64);
-            let directions = cell.directions();
-            let c = Cell { scenario: cell, index: i as u32, offset, units, directions };
-            offset += c.run_count();
-            scenario.expanded.push(c);
-        }
-        // Fixed values and levels are refused with their key, at every
-        // design point of a factorial and at the first points of a random
-        // design (a fixed value is the same at every point; a draw is
-        // re-drawn). A run is otherwise built when asked for, so parsing
-        // costs the same whatever the run count; a run whose draws are all
-        // impossible is refused then, as a failed run with its reason.
-        for (i, c) in scenario.expanded.iter().enumerate() {
-            let dirs = c.directions.len() as u64;
-            let points = c.run_count() / dirs;
-            let checked = if c.scenario.sampling.design == Design::Factorial {
-                points
-            } else {
-                points.min(CHECKED_POINTS)
-            };
-            for point in 0..checked {
-                if let Some((key, message)) = scenario.try_run(c, point * dirs).refused {
-                    let key = if population { key } else { c.scenario.written_key(&key) };
-                    return Err(locate(i, Self::err(text, file, &key, message), &scenario));
-                }
-            }
-        }
-        Ok(scenario)
-    }
-
-    /// Cell `i`: the base scenario with the cell's keys set.
-    pub(super) fn cell(&self, i: usize, text: &str, file: &str) -> Result<Scenario, ScenarioError> {
-        let mut base: toml::Table = toml::from_str(text).map_err(|e| from_toml_error(&e, text, file))?;
-        base.remove("cells");
-        let mut overrides = self.cells[i].clone();
-        let label = overrides.remove("label");
-        merge(&mut base, overrides);
-        let mut cell: Scenario =
-            toml::Value::Table(base).try_into().map_err(|e: toml::de::Error| ScenarioError {
-                file: file.into(),
-                line: None,
-                key: format!("cells[{i}]"),
-                message: e.message().trim().into(),
-            })?;
-        cell.cells.clear();
-        if let Some(label) = label {
-            cell.name = label.as_str().map(str::to_string).unwrap_or_else(|| label.to_string());
-        }
-        Ok(cell)
-    }
-
+impl ScenarioFile {
     /// The scenario's value of a numeric factor (None for a direction, or
     /// a number the scenario does not give).
     pub(super) fn number(&self, factor: Factor) -> Option<&Number> {
@@ -284,7 +173,7 @@ impl Scenario {
 
     /// Dimension of the unit points: one per uncertain number, one for a
     /// direction with levels, two per isotropic direction (the coordinates
-    /// of all [`Scenario::inputs`]).
+    /// of all [`ScenarioFile::inputs`]).
     pub(super) fn dimension(&self) -> usize {
         self.inputs().last().map_or(0, |(_, coordinates)| coordinates.end)
     }
@@ -325,7 +214,7 @@ impl Scenario {
         matches!(&self.initial.direction, Some(InitialDirection::Isotropic | InitialDirection::Cone { .. }))
     }
 
-    /// How many initial directions [`Scenario::directions`] gives, without
+    /// How many initial directions [`ScenarioFile::directions`] gives, without
     /// building them.
     pub(super) fn direction_count(&self) -> u64 {
         match &self.initial.direction {
@@ -533,134 +422,6 @@ impl Scenario {
         }
     }
 
-    /// The inputs of a Saltelli design (of its first cell), in the order of
-    /// [`SaltelliRow::AB`]: the dotted key of each uncertain number, and
-    /// `body.residual_moment.direction` and `initial.direction` for
-    /// directions (an isotropic direction is one input of two coordinates).
-    pub fn saltelli_inputs(&self) -> Vec<SaltelliInput> {
-        self.expanded.first().map_or_else(Vec::new, |c| {
-            c.scenario
-                .inputs()
-                .into_iter()
-                .map(|(factor, coordinates)| SaltelliInput { factor, coordinates })
-                .collect()
-        })
-    }
-
-    /// How many runs the scenario expands to.
-    pub fn run_count(&self) -> u64 {
-        self.expanded.iter().map(Cell::run_count).sum()
-    }
-
-    /// The number of groups: cells times combinations of levels in
-    /// factorial designs, cells otherwise.
-    pub fn group_count(&self) -> usize {
-        self.expanded
-            .iter()
-            .map(
-                |c| {
-                    if c.scenario.sampling.design == Design::Factorial {
-                        c.scenario.combinations()
-                    } else {
-                        1
-                    }
-                },
-            )
-            .sum()
-    }
-
-    /// Run `run_id` alone (equal to row `run_id` of [`Scenario::runs`]).
-    /// Runs are ordered by cell (file order), then by design point
-    /// (factorial: the first factor of [`Factor::ALL`] slowest), then by
-    /// initial direction (fastest).
-    ///
-    /// A run whose values are impossible (its draws re-drawn
-    /// `MAX_REDRAWS` times in vain; never one that the checks at parse
-    /// time could see) comes with [`RunSpec::refused`] set, and a campaign
-    /// records it as failed with that reason.
-    pub fn run(&self, run_id: u64) -> Option<RunSpec> {
-        let (cell, k) = self.locate(run_id)?;
-        Some(self.try_run(cell, k))
-    }
-
-    /// The cell of run `run_id` and the run's index within it: cell by
-    /// cell, except in a population, where runs go draw by draw (run
-    /// `k * objects + j` is run `k` of object `j`), so that more draws
-    /// append runs.
-    fn locate(&self, run_id: u64) -> Option<(&Cell, u64)> {
-        if self.objects.is_empty() {
-            // The last cell that starts at or before the run (cells with no
-            // runs share their successor's offset).
-            let after = self.expanded.partition_point(|c| c.offset <= run_id);
-            let cell = &self.expanded[after.checked_sub(1)?];
-            (run_id < cell.offset + cell.run_count()).then(|| (cell, run_id - cell.offset))
-        } else {
-            let m = self.expanded.len() as u64;
-            let (cell, k) = (&self.expanded[(run_id % m) as usize], run_id / m);
-            (k < cell.run_count()).then_some((cell, k))
-        }
-    }
-
-    /// The run index of run `k` of `cell` (see [`Scenario::locate`]).
-    fn run_id_of(&self, cell: &Cell, k: u64) -> u64 {
-        if self.objects.is_empty() {
-            cell.offset + k
-        } else {
-            k * self.expanded.len() as u64 + cell.index as u64
-        }
-    }
-
-    /// Every run, in run-index order.
-    pub fn runs(&self) -> Vec<RunSpec> {
-        (0..self.run_count()).filter_map(|k| self.run(k)).collect()
-    }
-
-    /// Run `k` (within the cell) of `cell`; where its values are
-    /// impossible, with the key and reason in `refused`.
-    pub(super) fn try_run(&self, cell: &Cell, k: u64) -> RunSpec {
-        let s = &cell.scenario;
-        let dirs = &cell.directions;
-        let (point, dir) = ((k as usize) / dirs.len(), dirs[(k as usize) % dirs.len()]);
-        let run_id = self.run_id_of(cell, k);
-        let (seed, rng) = run_stream(self.seed, run_id);
-        let levels = (s.sampling.design == Design::Factorial).then(|| s.level_indices(point));
-        let unit = cell.units.get(point).map(Vec::as_slice);
-        let mut source = Source { levels, unit, next_unit: 0, rng };
-        let mut redraws = 0;
-        let (r, refused) = loop {
-            let r = s.resolve(&mut source);
-            match s.validate(&r) {
-                Ok(()) => break (r, None),
-                // Only random values can be re-drawn; a fixed value or a level is refused.
-                Err(err) if !s.key_is_random(&err.0) => break (r, Some(err)),
-                Err(err) if redraws >= MAX_REDRAWS => {
-                    break (r, Some((err.0, format!("{} ({MAX_REDRAWS} re-draws all impossible)", err.1))));
-                }
-                Err(_) => {
-                    redraws += 1;
-                    // Later attempts draw from the run's stream only.
-                    source.unit = None;
-                }
-            }
-        };
-        let saltelli = (s.sampling.design == Design::Saltelli).then(|| {
-            let inputs = s.inputs();
-            let d = inputs.len();
-            let (base, row) = (point / (d + 2), point % (d + 2));
-            SaltelliPosition {
-                base: base as u64,
-                row: match row {
-                    0 => SaltelliRow::A,
-                    1 => SaltelliRow::B,
-                    i => SaltelliRow::AB(inputs[i - 2].0),
-                },
-            }
-        });
-        let position = DesignPosition { cell: cell.index, point: point as u64, saltelli };
-        let dir = r.direction.unwrap_or(dir);
-        RunSpec { refused, ..s.build(run_id, seed, dir, r, position, redraws) }
-    }
-
     /// Whether any value behind the validation key `key` (a table entry
     /// such as `body.inertia_kg_m2` or `body.magnetic_tensor`) is drawn.
     pub(super) fn key_is_random(&self, key: &str) -> bool {
@@ -789,9 +550,9 @@ impl Scenario {
 
     /// This cell's field and switches: the same in every run of it (they
     /// are the scenario's model, not sampled).
-    fn model_of_cell(&self) -> (DipoleField, ModelSwitches) {
+    pub(super) fn model_of_cell(&self) -> (DipoleField, ModelSwitches) {
         let m = &self.model;
-        let igrf = (m.field == super::format::FieldKind::Igrf).then(|| engine::field::IgrfChoice {
+        let igrf = (m.field == FieldKind::Igrf).then(|| engine::field::IgrfChoice {
             epoch: self.orbit.epoch.clone().unwrap_or_default(),
             degree: m.igrf_degree,
         });
@@ -809,29 +570,11 @@ impl Scenario {
         };
         (field, switches)
     }
-
-    /// The model kind of run `run_id` (what runs must share to share SIMD
-    /// lanes), without building the run: that of its cell.
-    pub fn batch_kind(&self, run_id: u64) -> Option<engine::BatchKind> {
-        let (cell, _) = self.locate(run_id)?;
-        let (field, switches) = cell.scenario.model_of_cell();
-        Some(engine::BatchKind::of(&field, &switches))
-    }
-
-    pub(super) fn err(text: &str, file: &str, key: &str, message: impl Into<String>) -> ScenarioError {
-        let base = key.split('[').next().unwrap_or(key);
-        ScenarioError {
-            file: file.into(),
-            line: line_of_key(text, base),
-            key: base.into(),
-            message: message.into(),
-        }
-    }
 }
 
 impl Cell {
     pub(super) fn run_count(&self) -> u64 {
-        self.scenario.points() as u64 * self.directions.len() as u64
+        self.file.points() as u64 * self.directions.len() as u64
     }
 }
 

@@ -7,7 +7,8 @@
 //! `draws_per_object`) appends runs and keeps the rest as they were: the
 //! grown campaign is the campaign run at the larger size from the start.
 
-use super::format::*;
+use super::file::Design;
+use super::plan::Plan;
 
 /// The size of a design that can grow.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -21,36 +22,37 @@ pub struct Size {
     pub runs_per_count: u64,
 }
 
-impl Scenario {
+impl Plan {
     /// The size of the design, or why it cannot grow.
     pub fn size(&self) -> Result<Size, String> {
-        let directions = self.expanded.first().map_or(1, |c| c.directions.len()) as u64;
-        if let Some(p) = &self.population {
-            if self.sampling.design == Design::LatinHypercube {
+        let directions = self.directions_per_point();
+        let file = self.file();
+        if let Some(p) = &file.population {
+            if file.sampling.design == Design::LatinHypercube {
                 return Err(latin());
             }
             return Ok(Size {
                 key: "population.draws_per_object",
                 count: p.draws_per_object,
-                runs_per_count: directions * self.objects.len() as u64,
+                runs_per_count: directions * self.objects().len() as u64,
             });
         }
-        if !self.cells.is_empty() {
+        if !file.cells.is_empty() {
             return Err("its [[cells]] are numbered cell after cell, so growing one would renumber the runs of the next: give each cell its own scenario, or make them a [population]".into());
         }
-        match self.sampling.design {
+        match file.sampling.design {
             Design::Factorial => {
                 Err("a factorial design has one run per combination of levels: there is nothing to add".into())
             }
             Design::LatinHypercube => Err(latin()),
             Design::Saltelli => Err("a saltelli design's rows come in base points of k + 2 for its estimators: run `despin sensitivity` at the size you want".into()),
             Design::MonteCarlo | Design::Sobol => {
-                Ok(Size { key: "sampling.runs", count: self.sampling.runs.unwrap_or(0), runs_per_count: directions })
+                Ok(Size { key: "sampling.runs", count: file.sampling.runs.unwrap_or(0), runs_per_count: directions })
             }
         }
     }
 
-    /// Whether the design can grow to `count` (of [`Scenario::size`]'s key).
+    /// Whether the design can grow to `count` (of [`Plan::size`]'s key).
     pub fn check_growth(&self, count: u64) -> Result<(), String> {
         let size = self.size()?;
         if count <= size.count {
@@ -59,7 +61,7 @@ impl Scenario {
                 size.count, size.key
             ));
         }
-        if self.sampling.design == Design::Sobol && (!count.is_power_of_two() || count > 1 << 16) {
+        if self.file().sampling.design == Design::Sobol && (!count.is_power_of_two() || count > 1 << 16) {
             let next = (size.count + 1).next_power_of_two();
             return Err(format!(
                 "a Sobol' design grows by powers of two, which keep its balance ({next}, {}, ... up to 65536), not to {count}",
@@ -78,7 +80,7 @@ fn latin() -> String {
 /// of the text as it was: the scenario a campaign of that size is run from.
 pub fn with_count(text: &str, key: &str, count: u64) -> Result<String, String> {
     let (table, name) = key.split_once('.').ok_or_else(|| format!("{key} is not a table's key"))?;
-    let (span, _) = super::toml_errors::value_span(text, table, name)
+    let (span, _) = super::error::value_span(text, table, name)
         .ok_or_else(|| format!("the scenario has no {key} to set"))?;
     Ok(format!("{}{count}{}", &text[..span.start], &text[span.end..]))
 }

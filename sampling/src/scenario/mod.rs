@@ -20,7 +20,7 @@
 //! - `sobol`: `runs` Owen-scrambled Sobol' points, mapped likewise;
 //! - `saltelli`: the cross-design of Sobol' sensitivity, `runs` base points
 //!   each giving the rows A, B and A_B^i (i = 1..k) of Saltelli (2010), one
-//!   A_B^i per input of [`Scenario::saltelli_inputs`]: an isotropic
+//!   A_B^i per input of [`Plan::saltelli_inputs`]: an isotropic
 //!   direction is one input (both its coordinates come from B), so a study
 //!   says how much the moment's direction matters, not its polar angle and
 //!   azimuth apart.
@@ -39,17 +39,24 @@
 //! parse time. For the Latin hypercube and Sobol' designs, the re-drawn
 //! run leaves its stratum, which `RunSpec::redraws` records.
 //!
-//! Files: [`format`](mod@format) (the structure, serde), `checks` (what is refused),
-//! `expand` (cells, designs, runs), `toml_errors` (file:line:key messages).
+//! One type per stage, each module using only those before it:
+//! - [`file`](mod@file): [`ScenarioFile`], the file as written (serde only);
+//! - `error`: [`ScenarioError`] and the one span-based lookup of keys;
+//! - `expand`: a cell's factors, designs and runs;
+//! - `checks`: what is refused, with its key;
+//! - [`population`]: a table's rows made cells;
+//! - [`plan`]: [`Plan`], the checked scenario, numbering its runs;
+//! - [`growth`]: which plans can take more runs.
 
 mod checks;
+mod error;
 mod expand;
-pub mod format;
+pub mod file;
 pub mod growth;
+pub mod plan;
 pub mod population;
-mod toml_errors;
 
-pub use expand::MAX_RUNS;
+pub use plan::{MAX_RUNS, Plan, SaltelliInput};
 
 /// The group name of the aggregate over every group in the tables
 /// (analysis's `tables::ALL`): no scenario, cell or object may take it.
@@ -59,7 +66,7 @@ pub const AGGREGATE_GROUP: &str = "all";
 pub(crate) fn reserved_group_message() -> String {
     format!("`{AGGREGATE_GROUP}` names the aggregate of every group in the tables; choose another name")
 }
-pub use format::*;
+pub use error::{ScenarioError, line_of_key, value_span};
+pub use file::*;
 pub use growth::{Size, with_count};
 pub use population::ObjectInfo;
-pub use toml_errors::{line_of_key, value_span};

@@ -1,4 +1,6 @@
-//! Populations: a table of objects, each made a cell of the scenario.
+//! Populations: a table of objects, each made a cell of the scenario, its
+//! row's values set straight into the cell's [`ScenarioFile`] (the table's
+//! text stays in the scenario for provenance only).
 //!
 //! `[population]` gives the objects (inline rows here; despin's loader
 //! reads a CSV or Arrow table into this form) and `draws_per_object`. Each
@@ -12,8 +14,10 @@
 //! object `j`, so growing `draws_per_object` appends runs and keeps every
 //! existing run as it was (its seed is a function of its index).
 
-use super::format::*;
-use super::toml_errors::line_of_key;
+use crate::distribution::{LognormalSpec, NormalSpec};
+
+use super::error::{ScenarioError, at_key, line_of_key};
+use super::file::*;
 
 /// The columns a row may have besides `id` and `name`, each with what it
 /// sets (the text of `docs/scenario-format.md`'s table).
@@ -95,13 +99,13 @@ impl RowError {
 }
 
 /// The objects of a population: their ids, names and classes, and each
-/// one's scenario (the base with the row's values), or the first bad row.
-pub(super) fn object_cells(
-    base: &toml::Table,
+/// one's scenario (the base with the row's values set), or the first bad row.
+fn rows_to_cells(
+    base: &ScenarioFile,
     rows: &[toml::Table],
     draws: u64,
-) -> Result<Vec<(ObjectInfo, toml::Table)>, RowError> {
-    let mut out: Vec<(ObjectInfo, toml::Table)> = Vec::with_capacity(rows.len());
+) -> Result<Vec<(ObjectInfo, ScenarioFile)>, RowError> {
+    let mut out: Vec<(ObjectInfo, ScenarioFile)> = Vec::with_capacity(rows.len());
     let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for (i, row) in rows.iter().enumerate() {
         let info = info_of(i, row)?;
@@ -112,12 +116,12 @@ pub(super) fn object_cells(
             return Err(RowError::new(i, "id", super::reserved_group_message()));
         }
         let mut cell = base.clone();
+        cell.population = None;
         apply(i, row, &mut cell)?;
-        let sampling = table_at(&mut cell, &["sampling"]);
-        sampling.insert("runs".into(), toml::Value::Integer(draws as i64));
-        sampling.remove("target_halfwidth");
-        sampling.remove("max_runs");
-        cell.insert("name".into(), toml::Value::String(info.id.clone()));
+        cell.sampling.runs = Some(draws);
+        cell.sampling.target_halfwidth = None;
+        cell.sampling.max_runs = None;
+        cell.name = info.id.clone();
         out.push((info, cell));
     }
     Ok(out)
@@ -239,36 +243,30 @@ fn inertia(i: usize, row: &toml::Table) -> Result<Option<[f64; 3]>, RowError> {
 }
 
 /// Sets the row's values into the base scenario `cell`.
-fn apply(i: usize, row: &toml::Table, cell: &mut toml::Table) -> Result<(), RowError> {
-    let set = |cell: &mut toml::Table, path: &[&str], column: &str, v: f64| -> Result<(), RowError> {
-        let (last, parents) = path.split_last().expect("a path");
-        let t = table_at(cell, parents);
-        let value = resolve(t.get(*last), v).map_err(|m| RowError::new(i, column, m))?;
-        t.insert((*last).into(), value);
+fn apply(i: usize, row: &toml::Table, cell: &mut ScenarioFile) -> Result<(), RowError> {
+    let set = |x: &mut Number, column: &str, v: f64| -> Result<(), RowError> {
+        *x = resolve(Some(x), v).map_err(|m| RowError::new(i, column, m))?;
         Ok(())
     };
-    let set_three = |cell: &mut toml::Table, path: &[&str], columns: [&str; 3], v: [f64; 3]| {
-        let (last, parents) = path.split_last().expect("a path");
-        let t = table_at(cell, parents);
-        let base = t.get(*last).and_then(toml::Value::as_array).cloned().unwrap_or_default();
-        let mut out = Vec::with_capacity(3);
+    let three = |base: Option<&[Number; 3]>, columns: [&str; 3], v: [f64; 3]| {
+        let mut out = [Number::Fixed(0.0), Number::Fixed(0.0), Number::Fixed(0.0)];
         for k in 0..3 {
-            out.push(resolve(base.get(k), v[k]).map_err(|m| RowError::new(i, columns[k], m))?);
+            out[k] = resolve(base.map(|b| &b[k]), v[k]).map_err(|m| RowError::new(i, columns[k], m))?;
         }
-        t.insert((*last).into(), toml::Value::Array(out));
-        Ok::<(), RowError>(())
+        Ok::<[Number; 3], RowError>(out)
     };
     if let Some(epoch) = row.get("epoch").and_then(toml::Value::as_str) {
-        table_at(cell, &["orbit"]).insert("epoch".into(), toml::Value::String(epoch.trim().into()));
+        cell.orbit.epoch = Some(epoch.trim().into());
     }
-    for (column, key) in [
-        ("altitude_km", "altitude_km"),
-        ("inclination_deg", "inclination_deg"),
-        ("raan_deg", "raan_deg"),
-        ("u0_deg", "u0_deg"),
+    let orbit = &mut cell.orbit;
+    for (column, x) in [
+        ("altitude_km", &mut orbit.altitude_km),
+        ("inclination_deg", &mut orbit.inclination_deg),
+        ("raan_deg", &mut orbit.raan_deg),
+        ("u0_deg", &mut orbit.u0_deg),
     ] {
         if let Some(v) = number(i, row, column)? {
-            set(cell, &["orbit", key], column, v)?;
+            set(x, column, v)?;
         }
     }
     if let Some(j) = inertia(i, row)? {
@@ -282,10 +280,11 @@ fn apply(i: usize, row: &toml::Table, cell: &mut toml::Table) -> Result<(), RowE
         if let Err(e) = body.validate() {
             return Err(RowError::new(i, columns[0], format!("the row's body: {e}")));
         }
-        set_three(cell, &["body", "inertia_kg_m2"], columns, j)?;
+        cell.body.inertia_kg_m2 = three(Some(&cell.body.inertia_kg_m2), columns, j)?;
     }
     let scale = number(i, row, "tensor_scale_s_m4")?;
     let diagonal = triple(i, row, ["tensor_x_s_m4", "tensor_y_s_m4", "tensor_z_s_m4"])?;
+    let t = &mut cell.body.magnetic_tensor;
     match (scale, diagonal) {
         (Some(_), Some(_)) => {
             return Err(RowError::new(
@@ -295,186 +294,138 @@ fn apply(i: usize, row: &toml::Table, cell: &mut toml::Table) -> Result<(), RowE
             ));
         }
         (Some(v), None) => {
-            let t = table_at(cell, &["body", "magnetic_tensor"]);
-            t.insert("kind".into(), "spherical".into());
-            for other in ["diagonal_s_m4", "full_s_m4", "orientation"] {
-                t.remove(other);
-            }
-            set(cell, &["body", "magnetic_tensor", "scale_s_m4"], "tensor_scale_s_m4", v)?;
+            t.kind = TensorKind::Spherical;
+            (t.diagonal_s_m4, t.full_s_m4, t.orientation) = (None, None, TensorOrientation::default());
+            let scale =
+                resolve(t.scale_s_m4.as_ref(), v).map_err(|m| RowError::new(i, "tensor_scale_s_m4", m))?;
+            t.scale_s_m4 = Some(scale);
         }
         (None, Some(d)) => {
-            let t = table_at(cell, &["body", "magnetic_tensor"]);
-            t.insert("kind".into(), "diagonal".into());
-            for other in ["scale_s_m4", "full_s_m4"] {
-                t.remove(other);
-            }
+            t.kind = TensorKind::Diagonal;
+            (t.scale_s_m4, t.full_s_m4) = (None, None);
             let columns = ["tensor_x_s_m4", "tensor_y_s_m4", "tensor_z_s_m4"];
-            set_three(cell, &["body", "magnetic_tensor", "diagonal_s_m4"], columns, d)?;
+            t.diagonal_s_m4 = Some(three(t.diagonal_s_m4.as_ref(), columns, d)?);
         }
         (None, None) => {}
     }
     if let Some(v) = number(i, row, "moment_a_m2")? {
-        let m = table_at(cell, &["body", "residual_moment"]);
-        m.entry("direction").or_insert_with(|| "isotropic".into());
-        set(cell, &["body", "residual_moment", "magnitude_a_m2"], "moment_a_m2", v)?;
+        let m = cell.body.residual_moment.get_or_insert(MomentSection {
+            magnitude_a_m2: Number::Fixed(0.0),
+            direction: Choice::Fixed(BodyDirection::Isotropic),
+        });
+        set(&mut m.magnitude_a_m2, "moment_a_m2", v)?;
     }
     if let Some(v) = number(i, row, "omega_deg_s")? {
-        set(cell, &["initial", "omega_deg_s"], "omega_deg_s", v)?;
+        let omega =
+            resolve(cell.initial.omega_deg_s.as_ref(), v).map_err(|m| RowError::new(i, "omega_deg_s", m))?;
+        cell.initial.omega_deg_s = Some(omega);
     }
     Ok(())
 }
 
 /// The value a key takes for an object whose row gives `v`: `v` itself,
 /// or the scenario's relative distribution made absolute about it.
-fn resolve(base: Option<&toml::Value>, v: f64) -> Result<toml::Value, String> {
-    let Some(t) = base.and_then(toml::Value::as_table).filter(|t| t.len() == 1) else {
-        return Ok(toml::Value::Float(v));
+fn resolve(base: Option<&Number>, v: f64) -> Result<Number, String> {
+    let Some((kind, spread)) = base.and_then(Number::relative) else {
+        return Ok(Number::Fixed(v));
     };
-    let (kind, spread) = t.iter().next().expect("one entry");
-    let spread = match spread {
-        toml::Value::Float(x) => *x,
-        toml::Value::Integer(n) => *n as f64,
-        _ => return Ok(toml::Value::Float(v)),
-    };
-    let table = |entries: Vec<(&str, toml::Value)>| {
-        toml::Value::Table(entries.into_iter().map(|(k, v)| (k.to_string(), v)).collect())
-    };
-    let positive = |what: &str| {
+    let positive = || {
         if spread.is_finite() && spread > 0.0 {
             Ok(())
         } else {
-            Err(format!("the scenario's {what} must be a positive number, got {spread}"))
+            Err(format!("the scenario's {kind} must be a positive number, got {spread}"))
         }
     };
-    Ok(match kind.as_str() {
+    positive()?;
+    Ok(match kind {
         // A spread relative to 0 is no spread.
-        "relative_normal" => {
-            positive("relative_normal")?;
-            if v == 0.0 {
-                return Ok(toml::Value::Float(0.0));
-            }
-            table(vec![("normal", table(vec![("mean", v.into()), ("sd", (spread * v.abs()).into())]))])
+        "relative_normal" if v == 0.0 => Number::Fixed(0.0),
+        "relative_normal" => Number::Normal { normal: NormalSpec { mean: v, sd: spread * v.abs() } },
+        "relative_uniform" if spread >= 1.0 => {
+            return Err(format!("the scenario's relative_uniform must be below 1, got {spread}"));
         }
+        "relative_uniform" if v == 0.0 => Number::Fixed(0.0),
         "relative_uniform" => {
-            positive("relative_uniform")?;
-            if spread >= 1.0 {
-                return Err(format!("the scenario's relative_uniform must be below 1, got {spread}"));
-            }
-            if v == 0.0 {
-                return Ok(toml::Value::Float(0.0));
-            }
             let (a, b) = (v * (1.0 - spread), v * (1.0 + spread));
-            table(vec![("uniform", toml::Value::Array(vec![a.min(b).into(), a.max(b).into()]))])
+            Number::Uniform { uniform: [a.min(b), a.max(b)] }
         }
-        "relative_lognormal" => {
-            positive("relative_lognormal")?;
-            if v <= 0.0 {
-                return Err(format!("relative_lognormal needs a positive value, got {v}"));
-            }
-            table(vec![("lognormal", table(vec![("median", v.into()), ("sigma", spread.into())]))])
-        }
-        _ => toml::Value::Float(v),
+        _ if v <= 0.0 => return Err(format!("relative_lognormal needs a positive value, got {v}")),
+        _ => Number::Lognormal { lognormal: LognormalSpec { median: v, sigma: spread } },
     })
 }
 
-/// The table at `path` under `t`, made if missing (a non-table in the way
-/// is replaced: the parse that follows refuses what does not fit).
-fn table_at<'a>(t: &'a mut toml::Table, path: &[&str]) -> &'a mut toml::Table {
-    let mut t = t;
-    for key in path {
-        let entry = t.entry(*key).or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        if !entry.is_table() {
-            *entry = toml::Value::Table(toml::Table::new());
-        }
-        t = entry.as_table_mut().expect("a table");
+/// The objects of `base`'s population (the checks of `[population]`
+/// first) and each one's scenario.
+pub(super) fn object_cells(
+    base: &ScenarioFile,
+    text: &str,
+    file: &str,
+) -> Result<(Vec<ObjectInfo>, Vec<ScenarioFile>), ScenarioError> {
+    let e = |key: &str, message: String| Err(at_key(text, file, key, message));
+    let p = base.population.as_ref().expect("a population");
+    if !base.cells.is_empty() {
+        return e(
+            "cells",
+            "a population's objects are its cells: give [[cells]] or [population], not both".into(),
+        );
     }
-    t
+    if base.sampling.runs.is_some() {
+        return e(
+            "sampling.runs",
+            "a population has [population] draws_per_object runs per object instead".into(),
+        );
+    }
+    if !matches!(base.sampling.design, Design::MonteCarlo | Design::LatinHypercube | Design::Sobol) {
+        return e(
+            "sampling.design",
+            "a population draws within each object: monte-carlo, latin-hypercube or sobol".into(),
+        );
+    }
+    if p.draws_per_object == 0 {
+        return e("population.draws_per_object", "must be at least 1".into());
+    }
+    let rows = match &p.objects {
+        Objects::File(name) => {
+            return e(
+                "population.objects",
+                format!(
+                    "the table `{name}` is read by despin's loader (`despin run`, `Scenario.from_file`), which writes its rows into the scenario"
+                ),
+            );
+        }
+        Objects::Inline(rows) if rows.is_empty() => {
+            return e("population.objects", "has no objects".into());
+        }
+        Objects::Inline(rows) => rows,
+    };
+    let cells = rows_to_cells(base, rows, p.draws_per_object).map_err(|err| {
+        let id =
+            rows.get(err.row).and_then(|r| r.get("id")).and_then(toml::Value::as_str).map(str::to_string);
+        err.into_error(text, file, id.as_deref())
+    })?;
+    Ok(cells.into_iter().unzip())
 }
 
-impl Scenario {
-    /// The objects' scenarios (the checks of `[population]` first), filling
-    /// [`Scenario::objects`].
-    pub(super) fn object_cells(&mut self, text: &str, file: &str) -> Result<Vec<Scenario>, ScenarioError> {
-        let e = |key: &str, message: String| Err(Self::err(text, file, key, message));
-        let p = self.population.clone().expect("a population");
-        if !self.cells.is_empty() {
-            return e(
-                "cells",
-                "a population's objects are its cells: give [[cells]] or [population], not both".into(),
-            );
-        }
-        if self.sampling.runs.is_some() {
-            return e(
-                "sampling.runs",
-                "a population has [population] draws_per_object runs per object instead".into(),
-            );
-        }
-        if !matches!(self.sampling.design, Design::MonteCarlo | Design::LatinHypercube | Design::Sobol) {
-            return e(
-                "sampling.design",
-                "a population draws within each object: monte-carlo, latin-hypercube or sobol".into(),
-            );
-        }
-        if p.draws_per_object == 0 {
-            return e("population.draws_per_object", "must be at least 1".into());
-        }
-        let rows = match &p.objects {
-            Objects::File(name) => {
-                return e(
-                    "population.objects",
-                    format!(
-                        "the table `{name}` is read by despin's loader (`despin run`, `Scenario.from_file`), which writes its rows into the scenario"
-                    ),
-                );
-            }
-            Objects::Inline(rows) if rows.is_empty() => {
-                return e("population.objects", "has no objects".into());
-            }
-            Objects::Inline(rows) => rows,
-        };
-        let mut base: toml::Table =
-            toml::from_str(text).map_err(|e| super::toml_errors::from_toml_error(&e, text, file))?;
-        base.remove("population");
-        let cells = object_cells(&base, rows, p.draws_per_object).map_err(|err| {
-            let id =
-                rows.get(err.row).and_then(|r| r.get("id")).and_then(toml::Value::as_str).map(str::to_string);
-            err.into_error(text, file, id.as_deref())
-        })?;
-        let mut out = Vec::with_capacity(cells.len());
-        for (i, (info, table)) in cells.into_iter().enumerate() {
-            let cell: Scenario = toml::Value::Table(table).try_into().map_err(|err: toml::de::Error| {
-                RowError::new(i, "", err.message().trim()).into_error(text, file, Some(&info.id))
-            })?;
-            self.objects.push(info);
-            out.push(cell);
-        }
-        Ok(out)
-    }
-
-    /// Error `e` of object `i`'s cell: at the row's column when the row
-    /// gave the key's value, else the scenario's, naming the object.
-    pub(super) fn object_error(&self, i: usize, e: ScenarioError, text: &str, file: &str) -> ScenarioError {
-        let Some(Objects::Inline(rows)) = self.population.as_ref().map(|p| &p.objects) else { return e };
-        let row = &rows[i];
-        let column = column_of_key(&e.key, row);
-        let id = self.objects.get(i).map(|o| o.id.as_str());
-        match column {
-            Some(column) => RowError::new(i, column, e.message).into_error(text, file, id),
-            None => ScenarioError {
-                message: format!("object {} (row {}): {}", id.unwrap_or("?"), i + 1, e.message),
-                ..e
-            },
-        }
-    }
-
-    /// A population's objects in row order (empty for other scenarios).
-    pub fn objects(&self) -> &[ObjectInfo] {
-        &self.objects
-    }
-
-    /// Whether the scenario is a population.
-    pub fn is_population(&self) -> bool {
-        !self.objects.is_empty()
+/// Error `e` of object `i`'s cell: at the row's column when the row gave
+/// the key's value, else the scenario's, naming the object.
+pub(super) fn object_error(
+    base: &ScenarioFile,
+    objects: &[ObjectInfo],
+    i: usize,
+    e: ScenarioError,
+    text: &str,
+    file: &str,
+) -> ScenarioError {
+    let Some(Objects::Inline(rows)) = base.population.as_ref().map(|p| &p.objects) else { return e };
+    let row = &rows[i];
+    let column = column_of_key(&e.key, row);
+    let id = objects.get(i).map(|o| o.id.as_str());
+    match column {
+        Some(column) => RowError::new(i, column, e.message).into_error(text, file, id),
+        None => ScenarioError {
+            message: format!("object {} (row {}): {}", id.unwrap_or("?"), i + 1, e.message),
+            ..e
+        },
     }
 }
 
@@ -520,36 +471,43 @@ mod tests {
 
     #[test]
     fn relative_spreads_are_made_absolute_about_the_rows_value() {
-        let base: toml::Value =
-            toml::from_str::<toml::Table>("x = { relative_normal = 0.1 }").unwrap()["x"].clone();
+        let normal = Number::RelativeNormal { relative_normal: 0.1 };
         assert_eq!(
-            resolve(Some(&base), 200.0).unwrap().to_string(),
-            "{ normal = { mean = 200.0, sd = 20.0 } }"
+            resolve(Some(&normal), 200.0).unwrap(),
+            Number::Normal { normal: NormalSpec { mean: 200.0, sd: 20.0 } }
         );
-        let base: toml::Value =
-            toml::from_str::<toml::Table>("x = { relative_uniform = 0.25 }").unwrap()["x"].clone();
-        assert_eq!(resolve(Some(&base), 8.0).unwrap().to_string(), "{ uniform = [6.0, 10.0] }");
-        let base: toml::Value =
-            toml::from_str::<toml::Table>("x = { relative_lognormal = 0.5 }").unwrap()["x"].clone();
+        let uniform = Number::RelativeUniform { relative_uniform: 0.25 };
+        assert_eq!(resolve(Some(&uniform), 8.0).unwrap(), Number::Uniform { uniform: [6.0, 10.0] });
+        assert_eq!(resolve(Some(&uniform), -8.0).unwrap(), Number::Uniform { uniform: [-10.0, -6.0] });
+        let lognormal = Number::RelativeLognormal { relative_lognormal: 0.5 };
         assert_eq!(
-            resolve(Some(&base), 30.0).unwrap().to_string(),
-            "{ lognormal = { median = 30.0, sigma = 0.5 } }"
+            resolve(Some(&lognormal), 30.0).unwrap(),
+            Number::Lognormal { lognormal: LognormalSpec { median: 30.0, sigma: 0.5 } }
         );
         assert_eq!(
-            resolve(Some(&base), -1.0).unwrap_err(),
+            resolve(Some(&lognormal), -1.0).unwrap_err(),
             "relative_lognormal needs a positive value, got -1"
         );
+        let wide = Number::RelativeUniform { relative_uniform: 1.5 };
+        assert_eq!(
+            resolve(Some(&wide), 1.0).unwrap_err(),
+            "the scenario's relative_uniform must be below 1, got 1.5"
+        );
         // An absolute distribution or a fixed value gives way to the row's.
-        let base: toml::Value =
-            toml::from_str::<toml::Table>("x = { uniform = [1, 2] }").unwrap()["x"].clone();
-        assert_eq!(resolve(Some(&base), 5.0).unwrap(), toml::Value::Float(5.0));
-        assert_eq!(resolve(None, 5.0).unwrap(), toml::Value::Float(5.0));
+        assert_eq!(resolve(Some(&Number::Uniform { uniform: [1.0, 2.0] }), 5.0).unwrap(), Number::Fixed(5.0));
+        assert_eq!(resolve(None, 5.0).unwrap(), Number::Fixed(5.0));
     }
 
     #[test]
     fn a_bad_row_is_named_by_its_column() {
         let err = |text: &str| {
-            let e = object_cells(&toml::Table::new(), &[row(text)], 4).expect_err("refused");
+            let base: ScenarioFile = toml::from_str(
+                "name = \"b\"\nhorizon_years = 1\n[orbit]\naltitude_km = 700\ninclination_deg = 98\n\
+                 [body]\ninertia_kg_m2 = [1, 1, 1]\n[body.magnetic_tensor]\nkind = \"spherical\"\n\
+                 scale_s_m4 = 1\n[initial]\n",
+            )
+            .unwrap();
+            let e = rows_to_cells(&base, &[row(text)], 4).expect_err("refused");
             (e.column, e.message)
         };
         assert_eq!(err("name = \"a\"").0, "id");

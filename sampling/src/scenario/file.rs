@@ -1,27 +1,11 @@
-//! The scenario file's structure: every section and value type (serde).
+//! The scenario file as written: every section and value type (serde
+//! only). A [`ScenarioFile`] is unchecked; [`super::Plan::parse`] checks it
+//! and makes the plan that runs are built from.
 
 use engine::DipoleKind;
 use serde::Deserialize;
-use thiserror::Error;
 
 use crate::distribution::{Distribution, LognormalSpec, NormalSpec, TruncatedNormalSpec};
-
-use super::expand::Cell;
-use crate::factor::Factor;
-
-/// A scenario that cannot be used, with where and why.
-#[derive(Debug, Error, PartialEq)]
-#[error("{file}{}: {key}{}{message}", line.map(|l| format!(":{l}")).unwrap_or_default(), if key.is_empty() { "" } else { ": " })]
-pub struct ScenarioError {
-    /// The file (or `embedded:NAME`).
-    pub file: String,
-    /// 1-based line, when known.
-    pub line: Option<usize>,
-    /// The dotted key, e.g. `body.inertia_kg_m2`; empty for a syntax error.
-    pub key: String,
-    /// What is wrong.
-    pub message: String,
-}
 
 /// A number of the scenario: fixed, a factorial dimension, or a distribution.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -139,10 +123,11 @@ pub enum Choice<T> {
     },
 }
 
-/// The scenario as written (README's format).
+/// The scenario as written (docs/scenario-format.md), unchecked: what
+/// serde reads. Only [`super::Plan::parse`] makes it a plan.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Scenario {
+pub struct ScenarioFile {
     /// Name; also the group label of its runs.
     pub name: String,
     /// One line saying what it is.
@@ -187,12 +172,6 @@ pub struct Scenario {
     /// cells). Default: one cell, the base itself.
     #[serde(default)]
     pub cells: Vec<toml::Table>,
-    /// The cells resolved against the base (filled by [`Scenario::parse`]).
-    #[serde(skip)]
-    pub(super) expanded: Vec<Cell>,
-    /// A population's objects, in row order (filled by [`Scenario::parse`]).
-    #[serde(skip)]
-    pub(super) objects: Vec<super::population::ObjectInfo>,
 }
 
 pub(super) fn one() -> f64 {
@@ -567,16 +546,6 @@ pub struct IntegratorSection {
     pub atol: Option<f64>,
     /// Give a run up (recorded as failed) after this many steps. Default: 10^9.
     pub max_steps: Option<u64>,
-}
-
-/// One input of a Saltelli design: a factor, whose every coordinate an
-/// `A_B` row takes from B (both of an isotropic direction).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SaltelliInput {
-    /// The factor.
-    pub factor: Factor,
-    /// Its unit coordinates in the design (two for an isotropic direction).
-    pub coordinates: std::ops::Range<usize>,
 }
 
 // The value types that serde cannot tell apart by shape alone are read
