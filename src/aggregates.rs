@@ -7,6 +7,7 @@
 use std::path::Path;
 
 use analysis::groups::{Face, Names};
+use analysis::io::ReadErrorKind;
 use analysis::io::{Column, Provenance, TableFormat, table_batch, write_table};
 use analysis::runs::{CampaignInfo, RunRow, campaign_info, factor_columns, read_runs};
 use analysis::{report, tables};
@@ -207,8 +208,10 @@ pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenanc
     }
     let (rows, metadata) = read_runs(&path).map_err(|e| {
         // A damaged runs.arrow of a campaign whose chunks are on disk is
-        // written again by a resume.
-        let rebuild = dir.join("manifest.toml").is_file() && dir.join("chunks").is_dir();
+        // written again by a resume (one of another format is not: its
+        // chunks are of that format too).
+        let damaged = matches!(e.kind, ReadErrorKind::Damaged | ReadErrorKind::Contents);
+        let rebuild = damaged && dir.join("manifest.toml").is_file() && dir.join("chunks").is_dir();
         Failure::Input(if rebuild {
             format!(
                 "{e}; `despin run {} -o {} --resume` writes it again from chunks/",
@@ -216,11 +219,11 @@ pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenanc
                 dir.display()
             )
         } else {
-            e
+            e.to_string()
         })
     })?;
     let (info, provenance) = described(&path, &metadata)?;
-    analysis::runs::check_windows(&path, &rows, info.window_days).map_err(Failure::Input)?;
+    analysis::runs::check_windows(&path, &rows, info.window_days)?;
     Ok((rows, info, provenance))
 }
 
@@ -240,7 +243,7 @@ pub fn described(
     let seed: u64 = field("despin.seed")?
         .parse()
         .map_err(|e| Failure::Input(format!("{}: despin.seed: {e}", path.display())))?;
-    let info = campaign_info(path, metadata).map_err(Failure::Input)?;
+    let info = campaign_info(path, metadata)?;
     let provenance =
         Provenance { version: field("despin.version")?, scenario: text, seed, extra: info.entries() };
     Ok((info, provenance))

@@ -39,3 +39,10 @@ impl std::fmt::Display for Failure {
 }
 
 impl std::error::Error for Failure {}
+
+/// A file that cannot be read is bad input (exit status 2), with its path.
+impl From<analysis::io::ReadError> for Failure {
+    fn from(e: analysis::io::ReadError) -> Failure {
+        Failure::Input(e.to_string())
+    }
+}

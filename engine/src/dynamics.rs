@@ -32,9 +32,12 @@ pub enum ParamsError {
     /// The dipole is mis-specified.
     #[error("dipole sign must be -1 or +1, got {0}")]
     DipoleSign(f64),
-    /// The IGRF's epoch or degree is refused.
-    #[error("{0}")]
-    Igrf(String),
+    /// The IGRF's epoch is not a date and time.
+    #[error(transparent)]
+    Epoch(#[from] crate::time::EpochError),
+    /// The IGRF's epoch or degree is outside the model.
+    #[error(transparent)]
+    Igrf(#[from] crate::field::igrf::IgrfError),
 }
 
 /// The IGRF of `field`, if it asks for one, built and checked: one model
@@ -48,14 +51,13 @@ fn igrf_of(
     type Models = Mutex<HashMap<(u64, usize), Arc<crate::field::igrf::IgrfField>>>;
     static MODELS: OnceLock<Models> = OnceLock::new();
     let Some(choice) = &field.igrf else { return Ok(None) };
-    let epoch = crate::time::Epoch::parse(&choice.epoch).map_err(ParamsError::Igrf)?;
+    let epoch = crate::time::Epoch::parse(&choice.epoch)?;
     let key = (epoch.seconds_since_j2000.to_bits(), choice.degree);
     let models = MODELS.get_or_init(Default::default);
     if let Some(model) = models.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
         return Ok(Some(model.clone()));
     }
-    let model =
-        Arc::new(crate::field::igrf::IgrfField::new(&epoch, choice.degree).map_err(ParamsError::Igrf)?);
+    let model = Arc::new(crate::field::igrf::IgrfField::new(&epoch, choice.degree)?);
     let mut models = models.lock().unwrap_or_else(|e| e.into_inner());
     Ok(Some(models.entry(key).or_insert(model).clone()))
 }

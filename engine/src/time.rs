@@ -6,6 +6,8 @@
 //! rotation angle by under a second of time (0.004 deg), well below what
 //! the field model resolves.
 
+use thiserror::Error;
+
 use crate::constants::SECONDS_PER_DAY;
 
 /// A UTC instant, held as seconds from 2000-01-01T12:00:00 (J2000).
@@ -33,6 +35,23 @@ pub const EARLIEST_YEAR: i64 = 0;
 /// See [`EARLIEST_YEAR`].
 pub const LATEST_YEAR: i64 = 9999;
 
+/// Why a text is not an epoch; each names the text.
+#[derive(Clone, Debug, Error, PartialEq, Eq)]
+pub enum EpochError {
+    /// Not of the form of a date and time.
+    #[error("`{0}`: an epoch is a UTC date and time, YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ")]
+    Malformed(String),
+    /// A year no field model or ephemeris reaches.
+    #[error("`{0}`: the year must be within {EARLIEST_YEAR}..{LATEST_YEAR}")]
+    Year(String),
+    /// A month or day that does not exist (the 30th of February).
+    #[error("`{0}`: no such date")]
+    NoSuchDate(String),
+    /// An hour, minute or second out of range.
+    #[error("`{0}`: no such time of day")]
+    NoSuchTime(String),
+}
+
 /// Days from 1970-01-01 to J2000's date, 2000-01-01.
 const J2000_DAY: i64 = 10_957;
 
@@ -45,8 +64,8 @@ impl Epoch {
 
     /// Parses `YYYY-MM-DD`, `YYYY-MM-DDTHH:MM:SSZ` or with fractional
     /// seconds (`...:SS.sssZ`); the time is UTC (the `Z` may be left out).
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let bad = || format!("`{text}`: an epoch is a UTC date and time, YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ");
+    pub fn parse(text: &str) -> Result<Self, EpochError> {
+        let bad = || EpochError::Malformed(text.into());
         let t = text.trim();
         let (date, time) = match t.split_once(['T', ' ']) {
             Some((d, tm)) => (d, Some(tm.strip_suffix('Z').unwrap_or(tm))),
@@ -61,14 +80,14 @@ impl Epoch {
         // Beyond these the day count overflows (and no field model or
         // ephemeris reaches them): refused here, before any arithmetic.
         if !(EARLIEST_YEAR..=LATEST_YEAR).contains(&year) {
-            return Err(format!("`{text}`: the year must be within {EARLIEST_YEAR}..{LATEST_YEAR}"));
+            return Err(EpochError::Year(text.into()));
         }
         let month: u32 = m.parse().map_err(|_| bad())?;
         let day: u32 = d.parse().map_err(|_| bad())?;
         let leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
         let days_in_month = [31, if leap { 29 } else { 28 }, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31];
         if !(1..=12).contains(&month) || day == 0 || day > days_in_month[month as usize - 1] {
-            return Err(format!("`{text}`: no such date"));
+            return Err(EpochError::NoSuchDate(text.into()));
         }
         let seconds = match time {
             None => 0.0,
@@ -81,7 +100,7 @@ impl Epoch {
                 let mi: u32 = mi.parse().map_err(|_| bad())?;
                 let s: f64 = s.map_or(Ok(0.0), str::parse).map_err(|_| bad())?;
                 if h > 23 || mi > 59 || !(0.0..60.0).contains(&s) {
-                    return Err(format!("`{text}`: no such time of day"));
+                    return Err(EpochError::NoSuchTime(text.into()));
                 }
                 f64::from(h) * 3600.0 + f64::from(mi) * 60.0 + s
             }
@@ -149,7 +168,7 @@ mod tests {
         // release, a panic in debug).
         for text in ["9223372036854775807-06-01", "10000-01-01", "99999999999-12-31T00:00:00Z"] {
             let err = Epoch::parse(text).unwrap_err();
-            assert!(err.contains("the year must be within 0..9999"), "{text}: {err}");
+            assert!(err.to_string().contains("the year must be within 0..9999"), "{text}: {err}");
         }
         // The ends of the range are dates, a day apart from their neighbours.
         let last = Epoch::parse("9999-12-31").unwrap().seconds_since_j2000;

@@ -394,7 +394,7 @@ fn analyze(py: Python<'_>, dir: PathBuf, format: Option<&str>) -> PyResult<()> {
 #[pyfunction]
 fn read_table(py: Python<'_>, path: PathBuf) -> PyResult<Py<PyAny>> {
     let (schema, batches) =
-        py.detach(|| analysis::io::read_table(&path)).map_err(|m| failure(py, Failure::Input(m)))?;
+        py.detach(|| analysis::io::read_table(&path)).map_err(|m| failure(py, Failure::from(m)))?;
     table(py, schema, batches)
 }
 
@@ -432,7 +432,7 @@ fn plot(
             despin::figures::plot_campaign(&input, out_dir.as_deref(), format)
         } else if input.is_file() {
             let per_orbit = match &orbits {
-                Some(path) => Some(analysis::io::read_table(path).map_err(Failure::Input)?.1),
+                Some(path) => Some(analysis::io::read_table(path)?.1),
                 None => None,
             };
             despin::figures::plot_run(&input, per_orbit.as_deref(), out_dir.as_deref(), format)

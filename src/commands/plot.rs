@@ -19,7 +19,7 @@ pub fn plot_command(
         )));
     }
     let per_orbit = match orbits {
-        Some(path) => Some(analysis::io::read_table(path).map_err(Failure::Input)?.1),
+        Some(path) => Some(analysis::io::read_table(path)?.1),
         None => None,
     };
     let written = if input.is_dir() {

@@ -46,7 +46,7 @@ pub fn run_sensitivity_of(loaded: &LoadedScenario, args: &RunArgs) -> Result<Str
         )));
     }
     run_campaign(loaded, args)?;
-    let (rows, _) = read_runs(&args.out.join("runs.arrow")).map_err(Failure::Run)?;
+    let (rows, _) = read_runs(&args.out.join("runs.arrow")).map_err(|e| Failure::Run(e.to_string()))?;
     let format = crate::campaign::directory::CampaignDir::at(&args.out).format(args.format);
     write_sensitivity(&args.out, &rows, &loaded.text, s.file().seed, format, &args.notes)
 }

@@ -62,7 +62,7 @@ pub(super) const ORBIT_TIME: &str = "t_mid_days";
 /// orbits are then all there is to draw), with `orbits` beside it.
 pub(super) fn read_trajectory(path: &Path, orbits: Option<&[RecordBatch]>) -> Result<Trajectory, Failure> {
     let fail = |e: &dyn std::fmt::Display| Failure::Input(format!("{}: {e}", path.display()));
-    let (schema, batches) = analysis::io::read_table(path).map_err(Failure::Input)?;
+    let (schema, batches) = analysis::io::read_table(path)?;
     let meta: HashMap<String, String> = schema.metadata().clone().into_iter().collect();
     if let Some(per_orbit) = columns_of(&batches, ORBIT_TIME) {
         let t = per_orbit.t.clone();

@@ -22,7 +22,7 @@ pub(super) struct Index {
 
 pub(super) fn read_sensitivity(path: &Path) -> Result<Vec<Index>, Failure> {
     let fail = |e: &dyn std::fmt::Display| Failure::Input(format!("{}: {e}", path.display()));
-    let (_, batches) = analysis::io::read_table(path).map_err(Failure::Input)?;
+    let (_, batches) = analysis::io::read_table(path)?;
     let mut out = Vec::new();
     for b in batches {
         let s = |n: &str| b.column_by_name(n).and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned());

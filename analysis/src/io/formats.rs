@@ -149,9 +149,9 @@ pub fn write_table_files(
 /// Reads a table file back: Parquet if its name ends in `.parquet`, else
 /// Arrow IPC. Returns its schema (with the provenance as its metadata)
 /// and its batches; an error names the file.
-pub fn read_table(path: &Path) -> Result<(arrow::datatypes::SchemaRef, Vec<RecordBatch>), String> {
-    let fail = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let file = File::open(path).map_err(|e| fail(&e))?;
+pub fn read_table(path: &Path) -> Result<(arrow::datatypes::SchemaRef, Vec<RecordBatch>), ReadError> {
+    let fail = |e: &dyn std::fmt::Display| ReadError::damaged(path, e);
+    let file = File::open(path).map_err(|e| ReadError::unreadable(path, e))?;
     if path.extension().is_some_and(|e| e == "parquet") {
         let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
             .map_err(|e| fail(&e))?;

@@ -4,12 +4,14 @@
 mod atomic;
 mod formats;
 mod provenance;
+mod read_error;
 mod tables;
 mod trajectory;
 
 pub use atomic::*;
 pub use formats::*;
 pub use provenance::*;
+pub use read_error::{ReadError, ReadErrorKind};
 pub use tables::*;
 pub use trajectory::*;
 

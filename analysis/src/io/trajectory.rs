@@ -84,23 +84,23 @@ pub fn per_orbit_batch(series: &PerOrbitSeries, provenance: &Provenance) -> Resu
 
 /// Reads a per-orbit file written by [`per_orbit_batch`] back into a
 /// series (the period from the orbits' middle times).
-pub fn read_per_orbit(path: &Path) -> Result<PerOrbitSeries, String> {
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let reader = arrow::ipc::reader::FileReader::try_new(File::open(path).map_err(|e| err(&e))?, None)
-        .map_err(|e| err(&e))?;
+pub fn read_per_orbit(path: &Path) -> Result<PerOrbitSeries, ReadError> {
+    let err = |e: &dyn std::fmt::Display| ReadError::damaged(path, e);
+    let file = File::open(path).map_err(|e| ReadError::unreadable(path, e))?;
+    let reader = arrow::ipc::reader::FileReader::try_new(file, None).map_err(|e| err(&e))?;
     let mut series = PerOrbitSeries::default();
     for batch in reader {
         let b = batch.map_err(|e| err(&e))?;
-        let f32s = |name: &str| -> Result<Float32Array, String> {
+        let f32s = |name: &str| -> Result<Float32Array, ReadError> {
             b.column_by_name(name)
                 .and_then(|c| c.as_any().downcast_ref::<Float32Array>().cloned())
-                .ok_or_else(|| err(&format!("no Float32 column {name}")))
+                .ok_or_else(|| ReadError::contents(path, format!("no Float32 column {name}")))
         };
         if series.period_s == 0.0 {
             let t = b
                 .column_by_name("t_mid_days")
                 .and_then(|c| c.as_any().downcast_ref::<Float64Array>().cloned())
-                .ok_or_else(|| err(&"no Float64 column t_mid_days"))?;
+                .ok_or_else(|| ReadError::contents(path, "no Float64 column t_mid_days"))?;
             if !t.is_empty() {
                 series.period_s = 2.0 * t.value(0) * engine::constants::SECONDS_PER_DAY;
             }

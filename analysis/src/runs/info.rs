@@ -1,6 +1,7 @@
 //! What runs.arrow's metadata says of its campaign.
 
 use super::*;
+use crate::io::ReadError;
 use std::path::Path;
 
 /// What the readers of a campaign need besides its rows, kept in the
@@ -57,18 +58,20 @@ impl CampaignInfo {
 pub fn campaign_info(
     path: &Path,
     metadata: &std::collections::HashMap<String, String>,
-) -> Result<CampaignInfo, String> {
+) -> Result<CampaignInfo, ReadError> {
     let get = |key: &str| {
         metadata.get(&format!("despin.{key}")).ok_or_else(|| {
-            format!("{}: no despin.{key} in its metadata (written by {})", path.display(), writer(metadata))
+            ReadError::contents(
+                path,
+                format!("no despin.{key} in its metadata (written by {})", writer(metadata)),
+            )
         })
     };
-    let number = |key: &str| -> Result<f64, String> {
+    let number = |key: &str| -> Result<f64, ReadError> {
         let text = get(key)?;
-        text.parse::<f64>()
-            .ok()
-            .filter(|x| x.is_finite() && *x > 0.0)
-            .ok_or_else(|| format!("{}: despin.{key} is `{text}`, not a positive number", path.display()))
+        text.parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0).ok_or_else(|| {
+            ReadError::contents(path, format!("despin.{key} is `{text}`, not a positive number"))
+        })
     };
     let years = get("report_years")?;
     let report_years = years
@@ -77,7 +80,7 @@ pub fn campaign_info(
         .map(|y| y.trim().parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0))
         .collect::<Option<Vec<f64>>>()
         .ok_or_else(|| {
-            format!("{}: despin.report_years is `{years}`, not positive numbers", path.display())
+            ReadError::contents(path, format!("despin.report_years is `{years}`, not positive numbers"))
         })?;
     Ok(CampaignInfo {
         name: get("name")?.clone(),
@@ -109,7 +112,7 @@ pub use crate::regimes::MAX_WINDOWS;
 /// classified run as many as its `regime_windows` (one per window, as the
 /// classification makes them). A damaged horizon is refused here, before
 /// anything counts or lists the windows over it.
-pub fn check_windows(path: &Path, rows: &[RunRow], window_days: f64) -> Result<(), String> {
+pub fn check_windows(path: &Path, rows: &[RunRow], window_days: f64) -> Result<(), ReadError> {
     for r in rows {
         let n = crate::regimes::window_count(r.horizon_days, window_days);
         let bad = if !(r.horizon_days.is_finite() && r.horizon_days > 0.0 && n <= MAX_WINDOWS) {
@@ -124,7 +127,7 @@ pub fn check_windows(path: &Path, rows: &[RunRow], window_days: f64) -> Result<(
             None
         };
         if let Some(what) = bad {
-            return Err(format!("{}: run {}: {what}: not a campaign's run", path.display(), r.run_id));
+            return Err(ReadError::contents(path, format!("run {}: {what}: not a campaign's run", r.run_id)));
         }
     }
     Ok(())

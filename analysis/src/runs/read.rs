@@ -7,6 +7,7 @@ use arrow::array::{Array, ArrayRef, Float64Array, ListArray, StringArray, UInt32
 use arrow::ipc::reader::FileReader;
 
 use super::*;
+use crate::io::{ReadError, ReadErrorKind};
 use crate::regimes::Regime;
 
 /// A runs file read back: its rows and its schema metadata.
@@ -22,26 +23,27 @@ pub(super) fn writer(metadata: &std::collections::HashMap<String, String>) -> St
 /// Checks the format of a runs file from its metadata: refuses a file of
 /// another major format, or of format 1 (no factors, no design position),
 /// naming the version that wrote it and what is missing.
-pub fn check_format(path: &Path, metadata: &std::collections::HashMap<String, String>) -> Result<(), String> {
+pub fn check_format(
+    path: &Path,
+    metadata: &std::collections::HashMap<String, String>,
+) -> Result<(), ReadError> {
     let ours = env!("CARGO_PKG_VERSION");
+    let other = |detail: String| ReadError::new(path, ReadErrorKind::OtherFormat, detail);
     match metadata.get("despin.runs_format").map(|f| f.parse::<u32>()) {
         Some(Ok(RUNS_FORMAT)) => Ok(()),
-        None => Err(format!(
-            "{}: written by {} in runs format 1, which lacks what despin {ours} reads (despin.runs_format, the design position columns cell, design_point and saltelli_*, and the factor columns); analyse it with the despin that wrote it, or run the campaign again with this one",
-            path.display(),
+        None => Err(other(format!(
+            "written by {} in runs format 1, which lacks what despin {ours} reads (despin.runs_format, the design position columns cell, design_point and saltelli_*, and the factor columns); analyse it with the despin that wrote it, or run the campaign again with this one",
             writer(metadata)
-        )),
-        Some(Ok(other)) => Err(format!(
-            "{}: written by {} in runs format {other}; despin {ours} reads runs format {RUNS_FORMAT} only",
-            path.display(),
+        ))),
+        Some(Ok(format)) => Err(other(format!(
+            "written by {} in runs format {format}; despin {ours} reads runs format {RUNS_FORMAT} only",
             writer(metadata)
-        )),
-        Some(Err(_)) => Err(format!(
-            "{}: written by {}: despin.runs_format is `{}`, not a number",
-            path.display(),
+        ))),
+        Some(Err(_)) => Err(other(format!(
+            "written by {}: despin.runs_format is `{}`, not a number",
             writer(metadata),
             metadata["despin.runs_format"]
-        )),
+        ))),
     }
 }
 
@@ -49,9 +51,8 @@ pub fn check_format(path: &Path, metadata: &std::collections::HashMap<String, St
 /// A file of another format, with a missing or mistyped column, an
 /// unknown status or regime, or that is not an Arrow IPC file at all is
 /// refused with a message naming the file (and the version that wrote it).
-pub fn read_runs(path: &Path) -> Result<RunsFile, String> {
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let file = File::open(path).map_err(|e| err(&e))?;
+pub fn read_runs(path: &Path) -> Result<RunsFile, ReadError> {
+    let file = File::open(path).map_err(|e| ReadError::unreadable(path, e))?;
     // arrow validates the file's structure; a malformed file must still end
     // in an error, never a panic, whatever its bytes.
     read_runs_from(path, std::io::BufReader::new(file))
@@ -59,27 +60,27 @@ pub fn read_runs(path: &Path) -> Result<RunsFile, String> {
 
 /// Reads the rows of a runs file held in memory (`path` names it in
 /// messages), as [`read_runs`] does.
-pub fn read_runs_bytes(path: &Path, bytes: &[u8]) -> Result<RunsFile, String> {
+pub fn read_runs_bytes(path: &Path, bytes: &[u8]) -> Result<RunsFile, ReadError> {
     read_runs_from(path, std::io::Cursor::new(bytes))
 }
 
 pub(super) fn read_runs_from<R: std::io::Read + std::io::Seek>(
     path: &Path,
     file: R,
-) -> Result<RunsFile, String> {
+) -> Result<RunsFile, ReadError> {
     let read = crate::io::guarded(|| read_runs_unguarded(path, file));
     read.unwrap_or_else(|| {
-        Err(format!("{}: not a readable Arrow IPC file (malformed contents)", path.display()))
+        Err(ReadError::damaged(path, "not a readable Arrow IPC file (malformed contents)"))
     })
 }
 
 pub(super) fn read_runs_unguarded<R: std::io::Read + std::io::Seek>(
     path: &Path,
     file: R,
-) -> Result<RunsFile, String> {
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+) -> Result<RunsFile, ReadError> {
+    let err = |e: &dyn std::fmt::Display| ReadError::contents(path, e);
     let reader = FileReader::try_new(file, None)
-        .map_err(|e| err(&format_args!("not an Arrow IPC file of despin runs ({e})")))?;
+        .map_err(|e| ReadError::damaged(path, format_args!("not an Arrow IPC file of despin runs ({e})")))?;
     let metadata: std::collections::HashMap<String, String> =
         reader.schema().metadata().clone().into_iter().collect();
     check_format(path, &metadata)?;
@@ -93,19 +94,24 @@ pub(super) fn read_runs_unguarded<R: std::io::Read + std::io::Seek>(
         .collect();
     let mut rows = Vec::new();
     for batch in reader {
-        let b = batch.map_err(|e| err(&e))?;
+        let b = batch.map_err(|e| ReadError::damaged(path, e))?;
         let col = |name: &str| {
             b.column_by_name(name).ok_or_else(|| err(&format_args!("no column {name} (written by {by})")))
         };
-        fn cast<T: Clone + 'static>(c: &ArrayRef, name: &str, path: &Path, kind: &str) -> Result<T, String> {
+        fn cast<T: Clone + 'static>(
+            c: &ArrayRef,
+            name: &str,
+            path: &Path,
+            kind: &str,
+        ) -> Result<T, ReadError> {
             c.as_any()
                 .downcast_ref::<T>()
                 .cloned()
-                .ok_or_else(|| format!("{}: {name}: not {kind}", path.display()))
+                .ok_or_else(|| ReadError::contents(path, format_args!("{name}: not {kind}")))
         }
-        let u = |name: &str| -> Result<UInt64Array, String> { cast(col(name)?, name, path, "UInt64") };
-        let f = |name: &str| -> Result<Float64Array, String> { cast(col(name)?, name, path, "Float64") };
-        let s = |name: &str| -> Result<StringArray, String> { cast(col(name)?, name, path, "Utf8") };
+        let u = |name: &str| -> Result<UInt64Array, ReadError> { cast(col(name)?, name, path, "UInt64") };
+        let f = |name: &str| -> Result<Float64Array, ReadError> { cast(col(name)?, name, path, "Float64") };
+        let s = |name: &str| -> Result<StringArray, ReadError> { cast(col(name)?, name, path, "Utf8") };
         let (ids, seeds, groups, status, error, regime) =
             (u("run_id")?, u("seed")?, s("group")?, s("status")?, s("error")?, s("regime")?);
         let cells: UInt32Array = cast(col("cell")?, "cell", path, "UInt32")?;

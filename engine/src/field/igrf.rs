@@ -19,6 +19,22 @@
 use crate::lanes::{Real, V3};
 use crate::time::Epoch;
 
+/// Why IGRF-14 cannot be had as asked.
+#[derive(Clone, Debug, thiserror::Error, PartialEq)]
+pub enum IgrfError {
+    /// A degree outside 1 to [`MAX_DEGREE`].
+    #[error("degree {0}: IGRF-14 has degrees 1 to {MAX_DEGREE}")]
+    Degree(usize),
+    /// An epoch outside the model's years.
+    #[error("IGRF-14 covers {first:.0}-01-01 to {last:.0}-01-01")]
+    Outside {
+        /// Its first year.
+        first: f64,
+        /// Its last year.
+        last: f64,
+    },
+}
+
 /// The reference radius of the IGRF, metres.
 pub const REFERENCE_RADIUS_M: f64 = 6_371.2e3;
 
@@ -128,14 +144,14 @@ fn seconds_from_new_year(year: f64, epoch: &Epoch) -> f64 {
 impl Igrf {
     /// IGRF-14 at `epoch`, to degree `degree` (1 to 13). An epoch outside
     /// 1900-2030 or a degree out of range is an error naming it.
-    pub fn at(epoch: &Epoch, degree: usize) -> Result<Self, String> {
+    pub fn at(epoch: &Epoch, degree: usize) -> Result<Self, IgrfError> {
         if !(1..=MAX_DEGREE).contains(&degree) {
-            return Err(format!("degree {degree}: IGRF-14 has degrees 1 to {MAX_DEGREE}"));
+            return Err(IgrfError::Degree(degree));
         }
         let t = table();
         let (first, last) = valid_years();
         if epoch < &new_year(first) || epoch > &new_year(last) {
-            return Err(format!("IGRF-14 covers {first:.0}-01-01 to {last:.0}-01-01"));
+            return Err(IgrfError::Outside { first, last });
         }
         let k = t.years.iter().rposition(|y| seconds_from_new_year(*y, epoch) >= 0.0).unwrap_or(0);
         let k = k.min(t.years.len() - 2);
@@ -470,7 +486,7 @@ pub struct IgrfField {
 
 impl IgrfField {
     /// IGRF-14 of degree `degree` from the UTC `epoch` on.
-    pub fn new(epoch: &Epoch, degree: usize) -> Result<Self, String> {
+    pub fn new(epoch: &Epoch, degree: usize) -> Result<Self, IgrfError> {
         let first = Igrf::at(epoch, degree)?;
         let mut intervals = vec![(0.0, first)];
         let last = valid_years().1;
@@ -603,9 +619,12 @@ mod tests {
 
     #[test]
     fn epochs_and_degrees_out_of_range_are_refused() {
-        assert!(Igrf::at(&epoch("1899-12-31"), 13).unwrap_err().contains("1900-01-01 to 2030-01-01"));
+        assert!(
+            Igrf::at(&epoch("1899-12-31"), 13).unwrap_err().to_string().contains("1900-01-01 to 2030-01-01")
+        );
         assert!(Igrf::at(&epoch("2030-01-02"), 13).is_err());
-        assert!(Igrf::at(&epoch("2013-06-01"), 14).unwrap_err().contains("degrees 1 to 13"));
+        assert_eq!(Igrf::at(&epoch("2013-06-01"), 14).unwrap_err(), IgrfError::Degree(14));
+        assert!(Igrf::at(&epoch("2013-06-01"), 14).unwrap_err().to_string().contains("degrees 1 to 13"));
         assert!(Igrf::at(&epoch("2013-06-01"), 0).is_err());
     }
 

@@ -225,7 +225,7 @@ impl ScenarioFile {
         if let Some(epoch) = &self.orbit.epoch
             && let Err(m) = engine::time::Epoch::parse(epoch)
         {
-            return e("orbit.epoch", m);
+            return e("orbit.epoch", m.to_string());
         }
         if self.model.field == FieldKind::Igrf {
             let Some(epoch) = &self.orbit.epoch else {
@@ -243,7 +243,7 @@ impl ScenarioFile {
             }
             let epoch = engine::time::Epoch::parse(epoch).expect("checked above");
             if let Err(m) = engine::field::igrf::Igrf::at(&epoch, 1) {
-                return e("orbit.epoch", m);
+                return e("orbit.epoch", m.to_string());
             }
         }
         for (key, v) in [("integrator.rtol", self.integrator.rtol), ("integrator.atol", self.integrator.atol)]
