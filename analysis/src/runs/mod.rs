@@ -78,4 +78,37 @@ mod tests {
         assert_eq!(meta["despin.seed"], "1");
         std::fs::remove_dir_all(&dir).unwrap();
     }
+
+    #[test]
+    fn a_file_that_cannot_be_read_says_which_and_why_by_its_kind() {
+        use crate::io::ReadErrorKind;
+        let dir = std::env::temp_dir().join(format!("despin-runs-kinds-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let missing = dir.join("none.arrow");
+        let e = read_runs(&missing).unwrap_err();
+        assert_eq!(e.kind, ReadErrorKind::Unreadable);
+        assert!(e.to_string().starts_with(&format!("{}: ", missing.display())), "{e}");
+        // A good file, then cut short as a crash or a copy would leave it.
+        let prov = Provenance { version: "v".into(), scenario: "s".into(), seed: 1, extra: vec![] };
+        let row = RunRow { run_id: 0, status: RunStatus::Ok, ..RunRow::default() };
+        let path = dir.join("runs.arrow");
+        write_arrow_file(&path, &runs_batches(&[row], 1024, &prov).unwrap()).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+        let e = read_runs(&path).unwrap_err();
+        assert_eq!(e.kind, ReadErrorKind::Damaged, "{e}");
+        assert_eq!(e.path, path);
+        // Another runs format, and metadata that is not despin's.
+        let mut meta = std::collections::HashMap::new();
+        meta.insert("despin.runs_format".to_string(), "99".to_string());
+        let e = check_format(&path, &meta).unwrap_err();
+        assert_eq!(e.kind, ReadErrorKind::OtherFormat);
+        assert!(e.detail.contains("runs format 99"), "{e}");
+        meta.insert("despin.runs_format".to_string(), RUNS_FORMAT.to_string());
+        assert!(check_format(&path, &meta).is_ok());
+        let e = campaign_info(&path, &meta).unwrap_err();
+        assert_eq!(e.kind, ReadErrorKind::Contents);
+        assert!(e.detail.starts_with("no despin."), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
