@@ -92,12 +92,15 @@ fn bench_paper(dir: &Path) {
 /// IGRF-14 of several degrees, from an epoch whose runs stay within one
 /// five-year interval (2012-01-01) and from one whose runs cross 2015-01-01
 /// a third of the way in (lanes then hold runs on both sides), on two
-/// threads; each the median of three, and the ratio to the dipole's.
+/// threads, evaluated exactly and by the ephemeris; each the median of
+/// three, and the ratio to the dipole's.
 fn bench_igrf(dir: &Path) {
     let days = 219.0;
     let base = scenario(32, days);
-    let with_field = |epoch: &str, degree: Option<usize>| {
-        let field = degree.map_or(String::new(), |d| format!("field = \"igrf\"\nigrf_degree = {d}\n"));
+    let with_field = |epoch: &str, degree: Option<(usize, &str)>| {
+        let field = degree.map_or(String::new(), |(d, evaluation)| {
+            format!("field = \"igrf\"\nigrf_degree = {d}\nigrf_evaluation = \"{evaluation}\"\n")
+        });
         base.replace("inclination_deg = 98.3\n", &format!("inclination_deg = 98.3\nepoch = \"{epoch}\"\n"))
             + &format!("[model]\n{field}")
     };
@@ -118,13 +121,17 @@ fn bench_igrf(dir: &Path) {
     );
     println!("  dipole: {dipole:.3}");
     for degree in [4, 8, 13] {
-        let within = cpu_per_run(&format!("igrf{degree}"), with_field("2012-01-01", Some(degree)));
-        let across = cpu_per_run(&format!("igrf{degree}x"), with_field("2014-09-01", Some(degree)));
-        println!(
-            "  IGRF-14 degree {degree:>2}: within one interval {within:.3} ({:.1}x), across 2015-01-01 {across:.3} ({:.1}x)",
-            within / dipole,
-            across / dipole
-        );
+        for evaluation in ["exact", "ephemeris"] {
+            let name = format!("igrf{degree}{evaluation}");
+            let within = cpu_per_run(&name, with_field("2012-01-01", Some((degree, evaluation))));
+            let across =
+                cpu_per_run(&format!("{name}x"), with_field("2014-09-01", Some((degree, evaluation))));
+            println!(
+                "  IGRF-14 degree {degree:>2}, {evaluation:>9}: within one interval {within:.3} ({:.1}x), across 2015-01-01 {across:.3} ({:.1}x)",
+                within / dipole,
+                across / dipole
+            );
+        }
     }
 }
 

@@ -127,6 +127,18 @@ impl Params {
         self.igrf.as_ref()
     }
 
+    /// The field along this run's orbit, when its IGRF is evaluated by the
+    /// ephemeris ([`crate::field::ephemeris`]), with no segment fitted yet.
+    pub fn ephemeris(&self) -> Option<crate::field::ephemeris::EphemerisLanes<f64>> {
+        use crate::field::ephemeris::{EphemerisLanes, OrbitField};
+        let igrf = self.igrf.as_ref()?;
+        let choice = self.field.igrf.as_ref()?;
+        (choice.evaluation == crate::field::IgrfEvaluation::Ephemeris).then(|| {
+            let orbit = crate::orbit::OrbitLanes::from_orbit(&self.orbit);
+            EphemerisLanes::new(vec![OrbitField::new(igrf.clone(), orbit)])
+        })
+    }
+
     /// Which torques and terms are on.
     pub fn switches(&self) -> &ModelSwitches {
         &self.switches
@@ -203,6 +215,7 @@ impl ModelLanes<f64> {
             orbit: OrbitLanes::from_orbit(p.orbit()),
             dipole: DipoleLanes::from_field(p.field(), scale, r),
             igrf: p.igrf().cloned(),
+            ephemeris: p.ephemeris(),
             three_mu_over_r3: 3.0 * (crate::constants::MU_EARTH / r.powi(3)),
             inertia: v(&b.inertia),
             inverse_inertia: v(&b.inertia.map(|j| 1.0 / j)),

@@ -49,6 +49,9 @@ pub struct ModelLanes<R> {
     pub dipole: DipoleLanes<R>,
     /// IGRF-14 in place of the dipole (the same model in every lane).
     pub igrf: Option<std::sync::Arc<crate::field::igrf::IgrfField>>,
+    /// IGRF-14 along each lane's orbit, when its evaluation is the
+    /// ephemeris (then `igrf` is the model it is fitted to).
+    pub ephemeris: Option<crate::field::ephemeris::EphemerisLanes<R>>,
     /// 3 mu_G / R_O^3, 1/s^2.
     pub three_mu_over_r3: R,
     /// Principal moments, kg m^2.
@@ -76,7 +79,11 @@ impl ModelLanes<f64> {
             (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b) || a == b,
             _ => false,
         };
-        self.switches == other.switches && self.dipole.kind == other.dipole.kind && same_igrf
+        let same_evaluation = self.ephemeris.is_some() == other.ephemeris.is_some();
+        self.switches == other.switches
+            && self.dipole.kind == other.dipole.kind
+            && same_igrf
+            && same_evaluation
     }
 }
 
@@ -117,6 +124,11 @@ impl<R: Real> ModelLanes<R> {
                 rate_scale: s(&|m| m.dipole.rate_scale),
             },
             igrf: first.igrf.clone(),
+            ephemeris: first.ephemeris.as_ref().map(|_| {
+                let runs =
+                    models.iter().flat_map(|m| m.ephemeris.as_ref().expect("one kind").runs()).collect();
+                crate::field::ephemeris::EphemerisLanes::new(runs)
+            }),
             three_mu_over_r3: s(&|m| m.three_mu_over_r3),
             inertia: v(&|m| m.inertia),
             inverse_inertia: v(&|m| m.inverse_inertia),
@@ -134,6 +146,9 @@ impl<R: Real> ModelLanes<R> {
     /// that the torques and the observables both make.
     #[inline(always)]
     pub fn field(&self, t: R, p: &OrbitPoint<R>, with_rate: bool) -> (V3<R>, V3<R>) {
+        if let Some(ephemeris) = &self.ephemeris {
+            return ephemeris.sample(t, with_rate);
+        }
         match &self.igrf {
             None => self.dipole.sample(t, p.radial, p.velocity, with_rate),
             Some(igrf) => igrf.sample_lanes(t, p.radial.scale(self.orbit.radius), p.velocity, with_rate),

@@ -206,7 +206,11 @@ mod tests {
         // moment along the IGRF's B there has delta_m = 0; the dipole's B
         // (along +Z at the equator) is some 17 deg away from it.
         let field = crate::DipoleField {
-            igrf: Some(crate::field::IgrfChoice { epoch: "2013-06-01T00:00:00Z".into(), degree: 8 }),
+            igrf: Some(crate::field::IgrfChoice {
+                epoch: "2013-06-01T00:00:00Z".into(),
+                degree: 8,
+                evaluation: Default::default(),
+            }),
             ..crate::DipoleField::default()
         };
         let params = Params::typical().with_field(field).unwrap();

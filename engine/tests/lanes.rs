@@ -127,7 +127,11 @@ fn the_tilted_dipole_and_switched_off_terms_give_the_scalar_bits_too() {
 
 #[test]
 fn the_igrf_gives_the_scalar_bits_in_every_width() {
-    let choice = engine::field::IgrfChoice { epoch: "2013-06-01T00:00:00Z".into(), degree: 4 };
+    let choice = engine::field::IgrfChoice {
+        epoch: "2013-06-01T00:00:00Z".into(),
+        degree: 4,
+        evaluation: Default::default(),
+    };
     let igrf = DipoleField { igrf: Some(choice), ..DipoleField::default() };
     let runs = mixed_runs(igrf, ModelSwitches::default());
     // Not the dipole's runs: the field is another.
@@ -146,7 +150,11 @@ fn the_igrf_gives_the_scalar_bits_in_every_width() {
 /// path lane by lane. The bits are the scalar path's either way.
 #[test]
 fn the_igrf_across_an_interval_boundary_gives_the_scalar_bits() {
-    let choice = engine::field::IgrfChoice { epoch: "2014-12-31T00:00:00Z".into(), degree: 6 };
+    let choice = engine::field::IgrfChoice {
+        epoch: "2014-12-31T00:00:00Z".into(),
+        degree: 6,
+        evaluation: Default::default(),
+    };
     let igrf = DipoleField { igrf: Some(choice.clone()), ..DipoleField::default() };
     let runs = mixed_runs(igrf.clone(), ModelSwitches::default());
     assert!(runs.iter().any(|r| r.config.horizon_days > 1.5), "some run crosses 2015-01-01");
@@ -165,6 +173,53 @@ fn the_igrf_across_an_interval_boundary_gives_the_scalar_bits() {
     assert!(std::sync::Arc::ptr_eq(a.igrf().unwrap(), b.igrf().unwrap()));
     let other = DipoleField { igrf: Some(engine::field::IgrfChoice { degree: 5, ..choice }), ..igrf };
     assert!(!std::sync::Arc::ptr_eq(a.igrf().unwrap(), params(&other).igrf().unwrap()));
+}
+
+/// IGRF-14 by its ephemeris (Chebyshev segments along each run's orbit):
+/// each lane fits and evaluates its own run's segments, so the bits are
+/// the scalar path's in every width, within a five-year interval and
+/// across one.
+#[test]
+fn the_igrf_ephemeris_gives_the_scalar_bits_in_every_width() {
+    for epoch in ["2013-06-01T00:00:00Z", "2014-12-31T00:00:00Z"] {
+        let choice = engine::field::IgrfChoice {
+            epoch: epoch.into(),
+            degree: 13,
+            evaluation: engine::field::IgrfEvaluation::Ephemeris,
+        };
+        let field = DipoleField { igrf: Some(choice), ..DipoleField::default() };
+        check_every_width(&mixed_runs(field, ModelSwitches::default()));
+    }
+}
+
+/// The ephemeris changes a run by less than what a comparison with an
+/// exact integration needs: over 30 days of the typical satellite's fast
+/// phase at rtol 1e-11, omega by less than 1e-8 of itself.
+#[test]
+fn the_igrf_ephemeris_integrates_as_the_exact_field_does() {
+    let run = |evaluation| {
+        let choice =
+            engine::field::IgrfChoice { epoch: "2013-06-01T00:00:00Z".into(), degree: 13, evaluation };
+        let field = DipoleField { igrf: Some(choice), ..DipoleField::default() };
+        let elements =
+            OrbitElements { altitude_km: 770.0, inclination_deg: 98.3, raan0_deg: 15.0, u0_deg: 40.0 };
+        let body = engine::Body { residual_moment: Vector3::new(10.0, 0.0, 0.0), ..Default::default() };
+        let params = Params::new(&elements, body, field, ModelSwitches::default()).unwrap();
+        let y0 = engine::initial::flat_spin(params.orbit(), 30.0, 40.0, 2.0);
+        let config = RunConfig {
+            horizon_days: 30.0,
+            sample_interval_days: None,
+            integrator: Dop853Options { rtol: 1e-11, atol: 1e-14, ..Dop853Options::default() },
+            ..RunConfig::default()
+        };
+        simulate(&params, &y0, &config).final_state
+    };
+    let (exact, fitted) =
+        (run(engine::field::IgrfEvaluation::Exact), run(engine::field::IgrfEvaluation::Ephemeris));
+    let omega = |y: &engine::StateVector| Vector3::new(y[0], y[1], y[2]);
+    let gap = (omega(&exact) - omega(&fitted)).norm() / omega(&exact).norm();
+    assert!(gap < 1e-8, "omega differs by {gap:e} of itself");
+    assert!(gap > 0.0, "the two evaluations are different arithmetic");
 }
 
 #[test]

@@ -247,7 +247,19 @@ fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
     // The dipole stays the default, with or without an epoch.
     let dipole = Plan::parse(&with(epoch, ""), "ok.toml").unwrap();
     assert!(dipole.run(0).unwrap().field.igrf.is_none());
+    // Evaluated exactly unless the ephemeris is asked for.
+    use engine::field::IgrfEvaluation;
+    assert_eq!(field.igrf.as_ref().unwrap().evaluation, IgrfEvaluation::Exact);
+    let fitted =
+        Plan::parse(&with(epoch, "field = \"igrf\"\nigrf_evaluation = \"ephemeris\""), "ok.toml").unwrap();
+    assert_eq!(fitted.run(0).unwrap().field.igrf.unwrap().evaluation, IgrfEvaluation::Ephemeris);
     for (orbit_extra, model, expected) in [
+        (epoch, "igrf_evaluation = \"ephemeris\"", "|model.igrf_evaluation|applies to field = \"igrf\" only"),
+        (
+            epoch,
+            "field = \"igrf\"\nigrf_evaluation = \"fast\"",
+            "|model.igrf_evaluation|unknown variant `fast`",
+        ),
         ("", "field = \"igrf\"", "bad.toml:|model.field|set [orbit] epoch"),
         ("epoch = \"2013-02-30\"", "field = \"igrf\"", "bad.toml:6:|orbit.epoch|no such date"),
         ("epoch = \"1890-01-01\"", "field = \"igrf\"", "|orbit.epoch|1900-01-01 to 2030-01-01"),

@@ -31,6 +31,22 @@ pub struct IgrfChoice {
     pub epoch: String,
     /// 1 to 13.
     pub degree: usize,
+    /// How the field is evaluated along the orbit. Default: exact.
+    #[serde(default)]
+    pub evaluation: IgrfEvaluation,
+}
+
+/// How IGRF-14 is evaluated along a run's orbit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IgrfEvaluation {
+    /// The spherical harmonics at every stage (and their gradient for the
+    /// rate).
+    #[default]
+    Exact,
+    /// Chebyshev segments in time along the orbit, fitted to the exact
+    /// field ([`crate::field::ephemeris`]); within 0.001 nT of it.
+    Ephemeris,
 }
 
 /// The field's model: the dipole's geometry (default: aligned, pointing

@@ -6,6 +6,7 @@
 //! both the torques and the observables use that one value.
 
 mod dipole;
+pub mod ephemeris;
 pub mod igrf;
 
 pub use dipole::*;

@@ -227,6 +227,9 @@ impl ScenarioFile {
         {
             return e("orbit.epoch", m.to_string());
         }
+        if self.model.igrf_evaluation.is_some() && self.model.field != FieldKind::Igrf {
+            return e("model.igrf_evaluation", "applies to field = \"igrf\" only".into());
+        }
         if self.model.field == FieldKind::Igrf {
             let Some(epoch) = &self.orbit.epoch else {
                 return e(

@@ -555,6 +555,7 @@ impl ScenarioFile {
         let igrf = (m.field == FieldKind::Igrf).then(|| engine::field::IgrfChoice {
             epoch: self.orbit.epoch.clone().unwrap_or_default(),
             degree: m.igrf_degree,
+            evaluation: m.igrf_evaluation.unwrap_or_default(),
         });
         let field = DipoleField {
             kind: m.dipole,

@@ -433,6 +433,12 @@ pub struct ModelSection {
     /// The IGRF's degree and order, 1 to 13. Default: 13.
     #[serde(default = "thirteen")]
     pub igrf_degree: usize,
+    /// How the IGRF is evaluated along the orbit: `exact` (the spherical
+    /// harmonics at every stage, the default) or `ephemeris` (Chebyshev
+    /// segments in time fitted to it, within 0.001 nT). Only with
+    /// `field = "igrf"`. Default: exact.
+    #[serde(default)]
+    pub igrf_evaluation: Option<engine::field::IgrfEvaluation>,
 }
 
 /// `[model] field`.
@@ -469,6 +475,7 @@ impl Default for ModelSection {
             dipole_longitude_deg: 0.0,
             field: FieldKind::Dipole,
             igrf_degree: 13,
+            igrf_evaluation: None,
         }
     }
 }
