@@ -104,17 +104,7 @@ impl<R: Real> ModelLanes<R> {
             |f: &dyn Fn(&ModelLanes<f64>) -> V3<f64>| V3::new(s(&|m| f(m).x), s(&|m| f(m).y), s(&|m| f(m).z));
         let first = &models[0];
         Self {
-            orbit: OrbitLanes {
-                radius: s(&|m| m.orbit.radius),
-                draconic_rate: s(&|m| m.orbit.draconic_rate),
-                nodal_rate: s(&|m| m.orbit.nodal_rate),
-                along_speed: s(&|m| m.orbit.along_speed),
-                nodal_speed: s(&|m| m.orbit.nodal_speed),
-                u0: s(&|m| m.orbit.u0),
-                raan0: s(&|m| m.orbit.raan0),
-                cos_i: s(&|m| m.orbit.cos_i),
-                sin_i: s(&|m| m.orbit.sin_i),
-            },
+            orbit: OrbitLanes::gather(|i| models[i].orbit),
             dipole: DipoleLanes {
                 kind: first.dipole.kind,
                 sign: s(&|m| m.dipole.sign),

@@ -349,13 +349,13 @@ impl CampaignDir {
     /// Its table format: `asked`, else what its manifest remembers, else
     /// (a new campaign) arrow.
     pub fn format(&self, asked: Option<TableFormat>) -> TableFormat {
-        asked.or_else(|| Manifest::read(&self.path).ok().map(|m| m.format)).unwrap_or_default()
+        asked.or_else(|| self.read_manifest().ok().map(|m| m.format)).unwrap_or_default()
     }
 
     /// Its table format (as [`CampaignDir::format`] gives it), kept in its
     /// manifest from now on where `asked` changes it.
     pub fn settle_format(&self, asked: Option<TableFormat>) -> Result<TableFormat, Failure> {
-        let found = Manifest::read(&self.path).ok();
+        let found = self.read_manifest().ok();
         let format = asked.or(found.as_ref().map(|m| m.format)).unwrap_or_default();
         if let Some(m) = found
             && m.format != format

@@ -40,7 +40,7 @@ pub fn grow(out: &Path, old: &LoadedScenario, count: u64) -> Result<LoadedScenar
     }
     let dir = CampaignDir::at(out);
     let _lock = dir.lock()?;
-    let old_manifest = Manifest::read(out)?;
+    let old_manifest = dir.read_manifest()?;
     if old_manifest.shard.n != 1 {
         return Err(input(format!(
             "{} is shard {} of a campaign: grow the merged campaign (`despin merge` first)",
@@ -78,8 +78,8 @@ pub fn grow(out: &Path, old: &LoadedScenario, count: u64) -> Result<LoadedScenar
     for path in stale {
         std::fs::remove_file(&path).map_err(|e| run_err(format!("{}: {e}", path.display())))?;
     }
-    write_text(&out.join("scenario.toml"), &text, false)?;
-    write_text(&out.join("manifest.toml"), &manifest.text(), false)?;
+    write_text(&dir.scenario_path(), &text, false)?;
+    write_text(&dir.manifest_path(), &manifest.text(), false)?;
     Ok(new)
 }
 

@@ -79,19 +79,19 @@ pub fn merge(
     // Into a new or empty directory, an earlier merge of these shards, or
     // the directory `despin slurm` wrote for them (its scenario.toml is
     // theirs).
-    let slurm_dir = std::fs::read_to_string(out.join("scenario.toml")).is_ok_and(|t| t == text)
-        && out.join("array.sbatch").is_file();
     let campaign = CampaignDir::at(out);
+    let slurm_dir = std::fs::read_to_string(campaign.scenario_path()).is_ok_and(|t| t == text)
+        && out.join("array.sbatch").is_file();
     if !slurm_dir && campaign.existing_manifest()?.is_none() {
         campaign.check_empty()?;
     }
     std::fs::create_dir_all(out).map_err(|e| input(format!("{}: {e}", out.display())))?;
     let _lock = campaign.lock()?;
-    write_text(&out.join("scenario.toml"), &text, false)?;
+    write_text(&campaign.scenario_path(), &text, false)?;
     let dropped = crate::aggregates::dropped_files(out, format);
     let manifest = Manifest { shard: Shard::ALL, format, ..first.clone() };
-    write_text(&out.join("manifest.toml"), &manifest.text(), false)?;
-    write_runs(&out.join("runs.arrow"), &rows, RUNS_BATCH_ROWS, &provenance, format)?;
+    write_text(&campaign.manifest_path(), &manifest.text(), false)?;
+    write_runs(&campaign.runs(), &rows, RUNS_BATCH_ROWS, &provenance, format)?;
     // The shards' trajectories (their names hold the run id, so they cannot clash).
     for dir in shards {
         let Ok(entries) = std::fs::read_dir(dir.join("trajectories")) else { continue };

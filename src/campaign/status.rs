@@ -59,7 +59,7 @@ pub fn campaign_status(dir: &Path) -> Result<CampaignStatus, Failure> {
     let on_disk = campaign.finished(&m)?;
     let finished = on_disk.rows().count() as u64;
     let failed = on_disk.rows().filter(|r| !r.is_ok()).count() as u64;
-    let complete = read_runs(&dir.join("runs.arrow")).is_ok_and(|(rows, _)| rows.len() as u64 == mine);
+    let complete = read_runs(&campaign.runs()).is_ok_and(|(rows, _)| rows.len() as u64 == mine);
     Ok(CampaignStatus {
         dir: dir.to_path_buf(),
         shard: m.shard,

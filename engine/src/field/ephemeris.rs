@@ -85,11 +85,6 @@ impl OrbitField {
         OrbitField { igrf, orbit, length: period / SEGMENTS_PER_ORBIT, slots: [None, None] }
     }
 
-    /// The segment length, s.
-    pub fn length(&self) -> f64 {
-        self.length
-    }
-
     /// Segment `k`, fitted if it is not one of the last two.
     #[inline(always)]
     fn segment<R: Real>(&mut self, k: f64) -> &Segment {
@@ -108,7 +103,7 @@ impl OrbitField {
         let nodes = nodes();
         let start = k * self.length;
         let half = 0.5 * self.length;
-        let orbit = splat_orbit::<R>(&self.orbit);
+        let orbit = OrbitLanes::<R>::gather(|_| self.orbit);
         let mut samples = [[0.0; TERMS]; 3];
         let mut j = 0;
         while j < TERMS {
@@ -152,22 +147,6 @@ impl OrbitField {
             }
         }
         Segment { k, value, rate }
-    }
-}
-
-/// Every constant of `orbit` in every lane.
-#[inline(always)]
-fn splat_orbit<R: Real>(o: &OrbitLanes<f64>) -> OrbitLanes<R> {
-    OrbitLanes {
-        radius: R::splat(o.radius),
-        draconic_rate: R::splat(o.draconic_rate),
-        nodal_rate: R::splat(o.nodal_rate),
-        along_speed: R::splat(o.along_speed),
-        nodal_speed: R::splat(o.nodal_speed),
-        u0: R::splat(o.u0),
-        raan0: R::splat(o.raan0),
-        cos_i: R::splat(o.cos_i),
-        sin_i: R::splat(o.sin_i),
     }
 }
 

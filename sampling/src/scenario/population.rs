@@ -296,9 +296,8 @@ fn apply(i: usize, row: &toml::Table, cell: &mut ScenarioFile) -> Result<(), Row
         (Some(v), None) => {
             t.kind = TensorKind::Spherical;
             (t.diagonal_s_m4, t.full_s_m4, t.orientation) = (None, None, TensorOrientation::default());
-            let scale =
-                resolve(t.scale_s_m4.as_ref(), v).map_err(|m| RowError::new(i, "tensor_scale_s_m4", m))?;
-            t.scale_s_m4 = Some(scale);
+            // Absent, the key takes the row's value (as a fixed one would).
+            set(t.scale_s_m4.get_or_insert(Number::Fixed(v)), "tensor_scale_s_m4", v)?;
         }
         (None, Some(d)) => {
             t.kind = TensorKind::Diagonal;
@@ -316,9 +315,7 @@ fn apply(i: usize, row: &toml::Table, cell: &mut ScenarioFile) -> Result<(), Row
         set(&mut m.magnitude_a_m2, "moment_a_m2", v)?;
     }
     if let Some(v) = number(i, row, "omega_deg_s")? {
-        let omega =
-            resolve(cell.initial.omega_deg_s.as_ref(), v).map_err(|m| RowError::new(i, "omega_deg_s", m))?;
-        cell.initial.omega_deg_s = Some(omega);
+        set(cell.initial.omega_deg_s.get_or_insert(Number::Fixed(v)), "omega_deg_s", v)?;
     }
     Ok(())
 }
