@@ -16,6 +16,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use engine::bench::{Kernel, time_kernel};
+use engine::field::{DipoleField, IgrfChoice, IgrfEvaluation};
 use engine::integrator::Dop853Options;
 use engine::{
     LaneWidth, ModelSwitches, Params, RunConfig, RunInput, RunResult, initial::flat_spin, run_batch, simulate,
@@ -80,6 +81,7 @@ fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
         ("orbit point alone", with(ModelSwitches::default()), Kernel::OrbitPoint),
         ("one observation", with(ModelSwitches::default()), Kernel::Observation),
         ("one attempt's arithmetic (13 rhs, sums, error)", with(ModelSwitches::default()), Kernel::Attempt),
+        ("field and rate, the paper's dipole", with(ModelSwitches::default()), Kernel::Field),
     ];
     println!("ns per lane (median of 5):");
     println!("  {:<48}{}", "", widths.iter().map(|w| format!("{w:>12}")).collect::<String>());
@@ -90,6 +92,28 @@ fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
             ns.iter().map(|x| format!("{x:>12.2}")).collect::<String>(),
             ns[0] / ns[ns.len() - 1]
         );
+    }
+    // The real field, as the torques ask for it and as a fit's node costs.
+    for degree in [4, 8, 13] {
+        for evaluation in [IgrfEvaluation::Exact, IgrfEvaluation::Ephemeris] {
+            let choice = IgrfChoice { epoch: "2013-06-01T00:00:00Z".into(), degree, evaluation };
+            let field = DipoleField { igrf: Some(choice), ..params.field().clone() };
+            let p = params.clone().with_field(field).expect("IGRF-14 at 2013");
+            let runs = inputs(&p, 8, 2.0, &config);
+            let mut cases =
+                vec![(format!("field and rate, IGRF-14 degree {degree}, {evaluation:?}"), Kernel::Field)];
+            if evaluation == IgrfEvaluation::Exact {
+                cases.push((format!("one fit node (value only), degree {degree}"), Kernel::FieldNode));
+            }
+            for (name, kernel) in cases {
+                let ns: Vec<f64> = widths.iter().map(|&w| kernel_ns(w, &runs, kernel)).collect();
+                println!(
+                    "  {name:<48}{}   ({:.1}x scalar at the widest)",
+                    ns.iter().map(|x| format!("{x:>12.2}")).collect::<String>(),
+                    ns[0] / ns[ns.len() - 1]
+                );
+            }
+        }
     }
 }
 
@@ -290,6 +314,9 @@ fn main() {
     let widths = LaneWidth::supported();
     println!("lane widths on this CPU: {:?} (campaigns use {})", widths, LaneWidth::detect());
     bench_kernels(&params, &widths);
+    if std::env::args().any(|a| a == "--kernels") {
+        return;
+    }
     bench_phase("fast", &params, 2.0, if quick { 0.5 } else { 3.0 }, &widths);
     let two_omega0 = 2.0 * params.orbit().mean_motion.to_degrees();
     bench_phase("slow", &params, two_omega0, if quick { 5.0 } else { 30.0 }, &widths);

@@ -171,6 +171,12 @@ pub enum Kernel {
     /// One DOP853 attempt's arithmetic: 12 right-hand sides, the stage
     /// sums, the solution, the error norm and the projection (no control).
     Attempt,
+    /// The field and its rate as the torques ask for them (the runs' own
+    /// field: the dipole, IGRF-14 exact, or IGRF-14 by the ephemeris).
+    Field,
+    /// One exact IGRF-14 value without rate or gradient at the orbit point:
+    /// what one node of an ephemeris segment costs (IGRF runs only).
+    FieldNode,
 }
 
 /// Evaluates `kernel` `evaluations` times on `width` lanes, lane `i` with
@@ -214,6 +220,16 @@ fn kernel_loop<R: Real>(inputs: &[&RunInput], kernel: Kernel, evaluations: u64) 
             Kernel::OrbitPoint => model.orbit.point(model.orbit.node_angle(t), t).velocity.x,
             Kernel::Observation => observe_lanes(&model, t, &y, false).rho_deg,
             Kernel::Attempt => attempt(&model, &mut k, t, &y, R::splat(10.0), rtol, atol).err,
+            Kernel::Field => {
+                let p = model.orbit.point(model.orbit.node_angle(t), t);
+                let (b, rate) = model.field(t, &p, true);
+                b.x + rate.y
+            }
+            Kernel::FieldNode => {
+                let igrf = model.igrf.as_ref().expect("FieldNode times IGRF-14 runs");
+                let p = model.orbit.point(model.orbit.node_angle(t), t);
+                igrf.sample_lanes(t, p.radial.scale(model.orbit.radius), p.velocity, false).0.x
+            }
         };
         sum = sum + out;
         t = t + dt;

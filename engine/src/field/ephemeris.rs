@@ -214,11 +214,12 @@ impl<R: Real> EphemerisLanes<R> {
             self.refresh(&mut g, t);
         }
         let x = (t - g.start) * g.scale - R::splat(1.0);
-        let b = V3::new(clenshaw(&g.value[0], x), clenshaw(&g.value[1], x), clenshaw(&g.value[2], x));
+        let t = chebyshev(x);
+        let b = V3::new(series(&g.value[0], &t), series(&g.value[1], &t), series(&g.value[2], &t));
         if !with_rate {
             return (b, V3::new(R::splat(0.0), R::splat(0.0), R::splat(0.0)));
         }
-        let rate = V3::new(clenshaw(&g.rate[0], x), clenshaw(&g.rate[1], x), clenshaw(&g.rate[2], x));
+        let rate = V3::new(series(&g.rate[0], &t), series(&g.rate[1], &t), series(&g.rate[2], &t));
         (b, rate)
     }
 
@@ -249,19 +250,37 @@ impl<R: Real> EphemerisLanes<R> {
     }
 }
 
-/// `sum a_m T_m(x)` by Clenshaw's recurrence.
+/// T_0(x) .. T_(TERMS-1)(x), the Chebyshev polynomials, by doubling:
+/// `T_2k = 2 T_k^2 - 1` and `T_2k+1 = 2 T_k T_k+1 - x`. The chain of
+/// dependent operations is as long as log2(TERMS) products instead of
+/// TERMS (Clenshaw's recurrence, or the three-term one): a stage waits for
+/// the field, so its latency is what counts. The values are shared by the
+/// field's three components and the rate's three.
 #[inline(always)]
-fn clenshaw<R: Real>(a: &[R; TERMS], x: R) -> R {
-    let two_x = x + x;
-    let (mut b1, mut b2) = (R::splat(0.0), R::splat(0.0));
-    let mut m = TERMS - 1;
-    while m >= 1 {
-        let b0 = a[m] + two_x * b1 - b2;
-        b2 = b1;
-        b1 = b0;
-        m -= 1;
+fn chebyshev<R: Real>(x: R) -> [R; TERMS] {
+    let one = R::splat(1.0);
+    let mut t = [one; TERMS];
+    t[1] = x;
+    let mut k = 2;
+    while k < TERMS {
+        let h = t[k / 2];
+        t[k] = if k % 2 == 0 { (h + h) * h - one } else { (h + h) * t[k / 2 + 1] - x };
+        k += 1;
     }
-    a[0] + x * b1 - b2
+    t
+}
+
+/// `sum a_m T_m` from the values `t` of T_m: four partial sums (again
+/// for the latency), added in a fixed order.
+#[inline(always)]
+fn series<R: Real>(a: &[R; TERMS], t: &[R; TERMS]) -> R {
+    let mut partial = [R::splat(0.0); 4];
+    let mut m = 0;
+    while m < TERMS {
+        partial[m % 4] = partial[m % 4] + a[m] * t[m];
+        m += 1;
+    }
+    (partial[0] + partial[1]) + (partial[2] + partial[3])
 }
 
 #[cfg(test)]
