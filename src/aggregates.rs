@@ -179,6 +179,21 @@ pub fn write_aggregates(
         text.push('\n');
         text.push_str(&report::rank_correlations(&ranks));
     }
+    // What decides the regime, for any design but Saltelli's (whose
+    // sensitivity.arrow, written with its Sobol' indices, has these rows
+    // too).
+    if !crate::sensitivity::is_saltelli(rows) {
+        let deltas = crate::sensitivity::deltas(rows, info, provenance.seed)?;
+        if deltas.is_empty() {
+            w.remove("sensitivity.arrow")?;
+        } else {
+            let batch = analysis::io::sensitivity_batch(&[], &deltas, provenance)
+                .map_err(|e| Failure::Run(format!("sensitivity.arrow: {e}")))?;
+            write_table(&out.join("sensitivity.arrow"), &[batch], format)
+                .map_err(|e| Failure::Run(e.to_string()))?;
+            text.push_str(&crate::sensitivity::delta_report(&deltas));
+        }
+    }
     Ok(text)
 }
 

@@ -14,9 +14,12 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use analysis::io::{Provenance, SensitivityRow, TableFormat, sensitivity_batch, write_table};
-use analysis::runs::{DesignRow, FactorId, RunRow};
-use analysis::sensitivity::{SaltelliOutputs, first_order_given_data, input_bins, sobol_indices};
+use analysis::io::{DeltaRow, Provenance, SensitivityRow, TableFormat, sensitivity_batch, write_table};
+use analysis::regimes::Regime;
+use analysis::runs::{CampaignInfo, DesignRow, FactorId, RunRow, factor_columns};
+use analysis::sensitivity::{
+    SaltelliOutputs, delta_given_data, dummy_input, first_order_given_data, input_bins, sobol_indices,
+};
 
 use crate::Failure;
 use crate::notes::Notes;
@@ -37,12 +40,14 @@ pub fn is_saltelli(rows: &[RunRow]) -> bool {
 pub fn write_sensitivity(
     out: &Path,
     rows: &[RunRow],
+    info: &CampaignInfo,
     scenario_text: &str,
     seed: u64,
     format: TableFormat,
     notes: &Notes,
 ) -> Result<String, Failure> {
     let table = indices(rows, seed, notes)?;
+    let deltas = deltas(rows, info, seed)?;
     let censored = analysis::outputs::censored(rows);
     if censored > 0 {
         notes.warn(format!(
@@ -58,7 +63,7 @@ pub fn write_sensitivity(
             ("censored_deceleration_runs".into(), censored.to_string()),
         ],
     };
-    let batch = sensitivity_batch(&table, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
+    let batch = sensitivity_batch(&table, &deltas, &provenance).map_err(|e| Failure::Run(e.to_string()))?;
     write_table(&out.join("sensitivity.arrow"), &[batch], format).map_err(|e| Failure::Run(e.to_string()))?;
     let w = table.iter().map(|r| r.output.len()).max().unwrap_or(6).max(6);
     let f = table.iter().map(|r| r.factor.len()).max().unwrap_or(6).max(6);
@@ -86,7 +91,175 @@ pub fn write_sensitivity(
         );
     }
     text += &ranking(&table);
+    text += &delta_report(&deltas);
     Ok(text)
+}
+
+/// Classes of the deceleration time: this many of equal count among the
+/// runs whose braking ended, and one more for those still braking at the
+/// horizon (censored: their time is only known to exceed it).
+const DECELERATION_CLASSES: usize = 5;
+
+/// Borgonovo's delta of the final regime at each report time and of the
+/// deceleration time's classes, for every input and the dummy: from the
+/// rows alone (their factor values, regimes and run ids), for any design
+/// but a population (whose factors mix objects of other scales), and only
+/// with at least two inputs. A Saltelli campaign's A and B points are the
+/// independent sample (bootstrapped by base point); any other design's
+/// runs each count once (bootstrapped one by one).
+pub fn deltas(rows: &[RunRow], info: &CampaignInfo, seed: u64) -> Result<Vec<DeltaRow>, Failure> {
+    if !info.objects.is_empty() {
+        return Ok(vec![]);
+    }
+    // The points and their bootstrap blocks.
+    let saltelli = is_saltelli(rows);
+    let points: Vec<(usize, usize)> = if saltelli {
+        let mut bases: Vec<u64> = Vec::new();
+        let mut points = Vec::new();
+        for (i, r) in rows.iter().enumerate() {
+            if let Some((base, DesignRow::A | DesignRow::B)) = &r.position.saltelli {
+                let block = bases.iter().position(|b| b == base).unwrap_or_else(|| {
+                    bases.push(*base);
+                    bases.len() - 1
+                });
+                points.push((i, block));
+            }
+        }
+        points
+    } else {
+        (0..rows.len()).map(|i| (i, i)).collect()
+    };
+    let points: Vec<(usize, usize)> = points.into_iter().filter(|(i, _)| rows[*i].is_ok()).collect();
+    let inputs = varied_inputs(rows, &points);
+    if inputs.len() < 2 || points.len() < 8 {
+        return Ok(vec![]);
+    }
+    // Bins of every input and of the dummy, over the points.
+    let mut bins = Vec::new();
+    for input in &inputs {
+        let values: Vec<Vec<f64>> =
+            points.iter().map(|(i, _)| coordinates(&rows[*i], input).expect("every point has it")).collect();
+        let columns: Vec<Vec<f64>> =
+            (0..values[0].len()).map(|c| values.iter().map(|v| v[c]).collect()).collect();
+        bins.push(input_bins(&columns.iter().map(Vec::as_slice).collect::<Vec<_>>()));
+    }
+    let dummy: Vec<f64> = points.iter().map(|(i, _)| dummy_input(seed, rows[*i].run_id)).collect();
+    bins.push(input_bins(&[&dummy]));
+    let names: Vec<String> = inputs.iter().cloned().chain(["dummy".to_string()]).collect();
+    let mut out = Vec::new();
+    let mut estimate = |output: &str, years: f64, class: &dyn Fn(&RunRow) -> Option<usize>| {
+        let kept: Vec<usize> = (0..points.len()).filter(|&p| class(&rows[points[p].0]).is_some()).collect();
+        let classes: Vec<usize> = kept.iter().map(|&p| class(&rows[points[p].0]).expect("kept")).collect();
+        let distinct = classes.iter().collect::<std::collections::BTreeSet<_>>().len();
+        if kept.len() < 8 || distinct < 2 {
+            return;
+        }
+        // Blocks renumbered over the points kept.
+        let mut seen: Vec<usize> = Vec::new();
+        let block: Vec<usize> = kept
+            .iter()
+            .map(|&p| {
+                let b = points[p].1;
+                seen.iter().position(|x| *x == b).unwrap_or_else(|| {
+                    seen.push(b);
+                    seen.len() - 1
+                })
+            })
+            .collect();
+        let kept_bins: Vec<Vec<usize>> = bins.iter().map(|b| kept.iter().map(|&p| b[p]).collect()).collect();
+        let d = delta_given_data(&classes, &kept_bins, &block, RESAMPLES, 0.95, seed);
+        for (factor, delta) in names.iter().zip(d) {
+            out.push(DeltaRow {
+                output: output.into(),
+                factor: factor.clone(),
+                report_years: years,
+                delta,
+                n: kept.len() as u64,
+            });
+        }
+    };
+    let window = info.window_days;
+    for t in analysis::tables::report_times(rows, &info.report_years) {
+        let class = |r: &RunRow| {
+            analysis::tables::regime_at(r, t, window)
+                .map(|g| Regime::ALL.iter().position(|x| *x == g).expect("one of ALL"))
+        };
+        estimate("regime", t, &class);
+    }
+    // The deceleration time in classes of equal count over the runs that
+    // ended braking, and a class of its own for those still braking.
+    let mut ended: Vec<f64> = points.iter().filter_map(|(i, _)| rows[*i].deceleration_days).collect();
+    ended.sort_by(f64::total_cmp);
+    if !ended.is_empty() {
+        let cuts: Vec<f64> =
+            (1..DECELERATION_CLASSES).map(|k| ended[k * ended.len() / DECELERATION_CLASSES]).collect();
+        let class = |r: &RunRow| {
+            Some(match r.deceleration_days {
+                Some(d) => cuts.partition_point(|c| *c <= d),
+                None => DECELERATION_CLASSES,
+            })
+        };
+        let horizon =
+            rows.iter().map(|r| r.horizon_days).fold(0.0, f64::max) / engine::constants::DAYS_PER_YEAR;
+        estimate("deceleration_days", horizon, &class);
+    }
+    Ok(out)
+}
+
+/// The inputs that vary over `points`: every factor column that every
+/// point's run has, a direction's three components as one input (its key),
+/// left out where all its values are the same.
+fn varied_inputs(rows: &[RunRow], points: &[(usize, usize)]) -> Vec<String> {
+    let mut inputs: Vec<String> = Vec::new();
+    for column in factor_columns(rows) {
+        let name = match FactorId::of_column(&column).and_then(FactorId::direction) {
+            Some((key, _)) => key.to_string(),
+            None => column.clone(),
+        };
+        if inputs.contains(&name) {
+            continue;
+        }
+        let values: Option<Vec<Vec<f64>>> =
+            points.iter().map(|(i, _)| coordinates(&rows[*i], &name)).collect();
+        let Some(values) = values else { continue };
+        if values.iter().any(|v| v != &values[0]) {
+            inputs.push(name);
+        }
+    }
+    inputs
+}
+
+/// The delta rows as a printed table: per output and time, the inputs by
+/// delta, the dummy's row marking the noise floor.
+pub fn delta_report(deltas: &[DeltaRow]) -> String {
+    if deltas.is_empty() {
+        return String::new();
+    }
+    let mut text = String::from(
+        "\nWhat decides the regime (Borgonovo's delta: the mean total-variation distance between the regime's distribution given the input and over all runs, 95% bootstrap interval; `dummy` is an input no run sees, the noise floor):\n",
+    );
+    let mut keys: Vec<(&str, f64)> = Vec::new();
+    for r in deltas {
+        if !keys.iter().any(|(o, t)| *o == r.output && *t == r.report_years) {
+            keys.push((&r.output, r.report_years));
+        }
+    }
+    let w = deltas.iter().map(|r| r.factor.len()).max().unwrap_or(6);
+    for (output, t) in keys {
+        let mut group: Vec<&DeltaRow> =
+            deltas.iter().filter(|r| r.output == output && r.report_years == t).collect();
+        group.sort_by(|a, b| b.delta.0.total_cmp(&a.delta.0));
+        let floor = group.iter().find(|r| r.factor == "dummy").map_or(f64::NAN, |r| r.delta.2);
+        let label =
+            if output == "regime" { format!("regime at {t} y") } else { format!("{output} (classes)") };
+        text += &format!("  {label} ({} runs):\n", group[0].n);
+        for r in group {
+            let (d, lo, hi) = r.delta;
+            let mark = if r.factor != "dummy" && lo > floor { "  above the floor" } else { "" };
+            text += &format!("    {:<w$} {d:>6.3} [{lo:>6.3}, {hi:>6.3}]{mark}\n", r.factor);
+        }
+    }
+    text
 }
 
 /// The coordinates of an input in a run, for binning: a number's value,

@@ -297,7 +297,11 @@ direction = { rho_deg = 20, sigma_deg = 40 }
             "n",
             "s1_given",
             "s1_given_low",
-            "s1_given_high"
+            "s1_given_high",
+            "report_years",
+            "delta",
+            "delta_low",
+            "delta_high"
         ]
     );
     let output = batch.column(0).as_any().downcast_ref::<arrow::array::StringArray>().unwrap().clone();
@@ -418,5 +422,95 @@ fn slurm_writes_scripts_and_status_follows_the_shards_to_the_merge() {
     let out = despin(&["slurm", "other.toml", "-o", "c", "--tasks", "3"], &dir);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("holds another scenario"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Borgonovo's delta of a Monte Carlo campaign: rows in sensitivity.arrow
+/// per report time and for the deceleration time's classes, the dummy
+/// among them, the same bytes again from runs.arrow alone; the tensor,
+/// which sets the braking rate, stands above the dummy's noise floor.
+#[test]
+fn a_monte_carlo_campaign_says_what_decides_the_regime_by_delta() {
+    let dir = temp_dir("delta");
+    let text = r#"name = "delta"
+seed = 7
+horizon_years = 1.0
+[sampling]
+design = "monte-carlo"
+runs = 64
+[orbit]
+altitude_km = 770
+inclination_deg = 98.3
+[body]
+inertia_kg_m2 = [2750, 2570, 4070]
+[body.magnetic_tensor]
+kind = "spherical"
+scale_s_m4 = { uniform = [3e4, 1e6] }
+[body.residual_moment]
+magnitude_a_m2 = { uniform = [0, 30] }
+direction = "isotropic"
+[initial]
+omega_deg_s = 0.5
+direction = "isotropic"
+[analysis]
+report_years = [0.5]
+"#;
+    std::fs::write(dir.join("d.toml"), text).unwrap();
+    let out = despin(&["run", "d.toml", "-o", "d"], &dir);
+    ok(&out);
+    let report = String::from_utf8_lossy(&out.stdout);
+    assert!(report.contains("What decides the regime (Borgonovo's delta"), "{report}");
+    let path = dir.join("d/sensitivity.arrow");
+    let first = bytes(path.clone());
+    let file = std::fs::File::open(&path).unwrap();
+    let batch = arrow::ipc::reader::FileReader::try_new(file, None).unwrap().next().unwrap().unwrap();
+    let text_col = |n: &str| {
+        batch.column_by_name(n).unwrap().as_any().downcast_ref::<arrow::array::StringArray>().unwrap().clone()
+    };
+    let real = |n: &str| {
+        batch
+            .column_by_name(n)
+            .unwrap()
+            .as_any()
+            .downcast_ref::<arrow::array::Float64Array>()
+            .unwrap()
+            .clone()
+    };
+    let (output, factor) = (text_col("output"), text_col("factor"));
+    let (years, delta, low, high, s1) =
+        (real("report_years"), real("delta"), real("delta_low"), real("delta_high"), real("s1"));
+    let inputs = [
+        "body.magnetic_tensor.scale_s_m4",
+        "body.residual_moment.magnitude_a_m2",
+        "body.residual_moment.direction",
+        "initial.direction",
+        "dummy",
+    ];
+    let mut seen = std::collections::BTreeSet::new();
+    for i in 0..batch.num_rows() {
+        // Only delta rows here (no Sobol' indices without a Saltelli design).
+        assert!(arrow::array::Array::is_null(&s1, i) && arrow::array::Array::is_valid(&delta, i), "row {i}");
+        assert!(inputs.contains(&factor.value(i)), "{}", factor.value(i));
+        assert!((-0.05..=1.0).contains(&delta.value(i)) && low.value(i) <= high.value(i), "row {i}");
+        seen.insert((
+            output.value(i).to_string(),
+            format!("{}", years.value(i)),
+            factor.value(i).to_string(),
+        ));
+    }
+    // Every input and the dummy at the horizon, and for the braking time.
+    for input in inputs {
+        assert!(seen.contains(&("regime".into(), "1".into(), input.into())), "{seen:?}");
+        assert!(seen.contains(&("deceleration_days".into(), "1".into(), input.into())), "{seen:?}");
+    }
+    let row = |out: &str, f: &str| {
+        (0..batch.num_rows()).find(|&i| output.value(i) == out && factor.value(i) == f).unwrap()
+    };
+    let (tensor, dummy) = (row("deceleration_days", inputs[0]), row("deceleration_days", "dummy"));
+    assert!(delta.value(tensor) > high.value(dummy), "{report}");
+    assert!(low.value(tensor) > delta.value(dummy), "{report}");
+    // From runs.arrow alone, the same bytes.
+    ok(&despin(&["analyze", "d"], &dir));
+    assert_eq!(bytes(path.clone()), first);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -198,16 +198,54 @@ pub fn first_order_given_data(
     level: f64,
     seed: u64,
 ) -> Vec<(f64, f64, f64)> {
+    given_data(y, bins, block, resamples, level, seed, correlation_ratio)
+}
+
+/// Borgonovo's moment-independent index of a categorical output from given
+/// data: for each input, `delta_i = 1/2 E_(X_i) sum_k |P(R = k | X_i) -
+/// P(R = k)|`, the expected total-variation distance between the output's
+/// distribution given the input and its distribution over all points, with
+/// the conditional distributions taken over the input's bins (`bins[i]`
+/// from [`input_bins`]), bias-corrected ([`categorical_delta`]). `classes`
+/// holds each point's category (0, 1, ...). Points are grouped in `blocks`
+/// for the seeded percentile bootstrap, as for
+/// [`first_order_given_data`]. Returns (delta_i, low, high) per input.
+pub fn delta_given_data(
+    classes: &[usize],
+    bins: &[Vec<usize>],
+    block: &[usize],
+    resamples: usize,
+    level: f64,
+    seed: u64,
+) -> Vec<(f64, f64, f64)> {
+    let y: Vec<f64> = classes.iter().map(|&c| c as f64).collect();
+    given_data(&y, bins, block, resamples, level, seed, |y, bins, weight| {
+        let classes: Vec<usize> = y.iter().map(|&c| c as usize).collect();
+        categorical_delta(&classes, bins, weight)
+    })
+}
+
+/// One estimator from given data for every input, with its seeded block
+/// bootstrap: (estimate, low, high) per input.
+fn given_data(
+    y: &[f64],
+    bins: &[Vec<usize>],
+    block: &[usize],
+    resamples: usize,
+    level: f64,
+    seed: u64,
+    estimator: impl Fn(&[f64], &[usize], &[f64]) -> f64,
+) -> Vec<(f64, f64, f64)> {
     let blocks = block.iter().max().map_or(0, |b| b + 1);
     let ones = vec![1.0; y.len()];
-    let point: Vec<f64> = bins.iter().map(|b| correlation_ratio(y, b, &ones)).collect();
+    let point: Vec<f64> = bins.iter().map(|b| estimator(y, b, &ones)).collect();
     let mut boot: Vec<Vec<f64>> = vec![Vec::with_capacity(resamples); bins.len()];
     for idx in bootstrap(blocks, resamples, seed) {
         let mut count = vec![0.0; blocks];
         idx.iter().for_each(|&b| count[b] += 1.0);
         let weight: Vec<f64> = block.iter().map(|&b| count[b]).collect();
         for (i, b) in bins.iter().enumerate() {
-            boot[i].push(correlation_ratio(y, b, &weight));
+            boot[i].push(estimator(y, b, &weight));
         }
     }
     point
@@ -218,6 +256,66 @@ pub fn first_order_given_data(
             (s, low, high)
         })
         .collect()
+}
+
+/// The binned delta of `classes` over `bins`, with `weight` per point
+/// (bootstrap multiplicities), bias-corrected term by term.
+///
+/// The plug-in estimate `1/2 sum_b w_b sum_k |p_kb - p_k|` (w_b the bin's
+/// share of the points, p_kb the share of class k in bin b, p_k over all
+/// points) is biased upwards by the noise of p_kb: even for an input the
+/// output ignores, every |p_kb - p_k| is about sigma sqrt(2/pi), with
+/// sigma^2 = p_k (1 - p_k) / n_b (1 - n_b/n) the variance of p_kb - p_k
+/// under independence (n_b the bin's effective number of points,
+/// (sum w)^2 / sum w^2). As (p_kb - p_k)^2 - sigma^2 is unbiased for the
+/// squared difference, each term is taken as sqrt(max((p_kb - p_k)^2 -
+/// sigma^2, 0)): where the classes are far apart (the difference several
+/// sigma) that is the plug-in term, so an output that is a function of the
+/// input keeps its delta; for an ignored input each term's mean falls from
+/// 0.80 sigma to 0.25 sigma. That remainder is the estimator's noise floor,
+/// which the dummy input (estimated the same way on the same data) shows.
+pub fn categorical_delta(classes: &[usize], bins: &[usize], weight: &[f64]) -> f64 {
+    let k = classes.iter().max().map_or(0, |c| c + 1);
+    let n: f64 = weight.iter().sum();
+    let mut overall = vec![0.0; k];
+    // Per bin: its weight, its squared weights, its weight per class.
+    let mut groups: std::collections::BTreeMap<usize, (f64, f64, Vec<f64>)> = Default::default();
+    for ((&c, &b), &w) in classes.iter().zip(bins).zip(weight) {
+        if w > 0.0 {
+            overall[c] += w;
+            let g = groups.entry(b).or_insert_with(|| (0.0, 0.0, vec![0.0; k]));
+            g.0 += w;
+            g.1 += w * w;
+            g.2[c] += w;
+        }
+    }
+    let p: Vec<f64> = overall.iter().map(|x| x / n).collect();
+    let mut delta = 0.0;
+    for (nb, w2, counts) in groups.values() {
+        let effective = nb * nb / w2;
+        let mut distance = 0.0;
+        for (c, &pk) in p.iter().enumerate() {
+            let noise = pk * (1.0 - pk) / effective * (1.0 - nb / n);
+            distance += ((counts[c] / nb - pk).powi(2) - noise).max(0.0).sqrt();
+        }
+        delta += nb / n * 0.5 * distance;
+    }
+    delta
+}
+
+/// The dummy input of run `run_id` of a campaign with seed `seed`: a
+/// uniform number in [0, 1) that no run ever sees, the first 53 bits of
+/// ChaCha20 keyed by the seed (its little-endian bytes) with `b"dummy-in"`
+/// in the key's second eight bytes, on stream `run_id`. A function of the
+/// run's identity alone, so runs.arrow recomputes it; estimated like any
+/// input, it shows the estimators' noise floor.
+pub fn dummy_input(seed: u64, run_id: u64) -> f64 {
+    let mut key = [0u8; 32];
+    key[..8].copy_from_slice(&seed.to_le_bytes());
+    key[8..16].copy_from_slice(b"dummy-in");
+    let mut rng = ChaCha20Rng::from_seed(key);
+    rng.set_stream(run_id);
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
 /// Ranks 1..n, ties given their mean rank.
@@ -378,6 +476,76 @@ mod tests {
         let rate = covered as f64 / total as f64;
         eprintln!("bootstrap coverage of 95% intervals: {rate:.3} over {total}");
         assert!((0.88..=1.0).contains(&rate), "coverage {rate}");
+    }
+
+    /// Borgonovo's delta of a categorical output made by `f` from `n`
+    /// independent uniform points in [0, 1)^(d + 2) (coordinate d is the
+    /// point's own noise, d + 1 a dummy that `f` must not use): (delta,
+    /// low, high) per input, the dummy's last.
+    fn deltas(f: impl Fn(&[f64]) -> usize, n: usize, d: usize, seed: u64) -> Vec<(f64, f64, f64)> {
+        let mut rng = ChaCha20Rng::seed_from_u64(seed);
+        let pts = uniforms(&mut rng, n, d + 2);
+        let classes: Vec<usize> = pts.iter().map(|x| f(x)).collect();
+        let bins: Vec<Vec<usize>> = (0..d)
+            .chain([d + 1])
+            .map(|i| input_bins(&[&pts.iter().map(|p| p[i]).collect::<Vec<_>>()]))
+            .collect();
+        let block: Vec<usize> = (0..n).collect();
+        delta_given_data(&classes, &bins, &block, 300, 0.95, seed)
+    }
+
+    #[test]
+    fn delta_of_a_regime_set_by_one_input_is_its_total_variation_and_an_ignored_input_has_none() {
+        // R = floor(3 x_0): given x_0 the regime is certain, so delta_0 =
+        // 1/2 (2/3 + 1/3 + 1/3) = 2/3 (the two bins that hold a threshold
+        // lose a little); x_1 is ignored, and without the correction for
+        // the bins' noise its delta would be about 1/2 * 3 * sqrt(2/pi)
+        // sqrt(2/9 / 55) = 0.077 (55 points per bin).
+        let d = deltas(|x| (3.0 * x[0]) as usize, 3000, 2, 3);
+        assert!((d[0].0 - 2.0 / 3.0).abs() < 0.02, "{:?}", d[0]);
+        assert!(d[0].1 > 0.6 && d[0].2 < 0.7, "{:?}", d[0]);
+        // The ignored input is at the dummy's noise floor, well below the
+        // uncorrected estimate.
+        let (ignored, dummy) = (d[1], d[2]);
+        assert!((ignored.0 - dummy.0).abs() < 0.02, "ignored {ignored:?}, dummy {dummy:?}");
+        assert!(ignored.0 < 0.05 && dummy.0 < 0.05, "{d:?}");
+        // Without the correction, the ignored input's plug-in value.
+        let mut rng = ChaCha20Rng::seed_from_u64(3);
+        let pts = uniforms(&mut rng, 3000, 4);
+        let classes: Vec<usize> = pts.iter().map(|x| (3.0 * x[0]) as usize).collect();
+        let bins = input_bins(&[&pts.iter().map(|p| p[1]).collect::<Vec<_>>()]);
+        let n = classes.len() as f64;
+        let mut plug_in = 0.0;
+        for b in 0..=*bins.iter().max().unwrap() {
+            let members: Vec<usize> = (0..classes.len()).filter(|&j| bins[j] == b).collect();
+            let nb = members.len() as f64;
+            for k in 0..3 {
+                let pk = classes.iter().filter(|&&c| c == k).count() as f64 / n;
+                let pkb = members.iter().filter(|&&j| classes[j] == k).count() as f64 / nb;
+                plug_in += nb / n * 0.5 * (pkb - pk).abs();
+            }
+        }
+        assert!((0.05..0.11).contains(&plug_in), "plug-in {plug_in}");
+        assert!(ignored.0 < 0.6 * plug_in, "corrected {} against plug-in {plug_in}", ignored.0);
+    }
+
+    #[test]
+    fn delta_of_a_noisy_regime_is_the_expected_distance() {
+        // P(R = 1 | x_0) = x_0: delta_0 = E|x_0 - 1/2| = 1/4, the noise of
+        // each run's own outcome taken out of the bins' shares (where
+        // x_0 is near 1/2, within the bins' noise of it, the correction
+        // takes out a little of the signal too: about 0.01 at 63 bins of
+        // 63 points).
+        let noisy = |x: &[f64]| (x[2] < x[0]) as usize;
+        let mut estimates = Vec::new();
+        for seed in 0..8 {
+            let d = deltas(noisy, 4000, 2, 40 + seed);
+            assert!(d[0].1 <= 0.25 + 0.01 && 0.25 - 0.04 <= d[0].2, "interval {:?}", d[0]);
+            assert!((d[1].0 - d[2].0).abs() < 0.02, "the ignored input {:?}, the dummy {:?}", d[1], d[2]);
+            estimates.push(d[0].0);
+        }
+        let mean = estimates.iter().sum::<f64>() / estimates.len() as f64;
+        assert!((mean - 0.25).abs() < 0.015, "mean {mean} of {estimates:?}");
     }
 
     /// Given-data indices of `f` from the A and B points of `design`'s

@@ -22,6 +22,7 @@ pub fn analyze(dir: &Path, format: TableFormat, notes: &Notes) -> Result<String,
         report += &crate::sensitivity::write_sensitivity(
             dir,
             &rows,
+            &info,
             &provenance.scenario,
             provenance.seed,
             format,

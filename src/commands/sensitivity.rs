@@ -1,7 +1,6 @@
 //! `despin sensitivity SCENARIO`: a Saltelli campaign run as `despin run`
 //! runs it, then its Sobol' indices into DIR/sensitivity.arrow.
 
-use analysis::runs::read_runs;
 use sampling::scenario::Design;
 
 use crate::campaign::{RunArgs, run_campaign};
@@ -46,7 +45,7 @@ pub fn run_sensitivity_of(loaded: &LoadedScenario, args: &RunArgs) -> Result<Str
         )));
     }
     run_campaign(loaded, args)?;
-    let (rows, _) = read_runs(&args.out.join("runs.arrow")).map_err(|e| Failure::Run(e.to_string()))?;
+    let (rows, info, _) = crate::aggregates::read_campaign(&args.out)?;
     let format = crate::campaign::directory::CampaignDir::at(&args.out).format(args.format);
-    write_sensitivity(&args.out, &rows, &loaded.text, s.file().seed, format, &args.notes)
+    write_sensitivity(&args.out, &rows, &info, &loaded.text, s.file().seed, format, &args.notes)
 }

@@ -353,6 +353,11 @@ pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<V
     let sens = analysis::io::table_files(&dir.join("sensitivity.arrow"));
     if let Some(sens) = sens.iter().find(|p| p.is_file()) {
         let rows = read_sensitivity(sens)?;
+        // Only the Sobol' indices are drawn (a campaign of another design
+        // has only rows of Borgonovo's delta).
+        if rows.is_empty() {
+            return Ok(written);
+        }
         let outputs = {
             let mut o: Vec<&str> = rows.iter().map(|r| r.output.as_str()).collect();
             o.dedup();

@@ -38,6 +38,10 @@ pub(super) fn read_sensitivity(path: &Path) -> Result<Vec<Index>, Failure> {
         let given: Vec<Option<Float64Array>> =
             ["s1_given", "s1_given_low", "s1_given_high"].iter().map(|n| f(n)).collect();
         for i in 0..b.num_rows() {
+            if cols[0].is_null(i) {
+                // A row of Borgonovo's delta, not of the Sobol' indices.
+                continue;
+            }
             out.push(Index {
                 output: output.value(i).into(),
                 factor: factor.value(i).into(),

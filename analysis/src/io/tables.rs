@@ -64,38 +64,74 @@ pub struct SensitivityRow {
     pub n: u64,
 }
 
+/// One row of Borgonovo's delta in sensitivity.arrow
+/// ([`crate::sensitivity::delta_given_data`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeltaRow {
+    /// `regime` (the final regime's distribution at `report_years`) or
+    /// `deceleration_days` (its classes, at the horizon).
+    pub output: String,
+    /// The factor, or `dummy`.
+    pub factor: String,
+    /// The time of the regime, years.
+    pub report_years: f64,
+    /// delta and its interval.
+    pub delta: (f64, f64, f64),
+    /// Points used.
+    pub n: u64,
+}
+
 /// `sensitivity.arrow`: `output`, `factor`, `s1`, `s1_low`, `s1_high`, `st`,
-/// `st_low`, `st_high`, `n`, then `s1_given`, `s1_given_low`,
-/// `s1_given_high`.
+/// `st_low`, `st_high`, `n`, `s1_given`, `s1_given_low`, `s1_given_high`
+/// (the Sobol' rows; null in the delta rows), then `report_years`,
+/// `delta`, `delta_low`, `delta_high` (the delta rows; null in the Sobol'
+/// rows). The Sobol' rows first.
 pub fn sensitivity_batch(
     rows: &[SensitivityRow],
+    deltas: &[DeltaRow],
     provenance: &Provenance,
 ) -> Result<RecordBatch, ArrowError> {
-    let f = |g: fn(&SensitivityRow) -> f64| -> ArrayRef {
-        Arc::new(Float64Array::from_iter_values(rows.iter().map(g)))
+    let none = || std::iter::repeat_n(None, deltas.len());
+    let sobol = |g: fn(&SensitivityRow) -> f64| -> ArrayRef {
+        Arc::new(Float64Array::from_iter(rows.iter().map(|r| Some(g(r))).chain(none())))
     };
+    let delta = |g: fn(&DeltaRow) -> f64| -> ArrayRef {
+        let before = std::iter::repeat_n(None, rows.len());
+        Arc::new(Float64Array::from_iter(before.chain(deltas.iter().map(|r| Some(g(r))))))
+    };
+    let text = |a: Vec<&str>| -> ArrayRef { Arc::new(arrow::array::StringArray::from_iter_values(a)) };
     let columns: Vec<ArrayRef> = vec![
-        Arc::new(arrow::array::StringArray::from_iter_values(rows.iter().map(|r| r.output.as_str()))),
-        Arc::new(arrow::array::StringArray::from_iter_values(rows.iter().map(|r| r.factor.as_str()))),
-        f(|r| r.index.s1),
-        f(|r| r.index.s1_low),
-        f(|r| r.index.s1_high),
-        f(|r| r.index.st),
-        f(|r| r.index.st_low),
-        f(|r| r.index.st_high),
-        Arc::new(UInt64Array::from_iter_values(rows.iter().map(|r| r.n))),
-        f(|r| r.given.0),
-        f(|r| r.given.1),
-        f(|r| r.given.2),
+        text(
+            rows.iter().map(|r| r.output.as_str()).chain(deltas.iter().map(|r| r.output.as_str())).collect(),
+        ),
+        text(
+            rows.iter().map(|r| r.factor.as_str()).chain(deltas.iter().map(|r| r.factor.as_str())).collect(),
+        ),
+        sobol(|r| r.index.s1),
+        sobol(|r| r.index.s1_low),
+        sobol(|r| r.index.s1_high),
+        sobol(|r| r.index.st),
+        sobol(|r| r.index.st_low),
+        sobol(|r| r.index.st_high),
+        Arc::new(UInt64Array::from_iter_values(rows.iter().map(|r| r.n).chain(deltas.iter().map(|r| r.n)))),
+        sobol(|r| r.given.0),
+        sobol(|r| r.given.1),
+        sobol(|r| r.given.2),
+        delta(|r| r.report_years),
+        delta(|r| r.delta.0),
+        delta(|r| r.delta.1),
+        delta(|r| r.delta.2),
     ];
     let mut fields =
         vec![Field::new("output", DataType::Utf8, false), Field::new("factor", DataType::Utf8, false)];
     for name in ["s1", "s1_low", "s1_high", "st", "st_low", "st_high"] {
-        fields.push(Field::new(name, DataType::Float64, false));
+        fields.push(Field::new(name, DataType::Float64, true));
     }
     fields.push(Field::new("n", DataType::UInt64, false));
-    for name in ["s1_given", "s1_given_low", "s1_given_high"] {
-        fields.push(Field::new(name, DataType::Float64, false));
+    for name in
+        ["s1_given", "s1_given_low", "s1_given_high", "report_years", "delta", "delta_low", "delta_high"]
+    {
+        fields.push(Field::new(name, DataType::Float64, true));
     }
     RecordBatch::try_new(Arc::new(Schema::new(fields).with_metadata(provenance.metadata())), columns)
 }
