@@ -143,6 +143,11 @@ enum Command {
         /// Which files to write.
         #[arg(long, value_enum, default_value = "both")]
         format: plot::Format,
+        /// A regime map of a campaign over two factor columns of its
+        /// runs.arrow, as FACTOR_X,FACTOR_Y: each regime's probability per
+        /// cell (figures/regime_map) and DIR/regime_map.arrow.
+        #[arg(long, value_name = "FACTOR_X,FACTOR_Y")]
+        map: Option<String>,
     },
     /// The geomagnetic field as the engine sees it at a point (IGRF-14 or the dipole).
     Field(despin::field::FieldArgs),
@@ -232,7 +237,7 @@ fn main() -> ExitCode {
             })
             .and_then(|_| {
                 if plots && !sharded {
-                    commands::plot::plot_command(&output, None, None, plot::Format::Both)
+                    commands::plot::plot_command(&output, None, None, plot::Format::Both, None)
                 } else {
                     Ok(())
                 }
@@ -265,7 +270,7 @@ fn main() -> ExitCode {
             };
             commands::sensitivity::sensitivity_command(&args).and_then(|_| {
                 if plots {
-                    commands::plot::plot_command(&output, None, None, plot::Format::Both)
+                    commands::plot::plot_command(&output, None, None, plot::Format::Both, None)
                 } else {
                     Ok(())
                 }
@@ -275,8 +280,8 @@ fn main() -> ExitCode {
         Command::Slurm(args) => commands::slurm::slurm_command(&args),
         Command::Field(args) => commands::field::field_command(&args),
         Command::Status { dir } => commands::status::status_command(&dir),
-        Command::Plot { input, orbits, output, format } => {
-            commands::plot::plot_command(&input, orbits.as_deref(), output.as_deref(), format)
+        Command::Plot { input, orbits, output, format, map } => {
+            commands::plot::plot_command(&input, orbits.as_deref(), output.as_deref(), format, map.as_deref())
         }
         Command::Scenarios { show: None } => {
             commands::scenarios::list();

@@ -512,5 +512,39 @@ report_years = [0.5]
     // From runs.arrow alone, the same bytes.
     ok(&despin(&["analyze", "d"], &dir));
     assert_eq!(bytes(path.clone()), first);
+
+    // The regime map over the tensor and |m|: a row per cell and regime,
+    // every classified run in one cell, and the figure.
+    let (x, y) = ("body.magnetic_tensor.scale_s_m4", "body.residual_moment.magnitude_a_m2");
+    ok(&despin(&["plot", "d", "--map", &format!("{x},{y}")], &dir));
+    assert!(dir.join("d/figures/regime_map.png").is_file() && dir.join("d/figures/regime_map.svg").is_file());
+    let file = std::fs::File::open(dir.join("d/regime_map.arrow")).unwrap();
+    let map = arrow::ipc::reader::FileReader::try_new(file, None).unwrap().next().unwrap().unwrap();
+    let column = |n: &str| map.column_by_name(n).unwrap_or_else(|| panic!("no column {n}")).clone();
+    let factor_x = column("factor_x");
+    let factor_x = factor_x.as_any().downcast_ref::<arrow::array::StringArray>().unwrap();
+    assert!((0..map.num_rows()).all(|i| factor_x.value(i) == x));
+    let regime = column("regime");
+    let regime = regime.as_any().downcast_ref::<arrow::array::StringArray>().unwrap();
+    let (count, runs) = (column("count"), column("runs"));
+    let count = count.as_any().downcast_ref::<arrow::array::UInt64Array>().unwrap();
+    let runs = runs.as_any().downcast_ref::<arrow::array::UInt64Array>().unwrap();
+    let first_regime = regime.value(0);
+    let cells: Vec<usize> = (0..map.num_rows()).filter(|&i| regime.value(i) == first_regime).collect();
+    assert_eq!(cells.iter().map(|&i| runs.value(i)).sum::<u64>(), 64, "every run in one cell");
+    assert_eq!((0..map.num_rows()).map(|i| count.value(i)).sum::<u64>(), 64, "and in one regime");
+    for (lo, hi, centre) in [("x_low", "x_high", "x"), ("y_low", "y_high", "y")] {
+        let (lo, hi, c) = (column(lo), column(hi), column(centre));
+        let f = |a: &arrow::array::ArrayRef| {
+            a.as_any().downcast_ref::<arrow::array::Float64Array>().unwrap().clone()
+        };
+        let (lo, hi, c) = (f(&lo), f(&hi), f(&c));
+        assert!((0..map.num_rows()).all(|i| lo.value(i) < c.value(i) && c.value(i) < hi.value(i)));
+    }
+    // A factor the campaign does not have is named, with the ones it has.
+    let out = despin(&["plot", "d", "--map", &format!("{x},orbit.nope")], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&out.stderr);
+    assert!(message.contains("no factor column orbit.nope") && message.contains(y), "{message}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -4,14 +4,27 @@ use crate::Failure;
 use crate::figures::*;
 use std::path::{Path, PathBuf};
 
-/// `despin plot INPUT [--orbits FILE]`: a trajectory file (with its
-/// per-orbit statistics) or a campaign directory.
+/// `despin plot INPUT [--orbits FILE] [--map X,Y]`: a trajectory file
+/// (with its per-orbit statistics), a campaign directory, or a campaign's
+/// regime map over two factors.
 pub fn plot_command(
     input: &Path,
     orbits: Option<&Path>,
     out: Option<&Path>,
     format: Format,
+    map: Option<&str>,
 ) -> Result<(), Failure> {
+    if let Some(factors) = map {
+        if !input.is_dir() {
+            return Err(Failure::Input(format!(
+                "--map: {} is not a campaign directory; a map is drawn from a campaign's runs.arrow",
+                input.display()
+            )));
+        }
+        let written = plot_map(input, factors, out, format)?;
+        say_written(&written);
+        return Ok(());
+    }
     if orbits.is_some() && input.is_dir() {
         return Err(Failure::Input(format!(
             "--orbits: {} is a campaign; --orbits goes with a trajectory file",

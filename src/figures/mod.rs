@@ -11,7 +11,9 @@
 //!   empirical CDF when no run is censored), and the final omega/omega_0 of
 //!   every run against the regimes' levels;
 //! - a sensitivity study (DIR/sensitivity.arrow): S1 and ST per factor with
-//!   their intervals, one panel per output.
+//!   their intervals, one panel per output;
+//! - a regime map (`--map X,Y`): each regime's probability over a grid of
+//!   two factors, and the likeliest regime per cell (with regime_map.arrow).
 //!
 //! Every figure is drawn in memory and written through the one atomic
 //! writer (`analysis::io::write_file`).
@@ -58,6 +60,7 @@ macro_rules! render {
 }
 
 mod campaign;
+mod map;
 mod png;
 mod population;
 mod run;
@@ -98,4 +101,5 @@ fn err<E: std::fmt::Display>(e: E) -> String {
 // the common colour-vision deficiencies; its yellow is left out (too pale
 
 pub use campaign::plot_campaign;
+pub use map::plot_map;
 pub use run::{Trajectory, plot_run};

@@ -12,6 +12,7 @@
 
 mod cross;
 mod groups;
+mod map;
 mod population;
 mod ranks;
 mod regimes;
@@ -19,6 +20,7 @@ mod times;
 
 pub use cross::*;
 pub use groups::*;
+pub use map::*;
 pub use population::*;
 pub use ranks::*;
 pub use regimes::*;
