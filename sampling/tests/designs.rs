@@ -263,3 +263,85 @@ fn run_specs_are_plain_data_that_round_trip_through_a_serialiser() {
         }
     }
 }
+
+/// Spearman's rank correlation (no ties).
+fn spearman(a: &[f64], b: &[f64]) -> f64 {
+    let ranks = |x: &[f64]| {
+        let mut order: Vec<usize> = (0..x.len()).collect();
+        order.sort_by(|&i, &j| x[i].total_cmp(&x[j]));
+        let mut r = vec![0.0; x.len()];
+        for (rank, &i) in order.iter().enumerate() {
+            r[i] = rank as f64;
+        }
+        r
+    };
+    let (ra, rb) = (ranks(a), ranks(b));
+    let m = (a.len() as f64 - 1.0) / 2.0;
+    let cov: f64 = ra.iter().zip(&rb).map(|(x, y)| (x - m) * (y - m)).sum();
+    cov / ra.iter().map(|x| (x - m).powi(2)).sum::<f64>()
+}
+
+/// `scenario` with the altitude and the tensor correlated.
+fn correlated(design: &str, runs: u64, spearman: f64) -> String {
+    scenario(design, runs, "\"isotropic\"")
+        + &format!(
+            "[[sampling.correlations]]\nfactors = [\"orbit.altitude_km\", \"body.magnetic_tensor.scale_s_m4\"]\nspearman = {spearman}\n"
+        )
+}
+
+#[test]
+fn correlations_are_imposed_on_monte_carlo_and_latin_hypercube_keeping_the_marginals() {
+    for design in ["monte-carlo", "latin-hypercube"] {
+        let n = 1000;
+        let s = Plan::parse(&correlated(design, n, -0.6), "c.toml").unwrap();
+        let runs = s.runs();
+        let alt: Vec<f64> = runs.iter().map(|r| factor(r, "orbit.altitude_km")).collect();
+        let tensor: Vec<f64> = runs.iter().map(|r| factor(r, "body.magnetic_tensor.scale_s_m4")).collect();
+        let moment: Vec<f64> =
+            runs.iter().map(|r| factor(r, "body.residual_moment.magnitude_a_m2")).collect();
+        let rho = spearman(&alt, &tensor);
+        assert!((rho + 0.6).abs() < 0.03, "{design}: {rho}");
+        assert!(spearman(&alt, &moment).abs() < 0.1, "{design}: the moment is left independent");
+        assert!(alt.iter().all(|a| (700.0..=900.0).contains(a)), "{design}");
+        if design == "latin-hypercube" {
+            // Still one point per stratum of each reordered number.
+            let mut strata: Vec<usize> =
+                alt.iter().map(|a| ((a - 700.0) / 200.0 * n as f64) as usize).collect();
+            strata.sort_unstable();
+            assert_eq!(strata, (0..n as usize).collect::<Vec<_>>());
+        }
+        // A run made alone is the one of the whole plan.
+        assert_eq!(s.run(417).unwrap(), runs[417]);
+    }
+    // Without correlations, a Monte Carlo run is as before: from its stream.
+    let plain = Plan::parse(&scenario("monte-carlo", 1000, "\"isotropic\""), "p.toml").unwrap();
+    let alone = Plan::parse(&scenario("monte-carlo", 1, "\"isotropic\""), "p.toml").unwrap();
+    assert_eq!(plain.run(0).unwrap(), alone.run(0).unwrap());
+}
+
+#[test]
+fn impossible_or_misplaced_correlations_are_refused_by_key() {
+    let refused = |text: String| Plan::parse(&text, "c.toml").unwrap_err().to_string();
+    let not_pd = correlated("monte-carlo", 10, 0.9)
+        + "[[sampling.correlations]]\nfactors = [\"orbit.altitude_km\", \"body.residual_moment.magnitude_a_m2\"]\nspearman = 0.9\n"
+        + "[[sampling.correlations]]\nfactors = [\"body.magnetic_tensor.scale_s_m4\", \"body.residual_moment.magnitude_a_m2\"]\nspearman = -0.9\n";
+    let message = refused(not_pd);
+    assert!(
+        message.contains("sampling.correlations") && message.contains("not positive definite"),
+        "{message}"
+    );
+    assert!(message.contains("orbit.altitude_km ~ body.residual_moment.magnitude_a_m2 0.9"), "{message}");
+    let message = refused(
+        correlated("monte-carlo", 10, 0.5).replace("\"orbit.altitude_km\"", "\"orbit.inclination_deg\""),
+    );
+    assert!(message.contains("orbit.inclination_deg is not a number this scenario draws"), "{message}");
+    assert!(message.contains("drawn: orbit.altitude_km"), "{message}");
+    assert!(refused(correlated("monte-carlo", 10, 1.0)).contains("within (-1, 1)"));
+    assert!(refused(correlated("sobol", 16, 0.5)).contains("monte-carlo and latin-hypercube"));
+    let unknown =
+        correlated("monte-carlo", 10, 0.5).replace("spearman = 0.5", "spearman = 0.5\npearson = 0.5");
+    assert!(refused(unknown).contains("pearson"));
+    // A correlated sample does not grow: its reordering depends on its size.
+    let s = Plan::parse(&correlated("monte-carlo", 10, 0.5), "c.toml").unwrap();
+    assert!(s.size().unwrap_err().contains("reorder the whole sample"));
+}

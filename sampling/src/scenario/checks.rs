@@ -8,6 +8,73 @@ use super::expand::Resolved;
 use super::file::*;
 
 impl ScenarioFile {
+    /// `[[sampling.correlations]]`: on a Monte Carlo or Latin hypercube
+    /// design, each of two distinct drawn numbers by their keys, each pair
+    /// once, a Spearman correlation in (-1, 1), and all of them together a
+    /// correlation matrix (positive definite), else refused naming the
+    /// pairs.
+    fn check_correlations(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
+        let list = &self.sampling.correlations;
+        if list.is_empty() {
+            return Ok(());
+        }
+        let key = "sampling.correlations";
+        let e = |msg: String| Err(at_key(text, file, key, msg));
+        if !matches!(self.sampling.design, Design::MonteCarlo | Design::LatinHypercube) {
+            return e(format!(
+                "correlations are imposed on monte-carlo and latin-hypercube samples (by rank reordering), not on a {:?} design",
+                self.sampling.design
+            ));
+        }
+        if self.population.is_some() {
+            return e("a population draws within each object from its own values; correlations across its inputs are not supported".into());
+        }
+        let drawn: Vec<&'static str> = self
+            .inputs()
+            .into_iter()
+            .filter(|(f, r)| r.len() == 1 && self.number(*f).is_some_and(|n| n.distribution().is_some()))
+            .map(|(f, _)| f.key())
+            .collect();
+        let mut seen: Vec<(String, String)> = Vec::new();
+        for (i, c) in list.iter().enumerate() {
+            let which = format!("correlation {} ({})", i + 1, c.factors.join(", "));
+            if c.factors.len() != 2 {
+                return e(format!("{which}: factors must name two numbers, got {}", c.factors.len()));
+            }
+            if c.factors[0] == c.factors[1] {
+                return e(format!("{which}: a number is not correlated with itself"));
+            }
+            for f in &c.factors {
+                if !drawn.contains(&f.as_str()) {
+                    return e(format!(
+                        "{which}: {f} is not a number this scenario draws from a distribution (drawn: {})",
+                        if drawn.is_empty() { "none".to_string() } else { drawn.join(", ") }
+                    ));
+                }
+            }
+            if !(c.spearman.is_finite() && c.spearman.abs() < 1.0) {
+                return e(format!("{which}: spearman must be within (-1, 1), got {}", c.spearman));
+            }
+            let mut pair = (c.factors[0].clone(), c.factors[1].clone());
+            if pair.0 > pair.1 {
+                std::mem::swap(&mut pair.0, &mut pair.1);
+            }
+            if seen.contains(&pair) {
+                return e(format!("{which}: this pair is given twice"));
+            }
+            seen.push(pair);
+        }
+        if !super::correlations::is_positive_definite(&self.correlation_pairs()) {
+            let pairs: Vec<String> =
+                list.iter().map(|c| format!("{} ~ {} {}", c.factors[0], c.factors[1], c.spearman)).collect();
+            return e(format!(
+                "these correlations cannot hold together (their matrix, with 0 for every pair not given, is not positive definite): {}",
+                pairs.join("; ")
+            ));
+        }
+        Ok(())
+    }
+
     /// The structural checks, independent of the drawn values.
     pub(super) fn check_static(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
         let e = |key: &str, msg: String| Err(at_key(text, file, key, msg));
@@ -36,6 +103,7 @@ impl ScenarioFile {
             }
             _ => {}
         }
+        self.check_correlations(text, file)?;
         for (factor, n) in self.numbers() {
             let Some(n) = n else { continue };
             let key = factor.entry();

@@ -14,6 +14,7 @@ use crate::factor::{Factor, FactorValue, Value};
 use crate::seeds::{DESIGN_STREAM, stream, uniform01};
 use crate::spec::{DesignPosition, RunSpec};
 
+use super::correlations::{Pair, impose};
 use super::file::*;
 
 /// One cell of a scenario: its scenario and, for the stratified designs,
@@ -208,6 +209,25 @@ impl ScenarioFile {
         inputs
     }
 
+    /// The unit coordinate of the drawn number whose key is `key`.
+    pub(super) fn coordinate_of(&self, key: &str) -> Option<usize> {
+        self.inputs().into_iter().find(|(f, r)| f.key() == key && r.len() == 1).map(|(_, r)| r.start)
+    }
+
+    /// `[[sampling.correlations]]` as pairs of unit coordinates (those
+    /// whose keys are not drawn numbers are left out here: the checks
+    /// refuse them at parse).
+    pub(super) fn correlation_pairs(&self) -> Vec<Pair> {
+        self.sampling
+            .correlations
+            .iter()
+            .filter_map(|c| {
+                let [a, b] = [c.factors.first()?, c.factors.get(1)?].map(|k| self.coordinate_of(k));
+                Some(Pair { a: a?, b: b?, spearman: c.spearman })
+            })
+            .collect()
+    }
+
     /// Whether K's initial direction is drawn per run (isotropic, or in a
     /// cone): a factor of two uniforms.
     pub(super) fn drawn_initial(&self) -> bool {
@@ -282,6 +302,16 @@ impl ScenarioFile {
                     }
                     cols.push(perm.iter().map(|&p| (p as f64 + uniform01(&mut rng)) / n as f64).collect());
                 }
+                impose(&mut cols, &self.correlation_pairs(), &mut rng);
+                (0..n).map(|k| cols.iter().map(|c| c[k]).collect()).collect()
+            }
+            // Correlated Monte Carlo: the whole sample is drawn at once (from
+            // the design stream) so that it can be reordered.
+            Design::MonteCarlo if !self.sampling.correlations.is_empty() => {
+                let mut rng = stream(seed, DESIGN_STREAM - cell);
+                let mut cols: Vec<Vec<f64>> =
+                    (0..d).map(|_| (0..n).map(|_| uniform01(&mut rng)).collect()).collect();
+                impose(&mut cols, &self.correlation_pairs(), &mut rng);
                 (0..n).map(|k| cols.iter().map(|c| c[k]).collect()).collect()
             }
             Design::Sobol => (0..n).map(|k| sobol_point(k, 0, d, scramble)).collect(),

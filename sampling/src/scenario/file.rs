@@ -217,6 +217,22 @@ pub struct Sampling {
     /// The cap on the campaign's runs when growing to `target_halfwidth`.
     #[serde(default)]
     pub max_runs: Option<u64>,
+    /// Rank correlations imposed on the drawn numbers of a Monte Carlo or
+    /// Latin hypercube sample (`[[sampling.correlations]]`), by Iman and
+    /// Conover's rank reordering. Default: none (independent inputs).
+    #[serde(default)]
+    pub correlations: Vec<Correlation>,
+}
+
+/// One `[[sampling.correlations]]`: the Spearman rank correlation of two
+/// drawn numbers, by their keys.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Correlation {
+    /// The two numbers' keys (`body.magnetic_tensor.scale_s_m4`, ...).
+    pub factors: Vec<String>,
+    /// Their Spearman rank correlation, in (-1, 1).
+    pub spearman: f64,
 }
 
 /// `[population]`.

@@ -40,6 +40,9 @@ impl Plan {
         if !file.cells.is_empty() {
             return Err("its [[cells]] are numbered cell after cell, so growing one would renumber the runs of the next: give each cell its own scenario, or make them a [population]".into());
         }
+        if !file.sampling.correlations.is_empty() {
+            return Err("its correlations reorder the whole sample, so at another size every run's values would move: run a new campaign at the size you want".into());
+        }
         match file.sampling.design {
             Design::Factorial => {
                 Err("a factorial design has one run per combination of levels: there is nothing to add".into())

@@ -49,6 +49,7 @@
 //! - [`growth`]: which plans can take more runs.
 
 mod checks;
+mod correlations;
 mod error;
 mod expand;
 pub mod file;
