@@ -491,7 +491,8 @@ report_years = [0.5]
         // Only delta rows here (no Sobol' indices without a Saltelli design).
         assert!(arrow::array::Array::is_null(&s1, i) && arrow::array::Array::is_valid(&delta, i), "row {i}");
         assert!(inputs.contains(&factor.value(i)), "{}", factor.value(i));
-        assert!((-0.05..=1.0).contains(&delta.value(i)) && low.value(i) <= high.value(i), "row {i}");
+        assert!((0.0..=1.0).contains(&delta.value(i)), "row {i}");
+        assert!(low.value(i) <= delta.value(i) && delta.value(i) <= high.value(i), "row {i}");
         seen.insert((
             output.value(i).to_string(),
             format!("{}", years.value(i)),

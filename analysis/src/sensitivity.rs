@@ -198,7 +198,15 @@ pub fn first_order_given_data(
     level: f64,
     seed: u64,
 ) -> Vec<(f64, f64, f64)> {
-    given_data(y, bins, block, resamples, level, seed, correlation_ratio)
+    let (point, boot) = given_data(y, bins, block, resamples, seed, correlation_ratio);
+    point
+        .into_iter()
+        .zip(boot)
+        .map(|(s, v)| {
+            let (low, high) = percentile_interval(v, level);
+            (s, low, high)
+        })
+        .collect()
 }
 
 /// Borgonovo's moment-independent index of a categorical output from given
@@ -219,23 +227,40 @@ pub fn delta_given_data(
     seed: u64,
 ) -> Vec<(f64, f64, f64)> {
     let y: Vec<f64> = classes.iter().map(|&c| c as f64).collect();
-    given_data(&y, bins, block, resamples, level, seed, |y, bins, weight| {
+    let (point, boot) = given_data(&y, bins, block, resamples, seed, |y, bins, weight| {
         let classes: Vec<usize> = y.iter().map(|&c| c as usize).collect();
         categorical_delta(&classes, bins, weight)
-    })
+    });
+    // The bootstrap's spread about its own median, about the estimate: a
+    // resample's repeated runs make its bins noisier, so its correction
+    // larger and its estimates lower than the sample's (on a regime set by
+    // a two-level input, the percentile interval fell wholly below the
+    // estimate); the spread is what the resamples tell.
+    point
+        .into_iter()
+        .zip(boot)
+        .map(|(d, v)| {
+            let mut sorted: Vec<f64> = v.into_iter().filter(|x| x.is_finite()).collect();
+            sorted.sort_by(f64::total_cmp);
+            let (low, high) = percentile_interval(sorted.clone(), level);
+            let median = crate::stats::quantile_sorted(&sorted, 0.5).unwrap_or(f64::NAN);
+            (d, (d - (median - low)).max(0.0), (d + (high - median)).min(1.0))
+        })
+        .collect()
 }
 
 /// One estimator from given data for every input, with its seeded block
-/// bootstrap: (estimate, low, high) per input.
+/// bootstrap: the estimates, and per input the resamples' estimates.
+type GivenData = (Vec<f64>, Vec<Vec<f64>>);
+
 fn given_data(
     y: &[f64],
     bins: &[Vec<usize>],
     block: &[usize],
     resamples: usize,
-    level: f64,
     seed: u64,
     estimator: impl Fn(&[f64], &[usize], &[f64]) -> f64,
-) -> Vec<(f64, f64, f64)> {
+) -> GivenData {
     let blocks = block.iter().max().map_or(0, |b| b + 1);
     let ones = vec![1.0; y.len()];
     let point: Vec<f64> = bins.iter().map(|b| estimator(y, b, &ones)).collect();
@@ -248,14 +273,7 @@ fn given_data(
             boot[i].push(estimator(y, b, &weight));
         }
     }
-    point
-        .into_iter()
-        .zip(boot)
-        .map(|(s, v)| {
-            let (low, high) = percentile_interval(v, level);
-            (s, low, high)
-        })
-        .collect()
+    (point, boot)
 }
 
 /// The binned delta of `classes` over `bins`, with `weight` per point
