@@ -250,8 +250,13 @@ pub fn delta_report(deltas: &[DeltaRow]) -> String {
             deltas.iter().filter(|r| r.output == output && r.report_years == t).collect();
         group.sort_by(|a, b| b.delta.0.total_cmp(&a.delta.0));
         let floor = group.iter().find(|r| r.factor == "dummy").map_or(f64::NAN, |r| r.delta.2);
-        let label =
-            if output == "regime" { format!("regime at {t} y") } else { format!("{output} (classes)") };
+        let label = if output == "regime" {
+            format!("regime at {t} y")
+        } else {
+            format!(
+                "{output} (five classes of equal count, and one of the runs still braking at the horizon)"
+            )
+        };
         text += &format!("  {label} ({} runs):\n", group[0].n);
         for r in group {
             let (d, lo, hi) = r.delta;
