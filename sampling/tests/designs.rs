@@ -345,3 +345,44 @@ fn impossible_or_misplaced_correlations_are_refused_by_key() {
     let s = Plan::parse(&correlated("monte-carlo", 10, 0.5), "c.toml").unwrap();
     assert!(s.size().unwrap_err().contains("reorder the whole sample"));
 }
+
+#[test]
+fn a_grid_crosses_two_numbers_at_their_strata_centres_and_draws_the_rest() {
+    let text = scenario("grid", 3, "\"isotropic\"").replace(
+        "runs = 3\n",
+        "runs = 3\ngrid = [\"orbit.altitude_km\", \"body.magnetic_tensor.scale_s_m4\"]\nlevels = 4\n",
+    );
+    let s = Plan::parse(&text, "grid.toml").unwrap();
+    assert_eq!(s.run_count(), 4 * 4 * 3);
+    let runs = s.runs();
+    let alt: Vec<f64> = runs.iter().map(|r| factor(r, "orbit.altitude_km")).collect();
+    let tensor: Vec<f64> = runs.iter().map(|r| factor(r, "body.magnetic_tensor.scale_s_m4")).collect();
+    // Uniform [700, 900] at the centres of four strata; log-uniform
+    // [3e4, 3e5] likewise, in the logarithm.
+    let mut levels = alt.clone();
+    levels.sort_by(f64::total_cmp);
+    levels.dedup();
+    assert_eq!(levels, vec![725.0, 775.0, 825.0, 875.0]);
+    for (k, r) in runs.iter().enumerate() {
+        let (i, j) = ((k / 3) % 4, k / 12);
+        assert_eq!(alt[k], 725.0 + 50.0 * i as f64, "run {k}");
+        let expected = 3e4 * 10f64.powf((j as f64 + 0.5) / 4.0);
+        assert!((tensor[k] / expected - 1.0).abs() < 1e-12, "run {k}: {} vs {expected}", tensor[k]);
+        assert_eq!(s.run(k as u64).unwrap(), *r);
+    }
+    // The moment is drawn, not gridded.
+    let mut moments: Vec<f64> =
+        runs.iter().map(|r| factor(r, "body.residual_moment.magnitude_a_m2")).collect();
+    moments.sort_by(f64::total_cmp);
+    moments.dedup();
+    assert_eq!(moments, vec![0.0, 10.0, 20.0]);
+    // Refused: a grid without its design, levels missing or one, a number
+    // not drawn, and growth.
+    let refused = |t: String| Plan::parse(&t, "g.toml").unwrap_err().to_string();
+    assert!(refused(text.replace("design = \"grid\"", "design = \"monte-carlo\"")).contains("sampling.grid"));
+    assert!(refused(text.replace("levels = 4\n", "")).contains("sampling.levels: is required"));
+    assert!(refused(text.replace("levels = 4", "levels = 1")).contains("2 to 1000"));
+    let message = refused(text.replace("\"orbit.altitude_km\", ", "\"orbit.inclination_deg\", "));
+    assert!(message.contains("orbit.inclination_deg is not a number this scenario draws"), "{message}");
+    assert!(s.size().unwrap_err().contains("grid point by grid point"));
+}

@@ -7,8 +7,12 @@ use crate::regimes::Regime;
 use crate::runs::RunRow;
 use crate::stats::{Z95, wilson_interval};
 
-/// Most cells along one axis.
+/// Most cells along one axis of a drawn factor.
 pub const MAX_CELLS_PER_AXIS: usize = 12;
+
+/// Most distinct values of a factor that get a cell each (a design's
+/// levels, a grid's).
+pub const MAX_LEVELS: usize = 32;
 
 /// Runs a cell should hold on average (so that the grid's side is about
 /// sqrt(runs / this)).
@@ -115,7 +119,7 @@ impl RegimeMap {
 
 /// The map of the final regimes of `rows` over the factor columns `x` and
 /// `y`: the classified runs that have both, binned per axis into a cell per
-/// level (at most [`MAX_CELLS_PER_AXIS`] distinct values) or into cells of
+/// level (at most [`MAX_LEVELS`] distinct values) or into cells of
 /// equal width, about sqrt(runs / [`RUNS_PER_CELL`]) of them (2 to
 /// [`MAX_CELLS_PER_AXIS`]). An error names what is missing: a factor no
 /// run has, or no classified run.
@@ -147,7 +151,7 @@ pub fn regime_map(rows: &[RunRow], x: &str, y: &str) -> Result<RegimeMap, String
         d.len()
     };
     // A factor of few levels gets a cell per level; a drawn one `side`.
-    let most = |v: &[f64]| if levels(v) <= MAX_CELLS_PER_AXIS { MAX_CELLS_PER_AXIS } else { side };
+    let most = |v: &[f64]| if levels(v) <= MAX_LEVELS { MAX_LEVELS } else { side };
     let (ax, ay) = (Axis::of(x, &xs, most(&xs)), Axis::of(y, &ys, most(&ys)));
     let regimes: Vec<Regime> = Regime::ALL.into_iter().filter(|g| points.iter().any(|p| p.2 == *g)).collect();
     let (nx, ny) = (ax.centres.len(), ay.centres.len());

@@ -75,6 +75,59 @@ impl ScenarioFile {
         Ok(())
     }
 
+    /// `design = "grid"`: `grid` names two distinct numbers the scenario
+    /// draws from distributions, `levels` is 2 to 1000; and neither key
+    /// without that design.
+    fn check_grid(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
+        let s = &self.sampling;
+        let e = |key: &str, msg: String| Err(at_key(text, file, key, msg));
+        if s.design != Design::Grid {
+            if !s.grid.is_empty() {
+                return e("sampling.grid", "is the grid design's: give design = \"grid\"".into());
+            }
+            if s.levels.is_some() {
+                return e("sampling.levels", "is the grid design's: give design = \"grid\"".into());
+            }
+            return Ok(());
+        }
+        if self.population.is_some() {
+            return e(
+                "sampling.design",
+                "a population draws within each object: monte-carlo, latin-hypercube or sobol".into(),
+            );
+        }
+        let drawn: Vec<&'static str> = self
+            .inputs()
+            .into_iter()
+            .filter(|(f, r)| r.len() == 1 && self.number(*f).is_some_and(|n| n.distribution().is_some()))
+            .map(|(f, _)| f.key())
+            .collect();
+        if s.grid.len() != 2 || s.grid[0] == s.grid[1] {
+            return e(
+                "sampling.grid",
+                format!("must name two distinct numbers the scenario draws (drawn: {})", drawn.join(", ")),
+            );
+        }
+        for k in &s.grid {
+            if !drawn.contains(&k.as_str()) {
+                return e(
+                    "sampling.grid",
+                    format!(
+                        "{k} is not a number this scenario draws from a distribution (drawn: {})",
+                        drawn.join(", ")
+                    ),
+                );
+            }
+        }
+        match s.levels {
+            Some(n) if (2..=1000).contains(&n) => Ok(()),
+            Some(n) => e("sampling.levels", format!("must be 2 to 1000 levels per number, got {n}")),
+            None => {
+                e("sampling.levels", "is required for a grid: the levels of each of its two numbers".into())
+            }
+        }
+    }
+
     /// The structural checks, independent of the drawn values.
     pub(super) fn check_static(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
         let e = |key: &str, msg: String| Err(at_key(text, file, key, msg));
@@ -104,6 +157,7 @@ impl ScenarioFile {
             _ => {}
         }
         self.check_correlations(text, file)?;
+        self.check_grid(text, file)?;
         for (factor, n) in self.numbers() {
             let Some(n) = n else { continue };
             let key = factor.entry();

@@ -278,6 +278,10 @@ impl ScenarioFile {
             Design::Saltelli => {
                 (self.sampling.runs.unwrap_or(0) as usize).saturating_mul(self.inputs().len() + 2)
             }
+            Design::Grid => {
+                let levels = self.sampling.levels.unwrap_or(0) as usize;
+                levels.saturating_mul(levels).saturating_mul(self.sampling.runs.unwrap_or(0) as usize)
+            }
             _ => self.sampling.runs.unwrap_or(0) as usize,
         }
     }
@@ -304,6 +308,29 @@ impl ScenarioFile {
                 }
                 impose(&mut cols, &self.correlation_pairs(), &mut rng);
                 (0..n).map(|k| cols.iter().map(|c| c[k]).collect()).collect()
+            }
+            // A grid: its two numbers at the centres of `levels` strata each,
+            // the first fastest, `runs` points per grid point; the other
+            // coordinates drawn from the design stream.
+            Design::Grid => {
+                let levels = self.sampling.levels.unwrap_or(0) as usize;
+                let axes: Vec<Option<usize>> =
+                    self.sampling.grid.iter().map(|k| self.coordinate_of(k)).collect();
+                let mut rng = stream(seed, DESIGN_STREAM - cell);
+                let mut points = Vec::with_capacity(self.points());
+                for g in 0..levels * levels {
+                    let at = [g % levels, g / levels].map(|i| (i as f64 + 0.5) / levels as f64);
+                    for _ in 0..n {
+                        let point: Vec<f64> = (0..d)
+                            .map(|c| match axes.iter().position(|a| *a == Some(c)) {
+                                Some(axis) => at[axis],
+                                None => uniform01(&mut rng),
+                            })
+                            .collect();
+                        points.push(point);
+                    }
+                }
+                points
             }
             // Correlated Monte Carlo: the whole sample is drawn at once (from
             // the design stream) so that it can be reordered.

@@ -197,6 +197,10 @@ pub enum Design {
     Sobol,
     /// Saltelli's cross-design (A, B, A_B^i).
     Saltelli,
+    /// A full-factorial grid over two drawn numbers (`grid`, `levels` each,
+    /// at the centres of equal-probability strata), `runs` runs per grid
+    /// point with the other uncertain inputs drawn: a regime map's design.
+    Grid,
 }
 
 /// `[sampling]`.
@@ -222,6 +226,12 @@ pub struct Sampling {
     /// Conover's rank reordering. Default: none (independent inputs).
     #[serde(default)]
     pub correlations: Vec<Correlation>,
+    /// A grid design's two numbers, by their keys.
+    #[serde(default)]
+    pub grid: Vec<String>,
+    /// A grid design's levels per number.
+    #[serde(default)]
+    pub levels: Option<u64>,
 }
 
 /// One `[[sampling.correlations]]`: the Spearman rank correlation of two

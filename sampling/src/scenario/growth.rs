@@ -48,6 +48,7 @@ impl Plan {
                 Err("a factorial design has one run per combination of levels: there is nothing to add".into())
             }
             Design::LatinHypercube => Err(latin()),
+            Design::Grid => Err("a grid's runs are numbered grid point by grid point, so more runs per point would renumber the points after the first: run a new campaign at the size you want".into()),
             Design::Saltelli => Err("a saltelli design's rows come in base points of k + 2 for its estimators: run `despin sensitivity` at the size you want".into()),
             Design::MonteCarlo | Design::Sobol => {
                 Ok(Size { key: "sampling.runs", count: file.sampling.runs.unwrap_or(0), runs_per_count: directions })
