@@ -29,12 +29,7 @@ impl ScenarioFile {
         if self.population.is_some() {
             return e("a population draws within each object from its own values; correlations across its inputs are not supported".into());
         }
-        let drawn: Vec<&'static str> = self
-            .inputs()
-            .into_iter()
-            .filter(|(f, r)| r.len() == 1 && self.number(*f).is_some_and(|n| n.distribution().is_some()))
-            .map(|(f, _)| f.key())
-            .collect();
+        let drawn = self.drawn_numbers();
         let mut seen: Vec<(String, String)> = Vec::new();
         for (i, c) in list.iter().enumerate() {
             let which = format!("correlation {} ({})", i + 1, c.factors.join(", "));
@@ -96,12 +91,7 @@ impl ScenarioFile {
                 "a population draws within each object: monte-carlo, latin-hypercube or sobol".into(),
             );
         }
-        let drawn: Vec<&'static str> = self
-            .inputs()
-            .into_iter()
-            .filter(|(f, r)| r.len() == 1 && self.number(*f).is_some_and(|n| n.distribution().is_some()))
-            .map(|(f, _)| f.key())
-            .collect();
+        let drawn = self.drawn_numbers();
         if s.grid.len() != 2 || s.grid[0] == s.grid[1] {
             return e(
                 "sampling.grid",

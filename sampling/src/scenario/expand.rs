@@ -209,6 +209,16 @@ impl ScenarioFile {
         inputs
     }
 
+    /// The keys of the numbers drawn from a distribution (those a grid or a
+    /// correlation can name), in unit-coordinate order.
+    pub(super) fn drawn_numbers(&self) -> Vec<&'static str> {
+        self.inputs()
+            .into_iter()
+            .filter(|(f, r)| r.len() == 1 && self.number(*f).is_some_and(|n| n.distribution().is_some()))
+            .map(|(f, _)| f.key())
+            .collect()
+    }
+
     /// The unit coordinate of the drawn number whose key is `key`.
     pub(super) fn coordinate_of(&self, key: &str) -> Option<usize> {
         self.inputs().into_iter().find(|(f, r)| f.key() == key && r.len() == 1).map(|(_, r)| r.start)
