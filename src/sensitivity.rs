@@ -18,7 +18,8 @@ use analysis::io::{DeltaRow, Provenance, SensitivityRow, TableFormat, sensitivit
 use analysis::regimes::Regime;
 use analysis::runs::{CampaignInfo, DesignRow, FactorId, RunRow, factor_columns};
 use analysis::sensitivity::{
-    SaltelliOutputs, delta_given_data, dummy_input, first_order_given_data, input_bins, sobol_indices,
+    SaltelliOutputs, delta_given_data, dummy_direction, dummy_input, first_order_given_data, input_bins,
+    sobol_indices,
 };
 
 use crate::Failure;
@@ -143,9 +144,23 @@ pub fn deltas(rows: &[RunRow], info: &CampaignInfo, seed: u64) -> Result<Vec<Del
             (0..values[0].len()).map(|c| values.iter().map(|v| v[c]).collect()).collect();
         bins.push(input_bins(&columns.iter().map(Vec::as_slice).collect::<Vec<_>>()));
     }
+    // Which inputs are directions (binned by two angles).
+    let mut direction: Vec<bool> = inputs
+        .iter()
+        .map(|input| coordinates(&rows[points[0].0], input).is_some_and(|c| c.len() == 2))
+        .collect();
     let dummy: Vec<f64> = points.iter().map(|(i, _)| dummy_input(seed, rows[*i].run_id)).collect();
     bins.push(input_bins(&[&dummy]));
-    let names: Vec<String> = inputs.iter().cloned().chain(["dummy".to_string()]).collect();
+    let mut names: Vec<String> = inputs.iter().cloned().chain(["dummy".to_string()]).collect();
+    direction.push(false);
+    if direction.iter().any(|d| *d) {
+        let angles: Vec<(f64, f64)> =
+            points.iter().map(|(i, _)| dummy_direction(seed, rows[*i].run_id)).collect();
+        let (polar, azimuth): (Vec<f64>, Vec<f64>) = angles.into_iter().unzip();
+        bins.push(input_bins(&[&polar, &azimuth]));
+        names.push("dummy_direction".into());
+        direction.push(true);
+    }
     let mut out = Vec::new();
     let mut estimate = |output: &str, years: f64, class: &dyn Fn(&RunRow) -> Option<usize>| {
         let kept: Vec<usize> = (0..points.len()).filter(|&p| class(&rows[points[p].0]).is_some()).collect();
@@ -168,13 +183,14 @@ pub fn deltas(rows: &[RunRow], info: &CampaignInfo, seed: u64) -> Result<Vec<Del
             .collect();
         let kept_bins: Vec<Vec<usize>> = bins.iter().map(|b| kept.iter().map(|&p| b[p]).collect()).collect();
         let d = delta_given_data(&classes, &kept_bins, &block, RESAMPLES, 0.95, seed);
-        for (factor, delta) in names.iter().zip(d) {
+        for ((factor, delta), &direction) in names.iter().zip(d).zip(&direction) {
             out.push(DeltaRow {
                 output: output.into(),
                 factor: factor.clone(),
                 report_years: years,
                 delta,
                 n: kept.len() as u64,
+                direction,
             });
         }
     };
@@ -236,7 +252,7 @@ pub fn delta_report(deltas: &[DeltaRow]) -> String {
         return String::new();
     }
     let mut text = String::from(
-        "\nWhat decides the regime (Borgonovo's delta: the mean total-variation distance between the regime's distribution given the input and over all runs, 95% bootstrap interval; `dummy` is an input no run sees, the noise floor):\n",
+        "\nWhat decides the regime (Borgonovo's delta: the mean total-variation distance between the regime's distribution given the input and over all runs, 95% bootstrap interval; `dummy` is a number no run sees, the noise floor of the numbers, and `dummy_direction` a direction, that of the directions):\n",
     );
     let mut keys: Vec<(&str, f64)> = Vec::new();
     for r in deltas {
@@ -249,7 +265,12 @@ pub fn delta_report(deltas: &[DeltaRow]) -> String {
         let mut group: Vec<&DeltaRow> =
             deltas.iter().filter(|r| r.output == output && r.report_years == t).collect();
         group.sort_by(|a, b| b.delta.0.total_cmp(&a.delta.0));
-        let floor = group.iter().find(|r| r.factor == "dummy").map_or(f64::NAN, |r| r.delta.2);
+        // Each input against the dummy of its kind: a number's bins hold
+        // more runs than a direction's cells, so their floors differ.
+        let floor = |direction: bool| {
+            let dummy = if direction { "dummy_direction" } else { "dummy" };
+            group.iter().find(|r| r.factor == dummy).map_or(f64::NAN, |r| r.delta.2)
+        };
         let label = if output == "regime" {
             format!("regime at {t} y")
         } else {
@@ -258,9 +279,10 @@ pub fn delta_report(deltas: &[DeltaRow]) -> String {
             )
         };
         text += &format!("  {label} ({} runs):\n", group[0].n);
-        for r in group {
+        for r in &group {
             let (d, lo, hi) = r.delta;
-            let mark = if r.factor != "dummy" && lo > floor { "  above the floor" } else { "" };
+            let dummy = r.factor.starts_with("dummy");
+            let mark = if !dummy && lo > floor(r.direction) { "  above the floor" } else { "" };
             text += &format!("    {:<w$} {d:>6.3} [{lo:>6.3}, {hi:>6.3}]{mark}\n", r.factor);
         }
     }

@@ -485,6 +485,7 @@ report_years = [0.5]
         "body.residual_moment.direction",
         "initial.direction",
         "dummy",
+        "dummy_direction",
     ];
     let mut seen = std::collections::BTreeSet::new();
     for i in 0..batch.num_rows() {
@@ -508,6 +509,9 @@ report_years = [0.5]
         (0..batch.num_rows()).find(|&i| output.value(i) == out && factor.value(i) == f).unwrap()
     };
     let (tensor, dummy) = (row("deceleration_days", inputs[0]), row("deceleration_days", "dummy"));
+    // A direction's floor is its own dummy's: its cells hold fewer runs.
+    let (numbers, directions) = (row("regime", "dummy"), row("regime", "dummy_direction"));
+    assert!(delta.value(numbers) >= 0.0 && delta.value(directions) >= 0.0);
     assert!(delta.value(tensor) > high.value(dummy), "{report}");
     assert!(low.value(tensor) > delta.value(dummy), "{report}");
     // From runs.arrow alone, the same bytes.

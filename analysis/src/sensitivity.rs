@@ -321,19 +321,32 @@ pub fn categorical_delta(classes: &[usize], bins: &[usize], weight: &[f64]) -> f
     delta
 }
 
-/// The dummy input of run `run_id` of a campaign with seed `seed`: a
-/// uniform number in [0, 1) that no run ever sees, the first 53 bits of
-/// ChaCha20 keyed by the seed (its little-endian bytes) with `b"dummy-in"`
-/// in the key's second eight bytes, on stream `run_id`. A function of the
-/// run's identity alone, so runs.arrow recomputes it; estimated like any
-/// input, it shows the estimators' noise floor.
-pub fn dummy_input(seed: u64, run_id: u64) -> f64 {
+/// The dummy inputs of run `run_id` of a campaign with seed `seed`:
+/// uniform numbers in [0, 1) that no run ever sees, the first 53 bits of
+/// the first words of ChaCha20 keyed by the seed (its little-endian bytes)
+/// with `b"dummy-in"` in the key's second eight bytes, on stream `run_id`.
+/// A function of the run's identity alone, so runs.arrow recomputes them;
+/// estimated like any input, they show the estimators' noise floor.
+fn dummy_uniforms(seed: u64, run_id: u64) -> [f64; 3] {
     let mut key = [0u8; 32];
     key[..8].copy_from_slice(&seed.to_le_bytes());
     key[8..16].copy_from_slice(b"dummy-in");
     let mut rng = ChaCha20Rng::from_seed(key);
     rng.set_stream(run_id);
-    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    std::array::from_fn(|_| (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64))
+}
+
+/// The dummy number of a run ([`dummy_uniforms`]' first).
+pub fn dummy_input(seed: u64, run_id: u64) -> f64 {
+    dummy_uniforms(seed, run_id)[0]
+}
+
+/// The dummy direction of a run, isotropic, as (polar angle, azimuth) in
+/// degrees (from [`dummy_uniforms`]' second and third): binned like a drawn
+/// direction, so that a direction's estimate has a floor of its own kind.
+pub fn dummy_direction(seed: u64, run_id: u64) -> (f64, f64) {
+    let [_, a, b] = dummy_uniforms(seed, run_id);
+    ((1.0 - 2.0 * a).clamp(-1.0, 1.0).acos().to_degrees(), 360.0 * b)
 }
 
 /// Ranks 1..n, ties given their mean rank.
@@ -564,6 +577,21 @@ mod tests {
         }
         let mean = estimates.iter().sum::<f64>() / estimates.len() as f64;
         assert!((mean - 0.25).abs() < 0.015, "mean {mean} of {estimates:?}");
+    }
+
+    #[test]
+    fn the_dummies_are_fixed_by_the_run_and_uniform() {
+        assert_eq!(dummy_input(7, 12), dummy_input(7, 12));
+        assert_ne!(dummy_input(7, 12), dummy_input(7, 13));
+        assert_ne!(dummy_input(7, 12), dummy_input(8, 12));
+        let n = 20_000;
+        let u: Vec<f64> = (0..n).map(|k| dummy_input(3, k)).collect();
+        assert!((u.iter().sum::<f64>() / n as f64 - 0.5).abs() < 0.01);
+        // The direction is isotropic: cos(polar) uniform on [-1, 1].
+        let c: Vec<f64> = (0..n).map(|k| dummy_direction(3, k).0.to_radians().cos()).collect();
+        assert!((c.iter().sum::<f64>() / n as f64).abs() < 0.02);
+        assert!((c.iter().map(|x| x * x).sum::<f64>() / n as f64 - 1.0 / 3.0).abs() < 0.01);
+        assert!((0..100).all(|k| (0.0..360.0).contains(&dummy_direction(3, k).1)));
     }
 
     /// Given-data indices of `f` from the A and B points of `design`'s

@@ -79,6 +79,9 @@ pub struct DeltaRow {
     pub delta: (f64, f64, f64),
     /// Points used.
     pub n: u64,
+    /// Whether the input is a direction (whose noise floor is the dummy
+    /// direction's, not the dummy number's); not a column.
+    pub direction: bool,
 }
 
 /// `sensitivity.arrow`: `output`, `factor`, `s1`, `s1_low`, `s1_high`, `st`,
