@@ -249,8 +249,9 @@ class Campaign:
     ``population`` (the aggregate tables; ``None`` when the campaign has
     none, as the command line writes no cross table for a design without
     named moment directions, and a population summary only for a
-    population), and ``sensitivity`` (a Saltelli campaign's Sobol' indices,
-    else ``None``). Every table keeps its schema metadata: the provenance
+    population), and ``sensitivity`` (Borgonovo's delta of the final regime
+    for any campaign of two or more drawn inputs, and a Saltelli campaign's
+    Sobol' indices; else ``None``). Every table keeps its schema metadata: the provenance
     (``despin.version``, ``despin.scenario``, ``despin.seed``).
     """
 
@@ -276,6 +277,26 @@ class Campaign:
         ``"svg"`` or ``"both"``. Returns the paths written; in a notebook,
         ``IPython.display.Image(path)`` shows one."""
         return plot(self.out_dir, out_dir=out_dir, format=format)
+
+    def regime_map(
+        self,
+        x: str,
+        y: str,
+        out_dir: Union[None, str, "os.PathLike[str]"] = None,
+        format: str = "png",
+    ) -> Tuple["pyarrow.Table", List[Path]]:
+        """Each final regime's probability over a grid of the factor
+        columns ``x`` and ``y`` of runs.arrow, as ``despin plot DIR --map
+        X,Y`` makes it: writes DIR/regime_map.arrow and the figure
+        ``regime_map`` (into ``out_dir``, default the campaign's
+        ``figures/``), and returns ``(table, figures)``: regime_map.arrow
+        (a row per cell and regime) and the figure paths. A factor the
+        campaign does not have raises :class:`CampaignError` naming the
+        ones it has."""
+        written = [Path(p) for p in _despin.plot_map(
+            os.fspath(self.out_dir), x, y, None if out_dir is None else os.fspath(out_dir), format
+        )]
+        return self._table("regime_map"), [p for p in written if p.suffix in (".png", ".svg")]
 
     def __repr__(self) -> str:
         return f"Campaign({os.fspath(self.out_dir)!r}, runs={self.runs.num_rows})"

@@ -443,6 +443,28 @@ fn plot(
     .map_err(|f| failure(py, f))
 }
 
+/// A campaign's regime map over two factor columns, as `despin plot DIR
+/// --map X,Y` draws it: writes DIR/regime_map.arrow and the figure, and
+/// returns the paths written (the table first).
+#[pyfunction]
+#[pyo3(signature = (dir, x, y, out_dir=None, format="png"))]
+fn plot_map(
+    py: Python<'_>,
+    dir: PathBuf,
+    x: &str,
+    y: &str,
+    out_dir: Option<PathBuf>,
+    format: &str,
+) -> PyResult<Vec<PathBuf>> {
+    use clap::ValueEnum;
+    let format = despin::figures::Format::from_str(format, true).map_err(|_| {
+        PyValueError::new_err(format!("format={format:?}: expected \"png\", \"svg\" or \"both\""))
+    })?;
+    let factors = format!("{x},{y}");
+    py.detach(|| despin::figures::plot_map(&dir, &factors, out_dir.as_deref(), format))
+        .map_err(|f| failure(py, f))
+}
+
 /// The geomagnetic field at a point, as `despin field` gives it: a dict of
 /// the north, east and down components and the total (nT), and the
 /// gradient in those axes (nT/km).
@@ -523,6 +545,7 @@ fn _despin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_table, m)?)?;
     m.add_function(wrap_pyfunction!(check_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(plot, m)?)?;
+    m.add_function(wrap_pyfunction!(plot_map, m)?)?;
     m.add_function(wrap_pyfunction!(field, m)?)?;
     m.add_function(wrap_pyfunction!(zero_copy_probe, m)?)?;
     m.add_function(wrap_pyfunction!(_worker_panic_for_tests, m)?)?;

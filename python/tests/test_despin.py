@@ -380,6 +380,24 @@ def test_plot_draws_the_command_lines_figures(tmp_path, small):
         despin.plot(tmp_path / "c", format="jpeg")
 
 
+def test_a_regime_map_is_the_command_lines(tmp_path, small):
+    c = despin.run(small, out_dir=tmp_path / "c", progress=False)
+    x, y = "body.magnetic_tensor.scale_s_m4", "body.residual_moment.direction.z"
+    table, figures = c.regime_map(x, y, format="svg")
+    assert [p.name for p in figures] == ["regime_map.svg"]
+    assert set(table.column("factor_x").to_pylist()) == {x}
+    # Two levels of F by two moment directions: four cells, every run in one.
+    first = table.column("regime")[0].as_py()
+    cells = [r for r in table.to_pylist() if r["regime"] == first]
+    assert len(cells) == 4 and sum(r["runs"] for r in cells) == c.runs.num_rows
+    assert sorted({r["x"] for r in cells}) == [312500.0, 625000.0]
+    subprocess.run([binary(), "plot", str(tmp_path / "c"), "--map", f"{x},{y}", "-o", str(tmp_path / "cli"),
+                    "--format", "svg"], check=True, capture_output=True)
+    assert figures[0].read_text() == (tmp_path / "cli" / "regime_map.svg").read_text()
+    with pytest.raises(despin.CampaignError, match="no factor column orbit.nope"):
+        c.regime_map(x, "orbit.nope")
+
+
 def test_field_is_the_command_lines(tmp_path):
     out = subprocess.run(
         [binary(), "field", "--epoch", "2013-06-01T00:00:00Z", "--lat", "51.5", "--lon", "-0.1",
