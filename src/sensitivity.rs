@@ -182,7 +182,7 @@ pub fn deltas(rows: &[RunRow], info: &CampaignInfo, seed: u64) -> Result<Vec<Del
             })
             .collect();
         let kept_bins: Vec<Vec<usize>> = bins.iter().map(|b| kept.iter().map(|&p| b[p]).collect()).collect();
-        let d = delta_given_data(&classes, &kept_bins, &block, RESAMPLES, 0.95, seed);
+        let d = delta_given_data(&classes, &kept_bins, &block, delta_resamples(kept.len()), 0.95, seed);
         for ((factor, delta), &direction) in names.iter().zip(d).zip(&direction) {
             out.push(DeltaRow {
                 output: output.into(),
@@ -220,6 +220,14 @@ pub fn deltas(rows: &[RunRow], info: &CampaignInfo, seed: u64) -> Result<Vec<Del
         estimate("deceleration_days", horizon, &class);
     }
     Ok(out)
+}
+
+/// Bootstrap resamples for the delta rows of `n` points: [`RESAMPLES`] up
+/// to 10,000 points, then fewer, `RESAMPLES * 10,000 / n` (at least 100),
+/// so that a campaign of a million runs is not held up minutes by its
+/// intervals (which are narrow there anyway).
+pub fn delta_resamples(n: usize) -> usize {
+    if n <= 10_000 { RESAMPLES } else { (RESAMPLES * 10_000 / n).max(100) }
 }
 
 /// The inputs that vary over `points`: every factor column that every

@@ -294,29 +294,30 @@ fn given_data(
 /// which the dummy input (estimated the same way on the same data) shows.
 pub fn categorical_delta(classes: &[usize], bins: &[usize], weight: &[f64]) -> f64 {
     let k = classes.iter().max().map_or(0, |c| c + 1);
+    let groups = bins.iter().max().map_or(0, |b| b + 1);
     let n: f64 = weight.iter().sum();
     let mut overall = vec![0.0; k];
-    // Per bin: its weight, its squared weights, its weight per class.
-    let mut groups: std::collections::BTreeMap<usize, (f64, f64, Vec<f64>)> = Default::default();
+    // Per bin (bins are numbered densely): its weight, its squared
+    // weights, its weight per class (k per bin, side by side).
+    let (mut nb, mut w2, mut counts) = (vec![0.0; groups], vec![0.0; groups], vec![0.0; groups * k]);
     for ((&c, &b), &w) in classes.iter().zip(bins).zip(weight) {
         if w > 0.0 {
             overall[c] += w;
-            let g = groups.entry(b).or_insert_with(|| (0.0, 0.0, vec![0.0; k]));
-            g.0 += w;
-            g.1 += w * w;
-            g.2[c] += w;
+            nb[b] += w;
+            w2[b] += w * w;
+            counts[b * k + c] += w;
         }
     }
     let p: Vec<f64> = overall.iter().map(|x| x / n).collect();
     let mut delta = 0.0;
-    for (nb, w2, counts) in groups.values() {
-        let effective = nb * nb / w2;
+    for b in (0..groups).filter(|&b| nb[b] > 0.0) {
+        let effective = nb[b] * nb[b] / w2[b];
         let mut distance = 0.0;
         for (c, &pk) in p.iter().enumerate() {
-            let noise = pk * (1.0 - pk) / effective * (1.0 - nb / n);
-            distance += ((counts[c] / nb - pk).powi(2) - noise).max(0.0).sqrt();
+            let noise = pk * (1.0 - pk) / effective * (1.0 - nb[b] / n);
+            distance += ((counts[b * k + c] / nb[b] - pk).powi(2) - noise).max(0.0).sqrt();
         }
-        delta += nb / n * 0.5 * distance;
+        delta += nb[b] / n * 0.5 * distance;
     }
     delta
 }
