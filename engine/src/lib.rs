@@ -69,6 +69,7 @@ mod orbit;
 mod run;
 mod state;
 pub mod stats;
+pub mod sun;
 pub mod time;
 mod torques;
 mod trig;

@@ -1,0 +1,232 @@
+//! The Sun as a satellite sees it: its direction and distance from a
+//! low-precision ephemeris, the solar flux there, and the share of the
+//! solar disc that the Earth leaves visible (a conical shadow with umbra
+//! and penumbra).
+//!
+//! The first pieces of radiation torques (issue "Radiation torques"): the
+//! torques themselves, the shapes and the scenario keys are not yet built,
+//! and nothing in a run uses this module yet.
+//!
+//! - The ephemeris is the Astronomical Almanac's low-precision formula for
+//!   the Sun (section C, "Low precision formulas for the Sun"; about 0.01
+//!   deg from 1950 to 2050): with n = JD - 2451545.0, the mean longitude
+//!   L = 280.460 + 0.9856474 n deg, the mean anomaly g = 357.528 +
+//!   0.9856003 n deg, the ecliptic longitude lambda = L + 1.915 sin g +
+//!   0.020 sin 2g, zero latitude, the obliquity eps = 23.439 - 4e-7 n, and
+//!   the distance R = 1.00014 - 0.01671 cos g - 0.00014 cos 2g AU; the
+//!   direction in equatorial axes of date is (cos lambda, cos eps sin
+//!   lambda, sin eps sin lambda). The engine's inertial axes are the
+//!   equator of date with x to the equinox to this precision (its Earth
+//!   rotation angle turns the field under them).
+//! - The flux is 1361 W/m^2 (the total solar irradiance at 1 AU; Kopp and
+//!   Lean 2011) times (1 AU / R)^2.
+//! - The shadow is the conical model (Montenbruck and Gill, Satellite
+//!   Orbits, 2000, section 3.4.2): the Sun's and the Earth's discs seen
+//!   from the satellite, of apparent radii a = asin(R_sun / |s - r|) and
+//!   b = asin(R_E / |r|), their centres c apart; the lit share is 1 outside
+//!   contact, 0 in the umbra, 1 - b^2 / a^2 for an Earth disc inside the
+//!   Sun's, and otherwise 1 minus the overlap of the two discs over the
+//!   Sun's area (circles in the tangent plane; the apparent radii are below
+//!   70 deg in LEO, where that is what the model takes). The share is
+//!   continuous across the penumbra (about 8 s in LEO), with corners at the
+//!   contacts.
+
+use crate::constants::EARTH_RADIUS_M;
+
+/// The astronomical unit, m (IAU 2012).
+pub const ASTRONOMICAL_UNIT_M: f64 = 1.495_978_707e11;
+
+/// The solar radius, m (IAU 2015 nominal).
+pub const SUN_RADIUS_M: f64 = 6.957e8;
+
+/// The total solar irradiance at 1 AU, W/m^2.
+pub const SOLAR_IRRADIANCE_W_M2: f64 = 1361.0;
+
+/// Where the Sun is: its unit direction from the Earth's centre in the
+/// engine's inertial axes, and its distance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SunPosition {
+    /// Unit vector to the Sun.
+    pub direction: [f64; 3],
+    /// Distance, m.
+    pub distance_m: f64,
+}
+
+impl SunPosition {
+    /// The Sun at the Julian date `jd` (UTC; the 69 s to TT are 3e-4 deg of
+    /// the Sun's motion, below the formula's 0.01 deg).
+    pub fn at(jd: f64) -> Self {
+        let n = jd - 2_451_545.0;
+        let l = (280.460 + 0.985_647_4 * n).to_radians();
+        let g = (357.528 + 0.985_600_3 * n).to_radians();
+        let lambda = l + (1.915f64.to_radians()) * g.sin() + (0.020f64.to_radians()) * (2.0 * g).sin();
+        let eps = (23.439 - 4.0e-7 * n).to_radians();
+        let distance_au = 1.000_14 - 0.016_71 * g.cos() - 0.000_14 * (2.0 * g).cos();
+        let (sl, cl) = lambda.sin_cos();
+        let (se, ce) = eps.sin_cos();
+        SunPosition { direction: [cl, ce * sl, se * sl], distance_m: distance_au * ASTRONOMICAL_UNIT_M }
+    }
+
+    /// The Sun's position vector from the Earth's centre, m.
+    pub fn position(&self) -> [f64; 3] {
+        self.direction.map(|x| x * self.distance_m)
+    }
+
+    /// The solar flux at the distance `distance_m` from the Sun, W/m^2.
+    pub fn flux_at(distance_m: f64) -> f64 {
+        SOLAR_IRRADIANCE_W_M2 * (ASTRONOMICAL_UNIT_M / distance_m).powi(2)
+    }
+
+    /// The lit share of the solar disc (0 to 1) seen from the inertial
+    /// position `r` (m) of a satellite, with the Earth a sphere of the
+    /// engine's radius: the conical shadow.
+    pub fn lit_fraction(&self, r: [f64; 3]) -> f64 {
+        let s = self.position();
+        let to_sun = [s[0] - r[0], s[1] - r[1], s[2] - r[2]];
+        let (ds, dr) = (norm(to_sun), norm(r));
+        let a = (SUN_RADIUS_M / ds).asin();
+        let b = (EARTH_RADIUS_M / dr).min(1.0).asin();
+        // The angle between the Sun's centre and the Earth's (along -r).
+        let cos_c = -(r[0] * to_sun[0] + r[1] * to_sun[1] + r[2] * to_sun[2]) / (dr * ds);
+        let c = cos_c.clamp(-1.0, 1.0).acos();
+        disc_visible(a, b, c)
+    }
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// The share of a disc of radius `a` left visible by a disc of radius `b`
+/// whose centre is `c` from its own (all as angles, in the plane).
+fn disc_visible(a: f64, b: f64, c: f64) -> f64 {
+    if c >= a + b {
+        return 1.0;
+    }
+    if c <= b - a {
+        return 0.0;
+    }
+    if c <= a - b {
+        return 1.0 - (b * b) / (a * a);
+    }
+    let x = (c * c + a * a - b * b) / (2.0 * c);
+    let y = (a * a - x * x).max(0.0).sqrt();
+    let overlap =
+        a * a * (x / a).clamp(-1.0, 1.0).acos() + b * b * ((c - x) / b).clamp(-1.0, 1.0).acos() - c * y;
+    (1.0 - overlap / (std::f64::consts::PI * a * a)).clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::time::Epoch;
+
+    fn sun(utc: &str) -> SunPosition {
+        SunPosition::at(Epoch::parse(utc).unwrap().julian_date())
+    }
+
+    /// Declination and right ascension, deg.
+    fn dec_ra(s: &SunPosition) -> (f64, f64) {
+        let [x, y, z] = s.direction;
+        (z.asin().to_degrees(), y.atan2(x).to_degrees().rem_euclid(360.0))
+    }
+
+    #[test]
+    fn the_ephemeris_gives_the_published_equinox_solstices_and_apsides() {
+        // USNO's 2013 seasons: March equinox 20 March 11:02 UT, June
+        // solstice 21 June 05:04 UT, December solstice 21 December 17:11 UT.
+        let (dec, ra) = dec_ra(&sun("2013-03-20T11:02:00Z"));
+        assert!(dec.abs() < 0.01 && (ra.min(360.0 - ra)) < 0.02, "equinox: dec {dec}, ra {ra}");
+        // At a solstice the declination is the obliquity (23.4375 deg in
+        // 2013) and the right ascension 90 or 270 deg.
+        let (dec, ra) = dec_ra(&sun("2013-06-21T05:04:00Z"));
+        assert!((dec - 23.4375).abs() < 0.01 && (ra - 90.0).abs() < 0.02, "June: dec {dec}, ra {ra}");
+        let (dec, ra) = dec_ra(&sun("2013-12-21T17:11:00Z"));
+        assert!((dec + 23.4375).abs() < 0.01 && (ra - 270.0).abs() < 0.02, "December: dec {dec}, ra {ra}");
+        // Perihelion 2 January 2013 (0.983293 AU), aphelion 5 July 2013
+        // (1.016717 AU).
+        let au = |s: SunPosition| s.distance_m / ASTRONOMICAL_UNIT_M;
+        assert!((au(sun("2013-01-02T04:38:00Z")) - 0.983_293).abs() < 1e-4);
+        assert!((au(sun("2013-07-05T14:44:00Z")) - 1.016_717).abs() < 1e-4);
+        // The flux there: 1361 W/m^2 at 1 AU, 3.4% more at perihelion.
+        let flux = SunPosition::flux_at(0.983_293 * ASTRONOMICAL_UNIT_M);
+        assert!((flux / 1361.0 - 1.0 / 0.983_293f64.powi(2)).abs() < 1e-12 && (flux - 1407.6).abs() < 0.1);
+    }
+
+    #[test]
+    fn the_shadow_is_full_light_umbra_and_a_continuous_penumbra() {
+        let s = sun("2013-03-20T11:02:00Z");
+        let d = s.direction;
+        let r0 = EARTH_RADIUS_M + 700e3;
+        // Toward the Sun: lit; straight behind the Earth: umbra.
+        assert_eq!(s.lit_fraction(d.map(|x| x * r0)), 1.0);
+        assert_eq!(s.lit_fraction(d.map(|x| -x * r0)), 0.0);
+        // Along a circle in the plane of the Sun and the z axis, through
+        // shadow entry: the share falls from 1 to 0 monotonically, over
+        // the penumbra's few seconds of a 700 km orbit.
+        let (n, period) =
+            (20_000, 2.0 * std::f64::consts::PI * (r0.powi(3) / crate::constants::MU_EARTH).sqrt());
+        let perpendicular = {
+            let z = [0.0, 0.0, 1.0];
+            let dz = d[2];
+            let v = [z[0] - dz * d[0], z[1] - dz * d[1], z[2] - dz * d[2]];
+            let m = norm(v);
+            v.map(|x| x / m)
+        };
+        let mut last = 1.0;
+        let (mut first_partial, mut first_dark) = (None, None);
+        for k in 0..n {
+            // From the subsolar point over the pole to the antisolar point.
+            let u = std::f64::consts::PI * k as f64 / n as f64;
+            let r: [f64; 3] = std::array::from_fn(|i| r0 * (u.cos() * d[i] + u.sin() * perpendicular[i]));
+            let lit = s.lit_fraction(r);
+            assert!((0.0..=1.0).contains(&lit) && lit <= last + 1e-12, "at {u}: {lit} after {last}");
+            if lit < 1.0 && first_partial.is_none() {
+                first_partial = Some(u);
+            }
+            if lit == 0.0 && first_dark.is_none() {
+                first_dark = Some(u);
+            }
+            last = lit;
+        }
+        let seconds = (first_dark.unwrap() - first_partial.unwrap()) / std::f64::consts::TAU * period;
+        assert!((5.0..15.0).contains(&seconds), "penumbra {seconds} s");
+    }
+
+    #[test]
+    fn the_overlap_is_the_discs_area_and_an_earth_inside_the_sun_is_annular() {
+        // Against counting points of the Sun's disc outside the Earth's.
+        let (a, b) = (0.3, 0.5);
+        for c in [0.25, 0.4, 0.55, 0.7] {
+            let m = 800;
+            let (mut inside, mut visible) = (0, 0);
+            for i in 0..m {
+                for j in 0..m {
+                    let (x, y) = (
+                        a * (2.0 * (i as f64 + 0.5) / m as f64 - 1.0),
+                        a * (2.0 * (j as f64 + 0.5) / m as f64 - 1.0),
+                    );
+                    if x * x + y * y <= a * a {
+                        inside += 1;
+                        visible += (((x - c).powi(2) + y * y) > b * b) as usize;
+                    }
+                }
+            }
+            let counted = visible as f64 / inside as f64;
+            assert!(
+                (disc_visible(a, b, c) - counted).abs() < 2e-3,
+                "c {c}: {} vs {counted}",
+                disc_visible(a, b, c)
+            );
+        }
+        assert_eq!(disc_visible(0.5, 0.2, 0.1), 1.0 - 0.04 / 0.25);
+        assert_eq!(disc_visible(0.5, 0.2, 0.8), 1.0);
+        assert_eq!(disc_visible(0.2, 0.5, 0.1), 0.0);
+        // Far behind the Earth (1e10 m, past the umbra's tip at 1.4e9 m),
+        // the Earth's disc is inside the Sun's: an annular eclipse.
+        let s = sun("2013-03-20T11:02:00Z");
+        let lit = s.lit_fraction(s.direction.map(|x| -x * 1e10));
+        let (a, b) = ((SUN_RADIUS_M / (s.distance_m + 1e10)).asin(), (EARTH_RADIUS_M / 1e10).asin());
+        assert!((lit - (1.0 - b * b / (a * a))).abs() < 1e-9, "{lit}");
+    }
+}
