@@ -66,6 +66,7 @@ mod lanes;
 mod model;
 pub mod observables;
 mod orbit;
+pub mod radiation;
 mod run;
 mod state;
 pub mod stats;
