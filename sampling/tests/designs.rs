@@ -386,3 +386,24 @@ fn a_grid_crosses_two_numbers_at_their_strata_centres_and_draws_the_rest() {
     assert!(message.contains("orbit.inclination_deg is not a number this scenario draws"), "{message}");
     assert!(s.size().unwrap_err().contains("grid point by grid point"));
 }
+
+#[test]
+fn ltan_hours_places_the_node_by_the_sun_at_the_epoch() {
+    let with = |extra: &str| {
+        scenario("monte-carlo", 2, "\"isotropic\"")
+            .replace("altitude_km = { uniform = [700, 900] }", &format!("altitude_km = 770\n{extra}"))
+    };
+    // At the March equinox of 2013 the Sun is at right ascension 0, at the
+    // June solstice at 90 deg: a 10:30 node is 22.5 deg west of the Sun.
+    for (epoch, expected) in [("2013-03-20T11:02:00Z", 337.5), ("2013-06-21T05:04:00Z", 67.5)] {
+        let s = Plan::parse(&with(&format!("epoch = \"{epoch}\"\nltan_hours = 10.5")), "l.toml").unwrap();
+        let raan = s.run(0).unwrap().elements.raan0_deg;
+        let gap = (raan - expected + 180.0).rem_euclid(360.0) - 180.0;
+        assert!(gap.abs() < 0.03, "{epoch}: {raan} vs {expected}");
+    }
+    let refused = |t: String| Plan::parse(&t, "l.toml").unwrap_err().to_string();
+    assert!(refused(with("ltan_hours = 10.5")).contains("needs [orbit] epoch"));
+    assert!(refused(with("epoch = \"2013-06-01\"\nltan_hours = 25")).contains("within 0..24 hours"));
+    let both = with("epoch = \"2013-06-01\"\nltan_hours = 10.5\nraan_deg = 30");
+    assert!(refused(both).contains("not both"));
+}

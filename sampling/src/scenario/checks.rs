@@ -339,6 +339,21 @@ impl ScenarioFile {
         {
             return e("orbit.epoch", m.to_string());
         }
+        if let Some(ltan) = self.orbit.ltan_hours {
+            if !(ltan.is_finite() && (0.0..=24.0).contains(&ltan)) {
+                return e("orbit.ltan_hours", format!("must be a local time within 0..24 hours, got {ltan}"));
+            }
+            if self.orbit.epoch.is_none() {
+                return e(
+                    "orbit.ltan_hours",
+                    "places the node by the Sun at t = 0, so it needs [orbit] epoch = \"2013-06-01T00:00:00Z\" (UTC)"
+                        .into(),
+                );
+            }
+            if super::error::line_of_key(text, "orbit.raan_deg").is_some() {
+                return e("orbit.ltan_hours", "give the node by raan_deg or by ltan_hours, not both".into());
+            }
+        }
         if self.model.igrf_evaluation.is_some() && self.model.field != FieldKind::Igrf {
             return e("model.igrf_evaluation", "applies to field = \"igrf\" only".into());
         }

@@ -34,6 +34,16 @@ pub(super) struct Cell {
     pub(super) directions: Vec<(f64, f64)>,
 }
 
+/// The node's right ascension (deg, 0 to 360) whose local time at `epoch`
+/// is `ltan_hours`: the Sun's right ascension plus 15 deg per hour from
+/// noon ([`engine::sun`]'s ephemeris, 0.01 deg). `epoch` is checked at
+/// parse.
+fn node_of_local_time(ltan_hours: f64, epoch: &str) -> f64 {
+    let jd = engine::time::Epoch::parse(epoch).expect("checked at parse").julian_date();
+    let [x, y, _] = engine::sun::SunPosition::at(jd).direction;
+    (y.atan2(x).to_degrees() + 15.0 * (ltan_hours - 12.0)).rem_euclid(360.0)
+}
+
 /// One run's values, resolved.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct Resolved {
@@ -400,7 +410,10 @@ impl ScenarioFile {
         let value = |f: Factor| v[f.index()];
         r.altitude_km = value(Factor::Altitude);
         r.inclination_deg = value(Factor::Inclination);
-        r.raan_deg = value(Factor::Raan);
+        r.raan_deg = match (self.orbit.ltan_hours, &self.orbit.epoch) {
+            (Some(ltan), Some(epoch)) => node_of_local_time(ltan, epoch),
+            _ => value(Factor::Raan),
+        };
         r.u0_deg = value(Factor::ArgumentOfLatitude);
         r.inertia = [0, 1, 2].map(|i| value(Factor::Inertia(i)));
         r.scale_s_m4 = self.number(Factor::TensorScale).map(|_| value(Factor::TensorScale));

@@ -286,6 +286,11 @@ pub struct OrbitSection {
     /// IGRF, which it dates and whose Earth rotation it places). Default: none.
     #[serde(default)]
     pub epoch: Option<String>,
+    /// The local time of the ascending node at the epoch, hours (0 to 24):
+    /// places the node by the Sun instead of `raan_deg`, the natural key of
+    /// a Sun-synchronous orbit. Needs `epoch`. Default: none.
+    #[serde(default)]
+    pub ltan_hours: Option<f64>,
 }
 
 /// `[body]`.
