@@ -115,15 +115,12 @@ pub fn deltas(rows: &[RunRow], info: &CampaignInfo, seed: u64) -> Result<Vec<Del
     // The points and their bootstrap blocks.
     let saltelli = is_saltelli(rows);
     let points: Vec<(usize, usize)> = if saltelli {
-        let mut bases: Vec<u64> = Vec::new();
+        let mut bases: BTreeMap<u64, usize> = BTreeMap::new();
         let mut points = Vec::new();
         for (i, r) in rows.iter().enumerate() {
             if let Some((base, DesignRow::A | DesignRow::B)) = &r.position.saltelli {
-                let block = bases.iter().position(|b| b == base).unwrap_or_else(|| {
-                    bases.push(*base);
-                    bases.len() - 1
-                });
-                points.push((i, block));
+                let next = bases.len();
+                points.push((i, *bases.entry(*base).or_insert(next)));
             }
         }
         points
@@ -135,20 +132,14 @@ pub fn deltas(rows: &[RunRow], info: &CampaignInfo, seed: u64) -> Result<Vec<Del
     if inputs.len() < 2 || points.len() < 8 {
         return Ok(vec![]);
     }
-    // Bins of every input and of the dummy, over the points.
-    let mut bins = Vec::new();
+    // Bins of every input (and whether it is a direction, binned by two
+    // angles) and of the dummies, over the points.
+    let (mut bins, mut direction) = (Vec::new(), Vec::new());
     for input in &inputs {
-        let values: Vec<Vec<f64>> =
-            points.iter().map(|(i, _)| coordinates(&rows[*i], input).expect("every point has it")).collect();
-        let columns: Vec<Vec<f64>> =
-            (0..values[0].len()).map(|c| values.iter().map(|v| v[c]).collect()).collect();
-        bins.push(input_bins(&columns.iter().map(Vec::as_slice).collect::<Vec<_>>()));
+        let (b, is_direction) = bins_over(rows, points.iter().map(|p| p.0), input)?;
+        bins.push(b);
+        direction.push(is_direction);
     }
-    // Which inputs are directions (binned by two angles).
-    let mut direction: Vec<bool> = inputs
-        .iter()
-        .map(|input| coordinates(&rows[points[0].0], input).is_some_and(|c| c.len() == 2))
-        .collect();
     let dummy: Vec<f64> = points.iter().map(|(i, _)| dummy_input(seed, rows[*i].run_id)).collect();
     bins.push(input_bins(&[&dummy]));
     let mut names: Vec<String> = inputs.iter().cloned().chain(["dummy".to_string()]).collect();
@@ -163,22 +154,24 @@ pub fn deltas(rows: &[RunRow], info: &CampaignInfo, seed: u64) -> Result<Vec<Del
     }
     let mut out = Vec::new();
     let mut estimate = |output: &str, years: f64, class: &dyn Fn(&RunRow) -> Option<usize>| {
-        let kept: Vec<usize> = (0..points.len()).filter(|&p| class(&rows[points[p].0]).is_some()).collect();
-        let classes: Vec<usize> = kept.iter().map(|&p| class(&rows[points[p].0]).expect("kept")).collect();
+        let (kept, classes): (Vec<usize>, Vec<usize>) =
+            (0..points.len()).filter_map(|p| class(&rows[points[p].0]).map(|c| (p, c))).unzip();
         let distinct = classes.iter().collect::<std::collections::BTreeSet<_>>().len();
         if kept.len() < 8 || distinct < 2 {
             return;
         }
-        // Blocks renumbered over the points kept.
-        let mut seen: Vec<usize> = Vec::new();
+        // Blocks renumbered densely over the points kept (in the order met).
+        let mut renumbered = vec![usize::MAX; rows.len()];
+        let mut blocks = 0;
         let block: Vec<usize> = kept
             .iter()
             .map(|&p| {
-                let b = points[p].1;
-                seen.iter().position(|x| *x == b).unwrap_or_else(|| {
-                    seen.push(b);
-                    seen.len() - 1
-                })
+                let b = &mut renumbered[points[p].1];
+                if *b == usize::MAX {
+                    *b = blocks;
+                    blocks += 1;
+                }
+                *b
             })
             .collect();
         let kept_bins: Vec<Vec<usize>> = bins.iter().map(|b| kept.iter().map(|&p| b[p]).collect()).collect();
@@ -196,10 +189,7 @@ pub fn deltas(rows: &[RunRow], info: &CampaignInfo, seed: u64) -> Result<Vec<Del
     };
     let window = info.window_days;
     for t in analysis::tables::report_times(rows, &info.report_years) {
-        let class = |r: &RunRow| {
-            analysis::tables::regime_at(r, t, window)
-                .map(|g| Regime::ALL.iter().position(|x| *x == g).expect("one of ALL"))
-        };
+        let class = |r: &RunRow| analysis::tables::regime_at(r, t, window).map(Regime::index);
         estimate("regime", t, &class);
     }
     // The deceleration time in classes of equal count over the runs that
@@ -297,6 +287,30 @@ pub fn delta_report(deltas: &[DeltaRow]) -> String {
     text
 }
 
+/// The bins of `input` over the runs `runs` (indices into `rows`), as
+/// [`input_bins`] cuts its coordinates, and whether it is a direction (two
+/// coordinates, its polar angle and azimuth); an error names a run that
+/// lacks the input's columns.
+fn bins_over(
+    rows: &[RunRow],
+    runs: impl Iterator<Item = usize>,
+    input: &str,
+) -> Result<(Vec<usize>, bool), Failure> {
+    let per_run: Vec<Vec<f64>> = runs
+        .map(|i| {
+            coordinates(&rows[i], input).ok_or_else(|| {
+                Failure::Input(format!(
+                    "run {}: no factor column for the input {input} (runs.arrow lacks its values)",
+                    rows[i].run_id
+                ))
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let width = per_run.first().map_or(0, Vec::len);
+    let columns: Vec<Vec<f64>> = (0..width).map(|c| per_run.iter().map(|x| x[c]).collect()).collect();
+    Ok((input_bins(&columns.iter().map(Vec::as_slice).collect::<Vec<_>>()), width == 2))
+}
+
 /// The coordinates of an input in a run, for binning: a number's value,
 /// or a direction's polar angle and azimuth (from its unit vector, the
 /// order of the angles the design drew).
@@ -388,21 +402,7 @@ pub fn indices(rows: &[RunRow], seed: u64, notes: &Notes) -> Result<Vec<Sensitiv
         let block: Vec<usize> = points.iter().map(|p| p.1).collect();
         let mut bins = Vec::with_capacity(d);
         for input in &inputs {
-            let per_point: Vec<Vec<f64>> = points
-                .iter()
-                .map(|p| {
-                    coordinates(&rows[p.2], input).ok_or_else(|| {
-                        Failure::Input(format!(
-                            "run {}: no factor column for the input {input} (runs.arrow lacks its values)",
-                            rows[p.2].run_id
-                        ))
-                    })
-                })
-                .collect::<Result<_, _>>()?;
-            let width = per_point[0].len();
-            let columns: Vec<Vec<f64>> =
-                (0..width).map(|c| per_point.iter().map(|x| x[c]).collect()).collect();
-            bins.push(input_bins(&columns.iter().map(Vec::as_slice).collect::<Vec<_>>()));
+            bins.push(bins_over(rows, points.iter().map(|p| p.2), input)?.0);
         }
         let given = first_order_given_data(&y, &bins, &block, RESAMPLES, 0.95, seed);
         let indices = sobol_indices(&o, RESAMPLES, 0.95, seed);

@@ -417,10 +417,7 @@ fn plot(
     out_dir: Option<PathBuf>,
     format: &str,
 ) -> PyResult<Vec<PathBuf>> {
-    use clap::ValueEnum;
-    let format = despin::figures::Format::from_str(format, true).map_err(|_| {
-        PyValueError::new_err(format!("format={format:?}: expected \"png\", \"svg\" or \"both\""))
-    })?;
+    let format = figure_format(format)?;
     py.detach(|| {
         if input.is_dir() {
             if orbits.is_some() {
@@ -443,6 +440,14 @@ fn plot(
     .map_err(|f| failure(py, f))
 }
 
+/// The figures' format from its name, as `--format` takes it.
+fn figure_format(format: &str) -> PyResult<despin::figures::Format> {
+    use clap::ValueEnum;
+    despin::figures::Format::from_str(format, true).map_err(|_| {
+        PyValueError::new_err(format!("format={format:?}: expected \"png\", \"svg\" or \"both\""))
+    })
+}
+
 /// A campaign's regime map over two factor columns, as `despin plot DIR
 /// --map X,Y` draws it: writes DIR/regime_map.arrow and the figure, and
 /// returns the paths written (the table first).
@@ -456,10 +461,7 @@ fn plot_map(
     out_dir: Option<PathBuf>,
     format: &str,
 ) -> PyResult<Vec<PathBuf>> {
-    use clap::ValueEnum;
-    let format = despin::figures::Format::from_str(format, true).map_err(|_| {
-        PyValueError::new_err(format!("format={format:?}: expected \"png\", \"svg\" or \"both\""))
-    })?;
+    let format = figure_format(format)?;
     let factors = format!("{x},{y}");
     py.detach(|| despin::figures::plot_map(&dir, &factors, out_dir.as_deref(), format))
         .map_err(|f| failure(py, f))

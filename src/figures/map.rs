@@ -136,7 +136,7 @@ fn draw_map<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &RegimeMap) 
 
 /// The probability of `regime` in the cell of `cell`.
 fn probability(map: &RegimeMap, cell: &MapCell, regime: Regime) -> f64 {
-    map.of(regime).find(|c| c.i == cell.i && c.j == cell.j).map_or(0.0, |c| c.probability)
+    map.cell(cell.i, cell.j, regime).map_or(0.0, |c| c.probability)
 }
 
 /// The likeliest regime of the cell of `cell` and its probability (the

@@ -33,14 +33,14 @@ pub struct Axis {
 
 impl Axis {
     /// The axis of `values` (the factor over the runs): a cell per distinct
-    /// value if there are at most `most` (a design's levels; edges midway),
-    /// else `most` cells of equal width over the values' range.
-    fn of(factor: &str, values: &[f64], most: usize) -> Axis {
+    /// value if there are at most [`MAX_LEVELS`] (a design's levels; edges
+    /// midway), else `side` cells of equal width over the values' range.
+    fn of(factor: &str, values: &[f64], side: usize) -> Axis {
         let mut distinct = values.to_vec();
         distinct.sort_by(f64::total_cmp);
         distinct.dedup();
         let (lo, hi) = (distinct[0], distinct[distinct.len() - 1]);
-        if distinct.len() <= most {
+        if distinct.len() <= MAX_LEVELS {
             let mut edges = vec![lo - 0.5 * gap(&distinct, 0)];
             for w in distinct.windows(2) {
                 edges.push(0.5 * (w[0] + w[1]));
@@ -48,9 +48,9 @@ impl Axis {
             edges.push(hi + 0.5 * gap(&distinct, distinct.len() - 1));
             return Axis { factor: factor.into(), edges, centres: distinct };
         }
-        let width = (hi - lo) / most as f64;
+        let width = (hi - lo) / side as f64;
         let edges: Vec<f64> =
-            (0..=most).map(|i| if i == most { hi } else { lo + width * i as f64 }).collect();
+            (0..=side).map(|i| if i == side { hi } else { lo + width * i as f64 }).collect();
         let centres = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
         Axis { factor: factor.into(), edges, centres }
     }
@@ -115,6 +115,13 @@ impl RegimeMap {
     pub fn of(&self, regime: Regime) -> impl Iterator<Item = &MapCell> {
         self.cells.iter().filter(move |c| c.regime == regime)
     }
+
+    /// Cell (`i`, `j`) of `regime`, None if no run reached the regime (the
+    /// cells are stored y, then x, then regime in `regimes`' order).
+    pub fn cell(&self, i: usize, j: usize, regime: Regime) -> Option<&MapCell> {
+        let r = self.regimes.iter().position(|g| *g == regime)?;
+        self.cells.get((j * self.x.centres.len() + i) * self.regimes.len() + r)
+    }
 }
 
 /// The map of the final regimes of `rows` over the factor columns `x` and
@@ -144,21 +151,13 @@ pub fn regime_map(rows: &[RunRow], x: &str, y: &str) -> Result<RegimeMap, String
     let side = side.clamp(2, MAX_CELLS_PER_AXIS);
     let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
     let ys: Vec<f64> = points.iter().map(|p| p.1).collect();
-    let levels = |v: &[f64]| {
-        let mut d = v.to_vec();
-        d.sort_by(f64::total_cmp);
-        d.dedup();
-        d.len()
-    };
     // A factor of few levels gets a cell per level; a drawn one `side`.
-    let most = |v: &[f64]| if levels(v) <= MAX_LEVELS { MAX_LEVELS } else { side };
-    let (ax, ay) = (Axis::of(x, &xs, most(&xs)), Axis::of(y, &ys, most(&ys)));
+    let (ax, ay) = (Axis::of(x, &xs, side), Axis::of(y, &ys, side));
     let regimes: Vec<Regime> = Regime::ALL.into_iter().filter(|g| points.iter().any(|p| p.2 == *g)).collect();
     let (nx, ny) = (ax.centres.len(), ay.centres.len());
     let mut tally = vec![vec![0u64; Regime::ALL.len()]; nx * ny];
     for (px, py, g) in &points {
-        let k = Regime::ALL.iter().position(|r| r == g).expect("one of ALL");
-        tally[ay.cell(*py) * nx + ax.cell(*px)][k] += 1;
+        tally[ay.cell(*py) * nx + ax.cell(*px)][g.index()] += 1;
     }
     let mut cells = Vec::new();
     for j in 0..ny {
@@ -166,7 +165,7 @@ pub fn regime_map(rows: &[RunRow], x: &str, y: &str) -> Result<RegimeMap, String
             let counts = &tally[j * nx + i];
             let runs: u64 = counts.iter().sum();
             for regime in &regimes {
-                let count = counts[Regime::ALL.iter().position(|r| r == regime).expect("one of ALL")];
+                let count = counts[regime.index()];
                 let (ci_low, ci_high) = wilson_interval(count, runs, Z95);
                 let probability = if runs == 0 { f64::NAN } else { count as f64 / runs as f64 };
                 cells.push(MapCell { i, j, regime: *regime, count, runs, probability, ci_low, ci_high });
@@ -241,10 +240,12 @@ mod tests {
         assert_eq!(map.y.centres, vec![10.0, 20.0]);
         assert_eq!(map.y.edges, vec![5.0, 15.0, 25.0]);
         assert_eq!(map.regimes, vec![Regime::MagneticRotation, Regime::Chaos]);
+        assert_eq!(map.cell(0, 0, Regime::Decelerating), None);
         assert!((map.t_years - 2.0).abs() < 1e-12);
         let runs: u64 = map.of(Regime::Chaos).map(|c| c.runs).sum();
         assert_eq!(runs, 400);
         for c in map.of(Regime::Chaos) {
+            assert_eq!(map.cell(c.i, c.j, Regime::Chaos), Some(c));
             let (lo, hi) = (map.x.edges[c.i], map.x.edges[c.i + 1]);
             if lo >= 0.5 {
                 assert_eq!(c.probability, 1.0, "{c:?}");
