@@ -60,7 +60,7 @@ fn kernel_ns(width: LaneWidth, inputs: &[RunInput], kernel: Kernel) -> f64 {
 fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
     let config = RunConfig::default();
     let with = |switches: ModelSwitches| {
-        let p = params.clone().with_switches(switches);
+        let p = params.clone().with_switches(switches).expect("valid switches");
         inputs(&p, 8, 2.0, &config)
     };
     let off = ModelSwitches::NONE;

@@ -49,10 +49,10 @@ pub fn scenario_text(arg: &str) -> Result<(String, String), Failure> {
 /// A population's objects table is read (relative to `source`'s
 /// directory) and written into the text, which is the text kept.
 pub fn from_text(text: &str, source: &str) -> Result<LoadedScenario, sampling::ScenarioError> {
-    let (text, origin) = crate::population::inline_objects(text, source)?;
-    let scenario = Plan::parse(&text, source).map_err(|e| match &origin {
-        Some(origin) => crate::population::at_table(e, origin),
-        None => e,
+    let (text, objects) = crate::population::inline_objects(text, source)?;
+    let (text, facets) = crate::population::inline_facets(&text, source)?;
+    let scenario = Plan::parse(&text, source).map_err(|e| {
+        [objects.as_ref(), facets.as_ref()].into_iter().flatten().fold(e, crate::population::at_table)
     })?;
     Ok(LoadedScenario { text, source: source.to_string(), scenario })
 }

@@ -19,6 +19,8 @@ use sampling::ScenarioError;
 /// line (None for an Arrow table).
 #[derive(Clone, Debug)]
 pub struct TableOrigin {
+    /// The scenario key the table was written into (`population.objects`).
+    pub key: &'static str,
     /// The file as messages name it.
     pub file: String,
     /// The 1-based line of each row, when the format has lines.
@@ -29,16 +31,36 @@ pub struct TableOrigin {
 /// of the table, and where they came from; `text` itself when it names no
 /// table (or is not valid TOML, which the parse then reports).
 pub fn inline_objects(text: &str, source: &str) -> Result<(String, Option<TableOrigin>), ScenarioError> {
-    let Some((span, Some(name))) = sampling::scenario::value_span(text, "population", "objects") else {
+    inline_table(text, source, ("population", "objects"), true)
+}
+
+/// `text` with a table-file `[body.shape] facets` replaced by the rows of
+/// the CSV table (the columns of docs/scenario-format.md), as
+/// [`inline_objects`] does for a population.
+pub fn inline_facets(text: &str, source: &str) -> Result<(String, Option<TableOrigin>), ScenarioError> {
+    inline_table(text, source, ("body.shape", "facets"), false)
+}
+
+/// The table named by `table.key` written into `text`; `with_id`: its
+/// rows must have an id column (a population's objects).
+fn inline_table(
+    text: &str,
+    source: &str,
+    (table, key): (&'static str, &'static str),
+    with_id: bool,
+) -> Result<(String, Option<TableOrigin>), ScenarioError> {
+    let Some((span, Some(name))) = sampling::scenario::value_span(text, table, key) else {
         return Ok((text.to_string(), None));
     };
+    let dotted: &'static str = if with_id { "population.objects" } else { "body.shape.facets" };
     let scenario_error = |message: String| ScenarioError {
         file: source.into(),
         line: Some(text[..span.start].matches('\n').count() + 1),
-        key: "population.objects".into(),
+        key: dotted.into(),
         message,
     };
-    let (label, bytes) = table_bytes(&name, source).map_err(scenario_error)?;
+    let what = if with_id { "objects table" } else { "facet table" };
+    let (label, bytes) = table_bytes(&name, source, what).map_err(scenario_error)?;
     let table_error =
         |row: Option<usize>, line: Option<usize>, column: &str, message: String| ScenarioError {
             file: label.clone(),
@@ -49,7 +71,7 @@ pub fn inline_objects(text: &str, source: &str) -> Result<(String, Option<TableO
                 None => message,
             },
         };
-    let rows = if is_arrow(&name, &bytes) { arrow_rows(&bytes) } else { csv_rows(&bytes) }
+    let rows = if is_arrow(&name, &bytes) { arrow_rows(&bytes, with_id) } else { csv_rows(&bytes, with_id) }
         .map_err(|e| table_error(e.row, e.line, &e.column, e.message))?;
     if rows.is_empty() {
         return Err(table_error(None, None, "", "has no rows".into()));
@@ -61,7 +83,8 @@ pub fn inline_objects(text: &str, source: &str) -> Result<(String, Option<TableO
     }
     inline.push(']');
     let text = format!("{}{inline}{}", &text[..span.start], &text[span.end..]);
-    Ok((text, Some(TableOrigin { file: label, lines: rows.iter().map(|(l, _)| *l).collect() })))
+    let lines = rows.iter().map(|(l, _)| *l).collect();
+    Ok((text, Some(TableOrigin { key: dotted, file: label, lines })))
 }
 
 /// A column name as a TOML key (bare when it can be).
@@ -76,7 +99,7 @@ fn toml_key(k: &str) -> String {
 /// The error of a scenario whose objects came from `origin`, moved to the
 /// table's file, line and column when it is about a row.
 pub fn at_table(e: ScenarioError, origin: &TableOrigin) -> ScenarioError {
-    let Some(rest) = e.key.strip_prefix("population.objects[") else { return e };
+    let Some(rest) = e.key.strip_prefix(origin.key).and_then(|r| r.strip_prefix('[')) else { return e };
     let Some((row, column)) = rest.split_once(']') else { return e };
     let Ok(row) = row.parse::<usize>() else { return e };
     ScenarioError {
@@ -89,7 +112,7 @@ pub fn at_table(e: ScenarioError, origin: &TableOrigin) -> ScenarioError {
 
 /// The table's name in messages and its bytes: a file beside the scenario
 /// (or in the working directory), or an embedded table.
-fn table_bytes(name: &str, source: &str) -> Result<(String, Vec<u8>), String> {
+fn table_bytes(name: &str, source: &str, what: &str) -> Result<(String, Vec<u8>), String> {
     if let Some(embedded) = source.strip_prefix("embedded:") {
         return sampling::embedded::table(name)
             .map(|t| (format!("embedded:{name}"), t.as_bytes().to_vec()))
@@ -103,7 +126,7 @@ fn table_bytes(name: &str, source: &str) -> Result<(String, Vec<u8>), String> {
     } else {
         Path::new(source).parent().map_or_else(|| path.to_path_buf(), |dir| dir.join(path))
     };
-    let bytes = std::fs::read(&path).map_err(|e| format!("the objects table {}: {e}", path.display()))?;
+    let bytes = std::fs::read(&path).map_err(|e| format!("the {what} {}: {e}", path.display()))?;
     Ok((path.display().to_string(), bytes))
 }
 
@@ -133,7 +156,7 @@ impl TableError {
 
 /// The rows of a CSV table: a header of column names, `#` comment lines,
 /// empty cells for "not given".
-fn csv_rows(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
+fn csv_rows(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableError> {
     let mut reader = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(bytes);
     let header: Vec<String> = reader
         .headers()
@@ -141,7 +164,7 @@ fn csv_rows(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
         .iter()
         .map(str::to_string)
         .collect();
-    if !header.iter().any(|h| h == "id") {
+    if with_id && !header.iter().any(|h| h == "id") {
         return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
     }
     let mut rows = Vec::new();
@@ -156,7 +179,7 @@ fn csv_rows(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
             if cell.is_empty() {
                 continue;
             }
-            let value = if TEXT_COLUMNS.contains(&column.as_str()) {
+            let value = if with_id && TEXT_COLUMNS.contains(&column.as_str()) {
                 toml::Value::String(cell.to_string())
             } else {
                 let x: f64 = cell.parse().map_err(|_| {
@@ -179,17 +202,17 @@ fn csv_rows(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
 /// columns as numbers, nulls for "not given". A malformed file that the
 /// Arrow reader panics on (it does on some damaged buffers) is refused as
 /// not an Arrow IPC file, like any other it cannot read.
-fn arrow_rows(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
-    analysis::io::guarded(|| arrow_rows_unguarded(bytes)).unwrap_or_else(|| {
+fn arrow_rows(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableError> {
+    analysis::io::guarded(|| arrow_rows_unguarded(bytes, with_id)).unwrap_or_else(|| {
         Err(TableError::new(None, None, "", "not an Arrow IPC file: malformed contents".into()))
     })
 }
 
-fn arrow_rows_unguarded(bytes: &[u8]) -> Result<Vec<Row>, TableError> {
+fn arrow_rows_unguarded(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableError> {
     let reader = arrow::ipc::reader::FileReader::try_new(std::io::Cursor::new(bytes.to_vec()), None)
         .map_err(|e| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}")))?;
     let schema = reader.schema();
-    if schema.column_with_name("id").is_none() {
+    if with_id && schema.column_with_name("id").is_none() {
         return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
     }
     let mut rows = Vec::new();

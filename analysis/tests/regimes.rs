@@ -33,6 +33,7 @@ impl Orbit {
             theta_deg: summary(self.theta),
             delta_deg: summary(self.delta),
             delta_m_deg: summary(self.delta_m),
+            shadow: Summary { mean: f32::NAN, min: f32::NAN, max: f32::NAN },
         }
     }
 }

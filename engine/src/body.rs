@@ -28,6 +28,14 @@ pub enum BodyError {
     /// The magnetic tensor has a negative eigenvalue.
     #[error("the magnetic tensor must be positive semi-definite; its smallest eigenvalue is {0} S m^4")]
     IndefiniteTensor(f64),
+    /// A facet of the shape cannot exist.
+    #[error("facet {index} of the shape: {reason}")]
+    Facet {
+        /// Its index, 0-based.
+        index: usize,
+        /// Why.
+        reason: String,
+    },
 }
 
 /// The body's fixed properties (SI, body principal axes).
@@ -41,6 +49,10 @@ pub struct Body {
     pub magnetic_tensor: Matrix3<f64>,
     /// Residual magnetic dipole m, A m^2. Default: 10 A m^2 along body x.
     pub residual_moment: Vector3<f64>,
+    /// The facets that radiation pushes (body axes, centroids from the
+    /// centre of mass). Default: none; only runs with radiation need them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shape: Vec<crate::radiation::Facet>,
 }
 
 /// F0 of docs/model.md, S m^4: the typical satellite's spherical magnetic tensor scale.
@@ -52,6 +64,7 @@ impl Default for Body {
             inertia: Vector3::new(2750.0, 2570.0, 4070.0),
             magnetic_tensor: Matrix3::identity() * TYPICAL_TENSOR_SCALE,
             residual_moment: Vector3::new(10.0, 0.0, 0.0),
+            shape: Vec::new(),
         }
     }
 }
@@ -105,6 +118,9 @@ impl Body {
         if smallest < -1e-12 * scale {
             return Err(BodyError::IndefiniteTensor(smallest));
         }
+        for (index, facet) in self.shape.iter().enumerate() {
+            facet.check().map_err(|reason| BodyError::Facet { index, reason })?;
+        }
         Ok(())
     }
 }
@@ -142,6 +158,7 @@ mod tests {
             inertia: Vector3::new(1.0, 2.0, 3.0),
             magnetic_tensor: Matrix3::zeros(),
             residual_moment: Vector3::zeros(),
+            shape: Vec::new(),
         };
         assert_eq!(body.validate(), Ok(()));
     }

@@ -38,6 +38,9 @@ pub enum ParamsError {
     /// The IGRF's epoch or degree is outside the model.
     #[error(transparent)]
     Igrf(#[from] crate::field::igrf::IgrfError),
+    /// Radiation is on without what it needs.
+    #[error("{0}")]
+    Radiation(String),
 }
 
 /// The IGRF of `field`, if it asks for one, built and checked: one model
@@ -73,6 +76,8 @@ pub struct Params {
     /// The field's model when `field` asks for IGRF-14.
     igrf: Option<std::sync::Arc<crate::field::igrf::IgrfField>>,
     switches: ModelSwitches,
+    /// The orbit's epoch, when it has one.
+    epoch: Option<crate::time::Epoch>,
 }
 
 impl Params {
@@ -104,7 +109,39 @@ impl Params {
             return Err(ParamsError::DipoleSign(field.sign));
         }
         let igrf = igrf_of(&field)?;
-        Ok(Self { orbit: Orbit::new(elements), body, field, igrf, switches })
+        let epoch = elements.epoch.as_deref().map(crate::time::Epoch::parse).transpose()?;
+        let params = Self { orbit: Orbit::new(elements), body, field, igrf, switches, epoch };
+        params.check_radiation()?;
+        Ok(params)
+    }
+
+    /// Radiation needs the epoch (the Sun's place), a shape, and an orbit
+    /// inside the Earth's umbra cone (the shadow's lanes take the Earth's
+    /// disc larger than the Sun's).
+    fn check_radiation(&self) -> Result<(), ParamsError> {
+        if !self.switches.radiation {
+            return Ok(());
+        }
+        if self.epoch.is_none() {
+            return Err(ParamsError::Radiation(
+                "radiation needs the orbit's epoch, which places the Sun".into(),
+            ));
+        }
+        if self.body.shape.is_empty() {
+            return Err(ParamsError::Radiation("radiation needs a shape: the body has no facets".into()));
+        }
+        if self.orbit.radius_m > 1.0e9 {
+            return Err(ParamsError::Radiation(format!(
+                "radiation's shadow model holds below 1e9 m from the Earth's centre, not at {} m",
+                self.orbit.radius_m
+            )));
+        }
+        Ok(())
+    }
+
+    /// The orbit's epoch (t = 0), when it has one.
+    pub fn epoch(&self) -> Option<&crate::time::Epoch> {
+        self.epoch.as_ref()
     }
 
     /// The orbit and its rates, derived from the elements.
@@ -145,16 +182,18 @@ impl Params {
     }
 
     /// The same parameters with other switches (nothing derived depends
-    /// on them).
-    pub fn with_switches(mut self, switches: ModelSwitches) -> Self {
+    /// on them), checked as [`Params::new`] checks them.
+    pub fn with_switches(mut self, switches: ModelSwitches) -> Result<Self, ParamsError> {
         self.switches = switches;
-        self
+        self.check_radiation()?;
+        Ok(self)
     }
 
     /// The same parameters with another body, validated.
     pub fn with_body(mut self, body: Body) -> Result<Self, ParamsError> {
         body.validate()?;
         self.body = body;
+        self.check_radiation()?;
         Ok(self)
     }
 
@@ -226,6 +265,15 @@ impl ModelLanes<f64> {
             moment: v(&b.residual_moment),
             mean_motion: p.orbit().mean_motion,
             smallest_axis: v(&nalgebra::Vector3::ith(b.smallest_axis(), 1.0)),
+            radiation: p.switches().radiation.then(|| {
+                let epoch = p.epoch().expect("checked: radiation has an epoch");
+                crate::radiation::RadiationLanes::new(
+                    &b.shape,
+                    p.switches().thermal_reemission,
+                    epoch.julian_date() - crate::sun::J2000_JD,
+                    r,
+                )
+            }),
             switches: p.switches().clone(),
         }
     }
@@ -237,7 +285,7 @@ mod tests {
 
     #[test]
     fn a_body_spinning_about_a_principal_axis_with_no_torque_keeps_its_spin() {
-        let params = Params::typical().with_switches(ModelSwitches::NONE);
+        let params = Params::typical().with_switches(ModelSwitches::NONE).unwrap();
         let dy = params.derivative(0.0, &[0.0, 0.0, 0.03, 1.0, 0.0, 0.0, 0.0]);
         assert_eq!(&dy[..3], &[0.0, 0.0, 0.0]);
         assert_eq!(dy[6], 0.015);
@@ -248,7 +296,7 @@ mod tests {
         // omega = (1, 1, 0) rad/s, J = (2750, 2570, 4070): omega x J omega =
         // (1,1,0) x (2750, 2570, 0) = (0, 0, 2570 - 2750); so
         // domega_z/dt = 180 / 4070.
-        let params = Params::typical().with_switches(ModelSwitches::NONE);
+        let params = Params::typical().with_switches(ModelSwitches::NONE).unwrap();
         let dy = params.derivative(0.0, &[1.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
         assert!((Vector3::new(dy[0], dy[1], dy[2]) - Vector3::new(0.0, 0.0, 180.0 / 4070.0)).norm() < 1e-15);
     }

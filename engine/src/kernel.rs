@@ -31,12 +31,16 @@ pub struct BatchKind {
     switches: ModelSwitches,
     dipole: crate::field::DipoleKind,
     igrf: Option<crate::field::IgrfChoice>,
+    /// With radiation, the number of facets (every lane has as many).
+    facets: usize,
 }
 
 impl BatchKind {
-    /// The kind of a run with this field and these switches.
-    pub fn of(field: &crate::field::DipoleField, switches: &ModelSwitches) -> Self {
-        Self { switches: switches.clone(), dipole: field.kind, igrf: field.igrf.clone() }
+    /// The kind of a run with this field, these switches and a shape of
+    /// `facets` facets (counted only when radiation is on).
+    pub fn of(field: &crate::field::DipoleField, switches: &ModelSwitches, facets: usize) -> Self {
+        let facets = if switches.radiation { facets } else { 0 };
+        Self { switches: switches.clone(), dipole: field.kind, igrf: field.igrf.clone(), facets }
     }
 }
 
@@ -66,6 +70,8 @@ pub struct ModelLanes<R> {
     pub mean_motion: R,
     /// The unit vector of the smallest-moment axis (body axes).
     pub smallest_axis: V3<R>,
+    /// The radiation model, when radiation is on.
+    pub(crate) radiation: Option<crate::radiation::RadiationLanes<R>>,
     /// Which torques and terms are on (the same in every lane).
     pub switches: ModelSwitches,
 }
@@ -80,7 +86,9 @@ impl ModelLanes<f64> {
             _ => false,
         };
         let same_evaluation = self.ephemeris.is_some() == other.ephemeris.is_some();
+        let facets = |m: &Self| m.radiation.as_ref().map(|r| r.facet_count());
         self.switches == other.switches
+            && facets(self) == facets(other)
             && self.dipole.kind == other.dipole.kind
             && same_igrf
             && same_evaluation
@@ -126,6 +134,10 @@ impl<R: Real> ModelLanes<R> {
             moment: v(&|m| m.moment),
             mean_motion: s(&|m| m.mean_motion),
             smallest_axis: v(&|m| m.smallest_axis),
+            radiation: first.radiation.as_ref().map(|_| {
+                let lanes: Vec<_> = models.iter().map(|m| m.radiation.as_ref().expect("one kind")).collect();
+                crate::radiation::RadiationLanes::gather(&lanes)
+            }),
             switches: first.switches.clone(),
         }
     }
@@ -168,6 +180,9 @@ impl<R: Real> ModelLanes<R> {
                 let rate_body = if with_rate { a.apply_transpose(rate) } else { V3::splat([0.0; 3]) };
                 torque = torque.plus(eddy_current_torque(&self.tensor, omega, field_body, rate_body));
             }
+        }
+        if let Some(radiation) = &self.radiation {
+            torque = torque.plus(radiation.torque(t, &p, self.orbit.radius, &a));
         }
         torque
     }

@@ -1,5 +1,5 @@
 //! The switches of the model: which torques and terms are on. The defaults are
-//! the full model of docs/model.md; everything can be turned off for studies and tests.
+//! the full model of docs/model.md without radiation; everything can be turned off for studies and tests.
 
 use serde::{Deserialize, Serialize};
 
@@ -15,6 +15,15 @@ pub struct ModelSwitches {
     /// The `dB/dt` term of the eddy torque (orbital motion and dipole turning);
     /// off gives the fast-rotation approximation. Default: on.
     pub eddy_orbital_terms: bool,
+    /// Solar radiation pressure on the body's facets (`Body::shape`), with
+    /// the Earth's shadow; needs the orbit's epoch. Default: off, so that
+    /// every scenario written before it gives the same runs.
+    #[serde(default)]
+    pub radiation: bool,
+    /// With `radiation`, the recoil of the absorbed light re-emitted as
+    /// heat (the YORP part). Default: off.
+    #[serde(default)]
+    pub thermal_reemission: bool,
 }
 
 impl ModelSwitches {
@@ -24,11 +33,20 @@ impl ModelSwitches {
         residual_moment: false,
         eddy_currents: false,
         eddy_orbital_terms: false,
+        radiation: false,
+        thermal_reemission: false,
     };
 }
 
 impl Default for ModelSwitches {
     fn default() -> Self {
-        Self { gravity_gradient: true, residual_moment: true, eddy_currents: true, eddy_orbital_terms: true }
+        Self {
+            gravity_gradient: true,
+            residual_moment: true,
+            eddy_currents: true,
+            eddy_orbital_terms: true,
+            radiation: false,
+            thermal_reemission: false,
+        }
     }
 }

@@ -35,6 +35,9 @@ pub struct Observables {
     pub kinetic_energy_j: f64,
     /// |K| = |J omega|, N m s.
     pub angular_momentum_nms: f64,
+    /// The share of the Sun's disc the Earth hides (0 lit, 1 umbra), when
+    /// radiation is on.
+    pub shadow: Option<f64>,
 }
 
 /// The angle between two vectors, rad, accurate near 0 and pi.
@@ -83,6 +86,9 @@ pub struct ObservablesLanes<R> {
     pub kinetic_energy_j: R,
     /// |K|, N m s.
     pub angular_momentum_nms: R,
+    /// The share of the Sun's disc hidden by the Earth (0 lit, 1 umbra),
+    /// when radiation is on; NaN otherwise.
+    pub shadow: R,
 }
 
 impl<R: Real> ObservablesLanes<R> {
@@ -100,6 +106,7 @@ impl<R: Real> ObservablesLanes<R> {
             delta_m_deg: (!delta_m.is_nan()).then_some(delta_m),
             kinetic_energy_j: self.kinetic_energy_j.lane(i),
             angular_momentum_nms: self.angular_momentum_nms.lane(i),
+            shadow: Some(self.shadow.lane(i)).filter(|x| !x.is_nan()),
         }
     }
 }
@@ -149,6 +156,10 @@ pub fn observe_lanes<R: Real>(
         delta_m_deg: R::blend(no_moment, delta_m, R::splat(f64::NAN)),
         kinetic_energy_j: R::splat(0.5) * omega.dot(momentum_body),
         angular_momentum_nms: momentum_body.dot(momentum_body).sqrt(),
+        shadow: match &m.radiation {
+            Some(radiation) => R::splat(1.0) - radiation.sunlight(t, &p, m.orbit.radius).2,
+            None => R::splat(f64::NAN),
+        },
     }
 }
 

@@ -22,11 +22,15 @@ pub struct OrbitElements {
     pub raan0_deg: f64,
     /// Argument of latitude at t = 0, degrees. Default: 0.
     pub u0_deg: f64,
+    /// The UTC date and time of t = 0 (`"2013-05-07T10:57:14Z"`), where a
+    /// model needs one: the Sun's place for radiation. Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub epoch: Option<String>,
 }
 
 impl Default for OrbitElements {
     fn default() -> Self {
-        Self { altitude_km: 770.0, inclination_deg: 98.3, raan0_deg: 0.0, u0_deg: 0.0 }
+        Self { altitude_km: 770.0, inclination_deg: 98.3, raan0_deg: 0.0, u0_deg: 0.0, epoch: None }
     }
 }
 

@@ -4,10 +4,10 @@
 //! (Lambertian and instantaneous, from a front and a back of their own
 //! emissivities: the YORP part).
 //!
-//! The first pieces of radiation torques (issue "Radiation torques"), with
-//! [`crate::sun`]: no run uses them yet, and there are no shapes or
-//! scenario keys. No self-shadowing: every facet whose front faces the Sun
-//! is lit.
+//! Runs with `[model] radiation` take the torque from [`RadiationLanes`],
+//! the same law folded into per-facet coefficients, with the Sun and the
+//! Earth's shadow of [`crate::sun`]. No self-shadowing: every facet whose
+//! front faces the Sun is lit.
 //!
 //! The law is the flat plate's (Montenbruck and Gill, Satellite Orbits,
 //! 2000, eq. 3.73; D-SPOSE's `srp_force`): with P the radiation pressure
@@ -30,8 +30,13 @@
 /// The speed of light, m/s.
 pub const SPEED_OF_LIGHT_M_S: f64 = 299_792_458.0;
 
+use serde::{Deserialize, Serialize};
+
+use crate::lanes::{M3, Real, V3};
+use crate::orbit::OrbitPoint;
+
 /// One flat facet, in body axes.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Facet {
     /// Area, m^2.
     pub area_m2: f64,
@@ -77,6 +82,54 @@ impl Facet {
     }
 }
 
+impl Facet {
+    /// Why the facet cannot exist, if it cannot: a number that is not
+    /// finite, an area that is not positive, a normal that is not a unit
+    /// vector (within 1e-6), fractions outside 0..1 or not summing to 1
+    /// (within 1e-6), emissivities outside 0..1.
+    pub fn check(&self) -> Result<(), String> {
+        let numbers = [
+            self.area_m2,
+            self.normal[0],
+            self.normal[1],
+            self.normal[2],
+            self.centroid_m[0],
+            self.centroid_m[1],
+            self.centroid_m[2],
+            self.absorbed,
+            self.specular,
+            self.diffuse,
+            self.emissivity.0,
+            self.emissivity.1,
+        ];
+        if !numbers.iter().all(|x| x.is_finite()) {
+            return Err("every value must be a finite number".into());
+        }
+        if self.area_m2 <= 0.0 {
+            return Err(format!("the area must be positive, got {} m^2", self.area_m2));
+        }
+        let n = dot(self.normal, self.normal).sqrt();
+        if (n - 1.0).abs() > 1e-6 {
+            return Err(format!("the normal must be a unit vector, got one of length {n}"));
+        }
+        let fractions = [self.absorbed, self.specular, self.diffuse];
+        if fractions.iter().any(|f| !(0.0..=1.0).contains(f)) {
+            return Err(format!(
+                "the absorbed, specular and diffuse fractions must be within 0..1, got {fractions:?}"
+            ));
+        }
+        let sum: f64 = fractions.iter().sum();
+        if (sum - 1.0).abs() > 1e-6 {
+            return Err(format!("the absorbed, specular and diffuse fractions must sum to 1, got {sum}"));
+        }
+        let (front, back) = self.emissivity;
+        if !(0.0..=1.0).contains(&front) || !(0.0..=1.0).contains(&back) {
+            return Err(format!("emissivities must be within 0..1, got front {front}, back {back}"));
+        }
+        Ok(())
+    }
+}
+
 /// The radiation force (N) and the torque about the centre of mass (N m)
 /// on `facets`, body axes, for the unit direction `sun` to the Sun (body
 /// axes) and the radiation pressure `pressure_pa`.
@@ -96,6 +149,148 @@ pub fn force_and_torque(
         }
     }
     (force, torque)
+}
+
+/// One facet in lanes, with the law folded in: the torque of a lit facet
+/// is `-P cos [incident (c x s) + (specular cos + diffuse) (c x n)]`.
+#[derive(Clone, Debug, PartialEq)]
+struct FacetLanes<R> {
+    normal: V3<R>,
+    centroid: V3<R>,
+    /// The centroid crossed with the normal, m.
+    lever: V3<R>,
+    /// A (1 - rho_s), m^2.
+    incident: R,
+    /// 2 A rho_s, m^2.
+    specular: R,
+    /// A (2 rho_d / 3 + the thermal recoil), m^2.
+    diffuse: R,
+}
+
+/// The radiation model of a batch's lanes: each lane's shape (the same
+/// number of facets in every lane), its epoch and its Earth's disc.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct RadiationLanes<R> {
+    facets: Vec<FacetLanes<R>>,
+    /// Days from J2000.0 to the run's start.
+    days0: R,
+    /// The Earth's disc from the orbit, `(sin b, cos b, b)`.
+    earth: (R, R, R),
+}
+
+/// P r^2 at 1 AU over the speed of light: the radiation pressure times the
+/// squared distance, N.
+const PRESSURE_AU2: f64 = crate::sun::SOLAR_IRRADIANCE_W_M2 / SPEED_OF_LIGHT_M_S
+    * crate::sun::ASTRONOMICAL_UNIT_M
+    * crate::sun::ASTRONOMICAL_UNIT_M;
+
+impl RadiationLanes<f64> {
+    /// The model of one run: its facets (`thermal`: with the re-emitted
+    /// heat's recoil), `days0` days after J2000.0 at its start, on an orbit
+    /// of radius `radius_m`.
+    pub(crate) fn new(facets: &[Facet], thermal: bool, days0: f64, radius_m: f64) -> Self {
+        let v = |a: [f64; 3]| V3::new(a[0], a[1], a[2]);
+        let facets = facets
+            .iter()
+            .map(|f| {
+                let (front, back) = f.emissivity;
+                let heat = if thermal && front + back > 0.0 {
+                    2.0 / 3.0 * f.absorbed * (front - back) / (front + back)
+                } else {
+                    0.0
+                };
+                FacetLanes {
+                    normal: v(f.normal),
+                    centroid: v(f.centroid_m),
+                    lever: v(cross(f.centroid_m, f.normal)),
+                    incident: f.area_m2 * (1.0 - f.specular),
+                    specular: 2.0 * f.area_m2 * f.specular,
+                    diffuse: f.area_m2 * (2.0 * f.diffuse / 3.0 + heat),
+                }
+            })
+            .collect();
+        Self { facets, days0, earth: crate::sun::earth_disc(radius_m) }
+    }
+
+    /// How many facets: the lanes of a batch must have as many.
+    pub(crate) fn facet_count(&self) -> usize {
+        self.facets.len()
+    }
+}
+
+impl<R: Real> RadiationLanes<R> {
+    /// Lane `i` from `models[i]` (all with as many facets).
+    pub(crate) fn gather(models: &[&RadiationLanes<f64>]) -> Self {
+        let s = |f: &dyn Fn(&RadiationLanes<f64>) -> f64| {
+            let mut r = R::splat(0.0);
+            for (i, m) in models.iter().enumerate() {
+                r.set_lane(i, f(m));
+            }
+            r
+        };
+        let v = |f: &dyn Fn(&RadiationLanes<f64>) -> V3<f64>| {
+            V3::new(s(&|m| f(m).x), s(&|m| f(m).y), s(&|m| f(m).z))
+        };
+        let n = models[0].facets.len();
+        assert!(models.iter().all(|m| m.facets.len() == n), "the lanes of a batch have as many facets");
+        let facets = (0..n)
+            .map(|k| FacetLanes {
+                normal: v(&|m| m.facets[k].normal),
+                centroid: v(&|m| m.facets[k].centroid),
+                lever: v(&|m| m.facets[k].lever),
+                incident: s(&|m| m.facets[k].incident),
+                specular: s(&|m| m.facets[k].specular),
+                diffuse: s(&|m| m.facets[k].diffuse),
+            })
+            .collect();
+        Self {
+            facets,
+            days0: s(&|m| m.days0),
+            earth: (s(&|m| m.earth.0), s(&|m| m.earth.1), s(&|m| m.earth.2)),
+        }
+    }
+
+    /// The Sun seen from the orbit point `p` at time `t` (s from the start):
+    /// the vector to it (m, inertial), its distance, and the lit share of
+    /// its disc.
+    #[inline(always)]
+    pub(crate) fn sunlight(&self, t: R, p: &OrbitPoint<R>, radius: R) -> (V3<R>, R, R) {
+        let days = self.days0 + t * R::splat(1.0 / crate::constants::SECONDS_PER_DAY);
+        let (direction, distance) = crate::sun::sun_lanes(days);
+        let position = p.radial.scale(radius);
+        let to_sun = direction.scale(distance).minus(position);
+        let ds = to_sun.dot(to_sun).sqrt();
+        let lit = crate::sun::lit_fraction_lanes(position, radius, to_sun, self.earth);
+        (to_sun, ds, lit)
+    }
+
+    /// The radiation torque about the centre of mass, body axes (N m), at
+    /// time `t` and orbit point `p` for the attitude matrix `a` (body to
+    /// inertial). Zero, with a positive sign, in the umbra.
+    #[inline(always)]
+    pub(crate) fn torque(&self, t: R, p: &OrbitPoint<R>, radius: R, a: &M3<R>) -> V3<R> {
+        let zero = R::splat(0.0);
+        let (to_sun, ds, lit) = self.sunlight(t, p, radius);
+        let dark = lit.le_bits(zero);
+        let all = if R::LANES >= 32 { u32::MAX } else { (1u32 << R::LANES) - 1 };
+        if dark == all {
+            return V3::splat([0.0; 3]);
+        }
+        let s = a.apply_transpose(to_sun.scale(R::splat(1.0) / ds));
+        let (mut incident, mut along) = (V3::splat([0.0; 3]), V3::splat([0.0; 3]));
+        for f in &self.facets {
+            let cos = f.normal.dot(s).max(zero);
+            incident = incident.plus(f.centroid.scale(cos * f.incident));
+            along = along.plus(f.lever.scale(cos * (f.specular * cos + f.diffuse)));
+        }
+        let pressure = R::splat(PRESSURE_AU2) / (ds * ds) * lit;
+        let torque = incident.cross(s).plus(along).scale(-pressure);
+        V3::new(
+            R::blend(dark, torque.x, zero),
+            R::blend(dark, torque.y, zero),
+            R::blend(dark, torque.z, zero),
+        )
+    }
 }
 
 #[cfg(test)]

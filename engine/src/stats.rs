@@ -44,6 +44,9 @@ pub struct OrbitStats {
     pub delta_deg: Summary,
     /// delta_m, deg.
     pub delta_m_deg: Summary,
+    /// The share of the Sun's disc the Earth hides; its mean is the orbit's
+    /// eclipse fraction (umbra 1, penumbra in part). NaN without radiation.
+    pub shadow: Summary,
 }
 
 /// The per-orbit statistics of a run: orbit `i` covers
@@ -63,7 +66,7 @@ impl PerOrbitSeries {
     }
 }
 
-const N_FIELDS: usize = 5;
+const N_FIELDS: usize = 6;
 
 /// Accumulates the statistics of each lane's current orbit from step-end
 /// observations, lane by lane (every lane has its own orbit and times).
@@ -78,7 +81,7 @@ pub(crate) struct OrbitAccumulator<R> {
 }
 
 fn fields<R: Real>(o: &ObservablesLanes<R>) -> [R; N_FIELDS] {
-    [o.omega_ratio, o.rho_deg, o.theta_deg, o.delta_deg, o.delta_m_deg]
+    [o.omega_ratio, o.rho_deg, o.theta_deg, o.delta_deg, o.delta_m_deg, o.shadow]
 }
 
 impl<R: Real> OrbitAccumulator<R> {
@@ -90,7 +93,7 @@ impl<R: Real> OrbitAccumulator<R> {
     }
 
     /// Starts lane `i`'s orbit at time `t` (s) with the observation there.
-    #[allow(clippy::needless_range_loop)] // one index over five arrays reads best
+    #[allow(clippy::needless_range_loop)] // one index over six arrays reads best
     #[inline(always)]
     pub(crate) fn start_lane(&mut self, i: usize, t: f64, first: &Observables) {
         let v = [
@@ -99,6 +102,7 @@ impl<R: Real> OrbitAccumulator<R> {
             first.theta_deg,
             first.delta_deg,
             first.delta_m_deg.unwrap_or(f64::NAN),
+            first.shadow.unwrap_or(f64::NAN),
         ];
         self.t_start.set_lane(i, t);
         self.last_t.set_lane(i, t);
@@ -114,7 +118,7 @@ impl<R: Real> OrbitAccumulator<R> {
     /// lanes whose bit is set in `mask`: the trapezoid since the last one,
     /// and the minimum and maximum.
     #[inline(always)]
-    #[allow(clippy::needless_range_loop)] // one index over five arrays reads best
+    #[allow(clippy::needless_range_loop)] // one index over six arrays reads best
     pub(crate) fn add(&mut self, mask: u32, t: R, obs: &ObservablesLanes<R>) {
         let v = fields(obs);
         let dt = t - self.last_t;
@@ -148,6 +152,7 @@ impl<R: Real> OrbitAccumulator<R> {
             theta_deg: summary(2),
             delta_deg: summary(3),
             delta_m_deg: summary(4),
+            shadow: summary(5),
         };
         let t = self.last_t.lane(i);
         self.t_start.set_lane(i, t);

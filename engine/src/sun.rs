@@ -3,9 +3,8 @@
 //! solar disc that the Earth leaves visible (a conical shadow with umbra
 //! and penumbra).
 //!
-//! The first pieces of radiation torques (issue "Radiation torques"): the
-//! torques themselves, the shapes and the scenario keys are not yet built,
-//! and nothing in a run uses this module yet.
+//! Runs with `[model] radiation` take the Sun and the shadow from here in
+//! lanes ([`sun_lanes`], [`lit_fraction_lanes`]) at every stage.
 //!
 //! - The ephemeris is the Astronomical Almanac's low-precision formula for
 //!   the Sun (section C, "Low precision formulas for the Sun"; about 0.01
@@ -32,6 +31,11 @@
 //!   contacts.
 
 use crate::constants::EARTH_RADIUS_M;
+use crate::lanes::{Real, V3};
+use crate::trig::{atan2, sin_cos};
+
+/// The Julian date of J2000.0, from which the formula counts its days.
+pub const J2000_JD: f64 = 2_451_545.0;
 
 /// The astronomical unit, m (IAU 2012).
 pub const ASTRONOMICAL_UNIT_M: f64 = 1.495_978_707e11;
@@ -54,17 +58,11 @@ pub struct SunPosition {
 
 impl SunPosition {
     /// The Sun at the Julian date `jd` (UTC; the 69 s to TT are 3e-4 deg of
-    /// the Sun's motion, below the formula's 0.01 deg).
+    /// the Sun's motion, below the formula's 0.01 deg): [`sun_lanes`] on
+    /// one lane, the formula the runs use.
     pub fn at(jd: f64) -> Self {
-        let n = jd - 2_451_545.0;
-        let l = (280.460 + 0.985_647_4 * n).to_radians();
-        let g = (357.528 + 0.985_600_3 * n).to_radians();
-        let lambda = l + (1.915f64.to_radians()) * g.sin() + (0.020f64.to_radians()) * (2.0 * g).sin();
-        let eps = (23.439 - 4.0e-7 * n).to_radians();
-        let distance_au = 1.000_14 - 0.016_71 * g.cos() - 0.000_14 * (2.0 * g).cos();
-        let (sl, cl) = lambda.sin_cos();
-        let (se, ce) = eps.sin_cos();
-        SunPosition { direction: [cl, ce * sl, se * sl], distance_m: distance_au * ASTRONOMICAL_UNIT_M }
+        let (direction, distance_m) = sun_lanes(jd - J2000_JD);
+        SunPosition { direction: [direction.x, direction.y, direction.z], distance_m }
     }
 
     /// The Sun's position vector from the Earth's centre, m.
@@ -114,6 +112,81 @@ fn disc_visible(a: f64, b: f64, c: f64) -> f64 {
     let overlap =
         a * a * (x / a).clamp(-1.0, 1.0).acos() + b * b * ((c - x) / b).clamp(-1.0, 1.0).acos() - c * y;
     (1.0 - overlap / (std::f64::consts::PI * a * a)).clamp(0.0, 1.0)
+}
+
+/// The Sun's unit direction and distance (m) from the Earth's centre,
+/// `days` after J2000.0 (JD 2451545.0), lane by lane: the Almanac's
+/// formula of the module's documentation, with despin's own sine and
+/// cosine so that every lane computes the scalar bits.
+#[inline(always)]
+pub(crate) fn sun_lanes<R: Real>(days: R) -> (V3<R>, R) {
+    let deg = R::splat(std::f64::consts::PI / 180.0);
+    let l = (R::splat(280.460) + R::splat(0.985_647_4) * days) * deg;
+    let g = (R::splat(357.528) + R::splat(0.985_600_3) * days) * deg;
+    let (sin_g, cos_g) = sin_cos(g);
+    let sin_2g = R::splat(2.0) * sin_g * cos_g;
+    let cos_2g = cos_g * cos_g - sin_g * sin_g;
+    let lambda = l + R::splat(1.915f64.to_radians()) * sin_g + R::splat(0.020f64.to_radians()) * sin_2g;
+    let eps = (R::splat(23.439) - R::splat(4.0e-7) * days) * deg;
+    let (sin_l, cos_l) = sin_cos(lambda);
+    let (sin_e, cos_e) = sin_cos(eps);
+    let au = R::splat(1.000_14) - R::splat(0.016_71) * cos_g - R::splat(0.000_14) * cos_2g;
+    (V3::new(cos_l, cos_e * sin_l, sin_e * sin_l), au * R::splat(ASTRONOMICAL_UNIT_M))
+}
+
+/// The Earth's apparent radius from a distance `r` (m) from its centre:
+/// `(sin b, cos b, b)`, the constants of [`lit_fraction_lanes`] for a
+/// circular orbit.
+pub fn earth_disc(r: f64) -> (f64, f64, f64) {
+    let sin_b = (EARTH_RADIUS_M / r).min(1.0);
+    (sin_b, (1.0 - sin_b * sin_b).sqrt(), sin_b.asin())
+}
+
+/// `acos(u)` for u in [-1, 1] (clamped), lane by lane.
+#[inline(always)]
+fn acos_lanes<R: Real>(u: R) -> R {
+    let one = R::splat(1.0);
+    let u = -(-u.max(-one)).max(-one);
+    atan2((one - u * u).max(R::splat(0.0)).sqrt(), u)
+}
+
+/// The lit share of the solar disc, lane by lane, for a satellite at
+/// `position` (m, inertial, `r` from the Earth's centre) with the Sun at
+/// `to_sun` from it (m): the conical model of [`SunPosition::lit_fraction`],
+/// with the Earth's disc `(sin b, cos b, b)` from [`earth_disc`].
+///
+/// Full light and the umbra are told apart by cosines alone (`c >= a + b`
+/// is `cos c <= cos(a + b)`), and when every lane is in one of them the
+/// answer is 1 or 0 without an angle; only a lane in the penumbra needs
+/// the discs' overlap. The lanes take the Earth's disc larger than the
+/// Sun's (b > a: any orbit below the umbra's tip, 1.4 million km), so the
+/// annular case is not theirs.
+#[inline(always)]
+pub(crate) fn lit_fraction_lanes<R: Real>(position: V3<R>, r: R, to_sun: V3<R>, earth: (R, R, R)) -> R {
+    let (sin_b, cos_b, b) = earth;
+    let one = R::splat(1.0);
+    let zero = R::splat(0.0);
+    let all = if R::LANES >= 32 { u32::MAX } else { (1u32 << R::LANES) - 1 };
+    let ds = to_sun.dot(to_sun).sqrt();
+    let sin_a = R::splat(SUN_RADIUS_M) / ds;
+    let cos_a = (one - sin_a * sin_a).sqrt();
+    let cos_c = -position.dot(to_sun) / (r * ds);
+    let lit = cos_c.le_bits(cos_a * cos_b - sin_a * sin_b);
+    if lit == all {
+        return one;
+    }
+    let dark = (cos_a * cos_b + sin_a * sin_b).le_bits(cos_c) & !lit;
+    if dark == all {
+        return zero;
+    }
+    let a = atan2(sin_a, cos_a);
+    let c = acos_lanes(cos_c);
+    let x = (c * c + a * a - b * b) / (R::splat(2.0) * c);
+    let y = (a * a - x * x).max(zero).sqrt();
+    let overlap = a * a * acos_lanes(x / a) + b * b * acos_lanes((c - x) / b) - c * y;
+    let share = (one - overlap / (R::splat(std::f64::consts::PI) * a * a)).max(zero);
+    let share = -(-share).max(-one);
+    R::blend(lit, R::blend(dark, share, zero), one)
 }
 
 #[cfg(test)]
@@ -191,6 +264,63 @@ mod tests {
         }
         let seconds = (first_dark.unwrap() - first_partial.unwrap()) / std::f64::consts::TAU * period;
         assert!((5.0..15.0).contains(&seconds), "penumbra {seconds} s");
+    }
+
+    #[test]
+    fn the_lanes_shadow_is_the_conical_model_and_every_lane_gives_the_scalar_bits() {
+        use crate::lanes::Lanes;
+        let s = sun("2013-03-20T11:02:00Z");
+        let d = s.direction;
+        let r0 = EARTH_RADIUS_M + 700e3;
+        let earth = earth_disc(r0);
+        // A circle of radius r0 through the Sun's direction and the pole.
+        let e = {
+            let v = [-d[2] * d[0], -d[2] * d[1], 1.0 - d[2] * d[2]];
+            let m = norm(v);
+            v.map(|x| x / m)
+        };
+        let point = |u: f64| -> [f64; 3] { std::array::from_fn(|i| r0 * (u.cos() * d[i] + u.sin() * e[i])) };
+        let (mut partial, mut points) = (0, Vec::new());
+        // Across shadow entry, finely, and a few points lit and dark.
+        for k in 0..4000 {
+            points.push(1.9 + 0.0004 * k as f64 / 4.0);
+        }
+        points.extend([0.0, 1.0, 3.1, 4.0]);
+        for &u in &points {
+            let r = point(u);
+            let position = V3::new(r[0], r[1], r[2]);
+            let sp = s.position();
+            let to_sun = V3::new(sp[0] - r[0], sp[1] - r[1], sp[2] - r[2]);
+            let lanes = lit_fraction_lanes(position, r0, to_sun, earth);
+            let exact = s.lit_fraction(r);
+            // The two evaluations differ by up to 2e-8 of the Sun's light
+            // at the umbra's edge (the overlap there is the difference of
+            // terms 100 times larger, from other arc functions): a torque
+            // wrong by 2e-8 of itself for about a second an orbit.
+            assert!((lanes - exact).abs() < 1e-7, "at {u}: {lanes} vs {exact}");
+            partial += (lanes > 0.0 && lanes < 1.0) as usize;
+        }
+        assert!(partial > 10, "the points cross the penumbra: {partial}");
+        // Eight lanes at once (lit, dark and penumbra side by side).
+        for chunk in points.chunks_exact(8).step_by(37) {
+            let rs: Vec<[f64; 3]> = chunk.iter().map(|&u| point(u)).collect();
+            let sp = s.position();
+            let l = |f: &dyn Fn(usize) -> f64| Lanes::<8>(std::array::from_fn(f));
+            let position = V3::new(l(&|i| rs[i][0]), l(&|i| rs[i][1]), l(&|i| rs[i][2]));
+            let to_sun =
+                V3::new(l(&|i| sp[0] - rs[i][0]), l(&|i| sp[1] - rs[i][1]), l(&|i| sp[2] - rs[i][2]));
+            let disc = (Lanes::<8>::splat(earth.0), Lanes::<8>::splat(earth.1), Lanes::<8>::splat(earth.2));
+            let lit = lit_fraction_lanes(position, Lanes::<8>::splat(r0), to_sun, disc);
+            for (i, r) in rs.iter().enumerate() {
+                let one = lit_fraction_lanes(
+                    V3::new(r[0], r[1], r[2]),
+                    r0,
+                    V3::new(sp[0] - r[0], sp[1] - r[1], sp[2] - r[2]),
+                    earth,
+                );
+                assert_eq!(lit.0[i].to_bits(), one.to_bits(), "lane {i}");
+            }
+        }
     }
 
     #[test]

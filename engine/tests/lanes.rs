@@ -29,7 +29,8 @@ fn mixed_runs(field: DipoleField, switches: ModelSwitches) -> Vec<RunInput> {
     let params = |altitude_km: f64, inclination_deg: f64, moment: [f64; 3], scale: f64| {
         let mut body = engine::Body { residual_moment: Vector3::from(moment), ..Default::default() };
         body.magnetic_tensor *= scale;
-        let elements = OrbitElements { altitude_km, inclination_deg, raan0_deg: 15.0, u0_deg: 40.0 };
+        let elements =
+            OrbitElements { altitude_km, inclination_deg, raan0_deg: 15.0, u0_deg: 40.0, epoch: None };
         Params::new(&elements, body, field.clone(), switches.clone()).expect("valid")
     };
     let days = |d: f64| RunConfig { horizon_days: d, ..RunConfig::default() };
@@ -201,8 +202,13 @@ fn the_igrf_ephemeris_integrates_as_the_exact_field_does() {
         let choice =
             engine::field::IgrfChoice { epoch: "2013-06-01T00:00:00Z".into(), degree: 13, evaluation };
         let field = DipoleField { igrf: Some(choice), ..DipoleField::default() };
-        let elements =
-            OrbitElements { altitude_km: 770.0, inclination_deg: 98.3, raan0_deg: 15.0, u0_deg: 40.0 };
+        let elements = OrbitElements {
+            altitude_km: 770.0,
+            inclination_deg: 98.3,
+            raan0_deg: 15.0,
+            u0_deg: 40.0,
+            epoch: None,
+        };
         let body = engine::Body { residual_moment: Vector3::new(10.0, 0.0, 0.0), ..Default::default() };
         let params = Params::new(&elements, body, field, ModelSwitches::default()).unwrap();
         let y0 = engine::initial::flat_spin(params.orbit(), 30.0, 40.0, 2.0);
@@ -303,4 +309,56 @@ fn the_widths_detected_are_those_whose_features_the_cpu_reports() {
     assert_eq!("1".parse::<LaneWidth>(), Ok(LaneWidth::Scalar));
     let err = "3".parse::<LaneWidth>().unwrap_err();
     assert!(err.contains("unknown lane width \"3\""), "{err}");
+}
+
+#[test]
+fn radiation_gives_the_scalar_bits_in_every_width_through_the_shadows() {
+    // Runs at other epochs, on other orbits, with panels at other tilts,
+    // each crossing the Earth's shadow a dozen times or more (penumbra
+    // lanes beside lit and dark ones), with and without the thermal part.
+    let panel = |tilt_deg: f64| {
+        let (s, c) = tilt_deg.to_radians().sin_cos();
+        let facet = |normal: [f64; 3], centroid: [f64; 3], area: f64| engine::radiation::Facet {
+            area_m2: area,
+            normal,
+            centroid_m: centroid,
+            absorbed: 0.7,
+            specular: 0.2,
+            diffuse: 0.1,
+            emissivity: (0.85, 0.4),
+        };
+        let mut shape: Vec<_> = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]]
+            .into_iter()
+            .map(|n| facet(n, n, 6.0))
+            .collect();
+        shape.push(facet([0.0, -s, c], [0.0, 7.0, 0.0], 30.0));
+        shape.push(facet([0.0, s, -c], [0.0, 7.0, 0.0], 30.0));
+        shape
+    };
+    let run = |epoch: &str, altitude_km: f64, inclination_deg: f64, tilt: f64, thermal: bool, days: f64| {
+        let elements = OrbitElements {
+            altitude_km,
+            inclination_deg,
+            raan0_deg: 40.0,
+            u0_deg: 10.0,
+            epoch: Some(epoch.into()),
+        };
+        let body = engine::Body { shape: panel(tilt), ..Default::default() };
+        let switches =
+            ModelSwitches { radiation: true, thermal_reemission: thermal, ..ModelSwitches::default() };
+        let params = Params::new(&elements, body, DipoleField::default(), switches).expect("valid");
+        input(params, 40.0, 100.0, 1.0, RunConfig { horizon_days: days, ..RunConfig::default() })
+    };
+    for thermal in [false, true] {
+        let inputs = vec![
+            run("2013-03-20T11:02:00Z", 770.0, 98.3, 0.0, thermal, 1.5),
+            run("2013-06-21T05:04:00Z", 700.0, 51.6, 15.0, thermal, 1.0),
+            run("2014-01-01", 500.0, 90.0, -4.5, thermal, 2.0),
+            run("2013-03-20T11:02:00Z", 1200.0, 30.0, 30.0, thermal, 0.7),
+            run("2016-10-19", 1336.0, 66.0, 60.0, thermal, 1.2),
+        ];
+        let shadowed = simulate(&inputs[0].params, &inputs[0].initial_state, &inputs[0].config);
+        assert!(shadowed.per_orbit.orbits.iter().any(|o| o.shadow.mean > 0.2), "the runs cross the shadow");
+        check_every_width(&inputs);
+    }
 }

@@ -16,7 +16,8 @@ use proptest::prelude::*;
 /// The typical satellite in SSO, spinning slowly (2 omega_0) so that a run
 /// of days takes a few thousand steps.
 fn typical() -> (Params, [f64; 7]) {
-    let elements = OrbitElements { altitude_km: 770.0, inclination_deg: 98.3, raan0_deg: 0.0, u0_deg: 0.0 };
+    let elements =
+        OrbitElements { altitude_km: 770.0, inclination_deg: 98.3, raan0_deg: 0.0, u0_deg: 0.0, epoch: None };
     let mut body = engine::Body::default();
     body.residual_moment.x = 10.0;
     let params =

@@ -11,6 +11,7 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     ("population", include_str!("../../scenarios/population.toml")),
     ("sensitivity", include_str!("../../scenarios/sensitivity.toml")),
     ("envisat", include_str!("../../scenarios/envisat.toml")),
+    ("envisat-radiation", include_str!("../../scenarios/envisat-radiation.toml")),
     ("leo-population", include_str!("../../scenarios/leo-population.toml")),
 ];
 

@@ -30,6 +30,18 @@ pub enum Factor {
     SpinRate,
     /// `body.magnetic_tensor.scale_factor`: multiplies the whole tensor.
     TensorFactor,
+    /// `body.shape.panel_tilt_deg`: the panel turned about its own axis.
+    PanelTilt,
+    /// `body.shape.com_offset_m`: the centre of mass along a cylinder's axis.
+    ComOffset,
+    /// `body.shape.specular`: the body surface's specular fraction.
+    Specular,
+    /// `body.shape.diffuse`: the body surface's diffuse fraction.
+    Diffuse,
+    /// `body.shape.panel_specular`: the panel front's specular fraction.
+    PanelSpecular,
+    /// `body.shape.panel_diffuse`: the panel front's diffuse fraction.
+    PanelDiffuse,
     /// `body.residual_moment.direction`: a unit vector in body axes.
     MomentDirection,
     /// `initial.direction`: the unit vector of K in the (N, P, h) basis.
@@ -38,9 +50,10 @@ pub enum Factor {
 
 impl Factor {
     /// The numeric factors, in crossing order.
-    /// (The tensor's factor came last, in 0.6.0, so that the scenarios
-    /// before it kept their crossing order and coordinates.)
-    pub const NUMBERS: [Factor; 14] = [
+    /// (The tensor's factor came last, in 0.6.0, and the shape's after it,
+    /// so that the scenarios before them kept their crossing order and
+    /// coordinates.)
+    pub const NUMBERS: [Factor; 20] = [
         Factor::Altitude,
         Factor::Inclination,
         Factor::Raan,
@@ -55,17 +68,23 @@ impl Factor {
         Factor::MomentMagnitude,
         Factor::SpinRate,
         Factor::TensorFactor,
+        Factor::PanelTilt,
+        Factor::ComOffset,
+        Factor::Specular,
+        Factor::Diffuse,
+        Factor::PanelSpecular,
+        Factor::PanelDiffuse,
     ];
 
     /// Every factor: the numbers, then the two directions.
-    pub const ALL: [Factor; 16] = {
-        let mut all = [Factor::MomentDirection; 16];
+    pub const ALL: [Factor; 22] = {
+        let mut all = [Factor::MomentDirection; 22];
         let mut i = 0;
         while i < Factor::NUMBERS.len() {
             all[i] = Factor::NUMBERS[i];
             i += 1;
         }
-        all[15] = Factor::InitialDirection;
+        all[21] = Factor::InitialDirection;
         all
     };
 
@@ -94,6 +113,12 @@ impl Factor {
             Factor::MomentMagnitude => "body.residual_moment.magnitude_a_m2",
             Factor::SpinRate => "initial.omega_deg_s",
             Factor::TensorFactor => "body.magnetic_tensor.scale_factor",
+            Factor::PanelTilt => "body.shape.panel_tilt_deg",
+            Factor::ComOffset => "body.shape.com_offset_m",
+            Factor::Specular => "body.shape.specular",
+            Factor::Diffuse => "body.shape.diffuse",
+            Factor::PanelSpecular => "body.shape.panel_specular",
+            Factor::PanelDiffuse => "body.shape.panel_diffuse",
             Factor::MomentDirection => "body.residual_moment.direction",
             Factor::InitialDirection => "initial.direction",
         }

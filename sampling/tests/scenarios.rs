@@ -32,6 +32,7 @@ fn the_paper_sets_expand_exactly_as_model_md_lists_them() {
         ("population", 1000, 1),
         ("sensitivity", 1792, 1),
         ("envisat", 32, 1),
+        ("envisat-radiation", 32, 1),
     ];
     assert_eq!(EMBEDDED.len(), expected.len() + 1, "and leo-population (tests/population.rs)");
     for (name, runs, groups) in expected {
@@ -411,7 +412,7 @@ fn a_runs_batch_kind_is_its_cells_model_without_building_the_run() {
     for id in 0..s.run_count() {
         let run = s.run(id).unwrap();
         let kind = s.batch_kind(id).unwrap();
-        assert_eq!(kind, engine::BatchKind::of(&run.field, &run.switches), "run {id}");
+        assert_eq!(kind, engine::BatchKind::of(&run.field, &run.switches, run.body.shape.len()), "run {id}");
         if !kinds.contains(&kind) {
             kinds.push(kind);
         }

@@ -59,6 +59,7 @@ mod tests {
             delta_m_deg: delta_m,
             kinetic_energy_j: 1.0,
             angular_momentum_nms: 2.0,
+            shadow: None,
         }
     }
 

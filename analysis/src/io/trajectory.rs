@@ -52,7 +52,9 @@ pub(super) type Named<T, V> = (&'static str, fn(&T) -> V);
 
 /// The per-orbit statistics of one run as a record batch: `orbit`,
 /// `t_mid_days`, and `mean`/`min`/`max` of each observable
-/// (`omega_ratio_mean`, ..., `delta_m_deg_max`; NaN when there is no moment).
+/// (`omega_ratio_mean`, ..., `delta_m_deg_max`; NaN when there is no moment),
+/// and with radiation `eclipse_fraction`: the orbit's mean share of the
+/// Sun's disc hidden by the Earth.
 pub fn per_orbit_batch(series: &PerOrbitSeries, provenance: &Provenance) -> Result<RecordBatch, ArrowError> {
     let n = series.orbits.len();
     let mut fields = vec![
@@ -77,6 +79,10 @@ pub fn per_orbit_batch(series: &PerOrbitSeries, provenance: &Provenance) -> Resu
             columns
                 .push(Arc::new(Float32Array::from_iter_values(series.orbits.iter().map(|o| value(&get(o))))));
         }
+    }
+    if series.orbits.iter().any(|o| !o.shadow.mean.is_nan()) {
+        fields.push(Field::new("eclipse_fraction", DataType::Float32, false));
+        columns.push(Arc::new(Float32Array::from_iter_values(series.orbits.iter().map(|o| o.shadow.mean))));
     }
     let schema = Schema::new(fields).with_metadata(provenance.metadata());
     RecordBatch::try_new(Arc::new(schema), columns)
@@ -113,7 +119,12 @@ pub fn read_per_orbit(path: &Path) -> Result<PerOrbitSeries, ReadError> {
                 f32s(&format!("{name}_max"))?,
             ]);
         }
+        let eclipse = b
+            .column_by_name("eclipse_fraction")
+            .and_then(|c| c.as_any().downcast_ref::<Float32Array>().cloned());
         for i in 0..b.num_rows() {
+            let nan = f32::NAN;
+            let shadow = eclipse.as_ref().map_or(nan, |c| c.value(i));
             let s = |k: usize| Summary {
                 mean: cols[k][0].value(i),
                 min: cols[k][1].value(i),
@@ -125,6 +136,7 @@ pub fn read_per_orbit(path: &Path) -> Result<PerOrbitSeries, ReadError> {
                 theta_deg: s(2),
                 delta_deg: s(3),
                 delta_m_deg: s(4),
+                shadow: Summary { mean: shadow, min: nan, max: nan },
             });
         }
     }

@@ -294,7 +294,7 @@ mod tests {
     }
 
     fn orbit(altitude_km: f64, inclination_deg: f64) -> OrbitLanes<f64> {
-        let e = OrbitElements { altitude_km, inclination_deg, raan0_deg: 40.0, u0_deg: 10.0 };
+        let e = OrbitElements { altitude_km, inclination_deg, raan0_deg: 40.0, u0_deg: 10.0, epoch: None };
         OrbitLanes::from_orbit(&Orbit::new(&e))
     }
 

@@ -70,6 +70,42 @@ impl ScenarioFile {
         Ok(())
     }
 
+    /// `[model] radiation` needs `orbit.epoch` and `[body.shape]`,
+    /// `thermal_reemission` needs radiation, and a shape is read only with
+    /// radiation; the shape's own keys are checked by its kind.
+    fn check_radiation(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
+        let e = |key: &str, msg: String| Err(at_key(text, file, key, msg));
+        let m = &self.model;
+        if m.thermal_reemission && !m.radiation {
+            return e("model.thermal_reemission", "is part of radiation: set radiation = true too".into());
+        }
+        match (&self.body.shape, m.radiation) {
+            (None, true) => {
+                return e("model.radiation", "needs a shape for the light to push: give [body.shape]".into());
+            }
+            (Some(_), false) => {
+                return e(
+                    "body.shape",
+                    "is used only by radiation: set [model] radiation = true, or leave the shape out".into(),
+                );
+            }
+            (Some(shape), true) => shape.check().map_err(|(key, why)| {
+                // A key the shape lacks has no line: the section's; a facet
+                // keeps its index, which the loader turns into its table's
+                // line.
+                let base = key.split('[').next().unwrap_or(&key);
+                let line = super::error::line_of_key(text, base)
+                    .or_else(|| super::error::line_of_key(text, "body.shape"));
+                ScenarioError { file: file.into(), line, key: key.clone(), message: why }
+            })?,
+            (None, false) => {}
+        }
+        if m.radiation && self.orbit.epoch.is_none() {
+            return e("model.radiation", "needs orbit.epoch, which places the Sun".into());
+        }
+        Ok(())
+    }
+
     /// `design = "grid"`: `grid` names two distinct numbers the scenario
     /// draws from distributions, `levels` is 2 to 1000; and neither key
     /// without that design.
@@ -185,6 +221,7 @@ impl ScenarioFile {
                     .into(),
             );
         }
+        self.check_radiation(text, file)?;
         let t = &self.body.magnetic_tensor;
         match t.kind {
             TensorKind::Spherical if t.scale_s_m4.is_none() => {
@@ -495,6 +532,7 @@ impl ScenarioFile {
                 | engine::BodyError::AsymmetricTensor
                 | engine::BodyError::IndefiniteTensor(_) => "body.magnetic_tensor",
                 engine::BodyError::NonFinite { what: "residual moment" } => "body.residual_moment",
+                engine::BodyError::Facet { .. } => "body.shape",
                 _ => "body.inertia_kg_m2",
             };
             (key.to_string(), err.to_string())

@@ -56,6 +56,8 @@ pub(super) struct Resolved {
     diagonal_s_m4: Option<[f64; 3]>,
     pub(super) tensor_rotation: Option<Matrix3<f64>>,
     tensor_factor: Option<f64>,
+    /// The shape's numbers (NaN where not given).
+    shape: super::shape::ShapeNumbers,
     /// The moment vector, A m^2 (body axes), and its magnitude.
     pub(super) moment: Option<Vector3<f64>>,
     pub(super) moment_magnitude: Option<f64>,
@@ -157,6 +159,12 @@ impl ScenarioFile {
             Factor::MomentMagnitude => b.residual_moment.as_ref().map(|m| &m.magnitude_a_m2),
             Factor::SpinRate => self.initial.omega_deg_s.as_ref(),
             Factor::TensorFactor => t.scale_factor.as_ref(),
+            Factor::PanelTilt => b.shape.as_ref().and_then(|s| s.panel_tilt_deg.as_ref()),
+            Factor::ComOffset => b.shape.as_ref().and_then(|s| s.com_offset_m.as_ref()),
+            Factor::Specular => b.shape.as_ref().and_then(|s| s.specular.as_ref()),
+            Factor::Diffuse => b.shape.as_ref().and_then(|s| s.diffuse.as_ref()),
+            Factor::PanelSpecular => b.shape.as_ref().and_then(|s| s.panel_specular.as_ref()),
+            Factor::PanelDiffuse => b.shape.as_ref().and_then(|s| s.panel_diffuse.as_ref()),
             Factor::MomentDirection | Factor::InitialDirection => None,
         }
     }
@@ -394,6 +402,14 @@ impl ScenarioFile {
             diagonal_s_m4: None,
             tensor_rotation: None,
             tensor_factor: None,
+            shape: super::shape::ShapeNumbers {
+                panel_tilt_deg: f64::NAN,
+                com_offset_m: f64::NAN,
+                specular: f64::NAN,
+                diffuse: f64::NAN,
+                panel_specular: f64::NAN,
+                panel_diffuse: f64::NAN,
+            },
             moment: None,
             moment_magnitude: None,
             omega_deg_s: None,
@@ -454,6 +470,14 @@ impl ScenarioFile {
         }
         r.omega_deg_s = self.number(Factor::SpinRate).map(|_| value(Factor::SpinRate));
         r.tensor_factor = self.number(Factor::TensorFactor).map(|_| value(Factor::TensorFactor));
+        r.shape = super::shape::ShapeNumbers {
+            panel_tilt_deg: value(Factor::PanelTilt),
+            com_offset_m: value(Factor::ComOffset),
+            specular: value(Factor::Specular),
+            diffuse: value(Factor::Diffuse),
+            panel_specular: value(Factor::PanelSpecular),
+            panel_diffuse: value(Factor::PanelDiffuse),
+        };
         if self.drawn_initial() {
             let (u1, u2) = (source.uniform(), source.uniform());
             let (rho, sigma) = match &self.initial.direction {
@@ -499,6 +523,7 @@ impl ScenarioFile {
             inertia: Vector3::from(r.inertia),
             magnetic_tensor: magnetic_tensor * r.tensor_factor.unwrap_or(1.0),
             residual_moment: r.moment.unwrap_or_else(Vector3::zeros),
+            shape: self.body.shape.as_ref().map_or_else(Vec::new, |s| s.facets(&r.shape)),
         }
     }
 
@@ -561,6 +586,7 @@ impl ScenarioFile {
             inclination_deg: r.inclination_deg,
             raan0_deg: r.raan_deg,
             u0_deg: r.u0_deg,
+            epoch: self.orbit.epoch.clone(),
         };
         let (field, switches) = self.model_of_cell();
         let body = self.body(&r);
@@ -648,8 +674,16 @@ impl ScenarioFile {
             residual_moment: m.residual_moment,
             eddy_currents: m.eddy_currents,
             eddy_orbital_terms: m.eddy_orbital_terms,
+            radiation: m.radiation,
+            thermal_reemission: m.thermal_reemission,
         };
         (field, switches)
+    }
+
+    /// How many facets each run of this cell has (the lanes of a batch
+    /// must have as many).
+    pub(super) fn facet_count(&self) -> usize {
+        self.body.shape.as_ref().map_or(0, |s| s.facet_count())
     }
 }
 

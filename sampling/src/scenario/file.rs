@@ -304,6 +304,9 @@ pub struct BodySection {
     /// `[body.residual_moment]`. Default: none.
     #[serde(default)]
     pub residual_moment: Option<MomentSection>,
+    /// `[body.shape]`: the facets radiation pushes. Default: none.
+    #[serde(default)]
+    pub shape: Option<super::shape::ShapeSection>,
 }
 
 /// The kind of magnetic tensor.
@@ -449,6 +452,13 @@ pub struct ModelSection {
     /// Default: true.
     #[serde(default = "yes")]
     pub eddy_orbital_terms: bool,
+    /// Solar radiation pressure on `[body.shape]`, with the Earth's
+    /// shadow; needs `orbit.epoch`. Default: false.
+    #[serde(default)]
+    pub radiation: bool,
+    /// With `radiation`, the recoil of re-emitted heat. Default: false.
+    #[serde(default)]
+    pub thermal_reemission: bool,
     /// `aligned` or `tilted`. Default: aligned.
     #[serde(default)]
     pub dipole: DipoleKind,
@@ -501,6 +511,8 @@ impl Default for ModelSection {
             residual_moment: true,
             eddy_currents: true,
             eddy_orbital_terms: true,
+            radiation: false,
+            thermal_reemission: false,
             dipole: DipoleKind::Aligned,
             dipole_sign: -1.0,
             dipole_longitude_deg: 0.0,

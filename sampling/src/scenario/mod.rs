@@ -44,6 +44,7 @@
 //! - `error`: [`ScenarioError`] and the one span-based lookup of keys;
 //! - `expand`: a cell's factors, designs and runs;
 //! - `checks`: what is refused, with its key;
+//! - [`shape`]: `[body.shape]`, the facets radiation pushes;
 //! - [`population`]: a table's rows made cells;
 //! - [`plan`]: [`Plan`], the checked scenario, numbering its runs;
 //! - [`growth`]: which plans can take more runs.
@@ -56,6 +57,7 @@ pub mod file;
 pub mod growth;
 pub mod plan;
 pub mod population;
+pub mod shape;
 
 pub use plan::{MAX_RUNS, Plan, SaltelliInput};
 

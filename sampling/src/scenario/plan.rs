@@ -273,7 +273,7 @@ impl Plan {
     pub fn batch_kind(&self, run_id: u64) -> Option<engine::BatchKind> {
         let (cell, _) = self.locate(run_id)?;
         let (field, switches) = cell.file.model_of_cell();
-        Some(engine::BatchKind::of(&field, &switches))
+        Some(engine::BatchKind::of(&field, &switches, cell.file.facet_count()))
     }
 }
 

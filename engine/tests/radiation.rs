@@ -1,0 +1,175 @@
+//! Radiation torques in runs: the kernel's torque against the facet law
+//! of `engine::radiation` with the Sun of `engine::sun`, the shadow that
+//! switches it off, the eclipse fraction of an orbit against its closed
+//! form, and a spin-up that follows the torque.
+
+use engine::radiation::{Facet, force_and_torque};
+use engine::sun::SunPosition;
+use engine::{Body, DipoleField, ModelSwitches, OrbitElements, Params, RunConfig, simulate};
+
+const EPOCH: &str = "2013-03-20T11:02:00Z";
+
+fn radiation_only() -> ModelSwitches {
+    ModelSwitches { radiation: true, ..ModelSwitches::NONE }
+}
+
+/// A black box 2 x 2 x 2 m with a 10 x 2 m panel on a 3 m arm along +y,
+/// facing +z: a lopsided shape with a large torque.
+fn panel_body() -> Body {
+    let plate = |normal: [f64; 3], centroid: [f64; 3], area: f64, optics: (f64, f64, f64)| Facet {
+        area_m2: area,
+        normal,
+        centroid_m: centroid,
+        absorbed: optics.0,
+        specular: optics.1,
+        diffuse: optics.2,
+        emissivity: (0.8, 0.3),
+    };
+    let mut shape = Vec::new();
+    for axis in 0..3 {
+        for sign in [1.0, -1.0] {
+            let mut n = [0.0; 3];
+            n[axis] = sign;
+            shape.push(plate(n, n, 4.0, (0.6, 0.2, 0.2)));
+        }
+    }
+    shape.push(plate([0.0, 0.0, 1.0], [0.0, 8.0, 0.0], 20.0, (0.8, 0.15, 0.05)));
+    shape.push(plate([0.0, 0.0, -1.0], [0.0, 8.0, 0.0], 20.0, (0.3, 0.1, 0.6)));
+    Body { shape, ..Body::default() }
+}
+
+/// A polar orbit through the Sun's direction at the 2013 March equinox
+/// (the Sun near +x, the node at 0): beta angle near 0.
+fn elements(u0_deg: f64) -> OrbitElements {
+    OrbitElements {
+        altitude_km: 700.0,
+        inclination_deg: 90.0,
+        raan0_deg: 0.0,
+        u0_deg,
+        epoch: Some(EPOCH.into()),
+    }
+}
+
+fn params(u0_deg: f64, switches: ModelSwitches) -> Params {
+    Params::new(&elements(u0_deg), panel_body(), DipoleField::default(), switches).unwrap()
+}
+
+#[test]
+fn the_kernel_torque_is_the_facet_law_under_the_sun_and_nothing_in_the_umbra() {
+    for thermal in [false, true] {
+        let switches = ModelSwitches { thermal_reemission: thermal, ..radiation_only() };
+        // u0 = 0: over the node at +x, toward the Sun. A turned attitude
+        // and no spin, so that dw/dt = J^-1 torque.
+        let p = params(0.0, switches.clone());
+        let h = 0.5f64.sqrt();
+        let q = [h, 0.3 * h, -0.5 * h, (1.0f64 - 0.5 - 0.09 - 0.25).sqrt()];
+        let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let q = q.map(|x| x / n);
+        let y = [0.0, 0.0, 0.0, q[0], q[1], q[2], q[3]];
+        let dy = p.derivative(0.0, &y);
+        // The same torque from the facet law: the Sun from the satellite,
+        // in body axes.
+        let sun = SunPosition::at(engine::time::Epoch::parse(EPOCH).unwrap().julian_date());
+        let r = p.orbit().at(0.0).position;
+        let to_sun: Vec<f64> = (0..3).map(|i| sun.position()[i] - r[i]).collect();
+        let ds = (to_sun.iter().map(|x| x * x).sum::<f64>()).sqrt();
+        let s_inertial = nalgebra::Vector3::new(to_sun[0] / ds, to_sun[1] / ds, to_sun[2] / ds);
+        let a = engine::attitude::rotation_matrix(&q);
+        let s = a.transpose() * s_inertial;
+        let pressure = SunPosition::flux_at(ds) / engine::radiation::SPEED_OF_LIGHT_M_S;
+        assert_eq!(sun.lit_fraction([r.x, r.y, r.z]), 1.0);
+        let (_, torque) = force_and_torque(&p.body().shape, [s.x, s.y, s.z], pressure, thermal);
+        let j = p.body().inertia;
+        for i in 0..3 {
+            let expected = torque[i] / j[i];
+            assert!(
+                (dy[i] - expected).abs() <= 1e-9 * expected.abs().max(1e-12),
+                "thermal {thermal}, axis {i}: {} vs {expected}",
+                dy[i]
+            );
+        }
+        // The scale: about P A arm, 4.6e-6 N/m^2 x 20 m^2 x 8 m = 7e-4 N m.
+        let magnitude = (0..3).map(|i| (dy[i] * j[i]).powi(2)).sum::<f64>().sqrt();
+        assert!((1e-4..3e-3).contains(&magnitude), "{magnitude}");
+    }
+    // u0 = 180: behind the Earth, in the umbra: no torque at all.
+    let dark = params(180.0, radiation_only()).derivative(0.0, &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+    assert_eq!(&dark[..3], &[0.0, 0.0, 0.0]);
+}
+
+#[test]
+fn radiation_needs_an_epoch_and_a_shape_and_is_off_by_default() {
+    let no_epoch = OrbitElements { epoch: None, ..elements(0.0) };
+    let e = Params::new(&no_epoch, panel_body(), DipoleField::default(), radiation_only()).unwrap_err();
+    assert!(e.to_string().contains("epoch"), "{e}");
+    let e =
+        Params::new(&elements(0.0), Body::default(), DipoleField::default(), radiation_only()).unwrap_err();
+    assert!(e.to_string().contains("shape"), "{e}");
+    assert!(!ModelSwitches::default().radiation && !ModelSwitches::default().thermal_reemission);
+    // A facet that cannot exist is refused by the body's check.
+    let mut body = panel_body();
+    body.shape[2].specular = 0.7;
+    let e = Params::new(&elements(0.0), body, DipoleField::default(), radiation_only()).unwrap_err();
+    assert!(e.to_string().contains("facet 2") && e.to_string().contains("sum to 1"), "{e}");
+}
+
+#[test]
+fn an_orbit_through_the_sun_s_direction_is_eclipsed_for_asin_r_e_over_r_of_pi() {
+    // With the Sun in the orbit's plane (beta = 0), the cylindrical shadow
+    // covers an arc of 2 asin(R_E / r); the conical one differs by the
+    // umbra's narrowing and the penumbra's half light, below 0.3% of the
+    // orbit at 700 km.
+    let p = params(0.0, radiation_only());
+    let config = RunConfig { horizon_days: 0.3, ..RunConfig::default() };
+    let y0 = engine::initial::flat_spin(p.orbit(), 0.0, 0.0, 0.5);
+    let run = simulate(&p, &y0, &config);
+    assert!(run.outcome.is_completed(), "{:?}", run.outcome);
+    let r = p.orbit().radius_m;
+    let expected = (engine::constants::EARTH_RADIUS_M / r).asin() / std::f64::consts::PI;
+    let whole = &run.per_orbit.orbits[..run.per_orbit.orbits.len() - 1];
+    assert!(whole.len() >= 2);
+    for (i, o) in whole.iter().enumerate() {
+        let eclipse = o.shadow.mean as f64;
+        assert!((eclipse - expected).abs() < 3e-3, "orbit {i}: {eclipse} vs {expected}");
+        assert_eq!((o.shadow.min, o.shadow.max), (0.0, 1.0));
+    }
+    // Without radiation there is no shadow to report.
+    let off = params(0.0, ModelSwitches::NONE);
+    let run = simulate(&off, &y0, &RunConfig { horizon_days: 0.1, ..RunConfig::default() });
+    assert!(run.per_orbit.orbits.iter().all(|o| o.shadow.mean.is_nan()));
+}
+
+#[test]
+fn a_body_held_in_the_sun_gains_the_angular_momentum_of_its_torque() {
+    // A dawn-dusk orbit (the Sun along the orbit normal, never eclipsed)
+    // and only radiation: starting at rest, the body turns slowly, and
+    // over ten minutes the torque stays near its first value, so that
+    // J omega(t) = torque t to about a percent.
+    let elements = OrbitElements {
+        altitude_km: 700.0,
+        inclination_deg: 90.0,
+        raan0_deg: 90.0,
+        u0_deg: 0.0,
+        epoch: Some(EPOCH.into()),
+    };
+    let mut body = panel_body();
+    body.inertia = nalgebra::Vector3::new(4.0e5, 3.0e5, 6.0e5);
+    let p = Params::new(&elements, body, DipoleField::default(), radiation_only()).unwrap();
+    // Body z turned to inertial x, toward the Sun: the panel faces it.
+    let h = 0.5f64.sqrt();
+    let y0 = [0.0, 0.0, 0.0, h, 0.0, h, 0.0];
+    let torque: Vec<f64> =
+        p.derivative(0.0, &y0)[..3].iter().zip(p.body().inertia.iter()).map(|(w, j)| w * j).collect();
+    let t = 600.0;
+    let config = RunConfig {
+        horizon_days: t / engine::constants::SECONDS_PER_DAY,
+        sample_interval_days: Some(t / engine::constants::SECONDS_PER_DAY),
+        ..RunConfig::default()
+    };
+    let run = simulate(&p, &y0, &config);
+    let last = run.samples.last().unwrap();
+    let momentum = last.angular_momentum_nms;
+    let expected = torque.iter().map(|x| (x * t).powi(2)).sum::<f64>().sqrt();
+    assert!(expected > 0.1, "{expected}");
+    assert!((momentum / expected - 1.0).abs() < 0.01, "{momentum} vs {expected}");
+}

@@ -1,0 +1,542 @@
+//! `[body.shape]`: the facets that radiation pushes, from a table or built
+//! from a few numbers (a box bus with a flat panel, a cylinder, a sphere).
+//!
+//! Every builder's facets are in body axes and metres, centroids relative
+//! to the centre of mass, fronts outward. A body surface's optics are its
+//! `specular` and `diffuse` fractions (numbers like any other, so they can
+//! be drawn), the absorbed fraction being the rest; a panel's front has its
+//! own (`panel_specular`, `panel_diffuse`) and its back fixed ones
+//! (`panel_back`). There is no self-shadowing: a facet facing the Sun is
+//! lit even where another part of the body stands in the way.
+
+use serde::Deserialize;
+
+use super::file::Number;
+use engine::radiation::Facet;
+
+/// The kind of shape.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    /// A facet table (`facets`).
+    Facets,
+    /// A box bus with one flat panel.
+    BoxPanel,
+    /// A closed cylinder along body z (a rocket body).
+    Cylinder,
+    /// A sphere.
+    Sphere,
+}
+
+/// One row of a facet table: the CSV columns of docs/scenario-format.md.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FacetRow {
+    /// Area, m^2.
+    pub area_m2: f64,
+    /// Outward unit normal, body axes.
+    pub normal_x: f64,
+    /// See `normal_x`.
+    pub normal_y: f64,
+    /// See `normal_x`.
+    pub normal_z: f64,
+    /// Centroid from the centre of mass, m.
+    pub centroid_x: f64,
+    /// See `centroid_x`.
+    pub centroid_y: f64,
+    /// See `centroid_x`.
+    pub centroid_z: f64,
+    /// Absorbed fraction.
+    pub absorbed: f64,
+    /// Specular fraction.
+    pub specular: f64,
+    /// Diffuse fraction.
+    pub diffuse: f64,
+    /// Emissivity of the front (thermal re-emission). Default: 0.
+    #[serde(default)]
+    pub emissivity_front: f64,
+    /// Emissivity of the back. Default: 0.
+    #[serde(default)]
+    pub emissivity_back: f64,
+}
+
+impl FacetRow {
+    fn facet(&self) -> Facet {
+        Facet {
+            area_m2: self.area_m2,
+            normal: [self.normal_x, self.normal_y, self.normal_z],
+            centroid_m: [self.centroid_x, self.centroid_y, self.centroid_z],
+            absorbed: self.absorbed,
+            specular: self.specular,
+            diffuse: self.diffuse,
+            emissivity: (self.emissivity_front, self.emissivity_back),
+        }
+    }
+}
+
+/// `facets`: a table file not yet read, or its rows written in.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum FacetTable {
+    /// A CSV file beside the scenario, not yet read.
+    File(String),
+    /// The rows, inline.
+    Inline(Vec<FacetRow>),
+}
+
+/// Fixed optics of one side: specular and diffuse fractions (the rest is
+/// absorbed) and the emissivity.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Optics {
+    /// Specular fraction.
+    pub specular: f64,
+    /// Diffuse fraction.
+    pub diffuse: f64,
+    /// Emissivity (thermal re-emission). Default: 0.
+    #[serde(default)]
+    pub emissivity: f64,
+}
+
+/// `[body.shape]`, as written.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShapeSection {
+    /// `facets`, `box_panel`, `cylinder` or `sphere`.
+    pub kind: ShapeKind,
+    /// facets: the table (a CSV file beside the scenario, written in by
+    /// the loader).
+    pub facets: Option<FacetTable>,
+    /// box_panel: the bus's edges along body x, y, z, m.
+    pub bus_m: Option<[f64; 3]>,
+    /// box_panel: the bus's centre from the centre of mass, m. Default: 0.
+    pub bus_center_m: Option<[f64; 3]>,
+    /// box_panel: the panel's length (along `panel_axis`) and width, m.
+    pub panel_m: Option<[f64; 2]>,
+    /// box_panel: the middle of the panel's root edge from the centre of
+    /// mass, m.
+    pub panel_root_m: Option<[f64; 3]>,
+    /// box_panel: the direction the panel runs from its root (body axes).
+    pub panel_axis: Option<[f64; 3]>,
+    /// box_panel: the panel front's normal at zero tilt (at right angles to
+    /// `panel_axis`).
+    pub panel_normal: Option<[f64; 3]>,
+    /// box_panel: the panel turned about `panel_axis` (right-handed), deg.
+    /// Default: 0.
+    pub panel_tilt_deg: Option<Number>,
+    /// box_panel: the panel front's specular fraction. Default: 0.
+    pub panel_specular: Option<Number>,
+    /// box_panel: the panel front's diffuse fraction. Default: 0.
+    pub panel_diffuse: Option<Number>,
+    /// box_panel: the panel front's emissivity. Default: 0.
+    pub panel_emissivity: Option<f64>,
+    /// box_panel: the panel back's optics. Default: black, emissivity 0.
+    pub panel_back: Option<Optics>,
+    /// cylinder, sphere: the radius, m.
+    pub radius_m: Option<f64>,
+    /// cylinder: the length, m.
+    pub length_m: Option<f64>,
+    /// cylinder: the centre of mass along +z from the cylinder's middle, m.
+    /// Default: 0.
+    pub com_offset_m: Option<Number>,
+    /// cylinder: side facets (default 24); sphere: facets around (default
+    /// 24, in 12 bands).
+    pub segments: Option<usize>,
+    /// The body surface's specular fraction (bus, cylinder, sphere). Default: 0.
+    pub specular: Option<Number>,
+    /// The body surface's diffuse fraction. Default: 0.
+    pub diffuse: Option<Number>,
+    /// The body surface's emissivity. Default: 0.
+    pub emissivity: Option<f64>,
+}
+
+/// The per-run numbers of a shape (NaN where the shape has none).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct ShapeNumbers {
+    pub(super) panel_tilt_deg: f64,
+    pub(super) com_offset_m: f64,
+    pub(super) specular: f64,
+    pub(super) diffuse: f64,
+    pub(super) panel_specular: f64,
+    pub(super) panel_diffuse: f64,
+}
+
+fn unit(v: [f64; 3]) -> [f64; 3] {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    v.map(|x| x / n)
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+fn facet(
+    area: f64,
+    normal: [f64; 3],
+    centroid: [f64; 3],
+    optics: (f64, f64),
+    emissivity: (f64, f64),
+) -> Facet {
+    let (specular, diffuse) = optics;
+    Facet {
+        area_m2: area,
+        normal,
+        centroid_m: centroid,
+        absorbed: 1.0 - specular - diffuse,
+        specular,
+        diffuse,
+        emissivity,
+    }
+}
+
+impl ShapeSection {
+    /// How many facets every run of this shape has (the lanes of a batch
+    /// must have as many); 0 for a table not yet read.
+    pub fn facet_count(&self) -> usize {
+        match self.kind {
+            ShapeKind::Facets => match &self.facets {
+                Some(FacetTable::Inline(rows)) => rows.len(),
+                _ => 0,
+            },
+            ShapeKind::BoxPanel => 8,
+            ShapeKind::Cylinder => self.segments.unwrap_or(24) + 2,
+            ShapeKind::Sphere => {
+                let n = self.segments.unwrap_or(24);
+                n * (n / 2)
+            }
+        }
+    }
+
+    /// The facets of a run with the numbers `v`. Unchecked: the body's
+    /// validation refuses a facet that cannot exist.
+    pub(super) fn facets(&self, v: &ShapeNumbers) -> Vec<Facet> {
+        let or0 = |x: f64| if x.is_nan() { 0.0 } else { x };
+        let surface = (or0(v.specular), or0(v.diffuse));
+        let e = self.emissivity.unwrap_or(0.0);
+        match self.kind {
+            ShapeKind::Facets => match &self.facets {
+                Some(FacetTable::Inline(rows)) => rows.iter().map(FacetRow::facet).collect(),
+                _ => Vec::new(),
+            },
+            ShapeKind::BoxPanel => {
+                let [lx, ly, lz] = self.bus_m.unwrap_or_default();
+                let c = self.bus_center_m.unwrap_or_default();
+                let mut out = Vec::with_capacity(8);
+                for (axis, area, half) in
+                    [(0, ly * lz, lx / 2.0), (1, lx * lz, ly / 2.0), (2, lx * ly, lz / 2.0)]
+                {
+                    for sign in [1.0, -1.0] {
+                        let mut n = [0.0; 3];
+                        n[axis] = sign;
+                        let mut centroid = c;
+                        centroid[axis] += sign * half;
+                        out.push(facet(area, n, centroid, surface, (e, 0.0)));
+                    }
+                }
+                let [length, width] = self.panel_m.unwrap_or_default();
+                let a = unit(self.panel_axis.unwrap_or([1.0, 0.0, 0.0]));
+                let n0 = unit(self.panel_normal.unwrap_or([0.0, 0.0, 1.0]));
+                let (s, co) = or0(v.panel_tilt_deg).to_radians().sin_cos();
+                let an = cross(a, n0);
+                let n: [f64; 3] = std::array::from_fn(|i| n0[i] * co + an[i] * s);
+                let root = self.panel_root_m.unwrap_or_default();
+                let centroid: [f64; 3] = std::array::from_fn(|i| root[i] + a[i] * length / 2.0);
+                let front = (or0(v.panel_specular), or0(v.panel_diffuse));
+                let back = self.panel_back.clone().unwrap_or(Optics {
+                    specular: 0.0,
+                    diffuse: 0.0,
+                    emissivity: 0.0,
+                });
+                let ef = self.panel_emissivity.unwrap_or(0.0);
+                out.push(facet(length * width, n, centroid, front, (ef, back.emissivity)));
+                out.push(facet(
+                    length * width,
+                    n.map(|x| -x),
+                    centroid,
+                    (back.specular, back.diffuse),
+                    (back.emissivity, ef),
+                ));
+                out
+            }
+            ShapeKind::Cylinder => {
+                let (r, l) = (self.radius_m.unwrap_or(0.0), self.length_m.unwrap_or(0.0));
+                let z0 = -or0(v.com_offset_m);
+                let n = self.segments.unwrap_or(24);
+                let half = std::f64::consts::PI / n as f64;
+                let mut out = Vec::with_capacity(n + 2);
+                for k in 0..n {
+                    let phi = 2.0 * half * k as f64;
+                    let normal = [phi.cos(), phi.sin(), 0.0];
+                    let d = r * half.cos();
+                    let centroid = [d * normal[0], d * normal[1], z0];
+                    out.push(facet(2.0 * r * half.sin() * l, normal, centroid, surface, (e, 0.0)));
+                }
+                let cap = 0.5 * n as f64 * r * r * (2.0 * half).sin();
+                out.push(facet(cap, [0.0, 0.0, 1.0], [0.0, 0.0, z0 + l / 2.0], surface, (e, 0.0)));
+                out.push(facet(cap, [0.0, 0.0, -1.0], [0.0, 0.0, z0 - l / 2.0], surface, (e, 0.0)));
+                out
+            }
+            ShapeKind::Sphere => {
+                let r = self.radius_m.unwrap_or(0.0);
+                let np = self.segments.unwrap_or(24);
+                let nt = np / 2;
+                let pi = std::f64::consts::PI;
+                let mut out = Vec::with_capacity(np * nt);
+                for i in 0..nt {
+                    let (t0, t1) = (pi * i as f64 / nt as f64, pi * (i + 1) as f64 / nt as f64);
+                    let theta = 0.5 * (t0 + t1);
+                    for j in 0..np {
+                        let phi = 2.0 * pi * (j as f64 + 0.5) / np as f64;
+                        let n = [theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()];
+                        let area = r * r * (t0.cos() - t1.cos()) * 2.0 * pi / np as f64;
+                        out.push(facet(area, n, n.map(|x| r * x), surface, (e, 0.0)));
+                    }
+                }
+                out
+            }
+        }
+    }
+
+    /// The structural checks: the keys each kind needs and takes, sizes
+    /// that are positive and finite, directions that are unit-able and at
+    /// right angles. `Err((key, why))`, the key under `body.shape`.
+    pub(super) fn check(&self) -> Result<(), (String, String)> {
+        let e = |key: &str, msg: String| Err((format!("body.shape.{key}"), msg));
+        let given: Vec<(&str, bool)> = vec![
+            ("facets", self.facets.is_some()),
+            ("bus_m", self.bus_m.is_some()),
+            ("bus_center_m", self.bus_center_m.is_some()),
+            ("panel_m", self.panel_m.is_some()),
+            ("panel_root_m", self.panel_root_m.is_some()),
+            ("panel_axis", self.panel_axis.is_some()),
+            ("panel_normal", self.panel_normal.is_some()),
+            ("panel_tilt_deg", self.panel_tilt_deg.is_some()),
+            ("panel_specular", self.panel_specular.is_some()),
+            ("panel_diffuse", self.panel_diffuse.is_some()),
+            ("panel_emissivity", self.panel_emissivity.is_some()),
+            ("panel_back", self.panel_back.is_some()),
+            ("radius_m", self.radius_m.is_some()),
+            ("length_m", self.length_m.is_some()),
+            ("com_offset_m", self.com_offset_m.is_some()),
+            ("segments", self.segments.is_some()),
+            ("specular", self.specular.is_some()),
+            ("diffuse", self.diffuse.is_some()),
+            ("emissivity", self.emissivity.is_some()),
+        ];
+        let (required, allowed): (&[&str], &[&str]) = match self.kind {
+            ShapeKind::Facets => (&["facets"], &[]),
+            ShapeKind::BoxPanel => (
+                &["bus_m", "panel_m", "panel_root_m", "panel_axis", "panel_normal"],
+                &[
+                    "bus_center_m",
+                    "panel_tilt_deg",
+                    "panel_specular",
+                    "panel_diffuse",
+                    "panel_emissivity",
+                    "panel_back",
+                    "specular",
+                    "diffuse",
+                    "emissivity",
+                ],
+            ),
+            ShapeKind::Cylinder => (
+                &["radius_m", "length_m"],
+                &["com_offset_m", "segments", "specular", "diffuse", "emissivity"],
+            ),
+            ShapeKind::Sphere => (&["radius_m"], &["segments", "specular", "diffuse", "emissivity"]),
+        };
+        let kind = format!("{:?}", self.kind);
+        for (key, is_given) in &given {
+            if required.contains(key) && !is_given {
+                return e(key, format!("is required for this shape ({kind})"));
+            }
+            if *is_given && !required.contains(key) && !allowed.contains(key) {
+                return e(key, format!("is not a key of this shape ({kind})"));
+            }
+        }
+        let positive = |key: &str, values: &[f64]| {
+            if values.iter().all(|x| x.is_finite() && *x > 0.0) {
+                Ok(())
+            } else {
+                e(key, format!("must be positive finite numbers, got {values:?}"))
+            }
+        };
+        if let Some(b) = self.bus_m {
+            positive("bus_m", &b)?;
+        }
+        if let Some(p) = self.panel_m {
+            positive("panel_m", &p)?;
+        }
+        if let Some(r) = self.radius_m {
+            positive("radius_m", &[r])?;
+        }
+        if let Some(l) = self.length_m {
+            positive("length_m", &[l])?;
+        }
+        for (key, v) in [("bus_center_m", self.bus_center_m), ("panel_root_m", self.panel_root_m)] {
+            if let Some(v) = v
+                && !v.iter().all(|x| x.is_finite())
+            {
+                return e(key, format!("must be finite numbers, got {v:?}"));
+            }
+        }
+        let length = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        for (key, v) in [("panel_axis", self.panel_axis), ("panel_normal", self.panel_normal)] {
+            if let Some(v) = v
+                && !(v.iter().all(|x| x.is_finite()) && length(v) > 0.0)
+            {
+                return e(key, format!("must be a finite, nonzero vector, got {v:?}"));
+            }
+        }
+        if let (Some(a), Some(n)) = (self.panel_axis, self.panel_normal) {
+            let (a, n) = (unit(a), unit(n));
+            let cos = a[0] * n[0] + a[1] * n[1] + a[2] * n[2];
+            if cos.abs() > 1e-6 {
+                return e(
+                    "panel_normal",
+                    format!("must be at right angles to panel_axis (their cosine is {cos})"),
+                );
+            }
+        }
+        if let Some(n) = self.segments {
+            let least = if self.kind == ShapeKind::Sphere { 4 } else { 3 };
+            if !(least..=1000).contains(&n) {
+                return e("segments", format!("must be {least} to 1000, got {n}"));
+            }
+        }
+        for (key, x) in [("emissivity", self.emissivity), ("panel_emissivity", self.panel_emissivity)] {
+            if let Some(x) = x
+                && !(0.0..=1.0).contains(&x)
+            {
+                return e(key, format!("must be within 0..1, got {x}"));
+            }
+        }
+        if let Some(b) = &self.panel_back {
+            let ok = [b.specular, b.diffuse, b.emissivity].iter().all(|x| (0.0..=1.0).contains(x))
+                && b.specular + b.diffuse <= 1.0;
+            if !ok {
+                return e(
+                    "panel_back",
+                    format!(
+                        "specular and diffuse must be within 0..1 and sum to at most 1, emissivity within 0..1; got {b:?}"
+                    ),
+                );
+            }
+        }
+        match (self.kind, &self.facets) {
+            (ShapeKind::Facets, Some(FacetTable::File(name))) => e(
+                "facets",
+                format!(
+                    "the table `{name}` is read by despin's loader (`despin run`, `Scenario.from_file`), which writes its rows into the scenario"
+                ),
+            ),
+            (ShapeKind::Facets, Some(FacetTable::Inline(rows))) if rows.is_empty() => {
+                e("facets", "has no facets".into())
+            }
+            (ShapeKind::Facets, Some(FacetTable::Inline(rows))) => {
+                for (i, row) in rows.iter().enumerate() {
+                    row.facet()
+                        .check()
+                        .or_else(|why| e(&format!("facets[{i}]"), format!("facet {}: {why}", i + 1)))?;
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn numbers() -> ShapeNumbers {
+        ShapeNumbers {
+            panel_tilt_deg: f64::NAN,
+            com_offset_m: f64::NAN,
+            specular: 0.2,
+            diffuse: 0.3,
+            panel_specular: f64::NAN,
+            panel_diffuse: f64::NAN,
+        }
+    }
+
+    fn shape(text: &str) -> ShapeSection {
+        toml::from_str(text).unwrap()
+    }
+
+    fn total_area(f: &[Facet]) -> f64 {
+        f.iter().map(|f| f.area_m2).sum()
+    }
+
+    /// The projected area along `s`: the facets facing it.
+    fn projected(f: &[Facet], s: [f64; 3]) -> f64 {
+        f.iter()
+            .map(|f| f.area_m2 * (f.normal[0] * s[0] + f.normal[1] * s[1] + f.normal[2] * s[2]).max(0.0))
+            .sum()
+    }
+
+    #[test]
+    fn a_box_and_panel_has_its_areas_and_its_panel_turns_about_its_axis() {
+        let s = shape(
+            r#"kind = "box_panel"
+               bus_m = [10.0, 2.6, 2.8]
+               panel_m = [14.0, 5.0]
+               panel_root_m = [-5.0, 0.0, 0.0]
+               panel_axis = [-1.0, 0.0, 0.0]
+               panel_normal = [0.0, 0.0, 1.0]"#,
+        );
+        assert_eq!(s.check(), Ok(()));
+        let f = s.facets(&ShapeNumbers { panel_tilt_deg: 90.0, ..numbers() });
+        assert_eq!(f.len(), s.facet_count());
+        let bus = 2.0 * (10.0 * 2.6 + 10.0 * 2.8 + 2.6 * 2.8);
+        assert!((total_area(&f) - bus - 2.0 * 70.0).abs() < 1e-9);
+        // Tilted 90 deg about -x, the front's normal +z turns to +y.
+        let front = f[6];
+        assert!((front.normal[1] - 1.0).abs() < 1e-12 && front.normal[2].abs() < 1e-12, "{:?}", front.normal);
+        assert_eq!(front.centroid_m, [-12.0, 0.0, 0.0]);
+        assert!((f[0].absorbed - 0.5).abs() < 1e-15 && f[6].absorbed == 1.0);
+        assert_eq!(f.iter().map(|x| x.check()).find(Result::is_err), None);
+    }
+
+    #[test]
+    fn a_cylinder_and_a_sphere_have_their_projected_areas() {
+        let c = shape("kind = \"cylinder\"\nradius_m = 2.0\nlength_m = 8.0\nsegments = 96");
+        assert_eq!(c.check(), Ok(()));
+        let f = c.facets(&ShapeNumbers { com_offset_m: 1.5, ..numbers() });
+        assert_eq!(f.len(), 98);
+        // Side on: 2 r l; end on: pi r^2 (a 96-gon inscribed in the
+        // circle, within 0.1%).
+        assert!((projected(&f, [1.0, 0.0, 0.0]) / 32.0 - 1.0).abs() < 1e-3);
+        assert!((projected(&f, [0.0, 0.0, 1.0]) / (std::f64::consts::PI * 4.0) - 1.0).abs() < 1e-3);
+        // The centre of mass 1.5 m along +z from the middle: the top cap at 2.5 m.
+        assert!((f[96].centroid_m[2] - 2.5).abs() < 1e-12 && (f[97].centroid_m[2] + 5.5).abs() < 1e-12);
+        let s = shape("kind = \"sphere\"\nradius_m = 1.0\nsegments = 48");
+        let f = s.facets(&numbers());
+        assert_eq!(f.len(), s.facet_count());
+        for dir in [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.6, 0.0, 0.8]] {
+            assert!((projected(&f, dir) / std::f64::consts::PI - 1.0).abs() < 5e-3, "{dir:?}");
+        }
+    }
+
+    #[test]
+    fn a_shape_refuses_what_it_does_not_take_and_needs_what_it_does() {
+        let miss = shape("kind = \"cylinder\"\nradius_m = 2.0");
+        assert_eq!(miss.check().unwrap_err().0, "body.shape.length_m");
+        let extra = shape("kind = \"sphere\"\nradius_m = 2.0\nlength_m = 3.0");
+        let (key, why) = extra.check().unwrap_err();
+        assert_eq!(key, "body.shape.length_m");
+        assert!(why.contains("not a key"), "{why}");
+        let bad = shape(
+            r#"kind = "box_panel"
+               bus_m = [1.0, 1.0, 1.0]
+               panel_m = [2.0, 1.0]
+               panel_root_m = [0.5, 0.0, 0.0]
+               panel_axis = [1.0, 0.0, 0.0]
+               panel_normal = [1.0, 0.0, 1.0]"#,
+        );
+        assert!(bad.check().unwrap_err().1.contains("right angles"));
+        let negative = shape("kind = \"sphere\"\nradius_m = -1.0");
+        assert!(negative.check().unwrap_err().1.contains("positive"));
+    }
+}
