@@ -57,6 +57,39 @@ fn kernel_ns(width: LaneWidth, inputs: &[RunInput], kernel: Kernel) -> f64 {
     secs / (n * width.lanes() as u64) as f64 * 1e9
 }
 
+/// Runs of `params` with only radiation on: a box and a panel (8 facets)
+/// at an epoch, the paper's orbit.
+fn radiating(params: &Params, config: &RunConfig) -> Vec<RunInput> {
+    use engine::radiation::Facet;
+    let facet = |normal: [f64; 3], centroid: [f64; 3], area_m2: f64| Facet {
+        area_m2,
+        normal,
+        centroid_m: centroid,
+        absorbed: 0.6,
+        specular: 0.2,
+        diffuse: 0.2,
+        emissivity: (0.8, 0.0),
+    };
+    let mut shape = Vec::new();
+    for axis in 0..3 {
+        for sign in [1.0, -1.0] {
+            let mut n = [0.0; 3];
+            n[axis] = sign;
+            shape.push(facet(n, n, 4.0));
+        }
+    }
+    shape.push(facet([0.0, 0.0, 1.0], [0.0, 8.0, 0.0], 20.0));
+    shape.push(facet([0.0, 0.0, -1.0], [0.0, 8.0, 0.0], 20.0));
+    let elements = engine::OrbitElements {
+        epoch: Some("2013-06-01T00:00:00Z".into()),
+        ..engine::OrbitElements::default()
+    };
+    let body = engine::Body { shape, ..params.body().clone() };
+    let switches = ModelSwitches { radiation: true, ..ModelSwitches::NONE };
+    let p = Params::new(&elements, body, params.field().clone(), switches).expect("a valid radiating body");
+    inputs(&p, 8, 2.0, config)
+}
+
 fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
     let config = RunConfig::default();
     let with = |switches: ModelSwitches| {
@@ -78,6 +111,7 @@ fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
             with(ModelSwitches { eddy_currents: true, eddy_orbital_terms: true, ..off.clone() }),
             Kernel::Rhs,
         ),
+        ("rhs, + radiation (8 facets, the Sun, the shadow)", radiating(params, &config), Kernel::Rhs),
         ("orbit point alone", with(ModelSwitches::default()), Kernel::OrbitPoint),
         ("one observation", with(ModelSwitches::default()), Kernel::Observation),
         ("one attempt's arithmetic (13 rhs, sums, error)", with(ModelSwitches::default()), Kernel::Attempt),
