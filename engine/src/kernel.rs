@@ -101,15 +101,8 @@ impl<R: Real> ModelLanes<R> {
     pub fn gather(models: &[ModelLanes<f64>]) -> Self {
         assert_eq!(models.len(), R::LANES, "one model per lane");
         assert!(models.iter().all(|m| m.same_kind(&models[0])), "the lanes of a batch share one model kind");
-        let s = |f: &dyn Fn(&ModelLanes<f64>) -> f64| {
-            let mut r = R::splat(0.0);
-            for (i, m) in models.iter().enumerate() {
-                r.set_lane(i, f(m));
-            }
-            r
-        };
-        let v =
-            |f: &dyn Fn(&ModelLanes<f64>) -> V3<f64>| V3::new(s(&|m| f(m).x), s(&|m| f(m).y), s(&|m| f(m).z));
+        let s = |f: &dyn Fn(&ModelLanes<f64>) -> f64| R::gather(|i| f(&models[i]));
+        let v = |f: &dyn Fn(&ModelLanes<f64>) -> V3<f64>| V3::gather(|i| f(&models[i]));
         let first = &models[0];
         Self {
             orbit: OrbitLanes::gather(|i| models[i].orbit),

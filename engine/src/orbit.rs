@@ -186,30 +186,17 @@ impl<R: Real> OrbitLanes<R> {
     /// Lane `i` the constants of `orbit(i)`.
     #[inline(always)]
     pub fn gather(orbit: impl Fn(usize) -> OrbitLanes<f64>) -> Self {
-        let mut lanes = Self {
-            radius: R::splat(0.0),
-            draconic_rate: R::splat(0.0),
-            nodal_rate: R::splat(0.0),
-            along_speed: R::splat(0.0),
-            nodal_speed: R::splat(0.0),
-            u0: R::splat(0.0),
-            raan0: R::splat(0.0),
-            cos_i: R::splat(0.0),
-            sin_i: R::splat(0.0),
-        };
-        for i in 0..R::LANES {
-            let o = orbit(i);
-            lanes.radius.set_lane(i, o.radius);
-            lanes.draconic_rate.set_lane(i, o.draconic_rate);
-            lanes.nodal_rate.set_lane(i, o.nodal_rate);
-            lanes.along_speed.set_lane(i, o.along_speed);
-            lanes.nodal_speed.set_lane(i, o.nodal_speed);
-            lanes.u0.set_lane(i, o.u0);
-            lanes.raan0.set_lane(i, o.raan0);
-            lanes.cos_i.set_lane(i, o.cos_i);
-            lanes.sin_i.set_lane(i, o.sin_i);
+        Self {
+            radius: R::gather(|i| orbit(i).radius),
+            draconic_rate: R::gather(|i| orbit(i).draconic_rate),
+            nodal_rate: R::gather(|i| orbit(i).nodal_rate),
+            along_speed: R::gather(|i| orbit(i).along_speed),
+            nodal_speed: R::gather(|i| orbit(i).nodal_speed),
+            u0: R::gather(|i| orbit(i).u0),
+            raan0: R::gather(|i| orbit(i).raan0),
+            cos_i: R::gather(|i| orbit(i).cos_i),
+            sin_i: R::gather(|i| orbit(i).sin_i),
         }
-        lanes
     }
 
     /// `(sin, cos)` of the node's longitude Omega(t).

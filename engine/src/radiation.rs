@@ -219,18 +219,11 @@ impl RadiationLanes<f64> {
 }
 
 impl<R: Real> RadiationLanes<R> {
-    /// Lane `i` from `models[i]` (all with as many facets).
+    /// Lane `i` from `models[i]` (one per lane, all with as many facets).
     pub(crate) fn gather(models: &[&RadiationLanes<f64>]) -> Self {
-        let s = |f: &dyn Fn(&RadiationLanes<f64>) -> f64| {
-            let mut r = R::splat(0.0);
-            for (i, m) in models.iter().enumerate() {
-                r.set_lane(i, f(m));
-            }
-            r
-        };
-        let v = |f: &dyn Fn(&RadiationLanes<f64>) -> V3<f64>| {
-            V3::new(s(&|m| f(m).x), s(&|m| f(m).y), s(&|m| f(m).z))
-        };
+        assert_eq!(models.len(), R::LANES, "one model per lane");
+        let s = |f: &dyn Fn(&RadiationLanes<f64>) -> f64| R::gather(|i| f(models[i]));
+        let v = |f: &dyn Fn(&RadiationLanes<f64>) -> V3<f64>| V3::gather(|i| f(models[i]));
         let n = models[0].facets.len();
         assert!(models.iter().all(|m| m.facets.len() == n), "the lanes of a batch have as many facets");
         let facets = (0..n)
@@ -272,8 +265,7 @@ impl<R: Real> RadiationLanes<R> {
         let zero = R::splat(0.0);
         let (to_sun, ds, lit) = self.sunlight(t, p, radius);
         let dark = lit.le_bits(zero);
-        let all = if R::LANES >= 32 { u32::MAX } else { (1u32 << R::LANES) - 1 };
-        if dark == all {
+        if dark == R::ALL {
             return V3::splat([0.0; 3]);
         }
         let s = a.apply_transpose(to_sun.scale(R::splat(1.0) / ds));

@@ -166,17 +166,16 @@ pub(crate) fn lit_fraction_lanes<R: Real>(position: V3<R>, r: R, to_sun: V3<R>, 
     let (sin_b, cos_b, b) = earth;
     let one = R::splat(1.0);
     let zero = R::splat(0.0);
-    let all = if R::LANES >= 32 { u32::MAX } else { (1u32 << R::LANES) - 1 };
     let ds = to_sun.dot(to_sun).sqrt();
     let sin_a = R::splat(SUN_RADIUS_M) / ds;
     let cos_a = (one - sin_a * sin_a).sqrt();
     let cos_c = -position.dot(to_sun) / (r * ds);
     let lit = cos_c.le_bits(cos_a * cos_b - sin_a * sin_b);
-    if lit == all {
+    if lit == R::ALL {
         return one;
     }
     let dark = (cos_a * cos_b + sin_a * sin_b).le_bits(cos_c) & !lit;
-    if dark == all {
+    if dark == R::ALL {
         return zero;
     }
     let a = atan2(sin_a, cos_a);

@@ -107,11 +107,7 @@ impl OrbitField {
         let mut samples = [[0.0; TERMS]; 3];
         let mut j = 0;
         while j < TERMS {
-            let mut t = R::splat(start);
-            for i in 0..R::LANES {
-                let node = (j + i).min(TERMS - 1);
-                t.set_lane(i, start + half * (1.0 + nodes.x[node]));
-            }
+            let t = R::gather(|i| start + half * (1.0 + nodes.x[(j + i).min(TERMS - 1)]));
             let p = orbit.point(orbit.node_angle(t), t);
             let (b, _) = self.igrf.sample_lanes(t, p.radial.scale(orbit.radius), p.velocity, false);
             for i in 0..R::LANES.min(TERMS - j) {
@@ -209,8 +205,7 @@ impl<R: Real> EphemerisLanes<R> {
     #[inline(always)]
     pub fn sample(&self, t: R, with_rate: bool) -> (V3<R>, V3<R>) {
         let mut g = self.gathered.borrow_mut();
-        let all = (1u32 << R::LANES) - 1;
-        if g.start.le_bits(t) & t.lt_bits(g.end) != all {
+        if g.start.le_bits(t) & t.lt_bits(g.end) != R::ALL {
             self.refresh(&mut g, t);
         }
         let x = (t - g.start) * g.scale - R::splat(1.0);

@@ -33,6 +33,9 @@ pub trait Real:
 {
     /// How many independent values it holds.
     const LANES: usize;
+    /// Every lane's bit: a mask of [`Real::le_bits`] or [`Real::lt_bits`]
+    /// equals it where the comparison holds in every lane.
+    const ALL: u32 = if Self::LANES >= 32 { u32::MAX } else { (1 << Self::LANES) - 1 };
     /// Every lane set to `x`.
     fn splat(x: f64) -> Self;
     /// Lane `i`.
@@ -41,6 +44,15 @@ pub trait Real:
     fn set_lane(&mut self, i: usize, x: f64);
     /// The first `LANES` values of `src`, lane `i` from `src[i]`.
     fn load(src: &[f64]) -> Self;
+    /// Lane `i` set to `f(i)`, for every lane (slow: for building a batch).
+    #[inline(always)]
+    fn gather(f: impl Fn(usize) -> f64) -> Self {
+        let mut r = Self::splat(0.0);
+        for i in 0..Self::LANES {
+            r.set_lane(i, f(i));
+        }
+        r
+    }
     /// Writes lane `i` to `dst[i]`.
     fn store(self, dst: &mut [f64]);
     /// Lane `i` from `b` where bit `i` of `mask` is set, else from `a`.
@@ -261,6 +273,11 @@ impl<R: Real> V3<R> {
     #[inline(always)]
     pub fn new(x: R, y: R, z: R) -> Self {
         Self { x, y, z }
+    }
+    /// Lane `i` of every component from `f(i)` (for building a batch).
+    #[inline(always)]
+    pub fn gather(f: impl Fn(usize) -> V3<f64>) -> Self {
+        Self::new(R::gather(|i| f(i).x), R::gather(|i| f(i).y), R::gather(|i| f(i).z))
     }
     /// Every lane of every component set from the scalar vector `v`.
     #[inline(always)]
