@@ -226,11 +226,7 @@ pub fn delta_given_data(
     level: f64,
     seed: u64,
 ) -> Vec<(f64, f64, f64)> {
-    let y: Vec<f64> = classes.iter().map(|&c| c as f64).collect();
-    let (point, boot) = given_data(&y, bins, block, resamples, seed, |y, bins, weight| {
-        let classes: Vec<usize> = y.iter().map(|&c| c as usize).collect();
-        categorical_delta(&classes, bins, weight)
-    });
+    let (point, boot) = given_data(classes, bins, block, resamples, seed, categorical_delta);
     // The bootstrap's spread about its own median, about the estimate: a
     // resample's repeated runs make its bins noisier, so its correction
     // larger and its estimates lower than the sample's (on a regime set by
@@ -250,16 +246,17 @@ pub fn delta_given_data(
 }
 
 /// One estimator from given data for every input, with its seeded block
-/// bootstrap: the estimates, and per input the resamples' estimates.
+/// bootstrap: the estimates, and per input the resamples' estimates. The
+/// outputs `y` are what the estimator takes (numbers, or classes).
 type GivenData = (Vec<f64>, Vec<Vec<f64>>);
 
-fn given_data(
-    y: &[f64],
+fn given_data<T>(
+    y: &[T],
     bins: &[Vec<usize>],
     block: &[usize],
     resamples: usize,
     seed: u64,
-    estimator: impl Fn(&[f64], &[usize], &[f64]) -> f64,
+    estimator: impl Fn(&[T], &[usize], &[f64]) -> f64,
 ) -> GivenData {
     let blocks = block.iter().max().map_or(0, |b| b + 1);
     let ones = vec![1.0; y.len()];
