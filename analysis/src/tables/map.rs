@@ -5,7 +5,6 @@
 use crate::io::Column;
 use crate::regimes::Regime;
 use crate::runs::RunRow;
-use crate::stats::{Z95, wilson_interval};
 
 /// Most cells along one axis of a drawn factor.
 pub const MAX_CELLS_PER_AXIS: usize = 12;
@@ -166,8 +165,7 @@ pub fn regime_map(rows: &[RunRow], x: &str, y: &str) -> Result<RegimeMap, String
             let runs: u64 = counts.iter().sum();
             for regime in &regimes {
                 let count = counts[regime.index()];
-                let (ci_low, ci_high) = wilson_interval(count, runs, Z95);
-                let probability = if runs == 0 { f64::NAN } else { count as f64 / runs as f64 };
+                let (probability, ci_low, ci_high) = super::regimes::probability(count, runs);
                 cells.push(MapCell { i, j, regime: *regime, count, runs, probability, ci_low, ci_high });
             }
         }
@@ -187,7 +185,7 @@ pub fn map_columns(map: &RegimeMap) -> Vec<Column> {
         let axis = if along_x { &map.x } else { &map.y };
         c.iter().map(|m| Some(axis.edges[if along_x { m.i } else { m.j } + shift])).collect()
     };
-    vec![
+    let mut columns = vec![
         Column::Text("factor_x", c.iter().map(|_| map.x.factor.clone()).collect()),
         Column::Real("x", c.iter().map(|m| Some(map.x.centres[m.i])).collect()),
         Column::Real("x_low", at(true, 0)),
@@ -198,15 +196,11 @@ pub fn map_columns(map: &RegimeMap) -> Vec<Column> {
         Column::Real("y_high", at(false, 1)),
         Column::Real("t_years", c.iter().map(|_| Some(map.t_years)).collect()),
         Column::Text("regime", c.iter().map(|m| m.regime.name().into()).collect()),
-        Column::Count("count", c.iter().map(|m| m.count).collect()),
-        Column::Count("runs", c.iter().map(|m| m.runs).collect()),
-        Column::Real(
-            "probability",
-            c.iter().map(|m| Some(m.probability).filter(|p| p.is_finite())).collect(),
-        ),
-        Column::Real("ci_low", c.iter().map(|m| Some(m.ci_low)).collect()),
-        Column::Real("ci_high", c.iter().map(|m| Some(m.ci_high)).collect()),
-    ]
+    ];
+    columns.extend(super::regimes::probability_columns(c, |m| {
+        (m.count, m.runs, m.probability, m.ci_low, m.ci_high)
+    }));
+    columns
 }
 
 #[cfg(test)]

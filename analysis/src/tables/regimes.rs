@@ -30,14 +30,37 @@ pub struct RegimeCount {
     pub ci_high: f64,
 }
 
+/// `count / runs` (NaN without runs) and its 95% Wilson interval: a
+/// regime's probability as every table gives it.
+pub(super) fn probability(count: u64, runs: u64) -> (f64, f64, f64) {
+    let (ci_low, ci_high) = wilson_interval(count, runs, Z95);
+    (if runs == 0 { f64::NAN } else { count as f64 / runs as f64 }, ci_low, ci_high)
+}
+
+/// The columns `count`, `runs`, `probability` (null where undefined),
+/// `ci_low` and `ci_high` of `rows`, from each row's `(count, runs,
+/// probability, ci_low, ci_high)`.
+pub(super) fn probability_columns<T>(
+    rows: &[T],
+    get: impl Fn(&T) -> (u64, u64, f64, f64, f64),
+) -> [Column; 5] {
+    let values: Vec<_> = rows.iter().map(get).collect();
+    [
+        Column::Count("count", values.iter().map(|v| v.0).collect()),
+        Column::Count("runs", values.iter().map(|v| v.1).collect()),
+        Column::Real("probability", values.iter().map(|v| Some(v.2).filter(|p| p.is_finite())).collect()),
+        Column::Real("ci_low", values.iter().map(|v| Some(v.3)).collect()),
+        Column::Real("ci_high", values.iter().map(|v| Some(v.4)).collect()),
+    ]
+}
+
 pub(super) fn counts(group: &str, t_years: f64, regimes: &[Regime], failed: u64) -> Vec<RegimeCount> {
     let runs = regimes.len() as u64;
     Regime::ALL
         .into_iter()
         .map(|regime| {
             let count = regimes.iter().filter(|r| **r == regime).count() as u64;
-            let (ci_low, ci_high) = wilson_interval(count, runs, Z95);
-            let probability = if runs == 0 { f64::NAN } else { count as f64 / runs as f64 };
+            let (probability, ci_low, ci_high) = self::probability(count, runs);
             RegimeCount {
                 group: group.into(),
                 t_years,
@@ -115,17 +138,8 @@ pub fn regime_columns(rows: &[RegimeCount], with_time: bool) -> Vec<Column> {
     if with_time {
         c.push(Column::Real("t_years", rows.iter().map(|r| Some(r.t_years)).collect()));
     }
-    c.extend([
-        Column::Text("regime", rows.iter().map(|r| r.regime.name().into()).collect()),
-        Column::Count("count", rows.iter().map(|r| r.count).collect()),
-        Column::Count("runs", rows.iter().map(|r| r.runs).collect()),
-        Column::Real(
-            "probability",
-            rows.iter().map(|r| Some(r.probability).filter(|p| p.is_finite())).collect(),
-        ),
-        Column::Real("ci_low", rows.iter().map(|r| Some(r.ci_low)).collect()),
-        Column::Real("ci_high", rows.iter().map(|r| Some(r.ci_high)).collect()),
-        Column::Count("failed", rows.iter().map(|r| r.failed).collect()),
-    ]);
+    c.extend([Column::Text("regime", rows.iter().map(|r| r.regime.name().into()).collect())]);
+    c.extend(probability_columns(rows, |r| (r.count, r.runs, r.probability, r.ci_low, r.ci_high)));
+    c.push(Column::Count("failed", rows.iter().map(|r| r.failed).collect()));
     c
 }
