@@ -402,14 +402,7 @@ impl ScenarioFile {
             diagonal_s_m4: None,
             tensor_rotation: None,
             tensor_factor: None,
-            shape: super::shape::ShapeNumbers {
-                panel_tilt_deg: f64::NAN,
-                com_offset_m: f64::NAN,
-                specular: f64::NAN,
-                diffuse: f64::NAN,
-                panel_specular: f64::NAN,
-                panel_diffuse: f64::NAN,
-            },
+            shape: super::shape::ShapeNumbers::of(|_| f64::NAN),
             moment: None,
             moment_magnitude: None,
             omega_deg_s: None,
@@ -470,14 +463,7 @@ impl ScenarioFile {
         }
         r.omega_deg_s = self.number(Factor::SpinRate).map(|_| value(Factor::SpinRate));
         r.tensor_factor = self.number(Factor::TensorFactor).map(|_| value(Factor::TensorFactor));
-        r.shape = super::shape::ShapeNumbers {
-            panel_tilt_deg: value(Factor::PanelTilt),
-            com_offset_m: value(Factor::ComOffset),
-            specular: value(Factor::Specular),
-            diffuse: value(Factor::Diffuse),
-            panel_specular: value(Factor::PanelSpecular),
-            panel_diffuse: value(Factor::PanelDiffuse),
-        };
+        r.shape = super::shape::ShapeNumbers::of(value);
         if self.drawn_initial() {
             let (u1, u2) = (source.uniform(), source.uniform());
             let (rho, sigma) = match &self.initial.direction {

@@ -161,6 +161,21 @@ pub(super) struct ShapeNumbers {
     pub(super) panel_diffuse: f64,
 }
 
+impl ShapeNumbers {
+    /// Each number from `value` of its factor (NaN for one not given).
+    pub(super) fn of(value: impl Fn(crate::Factor) -> f64) -> Self {
+        use crate::Factor;
+        ShapeNumbers {
+            panel_tilt_deg: value(Factor::PanelTilt),
+            com_offset_m: value(Factor::ComOffset),
+            specular: value(Factor::Specular),
+            diffuse: value(Factor::Diffuse),
+            panel_specular: value(Factor::PanelSpecular),
+            panel_diffuse: value(Factor::PanelDiffuse),
+        }
+    }
+}
+
 fn unit(v: [f64; 3]) -> [f64; 3] {
     let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     v.map(|x| x / n)
@@ -451,14 +466,7 @@ mod tests {
     use super::*;
 
     fn numbers() -> ShapeNumbers {
-        ShapeNumbers {
-            panel_tilt_deg: f64::NAN,
-            com_offset_m: f64::NAN,
-            specular: 0.2,
-            diffuse: 0.3,
-            panel_specular: f64::NAN,
-            panel_diffuse: f64::NAN,
-        }
+        ShapeNumbers { specular: 0.2, diffuse: 0.3, ..ShapeNumbers::of(|_| f64::NAN) }
     }
 
     fn shape(text: &str) -> ShapeSection {
