@@ -20,46 +20,57 @@ use sampling::ScenarioError;
 #[derive(Clone, Debug)]
 pub struct TableOrigin {
     /// The scenario key the table was written into (`population.objects`).
-    pub key: &'static str,
+    pub key: String,
     /// The file as messages name it.
     pub file: String,
     /// The 1-based line of each row, when the format has lines.
     pub lines: Vec<Option<usize>>,
 }
 
+/// A table that the loader writes into a scenario: the key that names it,
+/// what messages call it, and whether its rows have an id column (a
+/// population's objects do; their text columns stay text).
+struct TableKey {
+    table: &'static str,
+    key: &'static str,
+    what: &'static str,
+    with_id: bool,
+}
+
+const OBJECTS: TableKey =
+    TableKey { table: "population", key: "objects", what: "objects table", with_id: true };
+const FACETS: TableKey = TableKey { table: "body.shape", key: "facets", what: "facet table", with_id: false };
+
 /// `text` with a table-file `[population] objects` replaced by the rows
 /// of the table, and where they came from; `text` itself when it names no
 /// table (or is not valid TOML, which the parse then reports).
 pub fn inline_objects(text: &str, source: &str) -> Result<(String, Option<TableOrigin>), ScenarioError> {
-    inline_table(text, source, ("population", "objects"), true)
+    inline_table(text, source, &OBJECTS)
 }
 
 /// `text` with a table-file `[body.shape] facets` replaced by the rows of
 /// the CSV table (the columns of docs/scenario-format.md), as
 /// [`inline_objects`] does for a population.
 pub fn inline_facets(text: &str, source: &str) -> Result<(String, Option<TableOrigin>), ScenarioError> {
-    inline_table(text, source, ("body.shape", "facets"), false)
+    inline_table(text, source, &FACETS)
 }
 
-/// The table named by `table.key` written into `text`; `with_id`: its
-/// rows must have an id column (a population's objects).
+/// The table that `table.key` names, written into `text`.
 fn inline_table(
     text: &str,
     source: &str,
-    (table, key): (&'static str, &'static str),
-    with_id: bool,
+    &TableKey { table, key, what, with_id }: &TableKey,
 ) -> Result<(String, Option<TableOrigin>), ScenarioError> {
     let Some((span, Some(name))) = sampling::scenario::value_span(text, table, key) else {
         return Ok((text.to_string(), None));
     };
-    let dotted: &'static str = if with_id { "population.objects" } else { "body.shape.facets" };
+    let dotted = format!("{table}.{key}");
     let scenario_error = |message: String| ScenarioError {
         file: source.into(),
         line: Some(text[..span.start].matches('\n').count() + 1),
-        key: dotted.into(),
+        key: dotted.clone(),
         message,
     };
-    let what = if with_id { "objects table" } else { "facet table" };
     let (label, bytes) = table_bytes(&name, source, what).map_err(scenario_error)?;
     let table_error =
         |row: Option<usize>, line: Option<usize>, column: &str, message: String| ScenarioError {
@@ -99,7 +110,9 @@ fn toml_key(k: &str) -> String {
 /// The error of a scenario whose objects came from `origin`, moved to the
 /// table's file, line and column when it is about a row.
 pub fn at_table(e: ScenarioError, origin: &TableOrigin) -> ScenarioError {
-    let Some(rest) = e.key.strip_prefix(origin.key).and_then(|r| r.strip_prefix('[')) else { return e };
+    let Some(rest) = e.key.strip_prefix(origin.key.as_str()).and_then(|r| r.strip_prefix('[')) else {
+        return e;
+    };
     let Some((row, column)) = rest.split_once(']') else { return e };
     let Ok(row) = row.parse::<usize>() else { return e };
     ScenarioError {
