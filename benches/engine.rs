@@ -5,6 +5,9 @@
 //! the same machine noise:
 //! - one right-hand side per lane, full and with parts switched off, the
 //!   orbit point alone and one observation: where a step's time goes;
+//! - radiation in a campaign's lanes: the CPU time of runs with it on
+//!   shapes of 8 and 32 facets against the same runs without it
+//!   (`-- --radiation` stops there);
 //! - steps per second per core in the fast phase (2 deg/s) and the slow
 //!   phase (2 omega_0), the cost of a lane-attempt, and the share of the
 //!   observations in it;
@@ -57,12 +60,9 @@ fn kernel_ns(width: LaneWidth, inputs: &[RunInput], kernel: Kernel) -> f64 {
     secs / (n * width.lanes() as u64) as f64 * 1e9
 }
 
-/// Runs of `params` with radiation on beside `switches`' torques: a box
-/// and a panel (8 facets), the panel cut into `strips` strips along its
-/// length, at an epoch, on the paper's orbit.
-fn radiating(params: &Params, config: &RunConfig, switches: ModelSwitches, strips: usize) -> Vec<RunInput> {
-    use engine::radiation::Facet;
-    let facet = |normal: [f64; 3], centroid: [f64; 3], area_m2: f64| Facet {
+/// A facet of the benchmarks' shapes (one optics for all).
+fn facet(normal: [f64; 3], centroid: [f64; 3], area_m2: f64) -> engine::radiation::Facet {
+    engine::radiation::Facet {
         area_m2,
         normal,
         centroid_m: centroid,
@@ -70,7 +70,13 @@ fn radiating(params: &Params, config: &RunConfig, switches: ModelSwitches, strip
         specular: 0.2,
         diffuse: 0.2,
         emissivity: (0.8, 0.0),
-    };
+    }
+}
+
+/// A 2 m cube and a 2 x 10 m panel cut into `strips` strips along its
+/// length: 6 + 2 `strips` facets, which make 6 groups of one normal and
+/// one optics (the panel's faces face as the cube's +z and -z do).
+fn box_and_panel(strips: usize) -> Vec<engine::radiation::Facet> {
     let mut shape = Vec::new();
     for axis in 0..3 {
         for sign in [1.0, -1.0] {
@@ -85,6 +91,38 @@ fn radiating(params: &Params, config: &RunConfig, switches: ModelSwitches, strip
         shape.push(facet([0.0, 0.0, 1.0], [0.0, y, 0.0], area));
         shape.push(facet([0.0, 0.0, -1.0], [0.0, y, 0.0], area));
     }
+    shape
+}
+
+/// A cylinder of radius 1.5 m and length 8 m along x as a prism of `sides`
+/// sides and its two ends, the centre of mass 1 m toward the +x end: every
+/// facet a normal of its own.
+fn prism(sides: usize) -> Vec<engine::radiation::Facet> {
+    let (r, half, offset) = (1.5, 4.0, 1.0);
+    let side = 2.0 * r * (std::f64::consts::PI / sides as f64).sin() * 2.0 * half;
+    let mut shape: Vec<_> = (0..sides)
+        .map(|k| {
+            let phi = std::f64::consts::TAU * (k as f64 + 0.5) / sides as f64;
+            let n = [0.0, phi.cos(), phi.sin()];
+            let apothem = r * (std::f64::consts::PI / sides as f64).cos();
+            facet(n, [-offset, apothem * n[1], apothem * n[2]], side)
+        })
+        .collect();
+    let end = 0.5 * sides as f64 * r * r * (std::f64::consts::TAU / sides as f64).sin();
+    shape.push(facet([1.0, 0.0, 0.0], [half - offset, 0.0, 0.0], end));
+    shape.push(facet([-1.0, 0.0, 0.0], [-half - offset, 0.0, 0.0], end));
+    shape
+}
+
+/// Runs of `params` with radiation on `shape` beside `switches`' torques,
+/// at an epoch, on the paper's orbit, from `omega_deg_s`.
+fn radiating(
+    params: &Params,
+    config: &RunConfig,
+    switches: ModelSwitches,
+    shape: Vec<engine::radiation::Facet>,
+    omega_deg_s: f64,
+) -> Vec<RunInput> {
     let elements = engine::OrbitElements {
         epoch: Some("2013-06-01T00:00:00Z".into()),
         ..engine::OrbitElements::default()
@@ -92,7 +130,40 @@ fn radiating(params: &Params, config: &RunConfig, switches: ModelSwitches, strip
     let body = engine::Body { shape, ..params.body().clone() };
     let switches = ModelSwitches { radiation: true, ..switches };
     let p = Params::new(&elements, body, params.field().clone(), switches).expect("a valid radiating body");
-    inputs(&p, 8, 2.0, config)
+    inputs(&p, 16, omega_deg_s, config)
+}
+
+/// Radiation in a campaign's lanes (one thread, the widest lanes, medians
+/// of 3): CPU-s per run of 16 runs of the typical satellite over `days`
+/// from 2 deg/s, the full model with radiation on each shape against the
+/// same runs without it.
+fn bench_radiation(params: &Params, days: f64) {
+    let width = LaneWidth::detect();
+    let config = RunConfig { horizon_days: days, ..RunConfig::default() };
+    let without = inputs(params, 16, 2.0, &config);
+    let (base, (_, base_results)) = time(3, || batch(width, &without));
+    let base_steps: u64 = base_results.iter().map(|r| r.stats.steps).sum();
+    println!(
+        "radiation in a campaign ({width}, one thread, 16 runs of {days} days from 2 deg/s): without {:.3} CPU-s a run ({:.0} steps)",
+        base / 16.0,
+        base_steps as f64 / 16.0
+    );
+    let shapes = [
+        ("a box and a panel, 8 facets in 6 groups", box_and_panel(1)),
+        ("a box and a panel in 13 strips, 32 facets in 6 groups", box_and_panel(13)),
+        ("a 30-sided cylinder and its ends, 32 facets of 32 normals", prism(30)),
+    ];
+    for (name, shape) in shapes {
+        let runs = radiating(params, &config, ModelSwitches::default(), shape, 2.0);
+        let (secs, (_, results)) = time(3, || batch(width, &runs));
+        let steps: u64 = results.iter().map(|r| r.stats.steps).sum();
+        println!(
+            "  with radiation on {name}: {:.3} CPU-s a run, {:.2}x ({:.2}x per step)",
+            secs / 16.0,
+            secs / base,
+            (secs / steps as f64) / (base / base_steps as f64)
+        );
+    }
 }
 
 fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
@@ -118,12 +189,17 @@ fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
         ),
         (
             "rhs, + radiation (8 facets, the Sun, the shadow)",
-            radiating(params, &config, off.clone(), 1),
+            radiating(params, &config, off.clone(), box_and_panel(1), 2.0),
             Kernel::Rhs,
         ),
         (
-            "rhs, full model + radiation (32 facets)",
-            radiating(params, &config, ModelSwitches::default(), 13),
+            "rhs, full + radiation (32 facets in 6 groups)",
+            radiating(params, &config, ModelSwitches::default(), box_and_panel(13), 2.0),
+            Kernel::Rhs,
+        ),
+        (
+            "rhs, full + radiation (32 facets, 32 normals)",
+            radiating(params, &config, ModelSwitches::default(), prism(30), 2.0),
             Kernel::Rhs,
         ),
         ("orbit point alone", with(ModelSwitches::default()), Kernel::OrbitPoint),
@@ -363,6 +439,10 @@ fn main() {
     println!("lane widths on this CPU: {:?} (campaigns use {})", widths, LaneWidth::detect());
     bench_kernels(&params, &widths);
     if std::env::args().any(|a| a == "--kernels") {
+        return;
+    }
+    bench_radiation(&params, if quick { 1.0 } else { 3.0 });
+    if std::env::args().any(|a| a == "--radiation") {
         return;
     }
     bench_phase("fast", &params, 2.0, if quick { 0.5 } else { 3.0 }, &widths);

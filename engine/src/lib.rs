@@ -56,6 +56,7 @@ pub mod attitude;
 pub mod averaged;
 mod batch;
 mod body;
+mod chebyshev;
 pub mod constants;
 pub mod diagnostics;
 pub mod dynamics;

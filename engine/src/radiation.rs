@@ -154,7 +154,8 @@ pub fn force_and_torque(
 }
 
 /// One facet in lanes, with the law folded in: the torque of a lit facet
-/// is `-P cos [incident (c x s) + (specular cos + diffuse) (c x n)]`.
+/// is `-P cos [incident (c x s) + (specular cos + diffuse) (c x n)]`. The
+/// self-shadowing path's, which needs each facet's own share.
 #[derive(Clone, Debug, PartialEq)]
 struct FacetLanes<R> {
     normal: V3<R>,
@@ -169,18 +170,96 @@ struct FacetLanes<R> {
     diffuse: R,
 }
 
+/// The facets that face one way with the same optics, summed (without
+/// self-shadowing, where every such facet is lit alike): lit, their torque
+/// is `-P cos [incident x s + (specular cos + diffuse) lever]`, the sum of
+/// their facets' torques. A box's faces cut into triangles, or a panel cut
+/// into strips, cost a stage what one facet does.
+#[derive(Clone, Debug, PartialEq)]
+struct GroupLanes<R> {
+    normal: V3<R>,
+    /// The sum of A (1 - rho_s) c, m^3.
+    incident: V3<R>,
+    /// The sum of A (c x n), m^3.
+    lever: V3<R>,
+    /// 2 rho_s.
+    specular: R,
+    /// 2 rho_d / 3 + the thermal recoil.
+    diffuse: R,
+}
+
+impl GroupLanes<f64> {
+    /// A group that adds nothing (its normal is zero): it fills a lane
+    /// whose shape has fewer groups than another's in the batch, and leaves
+    /// the sums' bits as they are (they start at +0, so they are never -0,
+    /// and x + 0 is x).
+    const NONE: GroupLanes<f64> = GroupLanes {
+        normal: V3 { x: 0.0, y: 0.0, z: 0.0 },
+        incident: V3 { x: 0.0, y: 0.0, z: 0.0 },
+        lever: V3 { x: 0.0, y: 0.0, z: 0.0 },
+        specular: 0.0,
+        diffuse: 0.0,
+    };
+
+    /// `facets` summed into groups of one normal and one optics (exactly:
+    /// the same bits of the normal, the specular fraction and the diffuse
+    /// and thermal term), in the order of their first facets; each group's
+    /// sums in the order of its facets.
+    fn of(facets: &[Facet], thermal: bool) -> Vec<Self> {
+        let mut groups: Vec<GroupLanes<f64>> = Vec::new();
+        let mut index = std::collections::HashMap::new();
+        for f in facets {
+            let specular = 2.0 * f.specular;
+            let diffuse = 2.0 * f.diffuse / 3.0 + heat(f, thermal);
+            // (+ 0.0 makes -0 and +0 one key.)
+            let key = (f.normal.map(|x| (x + 0.0).to_bits()), specular.to_bits(), diffuse.to_bits());
+            let g = *index.entry(key).or_insert_with(|| {
+                groups.push(GroupLanes {
+                    normal: V3::new(f.normal[0], f.normal[1], f.normal[2]),
+                    specular,
+                    diffuse,
+                    ..Self::NONE
+                });
+                groups.len() - 1
+            });
+            let incident = f.area_m2 * (1.0 - f.specular);
+            let lever = cross(f.centroid_m, f.normal);
+            let g = &mut groups[g];
+            g.incident =
+                g.incident.plus(V3::new(f.centroid_m[0], f.centroid_m[1], f.centroid_m[2]).scale(incident));
+            g.lever = g.lever.plus(V3::new(lever[0], lever[1], lever[2]).scale(f.area_m2));
+        }
+        groups
+    }
+}
+
+/// The thermal recoil's term of `f` (per area, along the normal, over P
+/// cos): `(2/3) rho_a (eps_f - eps_b) / (eps_f + eps_b)` with `thermal`,
+/// else 0.
+fn heat(f: &Facet, thermal: bool) -> f64 {
+    let (front, back) = f.emissivity;
+    if thermal && front + back > 0.0 { 2.0 / 3.0 * f.absorbed * (front - back) / (front + back) } else { 0.0 }
+}
+
 /// The radiation model of a batch's lanes: each lane's shape (the same
-/// number of facets in every lane), its epoch and its Earth's disc.
+/// number of facets in every lane), its Sun and its Earth's disc.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct RadiationLanes<R> {
+    /// How many facets each lane's shape has.
+    facet_count: usize,
+    /// With self-shadowing, every facet; empty without.
     facets: Vec<FacetLanes<R>>,
+    /// Without self-shadowing, the facets in groups of one normal and one
+    /// optics (as many in every lane: a lane with fewer is filled with
+    /// groups that add nothing); empty with.
+    groups: Vec<GroupLanes<R>>,
     /// With self-shadowing, each lane's table (none for a convex shape,
     /// which shades nothing); empty without.
     shadow: Vec<Option<std::sync::Arc<crate::shadow::ShadowTable>>>,
-    /// Days from J2000.0 to the run's start.
-    days0: R,
-    /// The Earth's disc from the orbit, `(sin b, cos b, b)`.
-    earth: (R, R, R),
+    /// The Sun along each lane's time.
+    sun: crate::sun::SunLanes<R>,
+    /// The Earth's disc from the orbit ([`crate::sun::earth_disc`]).
+    earth: (R, R, R, R),
 }
 
 /// The widest lanes a batch has (the table positions are kept on the
@@ -195,8 +274,8 @@ const PRESSURE_AU2: f64 = crate::sun::SOLAR_IRRADIANCE_W_M2 / SPEED_OF_LIGHT_M_S
 
 impl RadiationLanes<f64> {
     /// The model of one run: its facets (`thermal`: with the re-emitted
-    /// heat's recoil), `days0` days after J2000.0 at its start, on an orbit
-    /// of radius `radius_m`.
+    /// heat's recoil; `outlines`: with self-shadowing), `days0` days after
+    /// J2000.0 at its start, on an orbit of radius `radius_m`.
     pub(crate) fn new(
         facets: &[Facet],
         outlines: Option<&[Vec<[f64; 3]>]>,
@@ -204,33 +283,38 @@ impl RadiationLanes<f64> {
         days0: f64,
         radius_m: f64,
     ) -> Self {
-        let shadow = outlines.map(|o| vec![crate::shadow::ShadowTable::of(facets, o)]).unwrap_or_default();
         let v = |a: [f64; 3]| V3::new(a[0], a[1], a[2]);
-        let facets = facets
-            .iter()
-            .map(|f| {
-                let (front, back) = f.emissivity;
-                let heat = if thermal && front + back > 0.0 {
-                    2.0 / 3.0 * f.absorbed * (front - back) / (front + back)
-                } else {
-                    0.0
-                };
-                FacetLanes {
-                    normal: v(f.normal),
-                    centroid: v(f.centroid_m),
-                    lever: v(cross(f.centroid_m, f.normal)),
-                    incident: f.area_m2 * (1.0 - f.specular),
-                    specular: 2.0 * f.area_m2 * f.specular,
-                    diffuse: f.area_m2 * (2.0 * f.diffuse / 3.0 + heat),
-                }
-            })
-            .collect();
-        Self { facets, shadow, days0, earth: crate::sun::earth_disc(radius_m) }
+        let (shadow, each, groups) = match outlines {
+            Some(o) => {
+                let each = facets
+                    .iter()
+                    .map(|f| FacetLanes {
+                        normal: v(f.normal),
+                        centroid: v(f.centroid_m),
+                        lever: v(cross(f.centroid_m, f.normal)),
+                        incident: f.area_m2 * (1.0 - f.specular),
+                        specular: 2.0 * f.area_m2 * f.specular,
+                        diffuse: f.area_m2 * (2.0 * f.diffuse / 3.0 + heat(f, thermal)),
+                    })
+                    .collect();
+                (vec![crate::shadow::ShadowTable::of(facets, o)], each, Vec::new())
+            }
+            None => (Vec::new(), Vec::new(), GroupLanes::of(facets, thermal)),
+        };
+        let earth = crate::sun::earth_disc(radius_m);
+        Self {
+            facet_count: facets.len(),
+            facets: each,
+            groups,
+            shadow,
+            sun: crate::sun::SunLanes::new(vec![crate::sun::SunTrack::new(days0)]),
+            earth,
+        }
     }
 
     /// How many facets: the lanes of a batch must have as many.
     pub(crate) fn facet_count(&self) -> usize {
-        self.facets.len()
+        self.facet_count
     }
 }
 
@@ -240,9 +324,16 @@ impl<R: Real> RadiationLanes<R> {
         assert_eq!(models.len(), R::LANES, "one model per lane");
         let s = |f: &dyn Fn(&RadiationLanes<f64>) -> f64| R::gather(|i| f(models[i]));
         let v = |f: &dyn Fn(&RadiationLanes<f64>) -> V3<f64>| V3::gather(|i| f(models[i]));
-        let n = models[0].facets.len();
-        assert!(models.iter().all(|m| m.facets.len() == n), "the lanes of a batch have as many facets");
-        let facets = (0..n)
+        let facet_count = models[0].facet_count;
+        assert!(
+            models.iter().all(|m| m.facet_count == facet_count),
+            "the lanes of a batch have as many facets"
+        );
+        assert!(
+            models.iter().all(|m| m.shadow.is_empty() == models[0].shadow.is_empty()),
+            "the lanes of a batch all shade themselves or none does"
+        );
+        let facets = (0..models[0].facets.len())
             .map(|k| FacetLanes {
                 normal: v(&|m| m.facets[k].normal),
                 centroid: v(&|m| m.facets[k].centroid),
@@ -252,20 +343,29 @@ impl<R: Real> RadiationLanes<R> {
                 diffuse: s(&|m| m.facets[k].diffuse),
             })
             .collect();
-        assert!(
-            models.iter().all(|m| m.shadow.is_empty() == models[0].shadow.is_empty()),
-            "the lanes of a batch all shade themselves or none does"
-        );
+        let most = models.iter().map(|m| m.groups.len()).max().unwrap_or(0);
+        let group = |m: &RadiationLanes<f64>, k: usize| m.groups.get(k).unwrap_or(&GroupLanes::NONE).clone();
+        let groups = (0..most)
+            .map(|k| GroupLanes {
+                normal: v(&|m| group(m, k).normal),
+                incident: v(&|m| group(m, k).incident),
+                lever: v(&|m| group(m, k).lever),
+                specular: s(&|m| group(m, k).specular),
+                diffuse: s(&|m| group(m, k).diffuse),
+            })
+            .collect();
         let shadow = if models[0].shadow.is_empty() {
             Vec::new()
         } else {
             models.iter().map(|m| m.shadow[0].clone()).collect()
         };
         Self {
+            facet_count,
             facets,
+            groups,
             shadow,
-            days0: s(&|m| m.days0),
-            earth: (s(&|m| m.earth.0), s(&|m| m.earth.1), s(&|m| m.earth.2)),
+            sun: crate::sun::SunLanes::new(models.iter().flat_map(|m| m.sun.runs()).collect()),
+            earth: (s(&|m| m.earth.0), s(&|m| m.earth.1), s(&|m| m.earth.2), s(&|m| m.earth.3)),
         }
     }
 
@@ -274,12 +374,10 @@ impl<R: Real> RadiationLanes<R> {
     /// its disc.
     #[inline(always)]
     pub(crate) fn sunlight(&self, t: R, p: &OrbitPoint<R>, radius: R) -> (V3<R>, R, R) {
-        let days = self.days0 + t * R::splat(1.0 / crate::constants::SECONDS_PER_DAY);
-        let (direction, distance) = crate::sun::sun_lanes(days);
         let position = p.radial.scale(radius);
-        let to_sun = direction.scale(distance).minus(position);
+        let to_sun = self.sun.vector(t).minus(position);
         let ds = to_sun.dot(to_sun).sqrt();
-        let lit = crate::sun::lit_fraction_lanes(position, radius, to_sun, self.earth);
+        let lit = crate::sun::lit_fraction_lanes(position, radius, to_sun, ds, self.earth);
         (to_sun, ds, lit)
     }
 
@@ -301,16 +399,14 @@ impl<R: Real> RadiationLanes<R> {
         if dark == R::ALL {
             return V3::splat([0.0; 3]);
         }
-        let s = a.apply_transpose(to_sun.scale(R::splat(1.0) / ds));
-        // With self-shadowing, each lane's place in its table's grid (the
-        // same scalar arithmetic in every lane, so every width gives the
-        // scalar bits).
+        let inverse = R::splat(1.0) / ds;
+        let s = a.apply_transpose(to_sun.scale(inverse));
         let (mut incident, mut along) = (V3::splat([0.0; 3]), V3::splat([0.0; 3]));
-        if self.shadow.iter().any(Option::is_some) {
+        if !self.shadow.is_empty() {
             // Each facet's lit share from its lane's table, at the lane's
             // place in the grid (the same scalar arithmetic in every lane,
             // so every width gives the scalar bits): the projected area
-            // seen is cos times the share.
+            // seen is cos times the share (a convex shape's, 1).
             debug_assert!(R::LANES <= MAX_LANES);
             let mut grid = [None; MAX_LANES];
             for (i, g) in grid.iter_mut().enumerate().take(R::LANES) {
@@ -329,16 +425,16 @@ impl<R: Real> RadiationLanes<R> {
                 along = along.plus(f.lever.scale(seen * (f.specular * cos + f.diffuse)));
             }
         } else {
-            // The same sums without the shares: a loop of its own, since a
-            // match on the grid in one loop costs a 32-facet stage about 20%
-            // at x8 (38 against 32 ns per lane, measured).
-            for f in &self.facets {
-                let cos = f.normal.dot(s).max(zero);
-                incident = incident.plus(f.centroid.scale(cos * f.incident));
-                along = along.plus(f.lever.scale(cos * (f.specular * cos + f.diffuse)));
+            // The same sums by groups, without the shares: a loop of its
+            // own, since a match on the grid in one loop costs a 32-facet
+            // stage about 20% at x8 (38 against 32 ns per lane, measured).
+            for g in &self.groups {
+                let cos = g.normal.dot(s).max(zero);
+                incident = incident.plus(g.incident.scale(cos));
+                along = along.plus(g.lever.scale(cos * (g.specular * cos + g.diffuse)));
             }
         }
-        let pressure = R::splat(PRESSURE_AU2) / (ds * ds) * lit;
+        let pressure = R::splat(PRESSURE_AU2) * inverse * inverse * lit;
         let torque = incident.cross(s).plus(along).scale(-pressure);
         V3::new(
             R::blend(dark, torque.x, zero),
@@ -440,5 +536,68 @@ mod tests {
         assert!(close(f, [0.0, 0.0, -2.0 * p * (1.0 + 2.0 / 3.0)], 1e-20), "{f:?}");
         // Without `thermal`, emissivities change nothing.
         assert_eq!(front.force([0.0, 0.0, 1.0], p, false), facet.force([0.0, 0.0, 1.0], p, false));
+    }
+
+    #[test]
+    fn facets_of_one_normal_and_optics_are_summed_into_one_group_with_the_same_torque() {
+        // A 2 m cube's faces as two triangles each (their centroids a third
+        // of the way in), and a panel cut into 13 strips with another
+        // optics behind: 12 + 26 facets in 6 + 2 groups.
+        let mut shape = Vec::new();
+        for axis in 0..3 {
+            for sign in [1.0, -1.0] {
+                let mut n = [0.0; 3];
+                n[axis] = sign;
+                for side in [1.0, -1.0] {
+                    let mut c = n;
+                    c[(axis + 1) % 3] = side / 3.0;
+                    c[(axis + 2) % 3] = -side / 3.0;
+                    shape.push(Facet {
+                        area_m2: 2.0,
+                        emissivity: (0.8, 0.3),
+                        ..plate(n, c, (0.5, 0.3, 0.2))
+                    });
+                }
+            }
+        }
+        for k in 0..13 {
+            let c = [0.2, 1.5 + 10.0 * (k as f64 + 0.5) / 13.0, 0.0];
+            shape.push(Facet { area_m2: 50.0 / 13.0, ..plate([0.0, 0.0, 1.0], c, (0.8, 0.1, 0.1)) });
+            shape.push(Facet { area_m2: 50.0 / 13.0, ..plate([0.0, 0.0, -1.0], c, (0.4, 0.0, 0.6)) });
+        }
+        for thermal in [false, true] {
+            let groups = GroupLanes::of(&shape, thermal);
+            assert_eq!(groups.len(), 8);
+            // The torque the groups give (the sums of RadiationLanes) at
+            // several Sun directions against the facet law, per unit
+            // pressure.
+            for sun in [[0.6, 0.0, 0.8], [-0.48, 0.6, -0.64], [0.0, -0.8, -0.6], [0.36, 0.48, 0.8]] {
+                let s = V3::new(sun[0], sun[1], sun[2]);
+                let (mut incident, mut along) = (V3::splat([0.0; 3]), V3::splat([0.0; 3]));
+                for g in &groups {
+                    let cos = g.normal.dot(s).max(0.0);
+                    incident = incident.plus(g.incident.scale(cos));
+                    along = along.plus(g.lever.scale(cos * (g.specular * cos + g.diffuse)));
+                }
+                let torque = incident.cross(s).plus(along).scale(-1.0);
+                let (_, expected) = force_and_torque(&shape, sun, 1.0, thermal);
+                let size = expected.iter().map(|x| x.abs()).fold(0.0, f64::max);
+                assert!(size > 1.0, "the panel's arm turns the body: {expected:?}");
+                for (got, want) in [torque.x, torque.y, torque.z].into_iter().zip(expected) {
+                    assert!(
+                        (got - want).abs() < 1e-13 * size,
+                        "sun {sun:?}, thermal {thermal}: {got} vs {want}"
+                    );
+                }
+            }
+        }
+        // Another specular fraction, or -0 against +0 in a normal.
+        let mut other = shape[0];
+        other.specular = 0.25;
+        other.diffuse = 0.25;
+        let mut zero = shape[0];
+        zero.normal = [1.0, -0.0, 0.0];
+        assert_eq!(GroupLanes::of(&[shape[0], other], false).len(), 2);
+        assert_eq!(GroupLanes::of(&[shape[0], zero], false).len(), 1);
     }
 }

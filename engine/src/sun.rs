@@ -4,7 +4,8 @@
 //! and penumbra).
 //!
 //! Runs with `[model] radiation` take the Sun and the shadow from here in
-//! lanes ([`sun_lanes`], [`lit_fraction_lanes`]) at every stage.
+//! lanes ([`SunLanes`], fitted to [`sun_lanes`], and [`lit_fraction_lanes`])
+//! at every stage.
 //!
 //! - The ephemeris is the Astronomical Almanac's low-precision formula for
 //!   the Sun (section C, "Low precision formulas for the Sun"; about 0.01
@@ -30,6 +31,7 @@
 //!   continuous across the penumbra (about 8 s in LEO), with corners at the
 //!   contacts.
 
+use crate::chebyshev::{Nodes, SegmentLanes, Slots, Track, series};
 use crate::constants::EARTH_RADIUS_M;
 use crate::lanes::{Real, V3};
 use crate::trig::{atan2, sin_cos};
@@ -134,12 +136,114 @@ pub(crate) fn sun_lanes<R: Real>(days: R) -> (V3<R>, R) {
     (V3::new(cos_l, cos_e * sin_l, sin_e * sin_l), au * R::splat(ASTRONOMICAL_UNIT_M))
 }
 
+/// The days a segment of a run's Sun lasts ([`SunTrack`]).
+pub const SUN_SEGMENT_DAYS: f64 = 0.25;
+
+/// Chebyshev terms per segment of a run's Sun. A quarter day is 1/1461 of
+/// the Sun's year, so four terms leave the fit within the formula's own
+/// rounding (1e-13 of the distance, tested); six on a day do as well,
+/// with two more terms a stage.
+pub const SUN_TERMS: usize = 4;
+
+fn sun_nodes() -> &'static Nodes<SUN_TERMS> {
+    static NODES: std::sync::OnceLock<Nodes<SUN_TERMS>> = std::sync::OnceLock::new();
+    NODES.get_or_init(Nodes::new)
+}
+
+/// One run's Sun: the vector from the Earth's centre to the Sun (m,
+/// inertial axes) on segments of [`SUN_SEGMENT_DAYS`] from the run's
+/// start, each fitted by Chebyshev interpolation at [`SUN_TERMS`] nodes
+/// of [`sun_lanes`]. The Sun moves a degree a day: a stage evaluates three
+/// short polynomials instead of three sines and cosines, and every lane
+/// keeps the scalar bits (its segments are a function of its run alone).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct SunTrack {
+    /// Days from J2000.0 to the run's start.
+    days0: f64,
+    slots: Slots<SUN_TERMS, 3>,
+}
+
+impl SunTrack {
+    /// The Sun of a run that starts `days0` days after J2000.0.
+    pub(crate) fn new(days0: f64) -> Self {
+        SunTrack { days0, slots: Slots::new() }
+    }
+
+    /// Days from J2000.0 to the run's start.
+    pub(crate) fn days0(&self) -> f64 {
+        self.days0
+    }
+}
+
+impl Track<SUN_TERMS, 3> for SunTrack {
+    fn length(&self) -> f64 {
+        SUN_SEGMENT_DAYS * crate::constants::SECONDS_PER_DAY
+    }
+
+    #[inline(always)]
+    fn segment<R: Real>(&mut self, k: f64) -> &[[f64; SUN_TERMS]; 3] {
+        if !self.slots.holds(k) {
+            let nodes = sun_nodes();
+            let half = 0.5 * self.length();
+            let mut samples = [[0.0; SUN_TERMS]; 3];
+            for (j, x) in nodes.x.iter().enumerate() {
+                let t = (2.0 * k + 1.0 + x) * half;
+                let (d, r) = sun_lanes(self.days0 + t * (1.0 / crate::constants::SECONDS_PER_DAY));
+                for (c, along) in [d.x, d.y, d.z].into_iter().enumerate() {
+                    samples[c][j] = along * r;
+                }
+            }
+            self.slots.keep(k, samples.map(|f| nodes.coefficients(&f)));
+        }
+        self.slots.get(k)
+    }
+}
+
+/// The Sun of a batch's runs, lane by lane.
+#[derive(Clone, Debug)]
+pub(crate) struct SunLanes<R>(SegmentLanes<SunTrack, R, SUN_TERMS, 3>);
+
+impl<R> PartialEq for SunLanes<R> {
+    /// The same starts (the segments held are a cache).
+    fn eq(&self, other: &Self) -> bool {
+        self.0.runs().iter().map(SunTrack::days0).eq(other.0.runs().iter().map(SunTrack::days0))
+    }
+}
+
+impl<R: Real> SunLanes<R> {
+    /// Lane `i` the run `runs[i]`.
+    pub(crate) fn new(runs: Vec<SunTrack>) -> Self {
+        SunLanes(SegmentLanes::new(runs))
+    }
+
+    /// The runs, lane by lane.
+    pub(crate) fn runs(&self) -> Vec<SunTrack> {
+        self.0.runs().clone()
+    }
+
+    /// The vector from the Earth's centre to the Sun, m, inertial axes, at
+    /// `t` seconds from each lane's start.
+    #[inline(always)]
+    pub(crate) fn vector(&self, t: R) -> V3<R> {
+        let (g, t) = self.0.at(t);
+        let c = &g.coefficients;
+        V3::new(series(&c[0], &t), series(&c[1], &t), series(&c[2], &t))
+    }
+}
+
+/// The largest apparent radius of the Sun seen from below 4e8 m from the
+/// Earth's centre (the Sun at perihelion, 0.9833 AU, and the satellite
+/// toward it), rounded up: asin(R_sun / 0.98 AU), rad.
+const SUN_RADIUS_MAX_RAD: f64 = 4.746e-3;
+
 /// The Earth's apparent radius from a distance `r` (m) from its centre:
-/// `(sin b, cos b, b)`, the constants of [`lit_fraction_lanes`] for a
-/// circular orbit.
-pub fn earth_disc(r: f64) -> (f64, f64, f64) {
+/// `(sin b, cos b, b, cos(b + a_max))`, the constants of
+/// [`lit_fraction_lanes`] for a circular orbit, the last the cosine below
+/// which the Sun's disc is clear of the Earth's wherever the Sun is.
+pub fn earth_disc(r: f64) -> (f64, f64, f64, f64) {
     let sin_b = (EARTH_RADIUS_M / r).min(1.0);
-    (sin_b, (1.0 - sin_b * sin_b).sqrt(), sin_b.asin())
+    let b = sin_b.asin();
+    (sin_b, (1.0 - sin_b * sin_b).sqrt(), b, (b + SUN_RADIUS_MAX_RAD).cos())
 }
 
 /// `acos(u)` for u in [-1, 1] (clamped), lane by lane.
@@ -152,24 +256,35 @@ fn acos_lanes<R: Real>(u: R) -> R {
 
 /// The lit share of the solar disc, lane by lane, for a satellite at
 /// `position` (m, inertial, `r` from the Earth's centre) with the Sun at
-/// `to_sun` from it (m): the conical model of [`SunPosition::lit_fraction`],
-/// with the Earth's disc `(sin b, cos b, b)` from [`earth_disc`].
+/// `to_sun` from it (m, `ds` its length): the conical model of
+/// [`SunPosition::lit_fraction`], with the Earth's disc from
+/// [`earth_disc`].
 ///
-/// Full light and the umbra are told apart by cosines alone (`c >= a + b`
+/// A Sun clear of the Earth's disc whatever its apparent size is told
+/// without a division (`-r . s <= cos(b + a_max) |r| |s|`). Full light and the umbra are told apart by cosines alone (`c >= a + b`
 /// is `cos c <= cos(a + b)`), and when every lane is in one of them the
 /// answer is 1 or 0 without an angle; only a lane in the penumbra needs
 /// the discs' overlap. The lanes take the Earth's disc larger than the
 /// Sun's (b > a: any orbit below the umbra's tip, 1.4 million km), so the
 /// annular case is not theirs.
 #[inline(always)]
-pub(crate) fn lit_fraction_lanes<R: Real>(position: V3<R>, r: R, to_sun: V3<R>, earth: (R, R, R)) -> R {
-    let (sin_b, cos_b, b) = earth;
+pub(crate) fn lit_fraction_lanes<R: Real>(
+    position: V3<R>,
+    r: R,
+    to_sun: V3<R>,
+    ds: R,
+    earth: (R, R, R, R),
+) -> R {
+    let (sin_b, cos_b, b, clear) = earth;
     let one = R::splat(1.0);
     let zero = R::splat(0.0);
-    let ds = to_sun.dot(to_sun).sqrt();
+    let toward = -position.dot(to_sun);
+    if toward.le_bits(clear * (r * ds)) == R::ALL {
+        return one;
+    }
     let sin_a = R::splat(SUN_RADIUS_M) / ds;
     let cos_a = (one - sin_a * sin_a).sqrt();
-    let cos_c = -position.dot(to_sun) / (r * ds);
+    let cos_c = toward / (r * ds);
     let lit = cos_c.le_bits(cos_a * cos_b - sin_a * sin_b);
     if lit == R::ALL {
         return one;
@@ -290,7 +405,7 @@ mod tests {
             let position = V3::new(r[0], r[1], r[2]);
             let sp = s.position();
             let to_sun = V3::new(sp[0] - r[0], sp[1] - r[1], sp[2] - r[2]);
-            let lanes = lit_fraction_lanes(position, r0, to_sun, earth);
+            let lanes = lit_fraction_lanes(position, r0, to_sun, to_sun.dot(to_sun).sqrt(), earth);
             let exact = s.lit_fraction(r);
             // The two evaluations differ by up to 2e-8 of the Sun's light
             // at the umbra's edge (the overlap there is the difference of
@@ -308,13 +423,21 @@ mod tests {
             let position = V3::new(l(&|i| rs[i][0]), l(&|i| rs[i][1]), l(&|i| rs[i][2]));
             let to_sun =
                 V3::new(l(&|i| sp[0] - rs[i][0]), l(&|i| sp[1] - rs[i][1]), l(&|i| sp[2] - rs[i][2]));
-            let disc = (Lanes::<8>::splat(earth.0), Lanes::<8>::splat(earth.1), Lanes::<8>::splat(earth.2));
-            let lit = lit_fraction_lanes(position, Lanes::<8>::splat(r0), to_sun, disc);
+            let disc = (
+                Lanes::<8>::splat(earth.0),
+                Lanes::<8>::splat(earth.1),
+                Lanes::<8>::splat(earth.2),
+                Lanes::<8>::splat(earth.3),
+            );
+            let lit =
+                lit_fraction_lanes(position, Lanes::<8>::splat(r0), to_sun, to_sun.dot(to_sun).sqrt(), disc);
             for (i, r) in rs.iter().enumerate() {
+                let to_sun = V3::new(sp[0] - r[0], sp[1] - r[1], sp[2] - r[2]);
                 let one = lit_fraction_lanes(
                     V3::new(r[0], r[1], r[2]),
                     r0,
-                    V3::new(sp[0] - r[0], sp[1] - r[1], sp[2] - r[2]),
+                    to_sun,
+                    to_sun.dot(to_sun).sqrt(),
                     earth,
                 );
                 assert_eq!(lit.0[i].to_bits(), one.to_bits(), "lane {i}");
@@ -357,5 +480,46 @@ mod tests {
         let lit = s.lit_fraction(s.direction.map(|x| -x * 1e10));
         let (a, b) = ((SUN_RADIUS_M / (s.distance_m + 1e10)).asin(), (EARTH_RADIUS_M / 1e10).asin());
         assert!((lit - (1.0 - b * b / (a * a))).abs() < 1e-9, "{lit}");
+    }
+
+    #[test]
+    fn a_run_s_sun_is_the_formula_to_rounding_across_its_segments_and_in_lanes() {
+        use crate::lanes::Lanes;
+        // Runs starting at three epochs (one before J2000), sampled over
+        // 40 days at times that are not nodes, going back across segment
+        // boundaries as a step's stages do.
+        let mut worst: f64 = 0.0;
+        for days0 in [-3652.5 + 0.37, 4900.25, 9130.75] {
+            let sun = SunLanes::<f64>::new(vec![SunTrack::new(days0)]);
+            for i in 0..4000 {
+                let t = (i as f64 * 863.3 + 0.51) * if i % 7 == 3 { 0.999 } else { 1.0 };
+                let v = sun.vector(t);
+                let (d, r) = sun_lanes(days0 + t * (1.0 / crate::constants::SECONDS_PER_DAY));
+                for (got, want) in [v.x, v.y, v.z].into_iter().zip([d.x * r, d.y * r, d.z * r]) {
+                    worst = worst.max((got - want).abs());
+                }
+            }
+        }
+        // 1.5e11 m to within 5 cm, 3e-13 of it: the formula's own
+        // rounding, whose angles reach hundreds of radians (its mean
+        // longitude at 9130 days is 162 rad, known to 3e-14 rad).
+        assert!(worst < 0.05, "{worst} m");
+        // Eight runs in lanes, each its own scalar bits.
+        let days: [f64; 8] = std::array::from_fn(|i| 5000.0 + 37.3 * i as f64);
+        let lanes = SunLanes::<Lanes<8>>::new(days.iter().map(|&d| SunTrack::new(d)).collect());
+        let single: Vec<SunLanes<f64>> =
+            days.iter().map(|&d| SunLanes::new(vec![SunTrack::new(d)])).collect();
+        for k in 0..300 {
+            let t: [f64; 8] =
+                std::array::from_fn(|i| (k as f64 * 3600.0 + 100.0 * i as f64) * (1.0 + 0.01 * i as f64));
+            let v = lanes.vector(Lanes(t));
+            for (i, s) in single.iter().enumerate() {
+                let one = s.vector(t[i]);
+                assert_eq!(
+                    [v.x.0[i], v.y.0[i], v.z.0[i]].map(f64::to_bits),
+                    [one.x, one.y, one.z].map(f64::to_bits)
+                );
+            }
+        }
     }
 }

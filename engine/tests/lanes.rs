@@ -316,8 +316,11 @@ fn radiation_gives_the_scalar_bits_in_every_width_through_the_shadows() {
     // Runs at other epochs, on other orbits, with panels at other tilts,
     // each crossing the Earth's shadow a dozen times or more (penumbra
     // lanes beside lit and dark ones), with and without the thermal part,
-    // and shading themselves (each lane reading its own table).
-    let panel = |tilt_deg: f64| {
+    // and shading themselves (each lane reading its own table); without
+    // shading, beside a lane whose facets make fewer groups of one normal
+    // and one optics (two +x facets in place of the -y face), which the
+    // batch fills with groups that add nothing.
+    let panel = |tilt_deg: f64, split: bool| {
         let (s, c) = tilt_deg.to_radians().sin_cos();
         let facet = |normal: [f64; 3], centroid: [f64; 3], area: f64| engine::radiation::Facet {
             area_m2: area,
@@ -334,6 +337,9 @@ fn radiation_gives_the_scalar_bits_in_every_width_through_the_shadows() {
             .collect();
         shape.push(facet([0.0, -s, c], [0.0, 7.0, 0.0], 30.0));
         shape.push(facet([0.0, s, -c], [0.0, 7.0, 0.0], 30.0));
+        if split {
+            shape[3] = facet([1.0, 0.0, 0.0], [1.0, 0.3, -0.5], 2.0);
+        }
         // The outlines, for self-shadowing: the four faces of a 2 m cube
         // and the 3 x 10 m panel (the cube shades the panel and the panel
         // the cube's +y face).
@@ -367,7 +373,8 @@ fn radiation_gives_the_scalar_bits_in_every_width_through_the_shadows() {
                inclination_deg: f64,
                tilt: f64,
                (thermal, shading): (bool, bool),
-               days: f64| {
+               days: f64,
+               split: bool| {
         let elements = OrbitElements {
             altitude_km,
             inclination_deg,
@@ -375,7 +382,7 @@ fn radiation_gives_the_scalar_bits_in_every_width_through_the_shadows() {
             u0_deg: 10.0,
             epoch: Some(epoch.into()),
         };
-        let (shape, outlines) = panel(tilt);
+        let (shape, outlines) = panel(tilt, split);
         let outlines = if shading { outlines } else { Vec::new() };
         let body = engine::Body { shape, outlines, ..Default::default() };
         let switches = ModelSwitches {
@@ -388,12 +395,13 @@ fn radiation_gives_the_scalar_bits_in_every_width_through_the_shadows() {
         input(params, 40.0, 100.0, 1.0, RunConfig { horizon_days: days, ..RunConfig::default() })
     };
     for thermal in [(false, false), (true, false), (true, true)] {
+        let split = !thermal.1;
         let inputs = vec![
-            run("2013-03-20T11:02:00Z", 770.0, 98.3, 0.0, thermal, 1.5),
-            run("2013-06-21T05:04:00Z", 700.0, 51.6, 15.0, thermal, 1.0),
-            run("2014-01-01", 500.0, 90.0, -4.5, thermal, 2.0),
-            run("2013-03-20T11:02:00Z", 1200.0, 30.0, 30.0, thermal, 0.7),
-            run("2016-10-19", 1336.0, 66.0, 60.0, thermal, 1.2),
+            run("2013-03-20T11:02:00Z", 770.0, 98.3, 0.0, thermal, 1.5, false),
+            run("2013-06-21T05:04:00Z", 700.0, 51.6, 15.0, thermal, 1.0, split),
+            run("2014-01-01", 500.0, 90.0, -4.5, thermal, 2.0, false),
+            run("2013-03-20T11:02:00Z", 1200.0, 30.0, 30.0, thermal, 0.7, false),
+            run("2016-10-19", 1336.0, 66.0, 60.0, thermal, 1.2, split),
         ];
         let shadowed = simulate(&inputs[0].params, &inputs[0].initial_state, &inputs[0].config);
         assert!(shadowed.per_orbit.orbits.iter().any(|o| o.shadow.mean > 0.2), "the runs cross the shadow");

@@ -239,12 +239,12 @@ fn a_shaded_panel_pushes_with_its_lit_share_only() {
             p.body().shape.iter().zip(&lit).map(|(f, l)| Facet { area_m2: f.area_m2 * l, ..*f }).collect();
         let (_, expected) = force_and_torque(&shaded, s, pressure, false);
         let (_, whole) = force_and_torque(&p.body().shape, s, pressure, false);
+        // To 1e-9 of the torque (the run's Sun is its ephemeris fitted to
+        // 1e-13, the test's the formula itself).
+        let size = expected.iter().map(|x| x.abs()).fold(0.0, f64::max);
         for i in 0..3 {
             let got = dy[i] * j[i];
-            assert!(
-                (got - expected[i]).abs() <= 1e-9 * expected[i].abs().max(1e-9),
-                "{elevation}: axis {i}: {got} vs {expected:?}"
-            );
+            assert!((got - expected[i]).abs() <= 1e-9 * size, "{elevation}: axis {i}: {got} vs {expected:?}");
         }
         if elevation < 20.0 {
             // At 15 deg the shadow takes a fifth of the torque.

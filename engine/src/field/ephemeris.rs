@@ -27,9 +27,9 @@
 //! twice inside the bound. The exact evaluations at the nodes (96 per orbit)
 //! are most of the cost.
 
-use std::cell::RefCell;
 use std::sync::Arc;
 
+use crate::chebyshev::{Nodes, SegmentLanes, Slots, Track, series};
 use crate::field::igrf::IgrfField;
 use crate::lanes::{Real, V3};
 use crate::orbit::OrbitLanes;
@@ -40,242 +40,127 @@ pub const SEGMENTS_PER_ORBIT: f64 = 4.0;
 /// Chebyshev terms per segment (nodes of the fit; degree `TERMS - 1`).
 pub const TERMS: usize = 24;
 
-/// The Chebyshev nodes on [-1, 1] (of the first kind) and the cosines of
-/// the discrete cosine transform that makes coefficients of them.
-struct Nodes {
-    x: [f64; TERMS],
-    cosines: [[f64; TERMS]; TERMS],
-}
-
-fn nodes() -> &'static Nodes {
-    static NODES: std::sync::OnceLock<Nodes> = std::sync::OnceLock::new();
-    NODES.get_or_init(|| {
-        let n = TERMS as f64;
-        let angle = |m: usize, j: usize| std::f64::consts::PI * m as f64 * (j as f64 + 0.5) / n;
-        Nodes {
-            x: std::array::from_fn(|j| angle(1, j).cos()),
-            cosines: std::array::from_fn(|m| std::array::from_fn(|j| angle(m, j).cos())),
-        }
-    })
-}
-
-/// One segment: the field's Chebyshev coefficients (T, inertial axes) on
-/// `[k L, (k + 1) L]`, and those of its rate (T/s).
-#[derive(Clone, Debug, PartialEq)]
-struct Segment {
-    k: f64,
-    value: [[f64; TERMS]; 3],
-    rate: [[f64; TERMS]; 3],
+/// The nodes of [`TERMS`] terms.
+fn nodes() -> &'static Nodes<TERMS> {
+    static NODES: std::sync::OnceLock<Nodes<TERMS>> = std::sync::OnceLock::new();
+    NODES.get_or_init(Nodes::new)
 }
 
 /// One run's field along its orbit: the model, the orbit, and its last two
-/// segments.
+/// segments, each the field's Chebyshev coefficients (T, inertial axes) on
+/// `[k L, (k + 1) L]` and then those of its rate (T/s).
 #[derive(Clone, Debug, PartialEq)]
 pub struct OrbitField {
     igrf: Arc<IgrfField>,
     orbit: OrbitLanes<f64>,
     length: f64,
-    slots: [Option<Segment>; 2],
+    slots: Slots<TERMS, 6>,
 }
 
 impl OrbitField {
     /// The field of `igrf` along `orbit`.
     pub fn new(igrf: Arc<IgrfField>, orbit: OrbitLanes<f64>) -> Self {
         let period = std::f64::consts::TAU / orbit.draconic_rate;
-        OrbitField { igrf, orbit, length: period / SEGMENTS_PER_ORBIT, slots: [None, None] }
-    }
-
-    /// Segment `k`, fitted if it is not one of the last two.
-    #[inline(always)]
-    fn segment<R: Real>(&mut self, k: f64) -> &Segment {
-        let slot = (k.rem_euclid(2.0)) as usize;
-        if self.slots[slot].as_ref().is_none_or(|s| s.k != k) {
-            self.slots[slot] = Some(self.fit::<R>(k));
-        }
-        self.slots[slot].as_ref().expect("just fitted")
-    }
-
-    /// Fits segment `k`: the exact field at the nodes (evaluated `R::LANES`
-    /// nodes at a time, each node the scalar bits), then the discrete
-    /// cosine transform, then the derivative's coefficients.
-    #[inline(always)]
-    fn fit<R: Real>(&self, k: f64) -> Segment {
-        let nodes = nodes();
-        let start = k * self.length;
-        let half = 0.5 * self.length;
-        let orbit = OrbitLanes::<R>::gather(|_| self.orbit);
-        let mut samples = [[0.0; TERMS]; 3];
-        let mut j = 0;
-        while j < TERMS {
-            let t = R::gather(|i| start + half * (1.0 + nodes.x[(j + i).min(TERMS - 1)]));
-            let p = orbit.point(orbit.node_angle(t), t);
-            let (b, _) = self.igrf.sample_lanes(t, p.radial.scale(orbit.radius), p.velocity, false);
-            for i in 0..R::LANES.min(TERMS - j) {
-                samples[0][j + i] = b.x.lane(i);
-                samples[1][j + i] = b.y.lane(i);
-                samples[2][j + i] = b.z.lane(i);
-            }
-            j += R::LANES;
-        }
-        let scale = 2.0 / TERMS as f64;
-        let mut value = [[0.0; TERMS]; 3];
-        for (c, f) in value.iter_mut().zip(&samples) {
-            for (m, cm) in c.iter_mut().enumerate() {
-                let mut sum = 0.0;
-                for (fj, cos) in f.iter().zip(&nodes.cosines[m]) {
-                    sum += fj * cos;
-                }
-                *cm = scale * sum;
-            }
-            c[0] *= 0.5;
-        }
-        // d/dx of sum c_m T_m: d_{m-1} = d_{m+1} + 2 m c_m, d_0 halved;
-        // times dx/dt = 1 / half.
-        let mut rate = [[0.0; TERMS]; 3];
-        for (d, c) in rate.iter_mut().zip(&value) {
-            for m in (1..TERMS).rev() {
-                let above = if m + 1 < TERMS { d[m + 1] } else { 0.0 };
-                d[m - 1] = above + 2.0 * m as f64 * c[m];
-            }
-            d[0] *= 0.5;
-            for dm in d.iter_mut() {
-                *dm /= half;
-            }
-        }
-        Segment { k, value, rate }
+        OrbitField { igrf, orbit, length: period / SEGMENTS_PER_ORBIT, slots: Slots::new() }
     }
 }
 
-/// The segments the lanes are in now, lane by lane.
-#[derive(Clone, Debug, PartialEq)]
-struct Gathered<R> {
-    start: R,
-    end: R,
-    /// 2 / L.
-    scale: R,
-    value: [[R; TERMS]; 3],
-    rate: [[R; TERMS]; 3],
+impl Track<TERMS, 6> for OrbitField {
+    fn length(&self) -> f64 {
+        self.length
+    }
+
+    #[inline(always)]
+    fn segment<R: Real>(&mut self, k: f64) -> &[[f64; TERMS]; 6] {
+        if !self.slots.holds(k) {
+            let segment = fit::<R>(&self.igrf, &self.orbit, self.length, k);
+            self.slots.keep(k, segment);
+        }
+        self.slots.get(k)
+    }
+}
+
+/// Fits segment `k` of the field of `igrf` along `orbit` in segments of
+/// `length` s: the exact field at the nodes (evaluated `R::LANES` nodes at
+/// a time, each node the scalar bits), then the discrete cosine transform,
+/// then the derivative's coefficients.
+#[inline(always)]
+fn fit<R: Real>(igrf: &IgrfField, orbit: &OrbitLanes<f64>, length: f64, k: f64) -> [[f64; TERMS]; 6] {
+    let nodes = nodes();
+    let start = k * length;
+    let half = 0.5 * length;
+    let orbit = OrbitLanes::<R>::gather(|_| *orbit);
+    let mut samples = [[0.0; TERMS]; 3];
+    let mut j = 0;
+    while j < TERMS {
+        let t = R::gather(|i| start + half * (1.0 + nodes.x[(j + i).min(TERMS - 1)]));
+        let p = orbit.point(orbit.node_angle(t), t);
+        let (b, _) = igrf.sample_lanes(t, p.radial.scale(orbit.radius), p.velocity, false);
+        for i in 0..R::LANES.min(TERMS - j) {
+            samples[0][j + i] = b.x.lane(i);
+            samples[1][j + i] = b.y.lane(i);
+            samples[2][j + i] = b.z.lane(i);
+        }
+        j += R::LANES;
+    }
+    let mut segment = [[0.0; TERMS]; 6];
+    for c in 0..3 {
+        let value = nodes.coefficients(&samples[c]);
+        // d/dx of sum c_m T_m: d_{m-1} = d_{m+1} + 2 m c_m, d_0 halved;
+        // times dx/dt = 1 / half.
+        let mut d = [0.0; TERMS];
+        for m in (1..TERMS).rev() {
+            let above = if m + 1 < TERMS { d[m + 1] } else { 0.0 };
+            d[m - 1] = above + 2.0 * m as f64 * value[m];
+        }
+        d[0] *= 0.5;
+        for dm in d.iter_mut() {
+            *dm /= half;
+        }
+        segment[c] = value;
+        segment[3 + c] = d;
+    }
+    segment
 }
 
 /// The field along the orbits of a batch's runs, one [`OrbitField`] per
 /// lane, with the segments the lanes are in gathered for the SIMD lanes.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct EphemerisLanes<R> {
-    runs: RefCell<Vec<OrbitField>>,
-    gathered: RefCell<Gathered<R>>,
-}
-
-impl<R: Clone> Clone for EphemerisLanes<R> {
-    fn clone(&self) -> Self {
-        EphemerisLanes { runs: self.runs.clone(), gathered: self.gathered.clone() }
-    }
+    lanes: SegmentLanes<OrbitField, R, TERMS, 6>,
 }
 
 impl<R> PartialEq for EphemerisLanes<R> {
     /// The same runs (the segments held are a cache).
     fn eq(&self, other: &Self) -> bool {
         let strip = |r: &OrbitField| (Arc::as_ptr(&r.igrf), r.orbit, r.length);
-        self.runs.borrow().iter().map(strip).eq(other.runs.borrow().iter().map(strip))
+        self.lanes.runs().iter().map(strip).eq(other.lanes.runs().iter().map(strip))
     }
 }
 
 impl<R: Real> EphemerisLanes<R> {
     /// The field along `runs`' orbits, lane `i` the run `runs[i]`.
     pub fn new(runs: Vec<OrbitField>) -> Self {
-        assert_eq!(runs.len(), R::LANES, "one run per lane");
-        let zero = R::splat(0.0);
-        // Empty segments ([0, 0)): the first evaluation fits.
-        let gathered = Gathered {
-            start: zero,
-            end: zero,
-            scale: zero,
-            value: [[zero; TERMS]; 3],
-            rate: [[zero; TERMS]; 3],
-        };
-        EphemerisLanes { runs: RefCell::new(runs), gathered: RefCell::new(gathered) }
+        EphemerisLanes { lanes: SegmentLanes::new(runs) }
     }
 
     /// The runs, lane by lane.
     pub fn runs(&self) -> Vec<OrbitField> {
-        self.runs.borrow().clone()
+        self.lanes.runs().clone()
     }
 
     /// `B` (T) and, when `with_rate`, `dB/dt` (T/s, else zero), inertial
     /// axes, at `t` seconds from the epoch on each lane's orbit.
     #[inline(always)]
     pub fn sample(&self, t: R, with_rate: bool) -> (V3<R>, V3<R>) {
-        let mut g = self.gathered.borrow_mut();
-        if g.start.le_bits(t) & t.lt_bits(g.end) != R::ALL {
-            self.refresh(&mut g, t);
-        }
-        let x = (t - g.start) * g.scale - R::splat(1.0);
-        let t = chebyshev(x);
-        let b = V3::new(series(&g.value[0], &t), series(&g.value[1], &t), series(&g.value[2], &t));
+        let (g, t) = self.lanes.at(t);
+        let c = &g.coefficients;
+        let b = V3::new(series(&c[0], &t), series(&c[1], &t), series(&c[2], &t));
         if !with_rate {
             return (b, V3::new(R::splat(0.0), R::splat(0.0), R::splat(0.0)));
         }
-        let rate = V3::new(series(&g.rate[0], &t), series(&g.rate[1], &t), series(&g.rate[2], &t));
-        (b, rate)
+        (b, V3::new(series(&c[3], &t), series(&c[4], &t), series(&c[5], &t)))
     }
-
-    /// Brings into `g` the segment of `t` of every lane outside its own.
-    /// Inlined like everything over lanes: out of line, outside the
-    /// caller's SIMD target features, every lane operation would be a call.
-    #[inline(always)]
-    fn refresh(&self, g: &mut Gathered<R>, t: R) {
-        let mut runs = self.runs.borrow_mut();
-        for (i, run) in runs.iter_mut().enumerate() {
-            let ti = t.lane(i);
-            if g.start.lane(i) <= ti && ti < g.end.lane(i) {
-                continue;
-            }
-            let length = run.length;
-            let k = (ti / length).floor();
-            let segment = run.segment::<R>(k);
-            g.start.set_lane(i, k * length);
-            g.end.set_lane(i, (k + 1.0) * length);
-            g.scale.set_lane(i, 2.0 / length);
-            for c in 0..3 {
-                for m in 0..TERMS {
-                    g.value[c][m].set_lane(i, segment.value[c][m]);
-                    g.rate[c][m].set_lane(i, segment.rate[c][m]);
-                }
-            }
-        }
-    }
-}
-
-/// T_0(x) .. T_(TERMS-1)(x), the Chebyshev polynomials, by doubling:
-/// `T_2k = 2 T_k^2 - 1` and `T_2k+1 = 2 T_k T_k+1 - x`. The chain of
-/// dependent operations is as long as log2(TERMS) products instead of
-/// TERMS (Clenshaw's recurrence, or the three-term one): a stage waits for
-/// the field, so its latency is what counts. The values are shared by the
-/// field's three components and the rate's three.
-#[inline(always)]
-fn chebyshev<R: Real>(x: R) -> [R; TERMS] {
-    let one = R::splat(1.0);
-    let mut t = [one; TERMS];
-    t[1] = x;
-    let mut k = 2;
-    while k < TERMS {
-        let h = t[k / 2];
-        t[k] = if k % 2 == 0 { (h + h) * h - one } else { (h + h) * t[k / 2 + 1] - x };
-        k += 1;
-    }
-    t
-}
-
-/// `sum a_m T_m` from the values `t` of T_m: four partial sums (again
-/// for the latency), added in a fixed order.
-#[inline(always)]
-fn series<R: Real>(a: &[R; TERMS], t: &[R; TERMS]) -> R {
-    let mut partial = [R::splat(0.0); 4];
-    let mut m = 0;
-    while m < TERMS {
-        partial[m % 4] = partial[m % 4] + a[m] * t[m];
-        m += 1;
-    }
-    (partial[0] + partial[1]) + (partial[2] + partial[3])
 }
 
 #[cfg(test)]
