@@ -133,36 +133,69 @@ fn radiating(
     inputs(&p, 16, omega_deg_s, config)
 }
 
-/// Radiation in a campaign's lanes (one thread, the widest lanes, medians
-/// of 3): CPU-s per run of 16 runs of the typical satellite over `days`
-/// from 2 deg/s, the full model with radiation on each shape against the
-/// same runs without it.
+/// Radiation in a campaign's lanes (one thread, the widest lanes): CPU
+/// time per run of 16 runs of the typical satellite over `days` from 2
+/// deg/s, the full model with radiation on each shape against the same
+/// runs without it, under the paper's dipole and under IGRF-14 of degree 8
+/// by its ephemeris (what the real-object scenarios use). The variants
+/// take turns within each of 7 rounds (in turned orders) and each round
+/// gives its ratios, so a slow drift of the machine's speed cancels; the
+/// medians are printed.
 fn bench_radiation(params: &Params, days: f64) {
     let width = LaneWidth::detect();
     let config = RunConfig { horizon_days: days, ..RunConfig::default() };
-    let without = inputs(params, 16, 2.0, &config);
-    let (base, (_, base_results)) = time(3, || batch(width, &without));
-    let base_steps: u64 = base_results.iter().map(|r| r.stats.steps).sum();
-    println!(
-        "radiation in a campaign ({width}, one thread, 16 runs of {days} days from 2 deg/s): without {:.3} CPU-s a run ({:.0} steps)",
-        base / 16.0,
-        base_steps as f64 / 16.0
-    );
-    let shapes = [
-        ("a box and a panel, 8 facets in 6 groups", box_and_panel(1)),
-        ("a box and a panel in 13 strips, 32 facets in 6 groups", box_and_panel(13)),
-        ("a 30-sided cylinder and its ends, 32 facets of 32 normals", prism(30)),
+    let igrf =
+        IgrfChoice { epoch: "2013-06-01T00:00:00Z".into(), degree: 8, evaluation: IgrfEvaluation::Ephemeris };
+    let fields = [
+        ("the dipole", params.field().clone()),
+        ("IGRF-14 degree 8, ephemeris", DipoleField { igrf: Some(igrf), ..params.field().clone() }),
     ];
-    for (name, shape) in shapes {
-        let runs = radiating(params, &config, ModelSwitches::default(), shape, 2.0);
-        let (secs, (_, results)) = time(3, || batch(width, &runs));
-        let steps: u64 = results.iter().map(|r| r.stats.steps).sum();
-        println!(
-            "  with radiation on {name}: {:.3} CPU-s a run, {:.2}x ({:.2}x per step)",
-            secs / 16.0,
-            secs / base,
-            (secs / steps as f64) / (base / base_steps as f64)
+    for (field_name, field) in fields {
+        let params = params.clone().with_field(field).expect("a valid field");
+        // Without radiation, at the same epoch (so on the same field).
+        let elements = engine::OrbitElements {
+            epoch: Some("2013-06-01T00:00:00Z".into()),
+            ..engine::OrbitElements::default()
+        };
+        let plain =
+            Params::new(&elements, params.body().clone(), params.field().clone(), ModelSwitches::default())
+                .expect("a valid model");
+        let shapes = [
+            ("a box and a panel, 8 facets in 6 groups", box_and_panel(1)),
+            ("a box and a panel in 13 strips, 32 facets in 6 groups", box_and_panel(13)),
+            ("a 30-sided cylinder and its ends, 32 facets of 32 normals", prism(30)),
+        ];
+        let mut variants = vec![inputs(&plain, 16, 2.0, &config)];
+        variants.extend(
+            shapes
+                .iter()
+                .map(|(_, shape)| radiating(&params, &config, ModelSwitches::default(), shape.clone(), 2.0)),
         );
+        let mut seconds = vec![Vec::new(); variants.len()];
+        let mut steps = vec![0u64; variants.len()];
+        for round in 0..7 {
+            // Each round in another order, so that no variant always
+            // follows the same one.
+            for j in 0..variants.len() {
+                let k = (j + round) % variants.len();
+                let (secs, results) = batch(width, &variants[k]);
+                seconds[k].push(secs);
+                steps[k] = results.iter().map(|r| r.stats.steps).sum();
+            }
+        }
+        let ratio = |k: usize| median((0..7).map(|i| seconds[k][i] / seconds[0][i]).collect());
+        println!(
+            "radiation in a campaign under {field_name} ({width}, one thread, 16 runs of {days} days from 2 deg/s, 7 rounds): without {:.2} ms a run ({:.0} steps)",
+            median(seconds[0].clone()) / 16.0 * 1e3,
+            steps[0] as f64 / 16.0
+        );
+        for (k, (name, _)) in shapes.iter().enumerate() {
+            let r = ratio(k + 1);
+            println!(
+                "  with radiation on {name}: {r:.2}x ({:.2}x per step)",
+                r * steps[0] as f64 / steps[k + 1] as f64
+            );
+        }
     }
 }
 
@@ -258,7 +291,7 @@ fn bench_phase(name: &str, params: &Params, omega_deg_s: f64, days: f64, widths:
     let observation_ns: Vec<f64> = widths.iter().map(|&w| kernel_ns(w, &runs, Kernel::Observation)).collect();
     let mut scalar_rate = 0.0;
     for (&width, obs_ns) in widths.iter().zip(observation_ns) {
-        let (secs, (_, results)) = time(3, || batch(width, &runs));
+        let (secs, (_, results)) = time(5, || batch(width, &runs));
         let steps: u64 = results.iter().map(|r| r.stats.steps).sum();
         let attempts: u64 = results.iter().map(|r| r.stats.steps + r.stats.rejected).sum();
         let observations: u64 = results.iter().map(|r| r.observations).sum();
@@ -441,7 +474,7 @@ fn main() {
     if std::env::args().any(|a| a == "--kernels") {
         return;
     }
-    bench_radiation(&params, if quick { 1.0 } else { 3.0 });
+    bench_radiation(&params, if quick { 2.0 } else { 5.0 });
     if std::env::args().any(|a| a == "--radiation") {
         return;
     }

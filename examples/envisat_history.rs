@@ -9,7 +9,7 @@
 //! measurements. Draws `envisat_history.png` and `.svg` in the campaign's
 //! directory: each run's period against the date, with the measurements.
 //!
-//!     despin run envisat-history -o envisat-history      # about 25 minutes on two cores
+//!     despin run envisat-history -o envisat-history      # about 4 minutes on two cores
 //!     cargo run --release --example envisat_history -- envisat-history
 //!
 //! The measurements: 134.74 s on 2013-09-25 growing by 36.7 ms/day
