@@ -184,13 +184,24 @@ impl<'a> AveragedSystem<'a> {
     /// the unit `s` (against it for a negative spin), turned by `phase`
     /// about it from a reference that depends on `s` alone.
     fn attitude(&self, s: &Vector3<f64>, phase: f64) -> Matrix3<f64> {
+        self.turned(&self.reference(s), phase.sin_cos())
+    }
+
+    /// The reference of [`Self::attitude`] for the spin axis `s`: the axis
+    /// (signed as the spin) and two unit vectors across it.
+    fn reference(&self, s: &Vector3<f64>) -> [Vector3<f64>; 3] {
         let axis = s * self.sign;
         let helper = if axis.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
         let e1 = axis.cross(&helper).normalize();
         let e2 = axis.cross(&e1);
-        let (sp, cp) = phase.sin_cos();
+        [axis, e1, e2]
+    }
+
+    /// The attitude of the reference `[axis, e1, e2]` turned by the angle
+    /// whose sine and cosine are `(sp, cp)`.
+    fn turned(&self, [axis, e1, e2]: &[Vector3<f64>; 3], (sp, cp): (f64, f64)) -> Matrix3<f64> {
         let mut a = Matrix3::zeros();
-        a.set_column(self.k, &axis);
+        a.set_column(self.k, axis);
         a.set_column((self.k + 1) % 3, &(e1 * cp + e2 * sp));
         a.set_column((self.k + 2) % 3, &(e2 * cp - e1 * sp));
         a
@@ -220,14 +231,21 @@ impl<'a> AveragedSystem<'a> {
         s: &Vector3<f64>,
         p: &crate::orbit::OrbitPoint<f64>,
     ) -> Vector3<f64> {
-        let two_pi = 2.0 * std::f64::consts::PI;
         let sunlight = radiation.sunlight(t, p, self.model.orbit.radius);
         if sunlight.2 <= 0.0 {
             return Vector3::zeros();
         }
+        // The reference once, and the phases' sines and cosines once per
+        // process (the same values as computed each time: the same bits).
+        static PHASES: std::sync::OnceLock<[(f64, f64); RADIATION_PHASES]> = std::sync::OnceLock::new();
+        let phases = PHASES.get_or_init(|| {
+            let two_pi = 2.0 * std::f64::consts::PI;
+            std::array::from_fn(|i| (two_pi * i as f64 / RADIATION_PHASES as f64).sin_cos())
+        });
+        let reference = self.reference(s);
         let mut sum = Vector3::zeros();
-        for i in 0..RADIATION_PHASES {
-            let a = self.attitude(s, two_pi * i as f64 / RADIATION_PHASES as f64);
+        for &phase in phases {
+            let a = self.turned(&reference, phase);
             let row = |r: usize| crate::lanes::V3::new(a[(r, 0)], a[(r, 1)], a[(r, 2)]);
             let m = crate::lanes::M3 { rows: [row(0), row(1), row(2)] };
             let body = radiation.torque_in(sunlight, &m);
