@@ -219,11 +219,14 @@ impl<'a> AveragedSystem<'a> {
         [w[0], w[1], w[2], q.w, q.i, q.j, q.k]
     }
 
-    /// The radiation torque averaged over the spin, inertial axes (N m):
+    /// The radiation torque averaged over the spin, inertial axes (N m): in
+    /// closed form facet group by facet group
+    /// ([`crate::radiation::RadiationLanes::spin_averaged_torque`]), or,
+    /// with self-shadowing (whose shares move with the Sun in body axes),
     /// the kernel's torque at [`RADIATION_PHASES`] equal steps of the spin
-    /// angle, turned to inertial axes and averaged. Numerical, since a
-    /// facet is lit over part of a turn only: the error falls as the
-    /// square of the steps' number (below 1e-3 of the torque at 32).
+    /// angle, turned to inertial axes and averaged: numerical, since a
+    /// facet is lit over part of a turn only, with an error that falls as
+    /// the square of the steps' number (below 1e-3 of the torque at 32).
     fn radiation_torque(
         &self,
         radiation: &crate::radiation::RadiationLanes<f64>,
@@ -235,6 +238,13 @@ impl<'a> AveragedSystem<'a> {
         if sunlight.2 <= 0.0 {
             return Vector3::zeros();
         }
+        let reference = self.reference(s);
+        // In closed form where the shares are all 1 (no self-shadowing).
+        if let Some(torque) =
+            radiation.spin_averaged_torque(sunlight, &(s * self.sign), &self.turned(&reference, (0.0, 1.0)))
+        {
+            return torque;
+        }
         // The reference once, and the phases' sines and cosines once per
         // process (the same values as computed each time: the same bits).
         static PHASES: std::sync::OnceLock<[(f64, f64); RADIATION_PHASES]> = std::sync::OnceLock::new();
@@ -242,7 +252,6 @@ impl<'a> AveragedSystem<'a> {
             let two_pi = 2.0 * std::f64::consts::PI;
             std::array::from_fn(|i| (two_pi * i as f64 / RADIATION_PHASES as f64).sin_cos())
         });
-        let reference = self.reference(s);
         let mut sum = Vector3::zeros();
         for &phase in phases {
             let a = self.turned(&reference, phase);

@@ -444,6 +444,88 @@ impl<R: Real> RadiationLanes<R> {
     }
 }
 
+impl RadiationLanes<f64> {
+    /// The radiation torque averaged over a uniform turn about the unit
+    /// inertial axis `k` (N m, inertial axes), for the sunlight of
+    /// [`Self::sunlight`] and `reference`, the attitude (body to inertial)
+    /// at one phase of the turn; None with self-shadowing, whose shares
+    /// follow the Sun around the body (average those numerically).
+    ///
+    /// In closed form, group by group. Turned by phi about k, a group's
+    /// normal meets the Sun at cos(theta) = a + b cos(phi - phi0), with a =
+    /// (n.k)(s.k) and b = |n_perp| |s_perp|; it is lit over |phi - phi0| <
+    /// alpha, cos(alpha) = -a / b. A vector v of the body turns as v_par +
+    /// v_perp cos(phi) + (k x v_perp) sin(phi), so over the turn only its
+    /// part along k and its part across k turned to phi0 (v_0) stay, and
+    ///
+    /// `<max(cos, 0)^m v> = v_par <max(u, 0)^m> + v_0 <max(u, 0)^m cos psi>`
+    ///
+    /// with u = a + b cos psi, m = 1, 2, whose averages over psi are
+    /// `(a alpha + b sin alpha) / pi`, `(a sin alpha + b (alpha + sin alpha
+    /// cos alpha) / 2) / pi`, `(a^2 alpha + 2 a b sin alpha + b^2 (alpha +
+    /// sin alpha cos alpha) / 2) / pi` and `(a^2 sin alpha + a b (alpha + sin
+    /// alpha cos alpha) + b^2 (sin alpha - sin^3 alpha / 3)) / pi`. The
+    /// group's torque, `-nu P [<cos C> x s + specular <cos^2 L> + diffuse
+    /// <cos L>]`, then needs no samples of the turn.
+    pub(crate) fn spin_averaged_torque(
+        &self,
+        sunlight: (V3<f64>, f64, f64),
+        k: &nalgebra::Vector3<f64>,
+        reference: &nalgebra::Matrix3<f64>,
+    ) -> Option<nalgebra::Vector3<f64>> {
+        use nalgebra::Vector3;
+        if !self.shadow.is_empty() {
+            return None;
+        }
+        let (to_sun, ds, lit) = sunlight;
+        if lit <= 0.0 {
+            return Some(Vector3::zeros());
+        }
+        let s = Vector3::from(to_sun) / ds;
+        let across = |v: Vector3<f64>| v - k * k.dot(&v);
+        let (sk, s_perp) = (s.dot(k), across(s));
+        let (mut incident, mut along) = (Vector3::zeros(), Vector3::zeros());
+        for g in &self.groups {
+            let n = reference * Vector3::from(g.normal);
+            let (c, l) = (reference * Vector3::from(g.incident), reference * Vector3::from(g.lever));
+            let n_perp = across(n);
+            let a = n.dot(k) * sk;
+            // b cos(phi0) and b sin(phi0).
+            let (bc, bs) = (n_perp.dot(&s_perp), k.cross(&n_perp).dot(&s_perp));
+            let b = (bc * bc + bs * bs).sqrt();
+            let ((i0, i1), (j0, j1)) = if b == 0.0 {
+                let u = a.max(0.0);
+                ((u, 0.0), (u * u, 0.0))
+            } else {
+                let x = (-a / b).clamp(-1.0, 1.0);
+                let sin = (1.0 - x * x).max(0.0).sqrt();
+                let alpha = crate::trig::atan2(sin, x);
+                let half = 0.5 * (alpha + sin * x);
+                let pi = std::f64::consts::PI;
+                (
+                    ((a * alpha + b * sin) / pi, (a * sin + b * half) / pi),
+                    (
+                        (a * a * alpha + 2.0 * a * b * sin + b * b * half) / pi,
+                        (a * a * sin + 2.0 * a * b * half + b * b * (sin - sin * sin * sin / 3.0)) / pi,
+                    ),
+                )
+            };
+            // v's part along k, and its part across k turned to phi0.
+            let parts = |v: Vector3<f64>| {
+                let v_perp = across(v);
+                let turned =
+                    if b > 0.0 { (v_perp * bc + k.cross(&v_perp) * bs) / b } else { Vector3::zeros() };
+                (v - v_perp, turned)
+            };
+            let ((c_par, c0), (l_par, l0)) = (parts(c), parts(l));
+            incident += c_par * i0 + c0 * i1;
+            along += (l_par * j0 + l0 * j1) * g.specular + (l_par * i0 + l0 * i1) * g.diffuse;
+        }
+        let pressure = PRESSURE_AU2 / (ds * ds) * lit;
+        Some((incident.cross(&s) + along) * -pressure)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -599,5 +681,58 @@ mod tests {
         zero.normal = [1.0, -0.0, 0.0];
         assert_eq!(GroupLanes::of(&[shape[0], other], false).len(), 2);
         assert_eq!(GroupLanes::of(&[shape[0], zero], false).len(), 1);
+    }
+
+    #[test]
+    fn the_spin_averaged_torque_in_closed_form_is_the_turn_s_average() {
+        // A cube in triangles and a tilted panel with another optics behind
+        // (heat on), turned about axes at several angles to the Sun: the
+        // closed form against the kernel's torque at 20,000 phases of the
+        // turn, in inertial axes.
+        let mut shape = Vec::new();
+        for axis in 0..3 {
+            for sign in [1.0, -1.0] {
+                let mut n = [0.0; 3];
+                n[axis] = sign;
+                shape.push(Facet { emissivity: (0.8, 0.3), ..plate(n, n, (0.5, 0.3, 0.2)) });
+            }
+        }
+        let (st, ct) = 0.3f64.sin_cos();
+        shape.push(Facet { area_m2: 20.0, ..plate([0.0, -st, ct], [0.5, 6.0, 0.2], (0.8, 0.1, 0.1)) });
+        shape.push(Facet { area_m2: 20.0, ..plate([0.0, st, -ct], [0.5, 6.0, 0.2], (0.4, 0.0, 0.6)) });
+        let model = RadiationLanes::new(&shape, None, true, 5000.0, 7.1e6);
+        let rotation = |axis: nalgebra::Vector3<f64>, angle: f64| {
+            *nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle).matrix()
+        };
+        let to_sun = V3::new(1.2e11, -0.8e11, 0.3e11);
+        let ds = to_sun.dot(to_sun).sqrt();
+        let sunlight = (to_sun, ds, 0.9);
+        let s = nalgebra::Vector3::new(to_sun.x, to_sun.y, to_sun.z) / ds;
+        for (axis, angle) in [
+            ((0.3, 0.4, 0.8), 0.7),
+            ((1.0, -0.2, 0.1), 2.0),
+            ((-0.5, 0.5, 0.2), -1.1),
+            ((s.x, s.y, s.z), 0.4),
+        ] {
+            let k = nalgebra::Vector3::new(axis.0, axis.1, axis.2).normalize();
+            let reference = rotation(nalgebra::Vector3::new(0.2, -0.9, 0.4), angle);
+            let closed = model.spin_averaged_torque(sunlight, &k, &reference).expect("no self-shadowing");
+            let n = 20_000;
+            let mut sum = nalgebra::Vector3::zeros();
+            for i in 0..n {
+                let a = rotation(k, std::f64::consts::TAU * (i as f64 + 0.5) / n as f64) * reference;
+                let row = |r: usize| V3::new(a[(r, 0)], a[(r, 1)], a[(r, 2)]);
+                let body = model.torque_in(sunlight, &M3 { rows: [row(0), row(1), row(2)] });
+                sum += a * nalgebra::Vector3::new(body.x, body.y, body.z);
+            }
+            let numeric = sum / n as f64;
+            let size = numeric.norm();
+            assert!(size > 1e-6, "a torque to compare: {numeric:?}");
+            assert!((closed - numeric).norm() < 1e-6 * size, "axis {axis:?}: {closed:?} vs {numeric:?}");
+        }
+        // Self-shadowing's shares move with the Sun in body axes: no closed form.
+        let outlines: Vec<Vec<[f64; 3]>> = vec![Vec::new(); shape.len()];
+        let shaded = RadiationLanes::new(&shape, Some(&outlines), true, 5000.0, 7.1e6);
+        assert!(shaded.spin_averaged_torque(sunlight, &s, &nalgebra::Matrix3::identity()).is_none());
     }
 }
