@@ -542,6 +542,17 @@ mod tests {
         }
     }
 
+    /// The six unit normals along the axes, with their axis: a cube's faces.
+    fn unit_normals() -> impl Iterator<Item = (usize, [f64; 3])> {
+        (0..3).flat_map(|axis| {
+            [1.0, -1.0].map(|sign| {
+                let mut n = [0.0; 3];
+                n[axis] = sign;
+                (axis, n)
+            })
+        })
+    }
+
     fn close(a: [f64; 3], b: [f64; 3], tol: f64) -> bool {
         (0..3).all(|i| (a[i] - b[i]).abs() <= tol)
     }
@@ -626,20 +637,12 @@ mod tests {
         // of the way in), and a panel cut into 13 strips with another
         // optics behind: 12 + 26 facets in 6 + 2 groups.
         let mut shape = Vec::new();
-        for axis in 0..3 {
-            for sign in [1.0, -1.0] {
-                let mut n = [0.0; 3];
-                n[axis] = sign;
-                for side in [1.0, -1.0] {
-                    let mut c = n;
-                    c[(axis + 1) % 3] = side / 3.0;
-                    c[(axis + 2) % 3] = -side / 3.0;
-                    shape.push(Facet {
-                        area_m2: 2.0,
-                        emissivity: (0.8, 0.3),
-                        ..plate(n, c, (0.5, 0.3, 0.2))
-                    });
-                }
+        for (axis, n) in unit_normals() {
+            for side in [1.0, -1.0] {
+                let mut c = n;
+                c[(axis + 1) % 3] = side / 3.0;
+                c[(axis + 2) % 3] = -side / 3.0;
+                shape.push(Facet { area_m2: 2.0, emissivity: (0.8, 0.3), ..plate(n, c, (0.5, 0.3, 0.2)) });
             }
         }
         for k in 0..13 {
@@ -689,14 +692,9 @@ mod tests {
         // (heat on), turned about axes at several angles to the Sun: the
         // closed form against the kernel's torque at 20,000 phases of the
         // turn, in inertial axes.
-        let mut shape = Vec::new();
-        for axis in 0..3 {
-            for sign in [1.0, -1.0] {
-                let mut n = [0.0; 3];
-                n[axis] = sign;
-                shape.push(Facet { emissivity: (0.8, 0.3), ..plate(n, n, (0.5, 0.3, 0.2)) });
-            }
-        }
+        let mut shape: Vec<Facet> = unit_normals()
+            .map(|(_, n)| Facet { emissivity: (0.8, 0.3), ..plate(n, n, (0.5, 0.3, 0.2)) })
+            .collect();
         let (st, ct) = 0.3f64.sin_cos();
         shape.push(Facet { area_m2: 20.0, ..plate([0.0, -st, ct], [0.5, 6.0, 0.2], (0.8, 0.1, 0.1)) });
         shape.push(Facet { area_m2: 20.0, ..plate([0.0, st, -ct], [0.5, 6.0, 0.2], (0.4, 0.0, 0.6)) });
