@@ -245,7 +245,7 @@ impl<'a> AveragedSystem<'a> {
         {
             return torque;
         }
-        // The reference once, and the phases' sines and cosines once per
+        // Otherwise numerically: the phases' sines and cosines once per
         // process (the same values as computed each time: the same bits).
         static PHASES: std::sync::OnceLock<[(f64, f64); RADIATION_PHASES]> = std::sync::OnceLock::new();
         let phases = PHASES.get_or_init(|| {
@@ -255,9 +255,7 @@ impl<'a> AveragedSystem<'a> {
         let mut sum = Vector3::zeros();
         for &phase in phases {
             let a = self.turned(&reference, phase);
-            let row = |r: usize| crate::lanes::V3::new(a[(r, 0)], a[(r, 1)], a[(r, 2)]);
-            let m = crate::lanes::M3 { rows: [row(0), row(1), row(2)] };
-            let body = radiation.torque_in(sunlight, &m);
+            let body = radiation.torque_in(sunlight, &a.into());
             sum += a * Vector3::from(body);
         }
         sum / RADIATION_PHASES as f64

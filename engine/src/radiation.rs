@@ -214,20 +214,12 @@ impl GroupLanes<f64> {
             // (+ 0.0 makes -0 and +0 one key.)
             let key = (f.normal.map(|x| (x + 0.0).to_bits()), specular.to_bits(), diffuse.to_bits());
             let g = *index.entry(key).or_insert_with(|| {
-                groups.push(GroupLanes {
-                    normal: V3::new(f.normal[0], f.normal[1], f.normal[2]),
-                    specular,
-                    diffuse,
-                    ..Self::NONE
-                });
+                groups.push(GroupLanes { normal: V3::splat(f.normal), specular, diffuse, ..Self::NONE });
                 groups.len() - 1
             });
-            let incident = f.area_m2 * (1.0 - f.specular);
-            let lever = cross(f.centroid_m, f.normal);
             let g = &mut groups[g];
-            g.incident =
-                g.incident.plus(V3::new(f.centroid_m[0], f.centroid_m[1], f.centroid_m[2]).scale(incident));
-            g.lever = g.lever.plus(V3::new(lever[0], lever[1], lever[2]).scale(f.area_m2));
+            g.incident = g.incident.plus(V3::splat(f.centroid_m).scale(f.area_m2 * (1.0 - f.specular)));
+            g.lever = g.lever.plus(V3::splat(cross(f.centroid_m, f.normal)).scale(f.area_m2));
         }
         groups
     }
@@ -283,15 +275,14 @@ impl RadiationLanes<f64> {
         days0: f64,
         radius_m: f64,
     ) -> Self {
-        let v = |a: [f64; 3]| V3::new(a[0], a[1], a[2]);
         let (shadow, each, groups) = match outlines {
             Some(o) => {
                 let each = facets
                     .iter()
                     .map(|f| FacetLanes {
-                        normal: v(f.normal),
-                        centroid: v(f.centroid_m),
-                        lever: v(cross(f.centroid_m, f.normal)),
+                        normal: V3::splat(f.normal),
+                        centroid: V3::splat(f.centroid_m),
+                        lever: V3::splat(cross(f.centroid_m, f.normal)),
                         incident: f.area_m2 * (1.0 - f.specular),
                         specular: 2.0 * f.area_m2 * f.specular,
                         diffuse: f.area_m2 * (2.0 * f.diffuse / 3.0 + heat(f, thermal)),
@@ -651,23 +642,19 @@ mod tests {
             shape.push(Facet { area_m2: 50.0 / 13.0, ..plate([0.0, 0.0, -1.0], c, (0.4, 0.0, 0.6)) });
         }
         for thermal in [false, true] {
-            let groups = GroupLanes::of(&shape, thermal);
-            assert_eq!(groups.len(), 8);
-            // The torque the groups give (the sums of RadiationLanes) at
-            // several Sun directions against the facet law, per unit
-            // pressure.
+            assert_eq!(GroupLanes::of(&shape, thermal).len(), 8);
+            // The torque the kernel takes from the groups at several Sun
+            // directions (1 AU away, in full light, body axes as inertial
+            // ones) against the facet law at that pressure.
+            let model = RadiationLanes::new(&shape, None, thermal, 5000.0, 7.1e6);
+            let ds = crate::sun::ASTRONOMICAL_UNIT_M;
+            let pressure = PRESSURE_AU2 / (ds * ds);
+            let identity = M3::from(nalgebra::Matrix3::identity());
             for sun in [[0.6, 0.0, 0.8], [-0.48, 0.6, -0.64], [0.0, -0.8, -0.6], [0.36, 0.48, 0.8]] {
-                let s = V3::new(sun[0], sun[1], sun[2]);
-                let (mut incident, mut along) = (V3::splat([0.0; 3]), V3::splat([0.0; 3]));
-                for g in &groups {
-                    let cos = g.normal.dot(s).max(0.0);
-                    incident = incident.plus(g.incident.scale(cos));
-                    along = along.plus(g.lever.scale(cos * (g.specular * cos + g.diffuse)));
-                }
-                let torque = incident.cross(s).plus(along).scale(-1.0);
-                let (_, expected) = force_and_torque(&shape, sun, 1.0, thermal);
+                let torque = model.torque_in((V3::splat(sun).scale(ds), ds, 1.0), &identity);
+                let (_, expected) = force_and_torque(&shape, sun, pressure, thermal);
                 let size = expected.iter().map(|x| x.abs()).fold(0.0, f64::max);
-                assert!(size > 1.0, "the panel's arm turns the body: {expected:?}");
+                assert!(size > 1.0 * pressure, "the panel's arm turns the body: {expected:?}");
                 for (got, want) in [torque.x, torque.y, torque.z].into_iter().zip(expected) {
                     assert!(
                         (got - want).abs() < 1e-13 * size,
@@ -719,9 +706,8 @@ mod tests {
             let mut sum = nalgebra::Vector3::zeros();
             for i in 0..n {
                 let a = rotation(k, std::f64::consts::TAU * (i as f64 + 0.5) / n as f64) * reference;
-                let row = |r: usize| V3::new(a[(r, 0)], a[(r, 1)], a[(r, 2)]);
-                let body = model.torque_in(sunlight, &M3 { rows: [row(0), row(1), row(2)] });
-                sum += a * nalgebra::Vector3::new(body.x, body.y, body.z);
+                let body = model.torque_in(sunlight, &a.into());
+                sum += a * nalgebra::Vector3::from(body);
             }
             let numeric = sum / n as f64;
             let size = numeric.norm();

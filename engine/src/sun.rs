@@ -261,12 +261,13 @@ fn acos_lanes<R: Real>(u: R) -> R {
 /// [`earth_disc`].
 ///
 /// A Sun clear of the Earth's disc whatever its apparent size is told
-/// without a division (`-r . s <= cos(b + a_max) |r| |s|`). Full light and the umbra are told apart by cosines alone (`c >= a + b`
-/// is `cos c <= cos(a + b)`), and when every lane is in one of them the
-/// answer is 1 or 0 without an angle; only a lane in the penumbra needs
-/// the discs' overlap. The lanes take the Earth's disc larger than the
-/// Sun's (b > a: any orbit below the umbra's tip, 1.4 million km), so the
-/// annular case is not theirs.
+/// without a division (`-r . s <= cos(b + a_max) |r| |s|`). Full light and
+/// the umbra are told apart by cosines alone (`c >= a + b` is `cos c <=
+/// cos(a + b)`), and when every lane is in one of them the answer is 1 or
+/// 0 without an angle; only a lane in the penumbra needs the discs'
+/// overlap. The lanes take the Earth's disc larger than the Sun's (b > a:
+/// any orbit below the umbra's tip, 1.4 million km), so the annular case is
+/// not theirs.
 #[inline(always)]
 pub(crate) fn lit_fraction_lanes<R: Real>(
     position: V3<R>,

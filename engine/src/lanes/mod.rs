@@ -373,6 +373,15 @@ pub struct M3<R> {
     pub rows: [V3<R>; 3],
 }
 
+impl From<nalgebra::Matrix3<f64>> for M3<f64> {
+    /// A plain matrix as a one-lane one.
+    #[inline(always)]
+    fn from(a: nalgebra::Matrix3<f64>) -> Self {
+        let row = |r: usize| V3::new(a[(r, 0)], a[(r, 1)], a[(r, 2)]);
+        Self { rows: [row(0), row(1), row(2)] }
+    }
+}
+
 impl<R: Real> M3<R> {
     /// `self * v`.
     #[inline(always)]
