@@ -76,11 +76,15 @@ pub fn dodecahedron_vertices() -> [Vector3<f64>; 20] {
 
 /// The dodecahedron directions as (rho, sigma) in degrees, sigma in [0, 360).
 pub fn dodecahedron_directions() -> [(f64, f64); 20] {
-    dodecahedron_vertices().map(|v| {
-        let rho = v.z.clamp(-1.0, 1.0).acos().to_degrees();
-        let sigma = wrap_degrees(v.y.atan2(v.x).to_degrees());
-        (rho, sigma)
-    })
+    dodecahedron_vertices().map(|v| angles_of(&v))
+}
+
+/// The unit vector `v`'s direction as (rho, sigma) in degrees in its own
+/// basis: rho from z, sigma from x toward y, in [0, 360).
+pub fn angles_of(v: &Vector3<f64>) -> (f64, f64) {
+    let rho = v.z.clamp(-1.0, 1.0).acos().to_degrees();
+    let sigma = wrap_degrees(v.y.atan2(v.x).to_degrees());
+    (rho, sigma)
 }
 
 #[cfg(test)]

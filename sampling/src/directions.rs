@@ -4,6 +4,7 @@
 use nalgebra::{Matrix3, Vector3};
 use rand_chacha::ChaCha20Rng;
 
+pub use engine::initial::angles_of;
 pub use engine::observables::wrap_degrees;
 
 use crate::seeds::uniform01;
@@ -41,9 +42,7 @@ pub fn cone_from_unit(axis: [f64; 3], half_angle_deg: f64, u1: f64, u2: f64) -> 
     let e1 = a.cross(&helper).normalize();
     let e2 = a.cross(&e1);
     let (sp, cp) = (std::f64::consts::TAU * u2).sin_cos();
-    let v = a * cos_c + (e1 * cp + e2 * sp) * sin_c;
-    let sigma = wrap_degrees(v.y.atan2(v.x).to_degrees());
-    (v.z.clamp(-1.0, 1.0).acos().to_degrees(), sigma)
+    angles_of(&(a * cos_c + (e1 * cp + e2 * sp) * sin_c))
 }
 
 /// A direction given in inertial axes by its right ascension and
@@ -55,8 +54,7 @@ pub fn inertial_to_orbit(ra_deg: f64, dec_deg: f64, orbit: &engine::Orbit) -> (f
     let (sd, cd) = dec_deg.to_radians().sin_cos();
     let s = Vector3::new(cd * ca, cd * sa, sd);
     let (n, p, h) = orbit.frame(0.0);
-    let sigma = wrap_degrees(s.dot(&p).atan2(s.dot(&n)).to_degrees());
-    (s.dot(&h).clamp(-1.0, 1.0).acos().to_degrees(), sigma)
+    angles_of(&Vector3::new(s.dot(&n), s.dot(&p), s.dot(&h)))
 }
 
 /// A direction uniform on the sphere, drawn from `rng`.

@@ -290,9 +290,7 @@ impl ScenarioFile {
             Some(InitialDirection::Angles { rho_deg, sigma_deg }) => vec![(*rho_deg, *sigma_deg)],
             Some(InitialDirection::Fibonacci { fibonacci: n }) => fibonacci(*n),
             Some(InitialDirection::Vector { vector: v }) => {
-                let v = Vector3::from(*v).normalize();
-                let sigma = crate::directions::wrap_degrees(v.y.atan2(v.x).to_degrees());
-                vec![(v.z.clamp(-1.0, 1.0).acos().to_degrees(), sigma)]
+                vec![crate::directions::angles_of(&Vector3::from(*v).normalize())]
             }
             Some(InitialDirection::Dodecahedron) => dodecahedron_directions().to_vec(),
             // isotropic: drawn per run; a known state: no direction.
