@@ -195,7 +195,7 @@ impl<T: Track<N, C>, R: Real, const N: usize, const C: usize> SegmentLanes<T, R,
             g.scale.set_lane(i, 2.0 / length);
             for (lanes, c) in g.coefficients.iter_mut().zip(segment) {
                 for (lane, cm) in lanes.iter_mut().zip(c) {
-                    lane.set_lane(i, *cm);
+                    lane.write_lane(i, *cm);
                 }
             }
         }

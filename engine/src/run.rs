@@ -759,7 +759,10 @@ impl<R: Real> Batch<R> {
         }
         let model = self.model.as_ref().expect("a model for the live lanes");
         let t_now = R::load(&self.t);
-        let observed = (observing != 0).then(|| observe_lanes(model, t_now, &self.y, with_sigma));
+        // Not `then(|| ..)`: a closure is compiled without the SIMD target
+        // features, so every lane operation in it would be a call.
+        let observed =
+            if observing != 0 { Some(observe_lanes(model, t_now, &self.y, with_sigma)) } else { None };
         if let Some(o) = observed.as_ref() {
             self.acc.add(observing, t_now, o);
         }

@@ -139,14 +139,8 @@ pub fn atan2<R: Real>(y: R, x: R) -> R {
     let den = R::blend(both_zero, R::blend(near_normal, R::blend(near_axis, u + a, a), u), R::splat(1.0));
     let t0 = num / den;
     let t = R::blend(negative_x & !near_normal, t0, -t0);
-    let pick = |k_axis: usize, k_middle: usize, part: fn(&(f64, f64)) -> f64| {
-        let value = |k: usize| R::splat(if k == 0 { 0.0 } else { part(&QUARTER_PI[k - 1]) });
-        let positive = R::blend(near_normal, R::blend(near_axis, value(k_middle), value(k_axis)), value(2));
-        let negative =
-            R::blend(near_normal, R::blend(near_axis, value(4 - k_middle), value(4 - k_axis)), value(2));
-        R::blend(negative_x, positive, negative)
-    };
-    let (c_hi, c_lo) = (pick(0, 1, |c| c.0), pick(0, 1, |c| c.1));
+    let octants = Octants { near_axis, near_normal, negative_x };
+    let (c_hi, c_lo): (R, R) = (octants.pick(0, 1, 0), octants.pick(0, 1, 1));
     let z = t * t;
     let w = z * z;
     let s1 = z
@@ -159,6 +153,34 @@ pub fn atan2<R: Real>(y: R, x: R) -> R {
             + w * (R::splat(AT[3]) + w * (R::splat(AT[5]) + w * (R::splat(AT[7]) + w * R::splat(AT[9])))));
     let angle = c_hi - ((t * (s1 + s2) - c_lo) - t);
     R::blend(y.lt_bits(zero), angle, -angle)
+}
+
+/// Which multiple of pi/4 each lane of [`atan2`] turns by.
+struct Octants {
+    near_axis: u32,
+    near_normal: u32,
+    negative_x: u32,
+}
+
+impl Octants {
+    /// Part `part` (0 the high, 1 the low) of each lane's multiple of pi/4:
+    /// `k_axis` quarters near the axis, `k_middle` in the middle octants,
+    /// two near the normal, mirrored for negative x. (A method, not a
+    /// closure: a closure is compiled without the SIMD target features, so
+    /// every lane operation in it would be a call.)
+    #[inline(always)]
+    fn pick<R: Real>(&self, k_axis: usize, k_middle: usize, part: usize) -> R {
+        let value = |k: usize| match k {
+            0 => 0.0,
+            _ if part == 0 => QUARTER_PI[k - 1].0,
+            _ => QUARTER_PI[k - 1].1,
+        };
+        let (axis, middle, normal) = (R::splat(value(k_axis)), R::splat(value(k_middle)), R::splat(value(2)));
+        let (axis_, middle_) = (R::splat(value(4 - k_axis)), R::splat(value(4 - k_middle)));
+        let positive = R::blend(self.near_normal, R::blend(self.near_axis, middle, axis), normal);
+        let negative = R::blend(self.near_normal, R::blend(self.near_axis, middle_, axis_), normal);
+        R::blend(self.negative_x, positive, negative)
+    }
 }
 
 /// The largest argument despin's own `sin_cos` reduces (about 2.1e8 rad:

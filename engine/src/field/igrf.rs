@@ -555,8 +555,8 @@ impl IgrfField {
         let degree = self.degree();
         let w = R::splat(crate::constants::EARTH_ROTATION_RAD_S);
         let (s, c) = crate::trig::sin_cos(R::splat(self.theta0) + w * t);
-        let to_earth = |x: V3<R>| V3::new(c * x.x + s * x.y, c * x.y - s * x.x, x.z);
-        let to_inertial = |x: V3<R>| V3::new(c * x.x - s * x.y, s * x.x + c * x.y, x.z);
+        // Functions, not closures: a closure is compiled without the SIMD
+        // target features, so every lane operation in it would be a call.
         let (be, g, sv) = if R::LANES > 1 && (1..R::LANES).any(|i| self.interval_index(t.lane(i)) != k) {
             let mut start = R::splat(0.0);
             let mut models: [&Igrf; MAX_LANES] = [&self.intervals[k].1; MAX_LANES];
@@ -565,29 +565,65 @@ impl IgrfField {
                 start.set_lane(i, *s_i);
                 *model = m_i;
             }
-            earth_fixed_with(degree, &PerLane::new(models), t - start, to_earth(r), with_rate, with_rate)
+            earth_fixed_with(
+                degree,
+                &PerLane::new(models),
+                t - start,
+                to_earth(r, s, c),
+                with_rate,
+                with_rate,
+            )
         } else {
             let (start, model) = &self.intervals[k];
-            model.earth_fixed_lanes(t - R::splat(*start), to_earth(r), with_rate, with_rate)
+            model.earth_fixed_lanes(t - R::splat(*start), to_earth(r, s, c), with_rate, with_rate)
         };
         let nano = R::splat(1e-9);
-        let b = to_inertial(be).scale(nano);
+        let b = to_inertial(be, s, c).scale(nano);
         if !with_rate {
             return (b, V3::new(R::splat(0.0), R::splat(0.0), R::splat(0.0)));
         }
         // The velocity over the turning Earth, in Earth-fixed axes.
-        let ve = to_earth(V3::new(v.x + w * r.y, v.y - w * r.x, v.z));
-        let row = |i: usize| g[i][0] * ve.x + g[i][1] * ve.y + g[i][2] * ve.z;
-        let local = V3::new(row(0) + sv.x, row(1) + sv.y, row(2) + sv.z);
-        let turned = to_inertial(local).scale(nano);
+        let ve = to_earth(V3::new(v.x + w * r.y, v.y - w * r.x, v.z), s, c);
+        let local = V3::new(
+            g[0][0] * ve.x + g[0][1] * ve.y + g[0][2] * ve.z + sv.x,
+            g[1][0] * ve.x + g[1][1] * ve.y + g[1][2] * ve.z + sv.y,
+            g[2][0] * ve.x + g[2][1] * ve.y + g[2][2] * ve.z + sv.z,
+        );
+        let turned = to_inertial(local, s, c).scale(nano);
         let rate = V3::new(turned.x - w * b.y, turned.y + w * b.x, turned.z);
         (b, rate)
     }
 
     /// The interval holding `t` (seconds from the epoch).
-    fn interval_index(&self, t: f64) -> usize {
+    pub(crate) fn interval_index(&self, t: f64) -> usize {
         self.intervals.iter().rposition(|(start, _)| *start <= t).unwrap_or(0)
     }
+
+    /// Interval `i`: its start (seconds from the epoch), the next one's
+    /// (infinite for the last), and its model (coefficients at its start,
+    /// with their rates).
+    pub(crate) fn interval(&self, i: usize) -> (f64, f64, &Igrf) {
+        let end = self.intervals.get(i + 1).map_or(f64::INFINITY, |(start, _)| *start);
+        (self.intervals[i].0, end, &self.intervals[i].1)
+    }
+
+    /// The Earth rotation angle at t = 0, rad.
+    pub(crate) fn rotation_angle0(&self) -> f64 {
+        self.theta0
+    }
+}
+
+/// `x` in Earth-fixed axes from inertial ones, the Earth turned by an
+/// angle of sine `s` and cosine `c`.
+#[inline(always)]
+fn to_earth<R: Real>(x: V3<R>, s: R, c: R) -> V3<R> {
+    V3::new(c * x.x + s * x.y, c * x.y - s * x.x, x.z)
+}
+
+/// `x` in inertial axes from Earth-fixed ones.
+#[inline(always)]
+fn to_inertial<R: Real>(x: V3<R>, s: R, c: R) -> V3<R> {
+    V3::new(c * x.x - s * x.y, s * x.x + c * x.y, x.z)
 }
 
 #[cfg(test)]

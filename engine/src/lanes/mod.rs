@@ -42,6 +42,13 @@ pub trait Real:
     fn lane(&self, i: usize) -> f64;
     /// Sets lane `i` to `x` (slow on vector types: for rare updates).
     fn set_lane(&mut self, i: usize, x: f64);
+    /// Sets lane `i` of a value that lives in memory (a table's entry) to
+    /// `x`: one store on vector types, where [`Real::set_lane`] blends in
+    /// registers.
+    #[inline(always)]
+    fn write_lane(&mut self, i: usize, x: f64) {
+        self.set_lane(i, x);
+    }
     /// The first `LANES` values of `src`, lane `i` from `src[i]`.
     fn load(src: &[f64]) -> Self;
     /// Lane `i` set to `f(i)`, for every lane (slow: for building a batch).

@@ -94,6 +94,12 @@ impl Real for F64x4 {
         *self = Self::blend(1 << i, *self, Self::splat(x));
     }
     #[inline(always)]
+    fn write_lane(&mut self, i: usize, x: f64) {
+        assert!(i < 4);
+        // SAFETY: the vector is 4 f64s in memory, and lane i is within it.
+        unsafe { (self as *mut Self).cast::<f64>().add(i).write(x) }
+    }
+    #[inline(always)]
     fn load(src: &[f64]) -> Self {
         assert!(src.len() >= 4);
         // SAFETY: four values are there; see the module's safety note.
@@ -187,6 +193,12 @@ impl Real for F64x8 {
     fn set_lane(&mut self, i: usize, x: f64) {
         // One blend, not a round trip through memory.
         *self = Self::blend(1 << i, *self, Self::splat(x));
+    }
+    #[inline(always)]
+    fn write_lane(&mut self, i: usize, x: f64) {
+        assert!(i < 8);
+        // SAFETY: the vector is 8 f64s in memory, and lane i is within it.
+        unsafe { (self as *mut Self).cast::<f64>().add(i).write(x) }
     }
     #[inline(always)]
     fn load(src: &[f64]) -> Self {
@@ -338,6 +350,20 @@ fn check_against_scalar<R: Real>(make: impl Fn(&[f64]) -> R) {
         let mut m = a;
         m.set_lane(w - 1, 42.0);
         assert_eq!(m.lane(w - 1), 42.0);
+        // A write in memory changes its lane and no other.
+        for i in 0..w {
+            let mut table = [a; 2];
+            table[1].write_lane(i, -7.5);
+            for (j, xj) in x.iter().enumerate() {
+                let want = if j == i { -7.5 } else { *xj };
+                assert_eq!(table[1].lane(j).to_bits(), want.to_bits(), "write_lane {i}, lane {j}");
+                assert_eq!(
+                    table[0].lane(j).to_bits(),
+                    xj.to_bits(),
+                    "write_lane {i} spilt into its neighbour"
+                );
+            }
+        }
         let mut out = [0.0; 16];
         R::load(y).store(&mut out);
         assert!((0..w).all(|i| out[i].to_bits() == y[i].to_bits()));
