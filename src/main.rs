@@ -153,6 +153,12 @@ enum Command {
         /// cell (figures/regime_map) and DIR/regime_map.arrow.
         #[arg(long, value_name = "FACTOR_X,FACTOR_Y")]
         map: Option<String>,
+        /// Another campaign directory: the shares of each regime over time
+        /// of both in one figure (figures/regimes_against), this one solid
+        /// and OTHER dashed, e.g. a scenario under the dipole against the
+        /// same under IGRF-14.
+        #[arg(long, value_name = "OTHER", conflicts_with_all = ["map", "orbits"])]
+        against: Option<PathBuf>,
     },
     /// The geomagnetic field as the engine sees it at a point (IGRF-14 or the dipole).
     Field(despin::field::FieldArgs),
@@ -241,7 +247,7 @@ fn main() -> ExitCode {
             })
             .and_then(|_| {
                 if plots && !sharded {
-                    commands::plot::plot_command(&output, None, None, plot::Format::Both, None)
+                    commands::plot::plot_command(&output, None, None, plot::Format::Both, None, None)
                 } else {
                     Ok(())
                 }
@@ -274,7 +280,7 @@ fn main() -> ExitCode {
             };
             commands::sensitivity::sensitivity_command(&args).and_then(|_| {
                 if plots {
-                    commands::plot::plot_command(&output, None, None, plot::Format::Both, None)
+                    commands::plot::plot_command(&output, None, None, plot::Format::Both, None, None)
                 } else {
                     Ok(())
                 }
@@ -284,9 +290,14 @@ fn main() -> ExitCode {
         Command::Slurm(args) => commands::slurm::slurm_command(&args),
         Command::Field(args) => commands::field::field_command(&args),
         Command::Status { dir } => commands::status::status_command(&dir),
-        Command::Plot { input, orbits, output, format, map } => {
-            commands::plot::plot_command(&input, orbits.as_deref(), output.as_deref(), format, map.as_deref())
-        }
+        Command::Plot { input, orbits, output, format, map, against } => commands::plot::plot_command(
+            &input,
+            orbits.as_deref(),
+            output.as_deref(),
+            format,
+            map.as_deref(),
+            against.as_deref(),
+        ),
         Command::Scenarios { show: None } => {
             commands::scenarios::list();
             Ok(())

@@ -194,6 +194,35 @@ fn a_run_and_its_campaign_are_drawn() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Two campaigns' regimes over time in one figure: the first with its band
+/// and filled points, the second dashed with open points, each labelled by
+/// its directory; refused unless both are campaign directories.
+#[test]
+fn two_campaigns_are_drawn_against_each_other() {
+    let dir = temp_dir("plot-against");
+    std::fs::write(dir.join("known.toml"), KNOWN).unwrap();
+    ok(&despin(&["run", "known.toml", "-o", "whole"], &dir));
+    ok(&despin(&["run", "known.toml", "-o", "half", "--shard", "1/2"], &dir));
+    ok(&despin(&["plot", "whole", "--against", "half", "-o", "figs"], &dir));
+    check_png(&dir.join("figs/regimes_against.png"), (1200, 700), 0.01);
+    let svg_path = dir.join("figs/regimes_against.svg");
+    check_svg(
+        &svg_path,
+        &["whole (solid) against half (dashed)", "magnetic_rotation, whole", "chaos, half", "t (years)"],
+    );
+    let svg = std::fs::read_to_string(&svg_path).unwrap();
+    let points = circles(&svg);
+    let filled = points.iter().filter(|(_, _, fill)| fill.starts_with('#')).count();
+    let open = points.iter().filter(|(_, _, fill)| fill == "none").count();
+    assert!(filled > 0 && open > 0, "{filled} filled and {open} open points");
+    // The campaign's own figures are not written by --against.
+    assert!(!dir.join("whole/figures").exists());
+    let out = despin(&["plot", "whole", "--against", "nowhere"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--against: nowhere is not a campaign directory"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn plot_refuses_what_it_cannot_draw() {
     let dir = temp_dir("plot-bad");

@@ -131,7 +131,7 @@ fn the_igrf_gives_the_scalar_bits_in_every_width() {
     let choice = engine::field::IgrfChoice {
         epoch: "2013-06-01T00:00:00Z".into(),
         degree: 4,
-        evaluation: Default::default(),
+        evaluation: engine::field::IgrfEvaluation::Exact,
     };
     let igrf = DipoleField { igrf: Some(choice), ..DipoleField::default() };
     let runs = mixed_runs(igrf, ModelSwitches::default());
@@ -154,7 +154,7 @@ fn the_igrf_across_an_interval_boundary_gives_the_scalar_bits() {
     let choice = engine::field::IgrfChoice {
         epoch: "2014-12-31T00:00:00Z".into(),
         degree: 6,
-        evaluation: Default::default(),
+        evaluation: engine::field::IgrfEvaluation::Exact,
     };
     let igrf = DipoleField { igrf: Some(choice.clone()), ..DipoleField::default() };
     let runs = mixed_runs(igrf.clone(), ModelSwitches::default());

@@ -257,12 +257,12 @@ fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
     // The dipole stays the default, with or without an epoch.
     let dipole = Plan::parse(&with(epoch, ""), "ok.toml").unwrap();
     assert!(dipole.run(0).unwrap().field.igrf.is_none());
-    // Evaluated exactly unless the ephemeris is asked for.
+    // By the ephemeris unless the exact evaluation is asked for.
     use engine::field::IgrfEvaluation;
-    assert_eq!(field.igrf.as_ref().unwrap().evaluation, IgrfEvaluation::Exact);
-    let fitted =
-        Plan::parse(&with(epoch, "field = \"igrf\"\nigrf_evaluation = \"ephemeris\""), "ok.toml").unwrap();
-    assert_eq!(fitted.run(0).unwrap().field.igrf.unwrap().evaluation, IgrfEvaluation::Ephemeris);
+    assert_eq!(field.igrf.as_ref().unwrap().evaluation, IgrfEvaluation::Ephemeris);
+    let exact =
+        Plan::parse(&with(epoch, "field = \"igrf\"\nigrf_evaluation = \"exact\""), "ok.toml").unwrap();
+    assert_eq!(exact.run(0).unwrap().field.igrf.unwrap().evaluation, IgrfEvaluation::Exact);
     for (orbit_extra, model, expected) in [
         (epoch, "igrf_evaluation = \"ephemeris\"", "|model.igrf_evaluation|applies to field = \"igrf\" only"),
         (

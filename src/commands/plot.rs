@@ -4,16 +4,31 @@ use crate::Failure;
 use crate::figures::*;
 use std::path::{Path, PathBuf};
 
-/// `despin plot INPUT [--orbits FILE] [--map X,Y]`: a trajectory file
-/// (with its per-orbit statistics), a campaign directory, or a campaign's
-/// regime map over two factors.
+/// `despin plot INPUT [--orbits FILE] [--map X,Y] [--against OTHER]`: a
+/// trajectory file (with its per-orbit statistics), a campaign directory, a
+/// campaign's regime map over two factors, or two campaigns' regimes over
+/// time in one figure.
 pub fn plot_command(
     input: &Path,
     orbits: Option<&Path>,
     out: Option<&Path>,
     format: Format,
     map: Option<&str>,
+    against: Option<&Path>,
 ) -> Result<(), Failure> {
+    if let Some(other) = against {
+        for dir in [input, other] {
+            if !dir.is_dir() {
+                return Err(Failure::Input(format!(
+                    "--against: {} is not a campaign directory; two campaigns are compared from their runs.arrow",
+                    dir.display()
+                )));
+            }
+        }
+        let written = plot_against(input, other, out, format)?;
+        say_written(&written);
+        return Ok(());
+    }
     if let Some(factors) = map {
         if !input.is_dir() {
             return Err(Failure::Input(format!(

@@ -93,19 +93,37 @@ pub(super) fn draw_regimes<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c:
 }
 
 pub(super) fn draw_over_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Campaign) -> DrawResult {
-    let horizon = c.rows.iter().map(|r| r.horizon_days).fold(0.0, f64::max);
-    let ends = analysis::regimes::window_ends(horizon, c.window_days);
-    let regimes: Vec<Regime> =
-        Regime::ALL.into_iter().filter(|r| c.rows.iter().any(|row| row.regime_windows.contains(r))).collect();
+    let caption =
+        format!("{}: share of each regime over time, all runs (window ending at t; 95% Wilson band)", c.name);
+    draw_shares_over_time(root, &caption, &[(c, "")])
+}
+
+/// Two campaigns' shares of each regime over time in one figure: the first
+/// solid, the second dashed, each regime in its own colour.
+pub(super) fn draw_against<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    pair: &(Campaign, Campaign, String, String),
+) -> DrawResult {
+    let (a, b, a_label, b_label) = pair;
+    let caption =
+        format!("{a_label} (solid) against {b_label} (dashed): share of each regime over time, all runs");
+    draw_shares_over_time(root, &caption, &[(a, a_label.as_str()), (b, b_label.as_str())])
+}
+
+/// The share of each regime over time (the same counts and intervals as
+/// regimes_over_time.arrow, at every window's end) of each campaign: the
+/// first with its 95% Wilson band and solid lines, a second dashed, its
+/// legend entries suffixed with its label.
+fn draw_shares_over_time<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    caption: &str,
+    campaigns: &[(&Campaign, &str)],
+) -> DrawResult {
+    let horizon =
+        campaigns.iter().flat_map(|(c, _)| c.rows.iter().map(|r| r.horizon_days)).fold(0.0, f64::max);
     let years = horizon / engine::constants::DAYS_PER_YEAR;
     let mut chart = ChartBuilder::on(root)
-        .caption(
-            format!(
-                "{}: share of each regime over time, all runs (window ending at t; 95% Wilson band)",
-                c.name
-            ),
-            ("sans-serif", 20),
-        )
+        .caption(caption, ("sans-serif", 20))
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
@@ -121,31 +139,58 @@ pub(super) fn draw_over_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, 
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
-    // The same counts and intervals as regimes_over_time.arrow, at every
-    // window's end.
-    let times: Vec<f64> = ends.iter().map(|e| e / engine::constants::DAYS_PER_YEAR).collect();
-    let table = tables::regimes_over_time(&c.rows, c.window_days, &times);
-    for regime in regimes {
-        let style = colour(regime);
-        let points = table.iter().filter(|r| r.group == tables::ALL && r.regime == regime && r.runs > 0);
-        let line: Vec<(f64, f64)> = points.clone().map(|r| (r.t_years, r.probability)).collect();
-        let band: Vec<(f64, f64, f64)> = points.map(|r| (r.t_years, r.ci_low, r.ci_high)).collect();
-        let polygon: Vec<(f64, f64)> = band
-            .iter()
-            .map(|(t, lo, _)| (*t, *lo))
-            .chain(band.iter().rev().map(|(t, _, hi)| (*t, *hi)))
+    for (k, (c, label)) in campaigns.iter().enumerate() {
+        let c_horizon = c.rows.iter().map(|r| r.horizon_days).fold(0.0, f64::max);
+        let ends = analysis::regimes::window_ends(c_horizon, c.window_days);
+        let regimes: Vec<Regime> = Regime::ALL
+            .into_iter()
+            .filter(|r| c.rows.iter().any(|row| row.regime_windows.contains(r)))
             .collect();
-        chart.draw_series(std::iter::once(Polygon::new(polygon, style.mix(0.15)))).map_err(err)?;
-        chart.draw_series(line.iter().map(|p| Circle::new(*p, 3, style.filled()))).map_err(err)?;
-        chart
-            .draw_series(LineSeries::new(line, style.stroke_width(2)))
-            .map_err(err)?
-            .label(regime.name())
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style.stroke_width(2)));
+        let times: Vec<f64> = ends.iter().map(|e| e / engine::constants::DAYS_PER_YEAR).collect();
+        let table = tables::regimes_over_time(&c.rows, c.window_days, &times);
+        for regime in regimes {
+            let style = colour(regime);
+            let points = table.iter().filter(|r| r.group == tables::ALL && r.regime == regime && r.runs > 0);
+            let line: Vec<(f64, f64)> = points.clone().map(|r| (r.t_years, r.probability)).collect();
+            let name = if label.is_empty() {
+                regime.name().to_string()
+            } else {
+                format!("{}, {label}", regime.name())
+            };
+            if k == 0 {
+                let band: Vec<(f64, f64, f64)> = points.map(|r| (r.t_years, r.ci_low, r.ci_high)).collect();
+                let polygon: Vec<(f64, f64)> = band
+                    .iter()
+                    .map(|(t, lo, _)| (*t, *lo))
+                    .chain(band.iter().rev().map(|(t, _, hi)| (*t, *hi)))
+                    .collect();
+                chart.draw_series(std::iter::once(Polygon::new(polygon, style.mix(0.15)))).map_err(err)?;
+                chart.draw_series(line.iter().map(|p| Circle::new(*p, 3, style.filled()))).map_err(err)?;
+                chart
+                    .draw_series(LineSeries::new(line, style.stroke_width(2)))
+                    .map_err(err)?
+                    .label(name)
+                    .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style.stroke_width(2)));
+            } else {
+                chart
+                    .draw_series(line.iter().map(|p| Circle::new(*p, 3, style.stroke_width(1))))
+                    .map_err(err)?;
+                chart
+                    .draw_series(DashedLineSeries::new(line, 8, 5, style.stroke_width(2)))
+                    .map_err(err)?
+                    .label(name)
+                    .legend(move |(x, y)| {
+                        // Two dashes, as the line is drawn.
+                        let dash = |a: i32, b: i32| PathElement::new([(a, 0), (b, 0)], style.stroke_width(2));
+                        EmptyElement::at((x, y)) + dash(0, 8) + dash(12, 20)
+                    });
+            }
+        }
     }
     legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
+
 pub(super) fn draw_deceleration<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     c: &Campaign,
@@ -311,19 +356,45 @@ pub(super) fn draw_final_omega<DB: DrawingBackend>(
     legend_row(&key, &regimes)
 }
 
-/// The figures of the campaign in `dir` (and of its sensitivity study, if
-/// any), into `out` (default DIR/figures).
-pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<Vec<PathBuf>, Failure> {
-    register_font();
+/// The campaign in `dir`, for its figures.
+fn read(dir: &Path) -> Result<Campaign, Failure> {
     let (rows, info, _) = crate::aggregates::read_campaign(dir)?;
     let names = analysis::groups::Names::new(&info.name, &info.objects, analysis::groups::Face::Typeset);
-    let c = Campaign {
+    Ok(Campaign {
         window_days: info.window_days,
         name: info.name.clone(),
         rows,
         objects: info.objects,
         names,
+    })
+}
+
+/// The campaign in `dir` against the one in `other` (`despin plot DIR
+/// --against OTHER`): the shares of each regime over time of both in one
+/// figure, `regimes_against` in `out` (default DIR/figures), each campaign
+/// labelled by its directory's name.
+pub fn plot_against(
+    dir: &Path,
+    other: &Path,
+    out: Option<&Path>,
+    format: Format,
+) -> Result<Vec<PathBuf>, Failure> {
+    register_font();
+    let label = |d: &Path| {
+        let d = std::path::absolute(d).unwrap_or_else(|_| d.to_path_buf());
+        d.file_name().map_or_else(|| d.display().to_string(), |n| n.to_string_lossy().into_owned())
     };
+    let pair = (read(dir)?, read(other)?, label(dir), label(other));
+    let figures = out.map(Path::to_path_buf).unwrap_or_else(|| dir.join("figures"));
+    std::fs::create_dir_all(&figures).map_err(|e| Failure::Input(format!("{}: {e}", figures.display())))?;
+    Ok(render!(&figures.join("regimes_against"), (1200, 700), format, draw_against, &pair))
+}
+
+/// The figures of the campaign in `dir` (and of its sensitivity study, if
+/// any), into `out` (default DIR/figures).
+pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<Vec<PathBuf>, Failure> {
+    register_font();
+    let c = read(dir)?;
     let figures = out.map(Path::to_path_buf).unwrap_or_else(|| dir.join("figures"));
     std::fs::create_dir_all(&figures).map_err(|e| Failure::Input(format!("{}: {e}", figures.display())))?;
     let n_groups = groups(&c.rows).len();

@@ -12,6 +12,8 @@
 //!   every run against the regimes' levels;
 //! - a sensitivity study (DIR/sensitivity.arrow): S1 and ST per factor with
 //!   their intervals, one panel per output;
+//! - two campaigns (`DIR --against OTHER`): the shares of each regime over
+//!   time of both in one figure (the first solid, the second dashed);
 //! - a regime map (`--map X,Y`): each regime's probability over a grid of
 //!   two factors, and the likeliest regime per cell (with regime_map.arrow).
 //!
@@ -100,6 +102,6 @@ fn err<E: std::fmt::Display>(e: E) -> String {
 // The Okabe-Ito palette (Okabe and Ito 2008), which stays distinct under
 // the common colour-vision deficiencies; its yellow is left out (too pale
 
-pub use campaign::plot_campaign;
+pub use campaign::{plot_against, plot_campaign};
 pub use map::plot_map;
 pub use run::{Trajectory, plot_run};

@@ -41,11 +41,13 @@ pub struct IgrfChoice {
 #[serde(rename_all = "lowercase")]
 pub enum IgrfEvaluation {
     /// The spherical harmonics at every stage (and their gradient for the
-    /// rate).
-    #[default]
+    /// rate): for tests and for checking the ephemeris.
     Exact,
     /// Chebyshev segments in time along the orbit, fitted to the exact
-    /// field ([`crate::field::ephemeris`]); within 0.001 nT of it.
+    /// field ([`crate::field::ephemeris`]); within 1e-5 nT of it at degree
+    /// 13 (0.001 nT is the bound tested), and the default: about a tenth
+    /// of the exact evaluation's cost.
+    #[default]
     Ephemeris,
 }
 
