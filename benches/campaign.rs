@@ -6,6 +6,8 @@
 //!   memory for 10,000 short runs;
 //! - with `--igrf`, the real field's cost per run against the dipole's,
 //!   per degree, within one five-year interval and across one;
+//! - with `--igrf-40y`, the same over 40 years: 64 paper-sso runs under the
+//!   dipole and under IGRF-14 of degrees 4, 8 and 13;
 //! - with `--paper`, the wall time of the paper's four scenarios (440 runs
 //!   of 40 years) on two threads;
 //! - with `--averaging`, core-seconds per 40-year run of the typical
@@ -128,6 +130,32 @@ fn bench_igrf(dir: &Path) {
     }
 }
 
+/// The real field over 40 years (`-- --igrf-40y`): core-seconds per run of
+/// 64 paper-sso runs (every fifth: all 16 cells) from 2013-06-01 under the
+/// dipole and under IGRF-14 of degrees 4, 8 and 13 by the ephemeris (the
+/// default evaluation), two threads, one run each (about 20 minutes on two
+/// cores), and the ratio to the dipole's: the measure.
+fn bench_igrf_40y(dir: &Path) {
+    let base = include_str!("../scenarios/paper-sso.toml")
+        .replace("inclination_deg = 98.3\n", "inclination_deg = 98.3\nepoch = \"2013-06-01\"\n");
+    let cpu_per_run = |name: &str, text: String| {
+        std::fs::write(dir.join(format!("{name}.toml")), text).unwrap();
+        let _ = std::fs::remove_dir_all(dir.join(name));
+        let args = ["run", &format!("{name}.toml"), "-o", name, "--shard", "1/5", "--threads", "2"];
+        run_timed(dir, &args).1 / 64.0
+    };
+    let dipole = cpu_per_run("sso-dipole", base.clone());
+    println!(
+        "64 paper-sso runs of 40 years from 2013-06-01, 2 threads, CPU-s per run (ratio to the dipole's):"
+    );
+    println!("  dipole: {dipole:.2}");
+    for degree in [4, 8, 13] {
+        let text = format!("{base}[model]\nfield = \"igrf\"\nigrf_degree = {degree}\n");
+        let cpu = cpu_per_run(&format!("sso-igrf{degree}"), text);
+        println!("  IGRF-14 degree {degree:>2}, ephemeris: {cpu:.2} ({:.2}x)", cpu / dipole);
+    }
+}
+
 /// Spin averaging's cost (`-- --averaging`): CPU seconds per 40-year run
 /// of 8 typical-satellite runs (the fixture's body, K's direction drawn) on
 /// two threads, from 2 deg/s without averaging and from 2 deg/s, a 10 s
@@ -178,6 +206,10 @@ fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let dir = std::env::temp_dir().join(format!("despin-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    if std::env::args().any(|a| a == "--igrf-40y") {
+        bench_igrf_40y(&dir);
+        return;
+    }
     if std::env::args().any(|a| a == "--igrf") {
         bench_igrf(&dir);
         std::fs::remove_dir_all(&dir).unwrap();
