@@ -24,10 +24,23 @@ pub fn load_scenario(arg: &str) -> Result<LoadedScenario, Failure> {
 }
 
 /// The text of the scenario `arg` names (a file if one exists there, else
-/// an embedded name) and the name it goes by in messages (the path, or
-/// `embedded:NAME`); not parsed.
+/// an embedded name, also where a directory of that name is in the way)
+/// and the name it goes by in messages (the path, or `embedded:NAME`); not
+/// parsed.
 pub fn scenario_text(arg: &str) -> Result<(String, String), Failure> {
     let path = std::path::Path::new(arg);
+    if path.is_dir() {
+        // A directory is never a scenario: most often a campaign written
+        // under the embedded scenario's own name (`despin run quick -o
+        // quick`), so the name means the embedded one.
+        return match embedded(arg) {
+            Some(text) => Ok((text.to_string(), format!("embedded:{arg}"))),
+            None => Err(Failure::Input(format!(
+                "{arg}: a directory, not a scenario file, and {}",
+                unknown_name(arg)
+            ))),
+        };
+    }
     if path.exists() {
         let bytes = std::fs::read(path).map_err(|e| Failure::Input(format!("{arg}: {e}")))?;
         let text = String::from_utf8(bytes).map_err(|_| {

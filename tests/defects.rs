@@ -237,3 +237,26 @@ fn threads_0_is_refused_and_a_damaged_runs_arrow_says_how_to_rebuild_it() {
     ok(&despin(&["run", "c/scenario.toml", "-o", "c", "--resume"], &dir));
     assert_eq!(std::fs::read(dir.join("c/runs.arrow")).unwrap(), full);
 }
+
+/// An embedded scenario's name still means it when a directory of that
+/// name is in the way (a campaign written under its own name, then run
+/// again from the same place); a directory that names no embedded scenario
+/// is refused as one.
+#[test]
+fn a_directory_named_like_an_embedded_scenario_does_not_hide_it() {
+    let dir = temp_dir("dir-named-like-a-scenario");
+    std::fs::create_dir_all(dir.join("quick")).unwrap();
+    ok(&despin(&["run", "quick", "-o", "quick-last", "--shard", "96/96"], &dir));
+    // The campaign kept the embedded scenario's text.
+    let shown = despin(&["scenarios", "--show", "quick"], &dir);
+    ok(&shown);
+    let kept = std::fs::read(dir.join("quick-last/scenario.toml")).unwrap();
+    assert_eq!(kept, shown.stdout, "the campaign's scenario.toml is the embedded quick");
+    std::fs::create_dir_all(dir.join("nonesuch")).unwrap();
+    let out = despin(&["run", "nonesuch", "-o", "x"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("nonesuch: a directory, not a scenario file"), "{err}");
+    assert!(!dir.join("x").exists(), "nothing written for a refused scenario");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
