@@ -208,6 +208,7 @@ fn main() {
     std::fs::create_dir_all(&dir).unwrap();
     if std::env::args().any(|a| a == "--igrf-40y") {
         bench_igrf_40y(&dir);
+        std::fs::remove_dir_all(&dir).unwrap();
         return;
     }
     if std::env::args().any(|a| a == "--igrf") {

@@ -18,24 +18,14 @@ pub fn plot_command(
 ) -> Result<(), Failure> {
     if let Some(other) = against {
         for dir in [input, other] {
-            if !dir.is_dir() {
-                return Err(Failure::Input(format!(
-                    "--against: {} is not a campaign directory; two campaigns are compared from their runs.arrow",
-                    dir.display()
-                )));
-            }
+            campaign_dir("--against", dir, "two campaigns are compared from their runs.arrow")?;
         }
         let written = plot_against(input, other, out, format)?;
         say_written(&written);
         return Ok(());
     }
     if let Some(factors) = map {
-        if !input.is_dir() {
-            return Err(Failure::Input(format!(
-                "--map: {} is not a campaign directory; a map is drawn from a campaign's runs.arrow",
-                input.display()
-            )));
-        }
+        campaign_dir("--map", input, "a map is drawn from a campaign's runs.arrow")?;
         let written = plot_map(input, factors, out, format)?;
         say_written(&written);
         return Ok(());
@@ -67,6 +57,15 @@ pub fn plot_command(
     };
     say_written(&written);
     Ok(())
+}
+
+/// Refuses `dir` for `flag` unless it is a directory, saying `why` a
+/// campaign is needed.
+fn campaign_dir(flag: &str, dir: &Path, why: &str) -> Result<(), Failure> {
+    if dir.is_dir() {
+        return Ok(());
+    }
+    Err(Failure::Input(format!("{flag}: {} is not a campaign directory; {why}", dir.display())))
 }
 
 /// One line on stderr per figure file written.

@@ -102,12 +102,14 @@ pub(super) fn draw_over_time<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, 
 /// solid, the second dashed, each regime in its own colour.
 pub(super) fn draw_against<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    pair: &(Campaign, Campaign, String, String),
+    a: &Campaign,
+    b: &Campaign,
+    a_label: &str,
+    b_label: &str,
 ) -> DrawResult {
-    let (a, b, a_label, b_label) = pair;
     let caption =
         format!("{a_label} (solid) against {b_label} (dashed): share of each regime over time, all runs");
-    draw_shares_over_time(root, &caption, &[(a, a_label.as_str()), (b, b_label.as_str())])
+    draw_shares_over_time(root, &caption, &[(a, a_label), (b, b_label)])
 }
 
 /// The share of each regime over time (the same counts and intervals as
@@ -384,10 +386,25 @@ pub fn plot_against(
         let d = std::path::absolute(d).unwrap_or_else(|_| d.to_path_buf());
         d.file_name().map_or_else(|| d.display().to_string(), |n| n.to_string_lossy().into_owned())
     };
-    let pair = (read(dir)?, read(other)?, label(dir), label(other));
+    let (a, b) = (read(dir)?, read(other)?);
+    let figures = figures_dir(dir, out)?;
+    Ok(render!(
+        &figures.join("regimes_against"),
+        (1200, 700),
+        format,
+        draw_against,
+        &a,
+        &b,
+        &label(dir),
+        &label(other)
+    ))
+}
+
+/// Where a campaign's figures go (`out`, default DIR/figures), made.
+fn figures_dir(dir: &Path, out: Option<&Path>) -> Result<PathBuf, Failure> {
     let figures = out.map(Path::to_path_buf).unwrap_or_else(|| dir.join("figures"));
     std::fs::create_dir_all(&figures).map_err(|e| Failure::Input(format!("{}: {e}", figures.display())))?;
-    Ok(render!(&figures.join("regimes_against"), (1200, 700), format, draw_against, &pair))
+    Ok(figures)
 }
 
 /// The figures of the campaign in `dir` (and of its sensitivity study, if
@@ -395,8 +412,7 @@ pub fn plot_against(
 pub fn plot_campaign(dir: &Path, out: Option<&Path>, format: Format) -> Result<Vec<PathBuf>, Failure> {
     register_font();
     let c = read(dir)?;
-    let figures = out.map(Path::to_path_buf).unwrap_or_else(|| dir.join("figures"));
-    std::fs::create_dir_all(&figures).map_err(|e| Failure::Input(format!("{}: {e}", figures.display())))?;
+    let figures = figures_dir(dir, out)?;
     let n_groups = groups(&c.rows).len();
     let mut written = Vec::new();
     written.extend(render!(

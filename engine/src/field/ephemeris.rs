@@ -37,7 +37,7 @@
 use std::sync::Arc;
 
 use crate::chebyshev::{Nodes, SegmentLanes, Slots, Track, series};
-use crate::field::igrf::IgrfField;
+use crate::field::igrf::{IgrfField, to_earth, to_inertial};
 use crate::lanes::{Real, V3};
 use crate::orbit::OrbitLanes;
 
@@ -202,22 +202,23 @@ impl Phases {
                 while l < terms {
                     let lambda = R::gather(|i| angle((l + i).min(terms - 1)) + lambda_rate * tau);
                     let (sl, cl) = sin_cos(lambda);
-                    let (wx, wy, wz) = (R::splat(wx), R::splat(wy), R::splat(wz));
-                    let r = V3::new(cl * wx - sl * wy, sl * wx + cl * wy, wz);
+                    // The Earth-fixed point Rz(lambda) w(u).
+                    let r = to_inertial(V3::new(R::splat(wx), R::splat(wy), R::splat(wz)), sl, cl);
                     let (b, _, sv) = model.earth_fixed_lanes(R::splat(0.0), r, false, true);
                     for i in 0..R::LANES.min(terms - l) {
                         let (sl, cl) = (sl.lane(i), cl.lane(i));
                         // Rz(n_Omega tau) Rz(-lambda) v, nT to T.
-                        let turn = |v: [f64; 3]| {
-                            let (x, y) = (cl * v[0] + sl * v[1], cl * v[1] - sl * v[0]);
-                            [1e-9 * (cn * x - sn * y), 1e-9 * (sn * x + cn * y), 1e-9 * v[2]]
-                        };
-                        let (b, sv) = (b.lane(i), sv.lane(i));
-                        let along = turn([b[0] + tau * sv[0], b[1] + tau * sv[1], b[2] + tau * sv[2]]);
+                        let turn = |v: V3<f64>| to_inertial(to_earth(v, sl, cl), sn, cn).scale(1e-9);
+                        let (b, sv) = (V3::<f64>::splat(b.lane(i)), V3::<f64>::splat(sv.lane(i)));
+                        let along = turn(V3::new(b.x + tau * sv.x, b.y + tau * sv.y, b.z + tau * sv.z));
                         let of_rates = turn(sv);
-                        for c in 0..3 {
-                            at_value[l + i][c][j] = along[c];
-                            at_rate[l + i][c][j] = of_rates[c];
+                        for (c, (a, o)) in
+                            [(along.x, of_rates.x), (along.y, of_rates.y), (along.z, of_rates.z)]
+                                .into_iter()
+                                .enumerate()
+                        {
+                            at_value[l + i][c][j] = a;
+                            at_rate[l + i][c][j] = o;
                         }
                     }
                     l += R::LANES;
@@ -276,10 +277,8 @@ impl Phases {
         let (so, co) = sin_cos(orbit.raan0 + orbit.nodal_rate * start);
         let mut turned = [[0.0; TERMS]; 3];
         for n in 0..TERMS {
-            let (x, y) = (sum[n], sum[TERMS + n]);
-            turned[0][n] = co * x - so * y;
-            turned[1][n] = so * x + co * y;
-            turned[2][n] = sum[2 * TERMS + n];
+            let v = to_inertial(V3::new(sum[n], sum[TERMS + n], sum[2 * TERMS + n]), so, co);
+            (turned[0][n], turned[1][n], turned[2][n]) = (v.x, v.y, v.z);
         }
         with_derivative(turned, 0.5 * length)
     }

@@ -555,8 +555,6 @@ impl IgrfField {
         let degree = self.degree();
         let w = R::splat(crate::constants::EARTH_ROTATION_RAD_S);
         let (s, c) = crate::trig::sin_cos(R::splat(self.theta0) + w * t);
-        // Functions, not closures: a closure is compiled without the SIMD
-        // target features, so every lane operation in it would be a call.
         let (be, g, sv) = if R::LANES > 1 && (1..R::LANES).any(|i| self.interval_index(t.lane(i)) != k) {
             let mut start = R::splat(0.0);
             let mut models: [&Igrf; MAX_LANES] = [&self.intervals[k].1; MAX_LANES];
@@ -614,15 +612,17 @@ impl IgrfField {
 }
 
 /// `x` in Earth-fixed axes from inertial ones, the Earth turned by an
-/// angle of sine `s` and cosine `c`.
+/// angle of sine `s` and cosine `c`: `Rz(-angle) x`. (Functions, not
+/// closures: a closure is compiled without the SIMD target features, so
+/// every lane operation in it would be a call.)
 #[inline(always)]
-fn to_earth<R: Real>(x: V3<R>, s: R, c: R) -> V3<R> {
+pub(crate) fn to_earth<R: Real>(x: V3<R>, s: R, c: R) -> V3<R> {
     V3::new(c * x.x + s * x.y, c * x.y - s * x.x, x.z)
 }
 
-/// `x` in inertial axes from Earth-fixed ones.
+/// `x` in inertial axes from Earth-fixed ones: `Rz(angle) x`.
 #[inline(always)]
-fn to_inertial<R: Real>(x: V3<R>, s: R, c: R) -> V3<R> {
+pub(crate) fn to_inertial<R: Real>(x: V3<R>, s: R, c: R) -> V3<R> {
     V3::new(c * x.x - s * x.y, s * x.x + c * x.y, x.z)
 }
 
