@@ -134,14 +134,14 @@ fn radiating(
 }
 
 /// Radiation in a campaign's lanes (one thread, the widest lanes): CPU
-/// time per run of 16 runs of the typical satellite over `days` from 2
-/// deg/s, the full model with radiation on each shape against the same
+/// time per run of 16 runs of the typical satellite over `days` from
+/// `omega_deg_s`, the full model with radiation on each shape against the same
 /// runs without it, under the paper's dipole and under IGRF-14 of degree 8
 /// by its ephemeris (what the real-object scenarios use). The variants
 /// take turns within each of 7 rounds (in turned orders) and each round
 /// gives its ratios, so a slow drift of the machine's speed cancels; the
 /// medians are printed.
-fn bench_radiation(params: &Params, days: f64) {
+fn bench_radiation(params: &Params, days: f64, omega_deg_s: f64) {
     let width = LaneWidth::detect();
     let config = RunConfig { horizon_days: days, ..RunConfig::default() };
     let igrf =
@@ -165,12 +165,10 @@ fn bench_radiation(params: &Params, days: f64) {
             ("a box and a panel in 13 strips, 32 facets in 6 groups", box_and_panel(13)),
             ("a 30-sided cylinder and its ends, 32 facets of 32 normals", prism(30)),
         ];
-        let mut variants = vec![inputs(&plain, 16, 2.0, &config)];
-        variants.extend(
-            shapes
-                .iter()
-                .map(|(_, shape)| radiating(&params, &config, ModelSwitches::default(), shape.clone(), 2.0)),
-        );
+        let mut variants = vec![inputs(&plain, 16, omega_deg_s, &config)];
+        variants.extend(shapes.iter().map(|(_, shape)| {
+            radiating(&params, &config, ModelSwitches::default(), shape.clone(), omega_deg_s)
+        }));
         let mut seconds = vec![Vec::new(); variants.len()];
         let mut steps = vec![0u64; variants.len()];
         for round in 0..7 {
@@ -185,7 +183,7 @@ fn bench_radiation(params: &Params, days: f64) {
         }
         let ratio = |k: usize| median((0..7).map(|i| seconds[k][i] / seconds[0][i]).collect());
         println!(
-            "radiation in a campaign under {field_name} ({width}, one thread, 16 runs of {days} days from 2 deg/s, 7 rounds): without {:.2} ms a run ({:.0} steps)",
+            "radiation in a campaign under {field_name} ({width}, one thread, 16 runs of {days} days from {omega_deg_s:.3} deg/s, 7 rounds): without {:.2} ms a run ({:.0} steps)",
             median(seconds[0].clone()) / 16.0 * 1e3,
             steps[0] as f64 / 16.0
         );
@@ -476,7 +474,9 @@ fn main() {
     if std::env::args().any(|a| a == "--kernels") {
         return;
     }
-    bench_radiation(&params, if quick { 2.0 } else { 5.0 });
+    bench_radiation(&params, if quick { 2.0 } else { 5.0 }, 2.0);
+    // The slow phase: from twice the orbital rate.
+    bench_radiation(&params, if quick { 1.0 } else { 2.0 }, 2.0 * params.orbit().mean_motion.to_degrees());
     if std::env::args().any(|a| a == "--radiation") {
         return;
     }

@@ -132,6 +132,13 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
             "kind = \"round\"",
             "bad.toml:9:|body.magnetic_tensor.kind|unknown variant `round`",
         ),
+        // A named value given as another type: the names it takes, and
+        // what was written (toml alone says "wanted string or table").
+        (
+            "kind = \"spherical\"",
+            "kind = 3",
+            "bad.toml:9:|body.magnetic_tensor.kind|expected one of `spherical`, `diagonal`, `full`, got 3",
+        ),
         (
             "scale_s_m4 = 62.5e3",
             "scale_s_m4 = -5.0",
@@ -275,6 +282,7 @@ fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
         ("epoch = \"1890-01-01\"", "field = \"igrf\"", "|orbit.epoch|1900-01-01 to 2030-01-01"),
         (epoch, "field = \"igrf\"\nigrf_degree = 14", "|model.igrf_degree|degrees 1 to 13"),
         (epoch, "field = \"igr\"", "|model.field|unknown variant `igr`"),
+        (epoch, "field = [1]", "|model.field|expected `dipole` or `igrf`, got [1]"),
     ] {
         let msg = error_of(&with(orbit_extra, model));
         for fragment in expected.split('|').filter(|f| !f.is_empty()) {

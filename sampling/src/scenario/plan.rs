@@ -45,13 +45,32 @@ pub struct Plan {
     objects: Vec<ObjectInfo>,
 }
 
+/// A scenario file's toml error as a [`ScenarioError`]. A key of named
+/// values given another type (`dipole = 3`) gets from toml only "wanted
+/// string or table": the names it takes are found by reading the text
+/// again with a string there that names none, whose error lists them.
+fn file_error(e: &toml::de::Error, text: &str, file: &str) -> ScenarioError {
+    let mut error = from_toml_error(e, text, file);
+    let Some(span) = e.span().filter(|_| error.message.contains("wanted string or table")) else {
+        return error;
+    };
+    let probe = format!("{}\"?\"{}", &text[..span.start], &text[span.end..]);
+    if let Err(p) = toml::from_str::<ScenarioFile>(&probe) {
+        let message = p.message().trim();
+        if let Some(names) = message.strip_prefix("unknown variant `?`, expected ") {
+            error.message = format!("expected {names}, got {}", text[span].trim());
+        }
+    }
+    error
+}
+
 impl Plan {
     /// Parses and checks a scenario's text; `file` names it in messages.
     /// Every cell, every combination of levels and the first runs of a
     /// random design are checked here, so a scenario that parses expands
     /// without error.
     pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
-        let scenario: ScenarioFile = toml::from_str(text).map_err(|e| from_toml_error(&e, text, file))?;
+        let scenario: ScenarioFile = toml::from_str(text).map_err(|e| file_error(&e, text, file))?;
         scenario.check_precision(text, file)?;
         // A group named as the aggregate would be merged into it.
         let reserved =
