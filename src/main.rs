@@ -31,10 +31,12 @@ enum Command {
         #[arg(long = "run", default_value_t = 0)]
         run: u64,
         /// Where to write the trajectory (an Arrow IPC file; a name ending
-        /// in .parquet writes Parquet).
+        /// in .parquet writes Parquet; .arrow is added to a name that ends
+        /// in neither).
         #[arg(short = 'o', long = "output", default_value = "trajectory.arrow")]
         output: PathBuf,
-        /// Also write the per-orbit statistics (in the trajectory's format).
+        /// Also write the per-orbit statistics (in the trajectory's format;
+        /// named as the trajectory is).
         #[arg(long = "orbits")]
         orbits: Option<PathBuf>,
         /// The files' format: arrow, parquet or both (default: as the

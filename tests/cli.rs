@@ -66,6 +66,19 @@ fn simulate_writes_a_trajectory_with_the_contract_columns_and_metadata() {
     let orbits = FileReader::try_new(File::open(dir.join("orbits.arrow")).unwrap(), None).unwrap();
     let n: usize = orbits.map(|b| b.unwrap().num_rows()).sum();
     assert_eq!(n, 29, "two days are 28.7 draconic orbits");
+    // A name with a dot but no table extension keeps its whole name: two
+    // such names never write one file.
+    for name in ["run_0.5", "run_0.25"] {
+        let out =
+            despin(&["simulate", "short.toml", "-o", name, "--orbits", &format!("{name}-orbits")], &dir);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert!(said.contains(&format!("wrote {name}.arrow")), "{said}");
+    }
+    for file in ["run_0.5.arrow", "run_0.25.arrow", "run_0.5-orbits.arrow", "run_0.25-orbits.arrow"] {
+        assert!(dir.join(file).is_file(), "{file}");
+    }
+    assert!(!dir.join("run_0.arrow").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -7,6 +7,21 @@ use std::path::{Path, PathBuf};
 use crate::simulate::*;
 use crate::{Failure, load_scenario};
 
+/// The table file a name given on the command line means: itself where it
+/// ends in `.arrow` or `.parquet`, else the name with `.arrow` added (so
+/// `-o run_0.5` writes `run_0.5.arrow`, not `run_0.arrow`, which a second
+/// name such as `run_0.25` would have overwritten).
+pub fn table_name(path: &Path) -> PathBuf {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("arrow" | "parquet") => path.to_path_buf(),
+        _ => {
+            let mut name = path.as_os_str().to_owned();
+            name.push(".arrow");
+            PathBuf::from(name)
+        }
+    }
+}
+
 /// Runs `run` of `scenario_arg` and writes its trajectory to `output` (and
 /// its per-orbit statistics to `orbits`), in `format` (by default the one
 /// `output`'s extension names); with `torques`, each torque beside the
@@ -20,6 +35,8 @@ pub fn simulate_command(
     format: Option<TableFormat>,
     torques: bool,
 ) -> Result<(Vec<PathBuf>, RecordBatch), Failure> {
+    let (output, orbits) = (table_name(output), orbits.map(table_name));
+    let (output, orbits) = (output.as_path(), orbits.as_deref());
     let format = format.unwrap_or_else(|| format_of(output));
     let loaded = load_scenario(scenario_arg)?;
     let scenario = &loaded.scenario;
