@@ -46,3 +46,18 @@ impl From<analysis::io::ReadError> for Failure {
         Failure::Input(e.to_string())
     }
 }
+
+/// Makes the output directory `path` (and its parents), or says why not:
+/// a file in the way is named as such (the system's "Not a directory" or
+/// "File exists" would name a path below it, or no reason).
+pub fn make_dir(path: &std::path::Path) -> Result<(), Failure> {
+    if let Some(file) = path.ancestors().find(|p| !p.as_os_str().is_empty() && p.exists() && !p.is_dir()) {
+        return Err(Failure::Input(not_a_directory(file)));
+    }
+    std::fs::create_dir_all(path).map_err(|e| Failure::Input(format!("{}: {e}", path.display())))
+}
+
+/// What is said of an output directory that is a file.
+pub fn not_a_directory(path: &std::path::Path) -> String {
+    format!("{}: is a file, not a directory (-o names a directory)", path.display())
+}

@@ -157,6 +157,20 @@ fn small_mistakes_get_messages_that_say_what_to_do() {
     std::fs::write(dir.join("c/runs.arrow"), "x").unwrap();
     let err = message(&["plot", "c/runs.arrow"]);
     assert!(err.contains("`despin plot c` draws the campaign"), "{err}");
+    // A file where a directory is asked for, or above it, is named so.
+    std::fs::write(dir.join("afile"), "mine").unwrap();
+    std::fs::write(dir.join("short.toml"), SHORT).unwrap();
+    assert!(despin(&["simulate", "short.toml", "-o", "t.arrow"], &dir).status.success());
+    for args in [
+        &["run", "quick", "-o", "afile"][..],
+        &["run", "quick", "-o", "afile/sub"],
+        &["slurm", "quick", "-o", "afile", "--tasks", "2"],
+        &["plot", "t.arrow", "-o", "afile"],
+    ] {
+        let err = message(args);
+        assert!(err.contains("afile: is a file, not a directory (-o names a directory)"), "{args:?}: {err}");
+    }
+    assert_eq!(std::fs::read_to_string(dir.join("afile")).unwrap(), "mine");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

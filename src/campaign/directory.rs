@@ -268,8 +268,11 @@ impl CampaignDir {
     /// read (never a reason to start a new campaign over its files).
     pub fn existing_manifest(&self) -> Result<Option<Manifest>, Failure> {
         let dir = &self.path;
+        if dir.exists() && !dir.is_dir() {
+            return Err(Failure::Input(crate::failure::not_a_directory(dir)));
+        }
         if !dir.is_dir() {
-            // Not there yet (or not a directory: creating it says why).
+            // Not there yet.
             return Ok(None);
         }
         let path = self.manifest_path();
@@ -379,7 +382,7 @@ impl CampaignDir {
         }
         for sub in ["chunks", "trajectories"] {
             let path = self.path.join(sub);
-            std::fs::create_dir_all(&path).map_err(|e| input(format!("{}: {e}", path.display())))?;
+            crate::failure::make_dir(&path)?;
         }
         let lock = self.lock()?;
         let mut manifest = wanted;

@@ -85,7 +85,7 @@ pub fn merge(
     if !slurm_dir && campaign.existing_manifest()?.is_none() {
         campaign.check_empty()?;
     }
-    std::fs::create_dir_all(out).map_err(|e| input(format!("{}: {e}", out.display())))?;
+    crate::failure::make_dir(out)?;
     let _lock = campaign.lock()?;
     write_text(&campaign.scenario_path(), &text, false)?;
     let dropped = crate::aggregates::dropped_files(out, format);

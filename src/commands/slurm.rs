@@ -25,9 +25,8 @@ pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
     if args.tasks > runs {
         return Err(input(format!("--tasks {}: the scenario has only {runs} runs", args.tasks)));
     }
-    std::fs::create_dir_all(args.out.join("logs"))
-        .and_then(|_| std::fs::create_dir_all(args.out.join("shards")))
-        .map_err(|e| input(format!("{}: {e}", args.out.display())))?;
+    crate::failure::make_dir(&args.out.join("logs"))?;
+    crate::failure::make_dir(&args.out.join("shards"))?;
     let dir = std::fs::canonicalize(&args.out).map_err(|e| input(format!("{}: {e}", args.out.display())))?;
     let scenario_path = dir.join("scenario.toml");
     match std::fs::read_to_string(&scenario_path) {

@@ -403,7 +403,7 @@ pub fn plot_against(
 /// Where a campaign's figures go (`out`, default DIR/figures), made.
 fn figures_dir(dir: &Path, out: Option<&Path>) -> Result<PathBuf, Failure> {
     let figures = out.map(Path::to_path_buf).unwrap_or_else(|| dir.join("figures"));
-    std::fs::create_dir_all(&figures).map_err(|e| Failure::Input(format!("{}: {e}", figures.display())))?;
+    crate::failure::make_dir(&figures)?;
     Ok(figures)
 }
 

@@ -47,7 +47,7 @@ pub fn plot_map(
     let mut written = write_table(&table, &[batch], table_format).map_err(|e| Failure::Run(e.to_string()))?;
     super::register_font();
     let figures = out.map(Path::to_path_buf).unwrap_or_else(|| dir.join("figures"));
-    std::fs::create_dir_all(&figures).map_err(|e| Failure::Run(format!("{}: {e}", figures.display())))?;
+    crate::failure::make_dir(&figures)?;
     let panels = map.regimes.len() + 1;
     let lines = panels.div_ceil(COLUMNS) as u32;
     let size = (1500, 50 + 420 * lines + LEGEND_ROW);

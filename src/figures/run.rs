@@ -312,7 +312,7 @@ pub fn plot_run(
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or("run".into());
     let dir =
         out.map(Path::to_path_buf).unwrap_or_else(|| path.parent().unwrap_or(Path::new(".")).to_path_buf());
-    std::fs::create_dir_all(&dir).map_err(|e| Failure::Input(format!("{}: {e}", dir.display())))?;
+    crate::failure::make_dir(&dir)?;
     let mut written = render!(&dir.join(&stem), (1200, 1300), format, draw_run, &tr);
     let torques = torque_series(&tr);
     if !torques.is_empty() {
