@@ -6,7 +6,8 @@
 //! - one right-hand side per lane, full and with parts switched off, the
 //!   orbit point alone and one observation: where a step's time goes;
 //! - radiation in a campaign's lanes: the CPU time of runs with it on
-//!   shapes of 8 and 32 facets against the same runs without it
+//!   shapes of 8 and 32 facets against the same runs without it, in the
+//!   fast phase (from 2 deg/s) and the slow one (from 2 omega_0)
 //!   (`-- --radiation` stops there);
 //! - steps per second per core in the fast phase (2 deg/s) and the slow
 //!   phase (2 omega_0), the cost of a lane-attempt, and the share of the
