@@ -180,11 +180,14 @@ fn an_unwritable_campaign_directory_is_refused_with_its_path() {
     let dir = temp_dir("journal-unwritable");
     std::fs::write(dir.join("s.toml"), scenario()).unwrap();
     std::fs::write(dir.join("a-file"), "not a directory").unwrap();
-    for out_dir in ["a-file/out", "/proc/despin-out"] {
+    for (out_dir, said) in [
+        ("a-file/out", "despin: a-file: is a file, not a directory (-o names a directory)"),
+        ("/proc/despin-out", "despin: /proc/despin-out/chunks: "),
+    ] {
         let out = despin(&["run", "s.toml", "-o", out_dir], &dir);
         assert_eq!(out.status.code(), Some(2), "{out_dir}");
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.starts_with(&format!("despin: {out_dir}/chunks: ")), "{err}");
+        assert!(err.starts_with(said), "{err}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

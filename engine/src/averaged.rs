@@ -382,6 +382,9 @@ pub(crate) struct Prefix {
     /// Whether the full model took over (false: the horizon, or a
     /// failure, came first).
     pub(crate) handed_over: bool,
+    /// Whether it was stopped by its `abandon` (the run is being
+    /// cancelled): then it holds no result.
+    pub(crate) abandoned: bool,
 }
 
 /// A spin-averaged dynamics of `N` states that a run's fast phase takes.
@@ -474,14 +477,17 @@ impl Averaged<4> for precessing::Precessing<'_> {
 /// records their observations, and hands over at the end of the first
 /// orbit where averaging no longer holds: its last omega / omega_0 (for a
 /// precession, the slowest of its turns) below the threshold, or its
-/// wobble past the limit.
+/// wobble past the limit. `abandon` is asked before every step: true
+/// stops the part there, marked [`Prefix::abandoned`] (a run being
+/// cancelled; what it holds then is no result).
 pub(crate) fn prefix(
     model: &crate::kernel::ModelLanes<f64>,
     y0: &crate::dynamics::StateVector,
     config: &crate::run::RunConfig,
     period: f64,
+    abandon: &dyn Fn() -> bool,
 ) -> Option<Prefix> {
-    prefix_observed(model, y0, config, period, None)
+    prefix_observed(model, y0, config, period, None, abandon)
 }
 
 /// [`prefix`], calling `observer` with each averaged torque at the start
@@ -493,6 +499,7 @@ pub(crate) fn prefix_observed(
     config: &crate::run::RunConfig,
     period: f64,
     observer: Option<&mut TorqueObserver<'_>>,
+    abandon: &dyn Fn() -> bool,
 ) -> Option<Prefix> {
     let averaging = config.averaging?;
     let inertia = Vector3::new(model.inertia.x, model.inertia.y, model.inertia.z);
@@ -512,7 +519,7 @@ pub(crate) fn prefix_observed(
         if system.wobble(0.0, &y) > GYROSCOPIC_LIMIT {
             return None;
         }
-        return Some(averaged_part(&system, y, y0, config, &averaging, period, observer));
+        return Some(averaged_part(&system, y, y0, config, &averaging, period, observer, abandon));
     }
     let a = precessing::symmetry_axis(&inertia)?;
     // Self-shadowing's shares would need the kernel at every step of both
@@ -525,7 +532,7 @@ pub(crate) fn prefix_observed(
     if !system.holds_at(0.0, &y, averaging.threshold) {
         return None;
     }
-    Some(averaged_part(&system, y, y0, config, &averaging, period, observer))
+    Some(averaged_part(&system, y, y0, config, &averaging, period, observer, abandon))
 }
 
 /// Whether an axisymmetric body spinning about body axis `k` across its
@@ -557,6 +564,7 @@ fn pumped_across(model: &crate::kernel::ModelLanes<f64>, inertia: &Vector3<f64>,
 
 /// The averaged part of a run by `system` from its state `y` at t = 0
 /// (`y0` the full model's): see [`prefix`].
+#[allow(clippy::too_many_arguments)]
 fn averaged_part<S: Averaged<N>, const N: usize>(
     system: &S,
     mut y: [f64; N],
@@ -565,6 +573,7 @@ fn averaged_part<S: Averaged<N>, const N: usize>(
     averaging: &Averaging,
     period: f64,
     mut observer: Option<&mut TorqueObserver<'_>>,
+    abandon: &dyn Fn() -> bool,
 ) -> Prefix {
     use crate::constants::SECONDS_PER_DAY;
     use crate::integrator::{Dop853, reached_from};
@@ -590,6 +599,7 @@ fn averaged_part<S: Averaged<N>, const N: usize>(
         observations: 1,
         failure: None,
         handed_over: false,
+        abandoned: false,
     };
     if sample_dt.is_some() {
         if config.keep_samples {
@@ -599,6 +609,10 @@ fn averaged_part<S: Averaged<N>, const N: usize>(
     }
     loop {
         if t >= reached_from(horizon) || stepper.stats().steps >= config.max_steps {
+            break;
+        }
+        if abandon() {
+            out.abandoned = true;
             break;
         }
         let (t_sample, t_orbit) =

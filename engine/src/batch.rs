@@ -20,7 +20,9 @@ use crate::integrator::{OdeSystem, attempt};
 use crate::kernel::ModelLanes;
 use crate::lanes::Real;
 use crate::observables::observe_lanes;
-use crate::run::{NextRun, NextWork, Park, RunDone, RunInput, ShouldPark, Work, run_lanes, set_state_lane};
+use crate::run::{
+    Abandon, NextRun, NextWork, Park, RunDone, RunInput, ShouldPark, Work, run_lanes, set_state_lane,
+};
 
 /// How many runs a batch integrates side by side.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -127,7 +129,14 @@ impl FromStr for LaneWidth {
 /// same switches and dipole kind); a width the CPU cannot run panics.
 pub fn run_batch(width: LaneWidth, next: &mut NextRun<'_>, done: &mut RunDone<'_>) {
     let mut work = || next().map(|(token, input)| Work::Start(token, input));
-    run_batch_parking(width, &mut work, done, &mut |_| false, &mut |_| unreachable!("nothing parks"));
+    run_batch_parking(
+        width,
+        &mut work,
+        done,
+        &mut |_| false,
+        &mut |_| unreachable!("nothing parks"),
+        &|| false,
+    );
 }
 
 /// [`run_batch`] over work that may include parked runs, and that parks
@@ -137,22 +146,25 @@ pub fn run_batch(width: LaneWidth, next: &mut NextRun<'_>, done: &mut RunDone<'_
 /// width, exactly as it would have in its first lane. This is how a
 /// campaign keeps both cores busy to its last run (an idle thread takes
 /// half of another's runs) and moves its last few runs to narrower lanes.
+/// `abandon` cancels: asked before every step of a new run's spin-averaged
+/// part (see [`Abandon`]), it must say true only once `should_park` will.
 pub fn run_batch_parking(
     width: LaneWidth,
     next: &mut NextWork<'_>,
     done: &mut RunDone<'_>,
     should_park: &mut ShouldPark<'_>,
     park: &mut Park<'_>,
+    abandon: &Abandon<'_>,
 ) {
     assert!(width.is_supported(), "this CPU cannot run {width} lanes");
     match width {
-        LaneWidth::Scalar => run_lanes::<f64>(next, done, None, should_park, park),
+        LaneWidth::Scalar => run_lanes::<f64>(next, done, None, should_park, park, abandon),
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the CPU has the features (checked above).
-        LaneWidth::Avx2x4 => unsafe { x86::run_avx2x4(next, done, should_park, park) },
+        LaneWidth::Avx2x4 => unsafe { x86::run_avx2x4(next, done, should_park, park, abandon) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above.
-        LaneWidth::Avx512x8 => unsafe { x86::run_avx512x8(next, done, should_park, park) },
+        LaneWidth::Avx512x8 => unsafe { x86::run_avx512x8(next, done, should_park, park, abandon) },
         #[cfg(not(target_arch = "x86_64"))]
         _ => unreachable!("only the scalar width is supported here"),
     }
@@ -254,8 +266,9 @@ mod x86 {
         done: &mut RunDone<'_>,
         should_park: &mut ShouldPark<'_>,
         park: &mut Park<'_>,
+        abandon: &Abandon<'_>,
     ) {
-        run_lanes::<F64x4>(next, done, None, should_park, park)
+        run_lanes::<F64x4>(next, done, None, should_park, park, abandon)
     }
 
     #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
@@ -264,8 +277,9 @@ mod x86 {
         done: &mut RunDone<'_>,
         should_park: &mut ShouldPark<'_>,
         park: &mut Park<'_>,
+        abandon: &Abandon<'_>,
     ) {
-        run_lanes::<F64x8>(next, done, None, should_park, park)
+        run_lanes::<F64x8>(next, done, None, should_park, park, abandon)
     }
 
     #[target_feature(enable = "avx2")]

@@ -100,7 +100,7 @@ pub fn simulate_with_torques(
         integral: [0.0; 4],
         record: TorqueRecord::default(),
     };
-    crate::averaged::prefix_observed(
+    let prefix = crate::averaged::prefix_observed(
         &model,
         y0,
         config,
@@ -108,7 +108,11 @@ pub fn simulate_with_torques(
         Some(&mut |t, parts: &[nalgebra::Vector3<f64>; 4], step_end| {
             recorder.step(t, parts.map(|p| p.norm_squared()), None, step_end);
         }),
+        &|| cancel.load(std::sync::atomic::Ordering::SeqCst),
     );
+    if prefix.is_some_and(|p| p.abandoned) {
+        return None;
+    }
     let mut on_step = |t: f64, y: &StateVector| {
         let omega = V3::new(y[0], y[1], y[2]);
         let q = [y[3], y[4], y[5], y[6]];

@@ -86,6 +86,14 @@ pub enum Outcome {
         /// Time reached, days.
         t_days: f64,
     },
+    /// Cancelled in its spin-averaged part at `t_days`: no result. Such a
+    /// run is handed back (parked) at once, never to a batch's `done`;
+    /// this outcome is what it ends with should it be resumed all the
+    /// same.
+    Interrupted {
+        /// Time reached, days.
+        t_days: f64,
+    },
 }
 
 impl Outcome {
@@ -115,6 +123,9 @@ impl Outcome {
         if let Some(t_days) = time("step size collapsed at t = ") {
             return Some(Outcome::StepSizeCollapse { t_days });
         }
+        if let Some(t_days) = time("interrupted in its spin-averaged part at t = ") {
+            return Some(Outcome::Interrupted { t_days });
+        }
         time("step limit reached at t = ").map(|t_days| Outcome::StepLimit { t_days })
     }
 
@@ -127,6 +138,9 @@ impl Outcome {
                 Some(format!("step size collapsed at t = {t_days:.6} days"))
             }
             Outcome::StepLimit { t_days } => Some(format!("step limit reached at t = {t_days:.6} days")),
+            Outcome::Interrupted { t_days } => {
+                Some(format!("interrupted in its spin-averaged part at t = {t_days:.6} days"))
+            }
         }
     }
 }
@@ -196,7 +210,8 @@ pub fn simulate_cancellable(
     cancel: &std::sync::atomic::AtomicBool,
 ) -> Option<RunResult> {
     use std::sync::atomic::Ordering;
-    simulate_one(params, y0, config, None, &mut |_| cancel.load(Ordering::SeqCst))
+    let cancelled = || cancel.load(Ordering::SeqCst);
+    simulate_one(params, y0, config, None, &mut |_| cancelled(), &cancelled)
 }
 
 /// [`simulate_observed`] and [`simulate_cancellable`] at once: `on_step`
@@ -211,7 +226,8 @@ pub(crate) fn simulate_observed_cancellable(
 ) -> Option<RunResult> {
     use std::sync::atomic::Ordering;
     let mut observer = |_: u64, t: f64, y: &StateVector| on_step(t, y);
-    simulate_one(params, y0, config, Some(&mut observer), &mut |_| cancel.load(Ordering::SeqCst))
+    let cancelled = || cancel.load(Ordering::SeqCst);
+    simulate_one(params, y0, config, Some(&mut observer), &mut |_| cancelled(), &cancelled)
 }
 
 /// The times (s) of sample `next_sample` (every `sample_dt` s, if any) and
@@ -235,13 +251,15 @@ pub(crate) fn next_stops(
 }
 
 /// One run on the scalar path, observed after every step by `on_step`,
-/// dropped (None) once `stop` says so.
+/// dropped (None) once `stop` says so; `abandon` (true once `stop` is)
+/// stops a spin-averaged part within a step.
 fn simulate_one(
     params: &Params,
     y0: &StateVector,
     config: &RunConfig,
     on_step: Option<&mut StepObserver<'_>>,
     stop: &mut ShouldPark<'_>,
+    abandon: &Abandon<'_>,
 ) -> Option<RunResult> {
     let mut input = Some(RunInput { params: params.clone(), initial_state: *y0, config: config.clone() });
     let mut result = None;
@@ -252,6 +270,7 @@ fn simulate_one(
         stop,
         // Parked only when stopped: dropped, as no one goes on with it.
         &mut |_| {},
+        abandon,
     );
     result
 }
@@ -265,6 +284,12 @@ pub type NextWork<'a> = dyn FnMut() -> Option<Work> + 'a;
 pub type ShouldPark<'a> = dyn FnMut(usize) -> bool + 'a;
 /// Where a batch puts the runs it parks.
 pub type Park<'a> = dyn FnMut(Box<ParkedRun>) + 'a;
+/// Asked before every step of a run's spin-averaged part (which runs where
+/// the run starts, before the lanes step): true once the caller is
+/// cancelling (and never before: a run stopped so is no result). The run
+/// is then parked at once, marked [`Outcome::Interrupted`], and its
+/// batch's next `should_park` must say true.
+pub type Abandon<'a> = dyn Fn() -> bool + 'a;
 
 /// Work for a batch.
 #[allow(clippy::large_enum_variant)] // one per run handed out: its size does not matter
@@ -297,9 +322,9 @@ impl ParkedRun {
 
     /// A run at its start, as if parked before its first step: t = 0, its
     /// derivative, first step size and first observation in place.
-    fn start(token: u64, input: RunInput) -> Self {
+    fn start(token: u64, input: RunInput, abandon: &Abandon<'_>) -> Self {
         let (rtol, atol) = (input.config.integrator.rtol, input.config.integrator.atol);
-        let (run, model, y, f0, first) = LaneRun::start(token, input);
+        let (run, model, y, f0, first) = LaneRun::start(token, input, abandon);
         let mut accumulator = OrbitAccumulator::new();
         accumulator.start_lane(0, run.t, &first);
         Self { run, model, y, f0, rtol, atol, accumulator }
@@ -343,13 +368,17 @@ struct LaneRun {
 impl LaneRun {
     /// The run at its start (t = 0, or where the spin-averaged part handed
     /// over), its model, state, derivative and observation there.
-    fn start(token: u64, input: RunInput) -> (Self, ModelLanes<f64>, StateVector, StateVector, Observables) {
+    fn start(
+        token: u64,
+        input: RunInput,
+        abandon: &Abandon<'_>,
+    ) -> (Self, ModelLanes<f64>, StateVector, StateVector, Observables) {
         let RunInput { params, initial_state, config } = input;
         let model = ModelLanes::from_params(&params);
         let horizon = config.horizon_days * SECONDS_PER_DAY;
         let sample_dt = config.sample_interval_days.map(|d| d * SECONDS_PER_DAY);
         let period = params.orbit().draconic_period();
-        let prefix = crate::averaged::prefix(&model, &initial_state, &config, period);
+        let prefix = crate::averaged::prefix(&model, &initial_state, &config, period, abandon);
         let (t, y) = prefix.as_ref().map_or((0.0, initial_state), |p| (p.t, p.y));
         let f0 = model.rhs(&model.base(t), t, 0.0, &y);
         let controller = Controller::start(&model, &config.integrator, t, &y, &f0);
@@ -367,6 +396,9 @@ impl LaneRun {
                 prefix_stats = p.stats;
                 handover_days = p.handed_over.then_some(t / SECONDS_PER_DAY);
                 pending = p.failure.map(Outcome::of_step_error);
+                if p.abandoned {
+                    pending = Some(Outcome::Interrupted { t_days: t / SECONDS_PER_DAY });
+                }
             }
             None => {
                 // Asked for, averaging declined: the full model from the start.
@@ -523,10 +555,11 @@ pub(crate) fn run_lanes<R: Real>(
     mut on_step: Option<&mut StepObserver<'_>>,
     should_park: &mut ShouldPark<'_>,
     park: &mut Park<'_>,
+    abandon: &Abandon<'_>,
 ) {
     let mut batch = Batch::<R>::new();
     loop {
-        let refilled = batch.refill(next, on_step.as_deref_mut());
+        let refilled = batch.refill(next, on_step.as_deref_mut(), park, abandon);
         // The caller may want the runs in flight elsewhere (when it has
         // nothing left to start and another thread is idle, or fewer lanes
         // would do).
@@ -605,9 +638,17 @@ impl<R: Real> Batch<R> {
     }
 
     /// Fills the empty lanes with the work `next` hands out (a new run, or
-    /// a parked one with every bit it had); whether any lane was filled.
+    /// a parked one with every bit it had); whether any lane was filled. A
+    /// new run whose spin-averaged part `abandon` stopped goes to `park`
+    /// at once, and no more work is taken.
     #[inline(always)]
-    fn refill(&mut self, next: &mut NextWork<'_>, mut on_step: Option<&mut StepObserver<'_>>) -> bool {
+    fn refill(
+        &mut self,
+        next: &mut NextWork<'_>,
+        mut on_step: Option<&mut StepObserver<'_>>,
+        park: &mut Park<'_>,
+        abandon: &Abandon<'_>,
+    ) -> bool {
         let mut refilled = false;
         for i in 0..R::LANES {
             if self.runs[i].is_some() || self.exhausted {
@@ -619,7 +660,11 @@ impl<R: Real> Batch<R> {
             };
             let parked = match work {
                 Work::Start(token, input) => {
-                    let parked = ParkedRun::start(token, input);
+                    let parked = ParkedRun::start(token, input, abandon);
+                    if matches!(parked.run.pending, Some(Outcome::Interrupted { .. })) {
+                        park(Box::new(parked));
+                        break;
+                    }
                     if let Some(observer) = on_step.as_deref_mut() {
                         // At the run's start: t = 0, or where its
                         // spin-averaged part handed over.

@@ -268,6 +268,64 @@ fn the_step_limit_counts_the_averaged_steps_too() {
     assert_eq!(run.stats.steps, 500);
 }
 
+#[test]
+fn a_cancelled_run_stops_in_its_averaged_part_and_is_parked_never_delivered() {
+    use std::cell::Cell;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    // 40 years averaged from 2 deg/s: about a million averaged steps
+    // unless stopped.
+    let p = params(1.0);
+    let y0 = flat_spin(p.orbit(), 30.0, 120.0, 2.0);
+    let config =
+        config(40.0 * 365.25, Some(Averaging { threshold: 10.0, phase: 1.3, precession_phase: 0.0 }));
+    let input = engine::RunInput { params: p.clone(), initial_state: y0, config: config.clone() };
+    for width in LaneWidth::supported() {
+        // The caller cancels at its 200th question: the part stops there.
+        let asked = Cell::new(0u32);
+        let cancelled = || {
+            asked.set(asked.get() + 1);
+            asked.get() > 200
+        };
+        let (mut delivered, mut parked) = (Vec::new(), Vec::new());
+        let mut work = Some(engine::Work::Start(7, input.clone()));
+        engine::run_batch_parking(
+            width,
+            &mut || work.take(),
+            &mut |token, _| delivered.push(token),
+            &mut |_| asked.get() > 200,
+            &mut |run| parked.push(run),
+            &cancelled,
+        );
+        assert!(delivered.is_empty(), "{width}: a cancelled run is no result");
+        assert_eq!(parked.iter().map(|r| r.token()).collect::<Vec<_>>(), [7], "{width}");
+        assert_eq!(asked.get(), 201, "{width}: asked before every step, and stopped at the first yes");
+        // Resumed all the same, it ends as interrupted, not as a result.
+        let mut resume = parked.pop().map(engine::Work::Resume);
+        let mut outcome = None;
+        engine::run_batch_parking(
+            width,
+            &mut || resume.take(),
+            &mut |_, r| outcome = Some(r.outcome),
+            &mut |_| false,
+            &mut |_| unreachable!("nothing parks"),
+            &|| false,
+        );
+        let outcome = outcome.expect("delivered");
+        assert!(matches!(outcome, engine::Outcome::Interrupted { .. }), "{outcome:?}");
+        let reason = outcome.reason().unwrap();
+        assert!(reason.starts_with("interrupted in its spin-averaged part at t = "), "{reason}");
+        let read = engine::Outcome::from_reason(&reason).expect("a reason runs.arrow can be read back by");
+        assert_eq!(read.reason().as_deref(), Some(reason.as_str()));
+    }
+    // The scalar path's cancellation: the flag set, the run ends at once
+    // (None), though its averaged part is 40 years long.
+    let flag = AtomicBool::new(true);
+    assert!(engine::simulate_cancellable(&p, &y0, &config, &flag).is_none());
+    flag.store(false, Ordering::SeqCst);
+    let short = RunConfig { horizon_days: 2.0, ..config };
+    assert!(engine::simulate_cancellable(&p, &y0, &short, &flag).is_some_and(|r| r.outcome.is_completed()));
+}
+
 /// A rod spun about its axis (the smallest moment, ten times smaller than
 /// the others), braked with an e-folding time of about five days: it cones
 /// ten times slower than it spins, so the gravity gradient's wobble,

@@ -248,6 +248,7 @@ fn runs_parked_mid_way_and_resumed_in_other_lanes_give_the_scalar_bits() {
                 asked == 300
             },
             &mut |p| parked.push(p),
+            &|| false,
         );
         assert!(!parked.is_empty(), "{first}: the batch parked its runs");
         // Resume them in every other width in turn (with the runs not yet
@@ -273,6 +274,7 @@ fn runs_parked_mid_way_and_resumed_in_other_lanes_give_the_scalar_bits() {
                     asked.is_multiple_of(2000)
                 },
                 &mut |p| again.push(p),
+                &|| false,
             );
             parked = pool;
             parked.extend(again);

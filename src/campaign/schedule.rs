@@ -269,6 +269,8 @@ impl Schedule {
                         self.pool_len.fetch_add(1, Ordering::SeqCst);
                         self.live.fetch_sub(1, Ordering::SeqCst);
                     },
+                    // Cancelled: a new run's spin-averaged part stops too.
+                    &|| self.cancelled(),
                 );
             }));
             if batch.is_err() {
