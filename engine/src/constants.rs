@@ -21,6 +21,12 @@ pub const DIPOLE_TILT_DEG: f64 = 11.55;
 pub const SECONDS_PER_DAY: f64 = 86_400.0;
 /// Days in a (Julian) year, the unit of every `_years` value.
 pub const DAYS_PER_YEAR: f64 = 365.25;
+/// The longest horizon a run may have, years. Every angle of a run's orbit
+/// then stays within despin's own sine and cosine (2e8 rad: 5,000 years
+/// of the argument of latitude even at the surface), so a result is the
+/// same on every platform; beyond, the standard library's would take over.
+/// No satellite in a low orbit lasts longer.
+pub const MAX_HORIZON_YEARS: f64 = 1000.0;
 
 /// The dipole field's constant mu_0 mu_E / (4 pi), T m^3.
 pub const DIPOLE_CONSTANT: f64 = MU_0 * EARTH_DIPOLE_A_M2 / (4.0 * std::f64::consts::PI);

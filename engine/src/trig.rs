@@ -247,6 +247,18 @@ mod tests {
     }
 
     #[test]
+    fn the_longest_horizon_at_the_surface_stays_in_despins_own_code() {
+        // The fastest circular orbit (at the Earth's surface, on the
+        // equator, where the draconic rate is largest, below 1.01 n).
+        let orbit = crate::Orbit::new(&crate::OrbitElements { altitude_km: 1e-6, ..Default::default() });
+        let seconds = crate::constants::MAX_HORIZON_YEARS * 365.25 * 86_400.0;
+        let largest = 1.01 * orbit.mean_motion * seconds + std::f64::consts::TAU;
+        assert!(largest < OWN_LIMIT / 4.0, "{largest:e}");
+        // The Earth's rotation angle, in IGRF's frame: slower still.
+        assert!(crate::constants::EARTH_ROTATION_RAD_S * seconds < largest);
+    }
+
+    #[test]
     fn every_angle_of_a_century_at_200_km_stays_in_despins_own_code() {
         // The argument of latitude after 100 years at 200 km, any
         // inclination (the draconic rate, largest on the equator, stays

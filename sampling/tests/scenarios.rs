@@ -123,6 +123,11 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
         ("inclination_deg = 98.3", "inclination_deg = 200", "bad.toml:5:|orbit.inclination_deg|0..180"),
         ("horizon_years = 1", "horizon_years = -1", "bad.toml:2:|horizon_years|positive"),
         (
+            "horizon_years = 1",
+            "horizon_years = 1e5",
+            "bad.toml:2:|horizon_years|at most 1000 years, got 100000",
+        ),
+        (
             "direction = \"x\"",
             "direction = \"w\"",
             "bad.toml:13:|body.residual_moment.direction|unknown direction",

@@ -219,6 +219,17 @@ impl ScenarioFile {
         if !(self.horizon_years.is_finite() && self.horizon_years > 0.0) {
             return e("horizon_years", format!("must be a positive number, got {}", self.horizon_years));
         }
+        let most = engine::constants::MAX_HORIZON_YEARS;
+        if self.horizon_years > most {
+            return e(
+                "horizon_years",
+                format!(
+                    "at most {most} years, got {} (the orbit's angles then stay within despin's own \
+                     trigonometry, the same bits on every platform; no satellite in a low orbit lasts longer)",
+                    self.horizon_years
+                ),
+            );
+        }
         if !(self.sample_interval_days.is_finite() && self.sample_interval_days > 0.0) {
             return e(
                 "sample_interval_days",
