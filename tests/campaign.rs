@@ -716,3 +716,57 @@ fn a_campaign_of_stages_drawn_tumbling_is_averaged_over_their_precession_and_mer
     ok(&despin(&["merge", "-o", "merged", "s1", "s2"], &dir));
     assert_eq!(bytes(dir.join("merged/runs.arrow")), bytes(dir.join("on/runs.arrow")));
 }
+
+#[test]
+fn a_campaign_cancelled_in_its_runs_averaged_parts_keeps_only_finished_runs_and_resumes_to_the_same_bytes() {
+    use despin::campaign::{ProgressMode, RunArgs, Snapshot, run_campaign};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::{Arc, Mutex};
+    // Runs averaged from start to end (two years from 2 deg/s under F0:
+    // the spin stays above ten times the orbital rate), so that a run in
+    // flight is in its averaged part when the campaign is cancelled.
+    let dir = temp_dir("cancel-averaged");
+    let text = "name = \"spun\"\nseed = 4\nhorizon_years = 2\nsample_interval_days = 5\n\
+                [sampling]\ndesign = \"monte-carlo\"\nruns = 24\n[orbit]\naltitude_km = 700\ninclination_deg = 98.2\n\
+                [body]\ninertia_kg_m2 = [2750, 2570, 4070]\n[body.magnetic_tensor]\nkind = \"spherical\"\nscale_s_m4 = 6.25e4\n\
+                [initial]\nomega_deg_s = 2.0\ndirection = \"isotropic\"\n";
+    std::fs::write(dir.join("spun.toml"), text).unwrap();
+    ok(&despin(&["run", "spun.toml", "-o", "whole"], &dir));
+    let (whole, _) = read_runs(&dir.join("whole/runs.arrow")).unwrap();
+    assert!(whole.iter().all(|r| r.averaged), "every run averaged");
+    let to_the_end = whole.iter().filter(|r| r.handover_days.is_none()).count();
+    assert!(to_the_end >= 20, "{to_the_end} of 24 averaged to the end");
+    let loaded = despin::load_scenario(dir.join("spun.toml").to_str().unwrap()).unwrap();
+    let cancel = Arc::new(AtomicBool::new(false));
+    let shared = Arc::new(Mutex::new(Snapshot::default()));
+    let args = RunArgs {
+        threads: Some(1),
+        progress: ProgressMode::Shared(shared.clone()),
+        notes: despin::notes::Notes::kept(),
+        cancel: Some(cancel.clone()),
+        ..RunArgs::new("spun.toml", &dir.join("part"))
+    };
+    // Cancelled once the first run is done.
+    let watcher = {
+        let (cancel, shared) = (cancel.clone(), shared.clone());
+        std::thread::spawn(move || {
+            while shared.lock().unwrap().done == 0 {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            cancel.store(true, Ordering::SeqCst);
+        })
+    };
+    let result = run_campaign(&loaded, &args);
+    watcher.join().unwrap();
+    let Err(despin::Failure::Interrupted(message)) = result else { panic!("not interrupted: {result:?}") };
+    assert!(message.contains("resume to continue"), "{message}");
+    // What is on disk is finished runs only, each as the whole campaign
+    // has it (none written as failed or cut short).
+    let status = despin(&["status", "part"], &dir);
+    let said =
+        String::from_utf8_lossy(&status.stdout).into_owned() + &String::from_utf8_lossy(&status.stderr);
+    assert!(said.contains("0 failed") && !said.contains("24/24"), "{said}");
+    ok(&despin(&["run", "spun.toml", "-o", "part", "--resume"], &dir));
+    assert_eq!(bytes(dir.join("part/runs.arrow")), bytes(dir.join("whole/runs.arrow")));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
