@@ -279,6 +279,12 @@ fn an_obj_box_and_plate_push_as_the_box_panel_builder_does() {
     let e = refused(&flat);
     assert_eq!(e.key, "body.shape.obj[0].f");
     assert!(e.message.contains("triangle 1: its corners are in a line"), "{e}");
+    // A corner so far out that the area overflows is not said to be flat.
+    let huge = obj.replacen("[5, 1.3, 1.4]]", "[5, 1.3, 1e300]]", 1);
+    assert_ne!(huge, obj);
+    let e = refused(&huge);
+    assert_eq!(e.key, "body.shape.obj[0].f");
+    assert!(e.message.contains("triangle 1: its area overflows"), "{e}");
     let e = refused(&obj.replace("diffuse = 0.22", "diffuse = 0.99"));
     assert_eq!(e.key, "body.shape.groups.panel");
     let e = refused(&obj.replace("kind = \"obj\"\n", "kind = \"obj\"\nradius_m = 1.0\n"));

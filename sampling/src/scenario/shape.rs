@@ -911,7 +911,16 @@ impl ShapeSection {
                         );
                     }
                     let (area, ..) = triangle(&t.v, scale, com);
-                    if area == 0.0 || !area.is_finite() {
+                    if !area.is_finite() {
+                        return e(
+                            &format!("obj[{i}].f"),
+                            format!(
+                                "triangle {}: its area overflows (corners of metres in body axes)",
+                                i + 1
+                            ),
+                        );
+                    }
+                    if area == 0.0 {
                         return e(
                             &format!("obj[{i}].f"),
                             format!("triangle {}: its corners are in a line (no area)", i + 1),
