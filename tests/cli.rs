@@ -171,6 +171,10 @@ fn small_mistakes_get_messages_that_say_what_to_do() {
         assert!(err.contains("afile: is a file, not a directory (-o names a directory)"), "{args:?}: {err}");
     }
     assert_eq!(std::fs::read_to_string(dir.join("afile")).unwrap(), "mine");
+    // A campaign directory that is not there, or is a file.
+    assert!(message(&["status", "nowhere"]).contains("despin: nowhere: no such directory"));
+    assert!(message(&["extend", "nowhere", "--runs", "5"]).contains("despin: nowhere: no such directory"));
+    assert!(message(&["status", "afile"]).contains("despin: afile: is a file, not a campaign directory"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

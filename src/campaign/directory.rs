@@ -99,8 +99,7 @@ impl Manifest {
     /// Reads `DIR/manifest.toml`.
     pub fn read(dir: &Path) -> Result<Manifest, Failure> {
         let path = dir.join("manifest.toml");
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| Failure::Input(format!("{}: {e} (not a campaign directory?)", path.display())))?;
+        let text = std::fs::read_to_string(&path).map_err(|e| unreadable_campaign_file(dir, &path, &e))?;
         Manifest::parse(&text)
             .ok_or_else(|| Failure::Input(format!("{}: not a despin manifest", path.display())))
     }
@@ -207,6 +206,18 @@ fn not_this_campaign(path: &Path, hash: Option<&str>, manifest: &Manifest) -> Fa
         hash.unwrap_or("none"),
         manifest.scenario_hash
     ))
+}
+
+/// Why `path`, a file of the campaign directory `dir`, could not be read:
+/// `dir` itself missing or a file is said so; else the file's error.
+pub fn unreadable_campaign_file(dir: &Path, path: &Path, e: &std::io::Error) -> Failure {
+    if !dir.exists() {
+        return Failure::Input(format!("{}: no such directory", dir.display()));
+    }
+    if !dir.is_dir() {
+        return Failure::Input(format!("{}: is a file, not a campaign directory", dir.display()));
+    }
+    Failure::Input(format!("{}: {e} (not a campaign directory?)", path.display()))
 }
 
 /// The files a campaign directory holds besides its manifest: a directory

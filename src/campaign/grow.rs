@@ -99,7 +99,7 @@ pub fn extend_command(extent: Extent, args: &RunArgs) -> Result<(), Failure> {
     let out = &args.out;
     let path = out.join("scenario.toml");
     let text = std::fs::read_to_string(&path)
-        .map_err(|e| input(format!("{}: {e} (not a campaign directory?)", path.display())))?;
+        .map_err(|e| super::directory::unreadable_campaign_file(out, &path, &e))?;
     let loaded =
         crate::load::from_text(&text, &path.display().to_string()).map_err(|e| input(e.to_string()))?;
     let size: Size =
