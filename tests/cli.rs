@@ -69,16 +69,33 @@ fn simulate_writes_a_trajectory_with_the_contract_columns_and_metadata() {
     // A name with a dot but no table extension keeps its whole name: two
     // such names never write one file.
     for name in ["run_0.5", "run_0.25"] {
-        let out =
-            despin(&["simulate", "short.toml", "-o", name, "--orbits", &format!("{name}-orbits")], &dir);
+        let orbits = format!("{name}-orbits");
+        let out = despin(
+            &["simulate", "short.toml", "-o", name, "--orbits", &orbits, "--plots", "--torques"],
+            &dir,
+        );
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let said = String::from_utf8_lossy(&out.stderr);
         assert!(said.contains(&format!("wrote {name}.arrow")), "{said}");
     }
-    for file in ["run_0.5.arrow", "run_0.25.arrow", "run_0.5-orbits.arrow", "run_0.25-orbits.arrow"] {
+    for file in [
+        "run_0.5.arrow",
+        "run_0.25.arrow",
+        "run_0.5-orbits.arrow",
+        "run_0.25-orbits.arrow",
+        // The figures likewise: each name's own.
+        "run_0.5.png",
+        "run_0.25.png",
+        "run_0.5-torques.svg",
+        "run_0.25-torques.svg",
+    ] {
         assert!(dir.join(file).is_file(), "{file}");
     }
-    assert!(!dir.join("run_0.arrow").exists());
+    assert!(!dir.join("run_0.arrow").exists() && !dir.join("run_0.png").exists());
+    // And plot takes the name simulate was given.
+    let out = despin(&["plot", "run_0.5", "--orbits", "run_0.5-orbits", "-o", "figs"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.join("figs/run_0.5.png").is_file() && dir.join("figs/run_0.5.svg").is_file());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -4,6 +4,18 @@ use crate::Failure;
 use crate::figures::*;
 use std::path::{Path, PathBuf};
 
+/// `path`, or where it is missing the table file `simulate -o path` wrote
+/// ([`crate::commands::simulate::table_name`], Arrow or Parquet) if one
+/// exists.
+fn as_written(path: &Path) -> PathBuf {
+    let arrow = crate::commands::simulate::table_name(path);
+    let written = [arrow.with_extension("parquet"), arrow].into_iter().rfind(|p| p.is_file());
+    match written {
+        Some(file) if !path.exists() => file,
+        _ => path.to_path_buf(),
+    }
+}
+
 /// `despin plot INPUT [--orbits FILE] [--map X,Y] [--against OTHER]`: a
 /// trajectory file (with its per-orbit statistics), a campaign directory, a
 /// campaign's regime map over two factors, or two campaigns' regimes over
@@ -36,6 +48,10 @@ pub fn plot_command(
             input.display()
         )));
     }
+    // A trajectory named as `simulate -o` was given it (`-o run_0.5`
+    // writes run_0.5.arrow).
+    let (input, orbits) = (as_written(input), orbits.map(as_written));
+    let (input, orbits) = (input.as_path(), orbits.as_deref());
     let per_orbit = match orbits {
         Some(path) => Some(analysis::io::read_table(path)?.1),
         None => None,
