@@ -182,12 +182,8 @@ fn bench_averaging(dir: &Path) {
         format!(
             "name = \"avg\"\nseed = 3\nhorizon_years = 40\nsample_interval_days = 5\n[sampling]\n\
              design = \"monte-carlo\"\nruns = 8\n{body}[initial]\nomega_deg_s = {omega_deg_s}\n\
-             direction = \"isotropic\"\n{}",
-            if averaging {
-                "[integrator]\naveraging = \"auto\"\n"
-            } else {
-                "[integrator]\naveraging = \"off\"\n"
-            }
+             direction = \"isotropic\"\n[integrator]\naveraging = \"{}\"\n",
+            if averaging { "auto" } else { "off" }
         )
     };
     let cpu_per_run = |name: &str, text: String| cpu_per_run(dir, name, text, 8);

@@ -15,6 +15,16 @@ pub fn format_of(path: &Path) -> TableFormat {
     if path.extension().is_some_and(|e| e == "parquet") { TableFormat::Parquet } else { TableFormat::Arrow }
 }
 
+/// `path` with `.ext` added after its whole name (where
+/// `Path::with_extension` would replace what follows its last dot:
+/// `run_0.5` is `run_0.5.png`, not `run_0.png`).
+pub fn added_extension(path: &Path, ext: &str) -> std::path::PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".");
+    name.push(ext);
+    name.into()
+}
+
 /// One run integrated with its full trajectory.
 pub struct Simulated {
     /// The trajectory table (trajectory.arrow's columns and metadata).

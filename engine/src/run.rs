@@ -209,9 +209,7 @@ pub fn simulate_cancellable(
     config: &RunConfig,
     cancel: &std::sync::atomic::AtomicBool,
 ) -> Option<RunResult> {
-    use std::sync::atomic::Ordering;
-    let cancelled = || cancel.load(Ordering::SeqCst);
-    simulate_one(params, y0, config, None, &mut |_| cancelled(), &cancelled)
+    simulate_one(params, y0, config, None, cancel)
 }
 
 /// [`simulate_observed`] and [`simulate_cancellable`] at once: `on_step`
@@ -224,10 +222,8 @@ pub(crate) fn simulate_observed_cancellable(
     on_step: &mut dyn FnMut(f64, &StateVector),
     cancel: &std::sync::atomic::AtomicBool,
 ) -> Option<RunResult> {
-    use std::sync::atomic::Ordering;
     let mut observer = |_: u64, t: f64, y: &StateVector| on_step(t, y);
-    let cancelled = || cancel.load(Ordering::SeqCst);
-    simulate_one(params, y0, config, Some(&mut observer), &mut |_| cancelled(), &cancelled)
+    simulate_one(params, y0, config, Some(&mut observer), cancel)
 }
 
 /// The times (s) of sample `next_sample` (every `sample_dt` s, if any) and
@@ -251,26 +247,26 @@ pub(crate) fn next_stops(
 }
 
 /// One run on the scalar path, observed after every step by `on_step`,
-/// dropped (None) once `stop` says so; `abandon` (true once `stop` is)
-/// stops a spin-averaged part within a step.
+/// dropped (None) once `cancel` is set, within a step of the full model or
+/// of a spin-averaged part.
 fn simulate_one(
     params: &Params,
     y0: &StateVector,
     config: &RunConfig,
     on_step: Option<&mut StepObserver<'_>>,
-    stop: &mut ShouldPark<'_>,
-    abandon: &Abandon<'_>,
+    cancel: &std::sync::atomic::AtomicBool,
 ) -> Option<RunResult> {
+    let cancelled = || cancel.load(std::sync::atomic::Ordering::SeqCst);
     let mut input = Some(RunInput { params: params.clone(), initial_state: *y0, config: config.clone() });
     let mut result = None;
     run_lanes::<f64>(
         &mut || input.take().map(|i| Work::Start(0, i)),
         &mut |_, r| result = Some(r),
         on_step,
-        stop,
-        // Parked only when stopped: dropped, as no one goes on with it.
+        &mut |_| cancelled(),
+        // Parked only when cancelled: dropped, as no one goes on with it.
         &mut |_| {},
-        abandon,
+        &cancelled,
     );
     result
 }

@@ -279,11 +279,8 @@ impl CampaignDir {
     /// read (never a reason to start a new campaign over its files).
     pub fn existing_manifest(&self) -> Result<Option<Manifest>, Failure> {
         let dir = &self.path;
-        if dir.exists() && !dir.is_dir() {
-            return Err(Failure::Input(crate::failure::not_a_directory(dir)));
-        }
         if !dir.is_dir() {
-            // Not there yet.
+            // Not there yet (or a file: making it says so).
             return Ok(None);
         }
         let path = self.manifest_path();

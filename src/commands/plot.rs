@@ -8,12 +8,14 @@ use std::path::{Path, PathBuf};
 /// ([`crate::commands::simulate::table_name`], Arrow or Parquet) if one
 /// exists.
 fn as_written(path: &Path) -> PathBuf {
-    let arrow = crate::commands::simulate::table_name(path);
-    let written = [arrow.with_extension("parquet"), arrow].into_iter().rfind(|p| p.is_file());
-    match written {
-        Some(file) if !path.exists() => file,
-        _ => path.to_path_buf(),
+    if path.exists() {
+        return path.to_path_buf();
     }
+    let arrow = crate::commands::simulate::table_name(path);
+    [arrow.with_extension("parquet"), arrow]
+        .into_iter()
+        .rfind(|p| p.is_file())
+        .unwrap_or_else(|| path.to_path_buf())
 }
 
 /// `despin plot INPUT [--orbits FILE] [--map X,Y] [--against OTHER]`: a

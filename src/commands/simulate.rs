@@ -14,11 +14,7 @@ use crate::{Failure, load_scenario};
 pub fn table_name(path: &Path) -> PathBuf {
     match path.extension().and_then(|e| e.to_str()) {
         Some("arrow" | "parquet") => path.to_path_buf(),
-        _ => {
-            let mut name = path.as_os_str().to_owned();
-            name.push(".arrow");
-            PathBuf::from(name)
-        }
+        _ => added_extension(path, "arrow"),
     }
 }
 

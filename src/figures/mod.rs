@@ -32,14 +32,7 @@ macro_rules! render {
             Format::Both => &["png", "svg"],
         };
         for ext in formats {
-            // The extension added, not put in place of what follows a dot
-            // in the stem (`run_0.5` is `run_0.5.png`, not `run_0.png`).
-            let path = {
-                let mut name = stem.as_os_str().to_owned();
-                name.push(".");
-                name.push(ext);
-                PathBuf::from(name)
-            };
+            let path = crate::simulate::added_extension(stem, ext);
             let mut bytes: Vec<u8> = Vec::new();
             let result: DrawResult = if *ext == "png" {
                 // Drawn into memory and encoded there, so that the file goes
