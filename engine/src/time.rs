@@ -50,6 +50,11 @@ pub enum EpochError {
     /// An hour, minute or second out of range.
     #[error("`{0}`: no such time of day")]
     NoSuchTime(String),
+    /// A leap second (23:59:60), which a uniform time scale has no place for.
+    #[error(
+        "`{0}`: a leap second, which despin's time (UTC without leap seconds) does not hold; give 23:59:59 or the next day's 00:00:00"
+    )]
+    LeapSecond(String),
 }
 
 /// Days from 1970-01-01 to J2000's date, 2000-01-01.
@@ -99,6 +104,9 @@ impl Epoch {
                 let h: u32 = h.parse().map_err(|_| bad())?;
                 let mi: u32 = mi.parse().map_err(|_| bad())?;
                 let s: f64 = s.map_or(Ok(0.0), str::parse).map_err(|_| bad())?;
+                if h == 23 && mi == 59 && (60.0..61.0).contains(&s) {
+                    return Err(EpochError::LeapSecond(text.into()));
+                }
                 if h > 23 || mi > 59 || !(0.0..60.0).contains(&s) {
                     return Err(EpochError::NoSuchTime(text.into()));
                 }
@@ -160,6 +168,12 @@ mod tests {
         }
         assert!(Epoch::parse("2012-02-29").is_ok());
         assert_eq!(Epoch::parse("2013-06-01T10:00").unwrap(), Epoch::parse("2013-06-01T10:00:00Z").unwrap());
+        // A leap second is a real UTC time that despin's count of days has
+        // no room for: said so, with what to give instead.
+        let leap = Epoch::parse("2016-12-31T23:59:60Z").unwrap_err().to_string();
+        assert!(leap.contains("a leap second") && leap.contains("give 23:59:59"), "{leap}");
+        let late = Epoch::parse("2016-12-31T23:58:60Z").unwrap_err().to_string();
+        assert!(late.ends_with("no such time of day"), "{late}");
     }
 
     #[test]

@@ -70,6 +70,20 @@ fn objects_are_groups_of_runs_numbered_draw_by_draw() {
 }
 
 #[test]
+fn an_inline_rows_epoch_may_be_a_toml_date() {
+    // `epoch = 2014-01-01`, unquoted, is TOML's own date: the same epoch as
+    // its string, not "must be text".
+    let text = population(1, "monte-carlo")
+        .replacen("altitude_km = 700,", "altitude_km = 700, epoch = 2014-01-01,", 1)
+        .replacen("altitude_km = 800,", "altitude_km = 800, epoch = \"2014-01-01\",", 1);
+    let s = Plan::parse(&text, "pop.toml").unwrap_or_else(|e| panic!("{e}"));
+    let epoch = |j| s.run(j).unwrap().elements.epoch.map(|e| engine::time::Epoch::parse(&e).unwrap());
+    assert_eq!(epoch(0), Some(engine::time::Epoch::parse("2014-01-01").unwrap()));
+    assert_eq!(epoch(0), epoch(1));
+    assert_eq!(epoch(2), None, "a row without one has the scenario's (none)");
+}
+
+#[test]
 fn relative_distributions_spread_about_each_rows_value() {
     let s = Plan::parse(&population(400, "monte-carlo"), "pop.toml").unwrap();
     let runs = s.runs();

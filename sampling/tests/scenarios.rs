@@ -275,6 +275,13 @@ fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
     let exact =
         Plan::parse(&with(epoch, "field = \"igrf\"\nigrf_evaluation = \"exact\""), "ok.toml").unwrap();
     assert_eq!(exact.run(0).unwrap().field.igrf.unwrap().evaluation, IgrfEvaluation::Exact);
+    // TOML's own dates, unquoted, are the same epochs as their strings.
+    for date in ["epoch = 2013-06-01T00:00:00Z", "epoch = 2013-06-01", "epoch = 2013-06-01T00:00:00"] {
+        let plan = Plan::parse(&with(date, "field = \"igrf\"\nigrf_degree = 8"), "ok.toml").unwrap();
+        let field = plan.run(0).unwrap().field.igrf.unwrap();
+        let parsed = engine::time::Epoch::parse(&field.epoch).unwrap();
+        assert_eq!(parsed, engine::time::Epoch::parse("2013-06-01").unwrap(), "{date}");
+    }
     for (orbit_extra, model, expected) in [
         (epoch, "igrf_evaluation = \"ephemeris\"", "|model.igrf_evaluation|applies to field = \"igrf\" only"),
         (
@@ -288,6 +295,8 @@ fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
         (epoch, "field = \"igrf\"\nigrf_degree = 14", "|model.igrf_degree|degrees 1 to 13"),
         (epoch, "field = \"igr\"", "|model.field|unknown variant `igr`"),
         (epoch, "field = [1]", "|model.field|expected `dipole` or `igrf`, got [1]"),
+        ("epoch = 2013", "field = \"igrf\"", "bad.toml:6:|orbit.epoch|expected a UTC date|got 2013"),
+        ("epoch = 2013-06-01T00:00:00+02:00", "", "|orbit.epoch|an epoch is a UTC date and time"),
     ] {
         let msg = error_of(&with(orbit_extra, model));
         for fragment in expected.split('|').filter(|f| !f.is_empty()) {

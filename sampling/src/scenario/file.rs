@@ -309,14 +309,28 @@ pub struct OrbitSection {
     #[serde(default = "zero")]
     pub u0_deg: Number,
     /// The UTC epoch of t = 0, `2013-06-01T00:00:00Z` (required for the
-    /// IGRF, which it dates and whose Earth rotation it places). Default: none.
-    #[serde(default)]
+    /// IGRF, which it dates and whose Earth rotation it places): a string,
+    /// or a TOML date or date-time, kept as its text. Default: none.
+    #[serde(default, deserialize_with = "epoch_text")]
     pub epoch: Option<String>,
     /// The local time of the ascending node at the epoch, hours (0 to 24):
     /// places the node by the Sun instead of `raan_deg`, the natural key of
     /// a Sun-synchronous orbit. Needs `epoch`. Default: none.
     #[serde(default)]
     pub ltan_hours: Option<f64>,
+}
+
+/// An epoch as its text: a string as written, or a TOML date or date-time
+/// (`epoch = 2013-06-01`, unquoted, is TOML's own date) in its RFC 3339
+/// form, which [`engine::time::Epoch::parse`] then checks like any string.
+fn epoch_text<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<String>, D::Error> {
+    match toml::Value::deserialize(d)? {
+        toml::Value::String(text) => Ok(Some(text)),
+        toml::Value::Datetime(date) => Ok(Some(date.to_string())),
+        other => Err(serde::de::Error::custom(format!(
+            "expected a UTC date, \"2013-06-01\" or \"2013-06-01T00:00:00Z\", got {other}"
+        ))),
+    }
 }
 
 /// `[body]`.

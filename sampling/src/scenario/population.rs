@@ -160,6 +160,8 @@ fn info_of(i: usize, row: &toml::Table) -> Result<ObjectInfo, RowError> {
         let text = TEXT_COLUMNS.contains(&column.as_str());
         match value {
             toml::Value::String(_) if text => {}
+            // An inline row's `epoch = 2013-06-01`: TOML's own date.
+            toml::Value::Datetime(_) if column == "epoch" => {}
             toml::Value::Integer(_) | toml::Value::Float(_) if !text => {}
             _ if text => return Err(RowError::new(i, column, format!("must be text, got {value}"))),
             _ => return Err(RowError::new(i, column, format!("must be a number, got {value}"))),
@@ -273,8 +275,10 @@ fn apply(i: usize, row: &toml::Table, cell: &mut ScenarioFile) -> Result<(), Row
         }
         Ok::<[Number; 3], RowError>(out)
     };
-    if let Some(epoch) = row.get("epoch").and_then(toml::Value::as_str) {
-        cell.orbit.epoch = Some(epoch.trim().into());
+    match row.get("epoch") {
+        Some(toml::Value::String(epoch)) => cell.orbit.epoch = Some(epoch.trim().into()),
+        Some(toml::Value::Datetime(epoch)) => cell.orbit.epoch = Some(epoch.to_string()),
+        _ => {}
     }
     let orbit = &mut cell.orbit;
     for (column, x) in [
