@@ -92,6 +92,34 @@ fn simulate_writes_a_trajectory_with_the_contract_columns_and_metadata() {
         assert!(dir.join(file).is_file(), "{file}");
     }
     assert!(!dir.join("run_0.arrow").exists() && !dir.join("run_0.png").exists());
+    // The per-orbit file is said, as the trajectory is.
+    let out = despin(&["simulate", "short.toml", "-o", "t2", "--orbits", "o2", "--format", "both"], &dir);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(said.contains("wrote o2.arrow and o2.parquet (29 orbits)"), "{said}");
+    // Names that would lose a file are refused before the run, exit 2:
+    // the per-orbit statistics named as the trajectory (one would
+    // overwrite the other), and a directory where a file belongs.
+    std::fs::create_dir_all(dir.join("adir")).unwrap();
+    for (args, expected) in [
+        (
+            &["-o", "same.arrow", "--orbits", "same.arrow"][..],
+            "--orbits same.arrow: the trajectory's file too (same.arrow)",
+        ),
+        (&["-o", "same", "--orbits", "./same"][..], "the trajectory's file too"),
+        (
+            &["-o", "same", "--orbits", "same.parquet", "--format", "both"][..],
+            "the trajectory's file too (same.arrow)",
+        ),
+        (&["-o", "."][..], "-o .: is a directory; -o names a file (e.g. ./trajectory.arrow)"),
+        (&["-o", "adir"][..], "-o adir: is a directory"),
+        (&["-o", "t3", "--orbits", "adir/"][..], "--orbits adir/: is a directory"),
+    ] {
+        let out = despin(&[&["simulate", "short.toml"][..], args].concat(), &dir);
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {said}");
+        assert!(said.contains(expected) && !said.contains("simulating"), "{args:?}: {said}");
+    }
+    assert!(!dir.join("same.arrow").exists() && !dir.join("t3.arrow").exists());
     // And plot takes the name simulate was given.
     let out = despin(&["plot", "run_0.5", "--orbits", "run_0.5-orbits", "-o", "figs"], &dir);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

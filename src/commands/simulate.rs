@@ -18,6 +18,16 @@ pub fn table_name(path: &Path) -> PathBuf {
     }
 }
 
+/// Whether two names are one file: the same name in the same directory
+/// (`t.arrow` and `./t.arrow`); the directories exist (checked before).
+fn same_file(a: &Path, b: &Path) -> bool {
+    let place = |p: &Path| {
+        let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        (dir.canonicalize().unwrap_or_else(|_| dir.to_path_buf()), p.file_name().map(|n| n.to_owned()))
+    };
+    place(a) == place(b)
+}
+
 /// Runs `run` of `scenario_arg` and writes its trajectory to `output` (and
 /// its per-orbit statistics to `orbits`), in `format` (by default the one
 /// `output`'s extension names); with `torques`, each torque beside the
@@ -31,12 +41,30 @@ pub fn simulate_command(
     format: Option<TableFormat>,
     torques: bool,
 ) -> Result<(Vec<PathBuf>, RecordBatch), Failure> {
+    let (given, given_orbits) = (output, orbits);
     let (output, orbits) = (table_name(output), orbits.map(table_name));
     let (output, orbits) = (output.as_path(), orbits.as_deref());
     let format = format.unwrap_or_else(|| format_of(output));
-    let loaded = load_scenario(scenario_arg)?;
-    let scenario = &loaded.scenario;
-    for path in std::iter::once(output).chain(orbits) {
+    let files = |path: &Path| -> Vec<PathBuf> {
+        format.extensions().iter().map(|ext| path.with_extension(ext)).collect()
+    };
+    // Every file this run will write, checked before it runs: a name that
+    // is a directory, a directory that is not there, and the per-orbit
+    // statistics named as the trajectory (the one file would overwrite the
+    // other) are refused.
+    let trajectory_files = files(output);
+    let orbit_files = orbits.map(files).unwrap_or_default();
+    for (option, name, path) in std::iter::once(("-o", given, output))
+        .chain(given_orbits.zip(orbits).map(|(name, path)| ("--orbits", name, path)))
+    {
+        if name.is_dir() || name.as_os_str().to_string_lossy().ends_with(std::path::MAIN_SEPARATOR) {
+            let example = name.join(if option == "-o" { "trajectory.arrow" } else { "orbits.arrow" });
+            return Err(Failure::Input(format!(
+                "{option} {}: is a directory; {option} names a file (e.g. {})",
+                name.display(),
+                example.display()
+            )));
+        }
         if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
             && !parent.is_dir()
         {
@@ -47,6 +75,23 @@ pub fn simulate_command(
             )));
         }
     }
+    for file in trajectory_files.iter().chain(&orbit_files) {
+        if file.is_dir() {
+            return Err(Failure::Input(format!(
+                "{}: is a directory, where a table is to go",
+                file.display()
+            )));
+        }
+    }
+    if let Some(clash) = orbit_files.iter().find(|o| trajectory_files.iter().any(|t| same_file(o, t))) {
+        return Err(Failure::Input(format!(
+            "--orbits {}: the trajectory's file too ({}); give the per-orbit statistics another name",
+            given_orbits.unwrap_or(Path::new("")).display(),
+            clash.display()
+        )));
+    }
+    let loaded = load_scenario(scenario_arg)?;
+    let scenario = &loaded.scenario;
     if let Some(spec) = scenario.run(run) {
         crate::errln!(
             "despin: simulating run {run} of {} ({} runs): rho0 {:.2} deg, sigma0 {:.2} deg, {:.1} years",
@@ -60,13 +105,18 @@ pub fn simulate_command(
     let done = simulate_run(&loaded, run, torques, &std::sync::atomic::AtomicBool::new(false))?;
     let written = write_table_files(output, std::slice::from_ref(&done.trajectory), format)
         .map_err(|e| Failure::Run(e.to_string()))?;
-    if let Some(path) = orbits {
-        write_table_files(path, std::slice::from_ref(&done.per_orbit), format)
-            .map_err(|e| Failure::Run(e.to_string()))?;
-    }
+    let orbit_files = match orbits {
+        Some(path) => write_table_files(path, std::slice::from_ref(&done.per_orbit), format)
+            .map_err(|e| Failure::Run(e.to_string()))?,
+        None => Vec::new(),
+    };
     crate::errln!("despin: {}", done.report);
-    let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
-    crate::errln!("despin: wrote {} ({} samples)", names.join(" and "), done.trajectory.num_rows());
+    let names =
+        |files: &[PathBuf]| files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" and ");
+    crate::errln!("despin: wrote {} ({} samples)", names(&written), done.trajectory.num_rows());
+    if !orbit_files.is_empty() {
+        crate::errln!("despin: wrote {} ({} orbits)", names(&orbit_files), done.per_orbit.num_rows());
+    }
     if let Some(reason) = done.failure {
         return Err(Failure::Run(format!(
             "run {run} failed: {reason} (the trajectory up to then is in the file)"
