@@ -223,6 +223,26 @@ fn output_options_select_the_runs_that_write_trajectories() {
     assert!(Plan::parse(&dodeca, "o.toml").unwrap().runs().iter().all(|r| !r.write_trajectory));
     let msg = error_of(&format!("{dodeca}[output]\ntrajectories = \"some\"\n"));
     assert!(msg.contains("output.trajectories") && msg.contains("\"all\""), "{msg}");
+    // A run the scenario does not have would write nothing, silently.
+    let msg = error_of(&format!("{dodeca}[output]\ntrajectories = [2, 20]\n"));
+    assert!(
+        msg.contains(
+            "bad.toml:18: output.trajectories: run 20 is not one of this scenario's runs, 0..19 (20 in all)"
+        ),
+        "{msg}"
+    );
+    // Where precision rounds grow the campaign, up to its max_runs.
+    let growing = dodeca.replace("direction = \"dodecahedron\"", "direction = \"isotropic\"")
+        + "[sampling]\ndesign = \"monte-carlo\"\nruns = 10\ntarget_halfwidth = 0.1\nmax_runs = 50\n";
+    let s = Plan::parse(&format!("{growing}[output]\ntrajectories = [49]\n"), "o.toml").unwrap();
+    assert_eq!(s.run_count(), 10);
+    let msg = error_of(&format!("{growing}[output]\ntrajectories = [50]\n"));
+    assert!(
+        msg.contains(
+            "run 50 is not one of this scenario's runs, 0..49 (10 in all, up to 50 as its rounds grow it)"
+        ),
+        "{msg}"
+    );
 }
 
 #[test]

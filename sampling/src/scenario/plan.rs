@@ -125,6 +125,7 @@ impl Plan {
             expanded.push(c);
         }
         let plan = Plan { file: scenario, cells: expanded, objects };
+        plan.check_trajectory_ids(text, file)?;
         // Fixed values and levels are refused with their key, at every
         // design point of a factorial and at the first points of a random
         // design (a fixed value is the same at every point; a draw is
@@ -144,6 +145,32 @@ impl Plan {
             }
         }
         Ok(plan)
+    }
+
+    /// `[output] trajectories` names runs that the scenario has (up to
+    /// `max_runs` where precision rounds may grow it): a run id beyond
+    /// them would write no trajectory, and say nothing.
+    fn check_trajectory_ids(&self, text: &str, file: &str) -> Result<(), ScenarioError> {
+        let runs = self.run_count();
+        let sampling = &self.file.sampling;
+        let bound = match (sampling.target_halfwidth, sampling.max_runs) {
+            (Some(_), Some(max)) => runs.max(max),
+            _ => runs,
+        };
+        let asked = self.cells.iter().flat_map(|c| match &c.file.output.trajectories {
+            TrajectorySelection::Runs(ids) => ids.as_slice(),
+            _ => &[],
+        });
+        if let Some(id) = asked.copied().find(|id| *id >= bound) {
+            let grows =
+                if bound > runs { format!(", up to {bound} as its rounds grow it") } else { String::new() };
+            let message = format!(
+                "run {id} is not one of this scenario's runs, 0..{} ({runs} in all{grows})",
+                bound.saturating_sub(1)
+            );
+            return Err(at_key(text, file, "output.trajectories", message));
+        }
+        Ok(())
     }
 
     /// The scenario as written (the base of every cell).
