@@ -197,16 +197,41 @@ impl TableError {
     }
 }
 
+/// A table's column names, each given and given once: a second column of
+/// one name would be read as the row's key twice (and refused by TOML as
+/// a duplicate key of the row, at the wrong column and line).
+fn unique_names(names: &[String], line: Option<usize>) -> Result<(), TableError> {
+    for (k, name) in names.iter().enumerate() {
+        if name.is_empty() {
+            let message = format!("column {} of the header has no name", k + 1);
+            return Err(TableError::new(None, line, "", message));
+        }
+        if names[..k].contains(name) {
+            let message = format!(
+                "is the name of two columns ({} and {})",
+                names.iter().position(|n| n == name).unwrap() + 1,
+                k + 1
+            );
+            return Err(TableError::new(None, line, name, message));
+        }
+    }
+    Ok(())
+}
+
 /// The rows of a CSV table: a header of column names, `#` comment lines,
 /// empty cells for "not given".
 fn csv_rows(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableError> {
     let mut reader = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(bytes);
-    let header: Vec<String> = reader
-        .headers()
-        .map_err(|e| TableError::new(None, Some(1), "", format!("not a CSV table: {e}")))?
-        .iter()
-        .map(str::to_string)
-        .collect();
+    let header =
+        reader.headers().map_err(|e| TableError::new(None, Some(1), "", format!("not a CSV table: {e}")))?;
+    // The header's line: the first that is not a comment nor empty (the
+    // reader gives no position to its header).
+    let header_line = bytes
+        .split(|b| *b == b'\n')
+        .position(|l| !l.starts_with(b"#") && !l.trim_ascii().is_empty())
+        .map_or(1, |i| i + 1);
+    let header: Vec<String> = header.iter().map(str::to_string).collect();
+    unique_names(&header, Some(header_line))?;
     if with_id && !header.iter().any(|h| h == "id") {
         return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
     }
@@ -255,6 +280,8 @@ fn arrow_rows_unguarded(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableEr
     let reader = arrow::ipc::reader::FileReader::try_new(std::io::Cursor::new(bytes.to_vec()), None)
         .map_err(|e| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}")))?;
     let schema = reader.schema();
+    let names: Vec<String> = schema.fields().iter().map(|f| f.name().clone()).collect();
+    unique_names(&names, None)?;
     if with_id && schema.column_with_name("id").is_none() {
         return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
     }

@@ -259,6 +259,12 @@ fn a_bad_row_is_refused_at_its_file_line_and_column_before_anything_runs() {
         &format!("{shown}:3: altitude_km: row 1: must be a finite number, got nan"),
     );
     refused(&TABLE.replace("id,name", "ident,name"), &format!("{shown}: id: the table needs an id column"));
+    // The header's faults, at the header's line (after the comment).
+    refused(
+        &TABLE.replace(",moment_a_m2", ",altitude_km"),
+        &format!("{shown}:2: altitude_km: is the name of two columns (4 and 15)"),
+    );
+    refused(&TABLE.replace(",moment_a_m2", ","), &format!("{shown}:2: column 15 of the header has no name"));
     refused(
         &TABLE.replace(",moment_a_m2", ",moment_a_m3"),
         &format!(
