@@ -125,8 +125,16 @@ pub fn evaluate(args: &FieldArgs) -> Result<FieldAt, Failure> {
     if !args.lon.is_finite() {
         return Err(input(format!("--lon {}: not a longitude", args.lon)));
     }
-    if !(args.alt_km.is_finite() && args.alt_km > -REFERENCE_RADIUS_M / 1e3 / 2.0) {
-        return Err(input(format!("--alt-km {}: not an altitude the model holds at", args.alt_km)));
+    if !(args.alt_km.is_finite()
+        && args.alt_km > -REFERENCE_RADIUS_M / 1e3 / 2.0
+        && args.alt_km <= engine::constants::MAX_ALTITUDE_KM)
+    {
+        return Err(input(format!(
+            "--alt-km {:?}: not an altitude the model holds at (above {} km and at most {} km, the Earth's Hill sphere)",
+            args.alt_km,
+            -REFERENCE_RADIUS_M / 1e3 / 2.0,
+            engine::constants::MAX_ALTITUDE_KM
+        )));
     }
     let model = match args.model {
         FieldModel::Igrf => Model::Igrf(Box::new(

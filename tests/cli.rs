@@ -277,6 +277,13 @@ fn field_prints_the_igrf_as_ppigrf_gives_it_and_refuses_bad_points() {
         ("--epoch", "1899-01-01", "IGRF-14 covers 1900-01-01 to 2030-01-01"),
         ("--epoch", "June", "`June`: an epoch is a UTC date and time"),
         ("--degree", "14", "degree 14: IGRF-14 has degrees 1 to 13"),
+        // Beyond the Hill sphere (the field was NaN at 1e300 km).
+        ("--alt-km", "1e300", "--alt-km 1e300: not an altitude the model holds at"),
+        (
+            "--alt-km",
+            "2e6",
+            "--alt-km 2000000.0: not an altitude the model holds at (above -3185.6 km and at most 1500000 km",
+        ),
     ] {
         let mut a: Vec<&str> = args.to_vec();
         match a.iter().position(|x| *x == flag) {

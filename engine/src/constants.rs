@@ -28,5 +28,10 @@ pub const DAYS_PER_YEAR: f64 = 365.25;
 /// No satellite in a low orbit lasts longer.
 pub const MAX_HORIZON_YEARS: f64 = 1000.0;
 
+/// The highest orbit a run may have, km above the surface: the Earth's
+/// Hill sphere (a (m_E / 3 M_sun)^(1/3) = 0.0100 AU = 1.50 million km),
+/// beyond which no orbit about the Earth is bound (the Sun's pull wins).
+pub const MAX_ALTITUDE_KM: f64 = 1.5e6;
+
 /// The dipole field's constant mu_0 mu_E / (4 pi), T m^3.
 pub const DIPOLE_CONSTANT: f64 = MU_0 * EARTH_DIPOLE_A_M2 / (4.0 * std::f64::consts::PI);

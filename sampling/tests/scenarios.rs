@@ -113,6 +113,11 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
         ),
         ("inclination_deg = 98.3", "", "|orbit.inclination_deg:|missing field"),
         (
+            "altitude_km = 770",
+            "altitude_km = 1e300",
+            "bad.toml:4:|orbit.altitude_km:|must be at most 1500000 km|Hill sphere",
+        ),
+        (
             "inclination_deg = 98.3",
             "inclination_deg = \"high\"",
             "bad.toml:5:|inclination_deg|expected a number",

@@ -622,6 +622,13 @@ impl ScenarioFile {
         if r.altitude_km <= 0.0 {
             return e("orbit.altitude_km", format!("must be above the surface, got {} km", r.altitude_km));
         }
+        if r.altitude_km > engine::constants::MAX_ALTITUDE_KM {
+            let message = format!(
+                "must be at most 1500000 km, got {} km: beyond the Earth's Hill sphere (1.5 million km) no orbit about the Earth is bound",
+                r.altitude_km
+            );
+            return e("orbit.altitude_km", message);
+        }
         if !(0.0..=180.0).contains(&r.inclination_deg) {
             return e("orbit.inclination_deg", format!("must be within 0..180, got {}", r.inclination_deg));
         }
