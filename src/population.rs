@@ -61,11 +61,26 @@ struct TableKey {
     key: &'static str,
     what: &'static str,
     with_id: bool,
+    /// The columns every row gives, and those it may add, checked here at
+    /// the table's lines (empty: the scenario checks the rows' keys, as a
+    /// population's are, with the object's id in the message).
+    columns: (&'static [&'static str], &'static [&'static str]),
 }
 
-const OBJECTS: TableKey =
-    TableKey { table: "population", key: "objects", what: "objects table", with_id: true };
-const FACETS: TableKey = TableKey { table: "body.shape", key: "facets", what: "facet table", with_id: false };
+const OBJECTS: TableKey = TableKey {
+    table: "population",
+    key: "objects",
+    what: "objects table",
+    with_id: true,
+    columns: (&[], &[]),
+};
+const FACETS: TableKey = TableKey {
+    table: "body.shape",
+    key: "facets",
+    what: "facet table",
+    with_id: false,
+    columns: (shape::FACET_COLUMNS, shape::FACET_OPTIONAL_COLUMNS),
+};
 
 /// `text` with a table-file `[population] objects` replaced by the rows
 /// of the table, and where they came from; `text` itself when it names no
@@ -85,8 +100,9 @@ pub fn inline_facets(text: &str, source: &str) -> Result<(String, Option<TableOr
 fn inline_table(
     text: &str,
     source: &str,
-    &TableKey { table, key, what, with_id }: &TableKey,
+    table_key: &TableKey,
 ) -> Result<(String, Option<TableOrigin>), ScenarioError> {
+    let &TableKey { table, key, what, .. } = table_key;
     let Some((span, Some(name))) = sampling::scenario::value_span(text, table, key) else {
         return Ok((text.to_string(), None));
     };
@@ -108,8 +124,16 @@ fn inline_table(
                 None => message,
             },
         };
-    let rows = if is_arrow(&name, &bytes) { arrow_rows(&bytes, with_id) } else { csv_rows(&bytes, with_id) }
-        .map_err(|e| table_error(e.row, e.line, &e.column, e.message))?;
+    let Table { rows } =
+        if is_arrow(&name, &bytes) { arrow_rows(&bytes, table_key) } else { csv_rows(&bytes, table_key) }
+            .map_err(|e| table_error(e.row, e.line, &e.column, e.message))?;
+    for (i, (line, row)) in rows.iter().enumerate() {
+        if let Some(c) = table_key.columns.0.iter().find(|c| !row.iter().any(|(k, _)| k == *c)) {
+            let message =
+                format!("is empty; every row of the {what} gives {}", table_key.columns.0.join(", "));
+            return Err(table_error(Some(i), *line, c, message));
+        }
+    }
     if rows.is_empty() {
         return Err(table_error(None, None, "", "has no rows".into()));
     }
@@ -178,9 +202,15 @@ fn is_arrow(name: &str, bytes: &[u8]) -> bool {
 }
 
 use sampling::scenario::population::TEXT_COLUMNS;
+use sampling::scenario::shape;
 
 /// A row: its line (CSV) and its cells, by column.
 type Row = (Option<usize>, Vec<(String, toml::Value)>);
+
+/// A table as read: its rows.
+struct Table {
+    rows: Vec<Row>,
+}
 
 /// A table's problem: the row (0-based) and line when known, the column
 /// (empty: the table as a whole) and why.
@@ -195,6 +225,25 @@ impl TableError {
     fn new(row: Option<usize>, line: Option<usize>, column: &str, message: String) -> Self {
         TableError { row, line, column: column.into(), message }
     }
+}
+
+/// A table's column names, each known (where the table's columns are
+/// checked here) and every column it needs there.
+fn known_names(names: &[String], line: Option<usize>, key: &TableKey) -> Result<(), TableError> {
+    let (required, optional) = key.columns;
+    if required.is_empty() {
+        return Ok(());
+    }
+    let all = || required.iter().chain(optional).copied().collect::<Vec<_>>().join(", ");
+    if let Some(c) = names.iter().find(|n| !required.contains(&n.as_str()) && !optional.contains(&n.as_str()))
+    {
+        return Err(TableError::new(None, line, c, format!("unknown column; the columns are {}", all())));
+    }
+    if let Some(c) = required.iter().find(|c| !names.iter().any(|n| n == *c)) {
+        let message = format!("the {} needs this column (its columns are {})", key.what, all());
+        return Err(TableError::new(None, line, c, message));
+    }
+    Ok(())
 }
 
 /// A table's column names, each given and given once: a second column of
@@ -220,7 +269,8 @@ fn unique_names(names: &[String], line: Option<usize>) -> Result<(), TableError>
 
 /// The rows of a CSV table: a header of column names, `#` comment lines,
 /// empty cells for "not given".
-fn csv_rows(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableError> {
+fn csv_rows(bytes: &[u8], key: &TableKey) -> Result<Table, TableError> {
+    let with_id = key.with_id;
     let mut reader = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(bytes);
     let header =
         reader.headers().map_err(|e| TableError::new(None, Some(1), "", format!("not a CSV table: {e}")))?;
@@ -232,6 +282,7 @@ fn csv_rows(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableError> {
         .map_or(1, |i| i + 1);
     let header: Vec<String> = header.iter().map(str::to_string).collect();
     unique_names(&header, Some(header_line))?;
+    known_names(&header, Some(header_line), key)?;
     if with_id && !header.iter().any(|h| h == "id") {
         return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
     }
@@ -263,25 +314,27 @@ fn csv_rows(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableError> {
         }
         rows.push((line, row));
     }
-    Ok(rows)
+    Ok(Table { rows })
 }
 
 /// The rows of an Arrow IPC file: text columns as strings, numeric
 /// columns as numbers, nulls for "not given". A malformed file that the
 /// Arrow reader panics on (it does on some damaged buffers) is refused as
 /// not an Arrow IPC file, like any other it cannot read.
-fn arrow_rows(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableError> {
-    analysis::io::guarded(|| arrow_rows_unguarded(bytes, with_id)).unwrap_or_else(|| {
+fn arrow_rows(bytes: &[u8], key: &TableKey) -> Result<Table, TableError> {
+    analysis::io::guarded(|| arrow_rows_unguarded(bytes, key)).unwrap_or_else(|| {
         Err(TableError::new(None, None, "", "not an Arrow IPC file: malformed contents".into()))
     })
 }
 
-fn arrow_rows_unguarded(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableError> {
+fn arrow_rows_unguarded(bytes: &[u8], key: &TableKey) -> Result<Table, TableError> {
+    let with_id = key.with_id;
     let reader = arrow::ipc::reader::FileReader::try_new(std::io::Cursor::new(bytes.to_vec()), None)
         .map_err(|e| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}")))?;
     let schema = reader.schema();
     let names: Vec<String> = schema.fields().iter().map(|f| f.name().clone()).collect();
     unique_names(&names, None)?;
+    known_names(&names, None, key)?;
     if with_id && schema.column_with_name("id").is_none() {
         return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
     }
@@ -328,7 +381,7 @@ fn arrow_rows_unguarded(bytes: &[u8], with_id: bool) -> Result<Vec<Row>, TableEr
             }
         }
     }
-    Ok(rows)
+    Ok(Table { rows })
 }
 
 #[cfg(test)]

@@ -244,6 +244,24 @@ fn a_bad_facet_is_refused_at_its_table_s_line_before_anything_runs() {
         &SHAPE.replace("20,0,0,1,0,8,0", "x,0,0,1,0,8,0"),
         &format!("{shown}:9: area_m2: row 7: `x` is not a number"),
     );
+    // The table's columns, at the header's line or the row's (these were
+    // "data did not match any variant of untagged enum FacetTable", at the
+    // scenario's key).
+    let columns = "area_m2, normal_x, normal_y, normal_z, centroid_x, centroid_y, centroid_z, absorbed, specular, diffuse, emissivity_front, emissivity_back";
+    refused(
+        &SHAPE.replace(",emissivity_back\n", ",emissivity_back,colour\n"),
+        &format!("{shown}:2: colour: unknown column; the columns are {columns}"),
+    );
+    refused(
+        "area_m2,normal_x,normal_y,normal_z,centroid_x,centroid_y,centroid_z,absorbed,specular\n4,1,0,0,1,0,0,0.8,0.2\n",
+        &format!("{shown}:1: diffuse: the facet table needs this column (its columns are {columns})"),
+    );
+    refused(
+        &SHAPE.replace("20,0,0,1,0,8,0", "20,0,,1,0,8,0"),
+        &format!(
+            "{shown}:9: normal_y: row 7: is empty; every row of the facet table gives area_m2, normal_x, normal_y, normal_z, centroid_x, centroid_y, centroid_z, absorbed, specular, diffuse"
+        ),
+    );
     // A key after the table is named at its line as written, not at its
     // line once the rows are in.
     std::fs::write(&table, SHAPE).unwrap();

@@ -138,6 +138,48 @@ fn inline_facets_and_the_other_builders_make_their_shapes() {
     let e = Plan::parse(&scenario("radiation = true\n", &bad), "f.toml").unwrap_err();
     assert_eq!(e.key, "body.shape.facets[0]");
     assert!(e.message.contains("sum to 1"), "{e}");
+    // A row's missing or unknown key, a row that is no table, and a value
+    // that is neither a name nor rows, each said (they were "data did not
+    // match any variant of untagged enum FacetTable").
+    for (from, to, expected) in [
+        (", diffuse = 0.0 }", " }", "body.shape.facets: row 2: no key diffuse"),
+        (
+            ", diffuse = 0.0 }",
+            ", diffuse = 0.0, colour = 1 }",
+            "row 2: unknown key colour, expected one of area_m2,",
+        ),
+        (
+            "{ area_m2 = 2.0, normal_x = 0.0, normal_y = 0.0, normal_z = -1.0",
+            "5, { area_m2 = 2.0, normal_x = 0.0, normal_y = 0.0, normal_z = -1.0",
+            "row 2: invalid type: integer 5, expected a table",
+        ),
+    ] {
+        let e =
+            Plan::parse(&scenario("radiation = true\n", &facets.replace(from, to)), "f.toml").unwrap_err();
+        assert!(e.to_string().contains(expected), "{e}");
+    }
+    let e = Plan::parse(
+        &scenario("radiation = true\n", "[body.shape]\nkind = \"facets\"\nfacets = 5\n"),
+        "f.toml",
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("body.shape.facets: expected a facet table's name (\"shape.csv\") or its rows"),
+        "{e}"
+    );
+    let e = Plan::parse(
+        &scenario(
+            "radiation = true\n",
+            "[body.shape]\nkind = \"obj\"\nobj = [{ group = \"a\", v = [[0, 0, 0], [1, 0, 0]] }]\n",
+        ),
+        "f.toml",
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("body.shape.obj: row 1: invalid length 2, expected an array of length 3"),
+        "{e}"
+    );
     let cylinder = "[body.shape]\nkind = \"cylinder\"\nradius_m = 1.95\nlength_m = 11.0\ncom_offset_m = { normal = { mean = 0.5, sd = 0.2 } }\nspecular = 0.1\ndiffuse = 0.2\n";
     let s = Plan::parse(&scenario("radiation = true\n", cylinder), "c.toml").unwrap();
     let run = s.run(0).unwrap();

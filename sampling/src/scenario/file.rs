@@ -285,13 +285,67 @@ pub struct PopulationSection {
 }
 
 /// `[population] objects`.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Objects {
     /// A table file, not yet read.
     File(String),
     /// The rows, inline: `{ id = "..", name = "..", altitude_km = .., .. }`.
     Inline(Vec<toml::Table>),
+}
+
+impl<'de> Deserialize<'de> for Objects {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let expected =
+            "a table file's name (\"objects.csv\") or the rows, [{ id = \"a\", altitude_km = 700 }, ...]";
+        Ok(match file_or_rows(d, expected)? {
+            FileOrRows::File(name) => Objects::File(name),
+            FileOrRows::Rows(rows) => Objects::Inline(rows),
+        })
+    }
+}
+
+/// A key that names a file or holds its rows, written in.
+pub(super) enum FileOrRows<T> {
+    /// The file's name.
+    File(String),
+    /// Its rows.
+    Rows(Vec<T>),
+}
+
+/// A key that names a file (a string) or holds its rows (an array, each
+/// element a `T`); a row that is no `T` is refused by its number and
+/// what is wrong with it, anything else as not `expected`.
+pub(super) fn file_or_rows<'de, D, T>(d: D, expected: &str) -> Result<FileOrRows<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::de::DeserializeOwned,
+{
+    use serde::de::Error;
+    match toml::Value::deserialize(d)? {
+        toml::Value::String(name) => Ok(FileOrRows::File(name)),
+        toml::Value::Array(rows) => rows
+            .into_iter()
+            .enumerate()
+            .map(|(i, row)| {
+                row.try_into::<T>().map_err(|e| {
+                    // serde's words for a row's keys, without the backticks
+                    // by which a message names the scenario's own key.
+                    let why = e
+                        .message()
+                        .trim()
+                        .replace("missing field", "no key")
+                        .replace("unknown field", "unknown key");
+                    let why = match why.find("expected struct ") {
+                        Some(k) => format!("{}expected a table", &why[..k]),
+                        None => why.replace("expected a map", "expected a table"),
+                    };
+                    D::Error::custom(format!("row {}: {}", i + 1, why.replace('`', "")))
+                })
+            })
+            .collect::<Result<_, _>>()
+            .map(FileOrRows::Rows),
+        other => Err(D::Error::custom(format!("expected {expected}, got {other}"))),
+    }
 }
 
 /// `[orbit]`.

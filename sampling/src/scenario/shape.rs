@@ -11,7 +11,7 @@
 
 use serde::Deserialize;
 
-use super::file::Number;
+use super::file::{FileOrRows, Number, file_or_rows};
 use engine::radiation::Facet;
 
 /// The kind of shape.
@@ -87,6 +87,24 @@ pub struct FacetRow {
     pub emissivity_back: f64,
 }
 
+/// The columns of a facet table that every row gives, in the header's
+/// order of docs/scenario-format.md (a [`FacetRow`]'s fields).
+pub const FACET_COLUMNS: &[&str] = &[
+    "area_m2",
+    "normal_x",
+    "normal_y",
+    "normal_z",
+    "centroid_x",
+    "centroid_y",
+    "centroid_z",
+    "absorbed",
+    "specular",
+    "diffuse",
+];
+
+/// The columns a facet table may add (0 where absent or empty).
+pub const FACET_OPTIONAL_COLUMNS: &[&str] = &["emissivity_front", "emissivity_back"];
+
 impl FacetRow {
     fn facet(&self) -> Facet {
         Facet {
@@ -102,8 +120,7 @@ impl FacetRow {
 }
 
 /// `facets`: a table file not yet read, or its rows written in.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum FacetTable {
     /// A CSV file beside the scenario, not yet read.
     File(String),
@@ -111,14 +128,34 @@ pub enum FacetTable {
     Inline(Vec<FacetRow>),
 }
 
+impl<'de> Deserialize<'de> for FacetTable {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let expected =
+            "a facet table's name (\"shape.csv\") or its rows, [{ area_m2 = .., normal_x = .., ... }, ...]";
+        Ok(match file_or_rows(d, expected)? {
+            FileOrRows::File(name) => FacetTable::File(name),
+            FileOrRows::Rows(rows) => FacetTable::Inline(rows),
+        })
+    }
+}
+
 /// `obj`: an OBJ file not yet read, or its triangles written in.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum ObjTable {
     /// A Wavefront OBJ file beside the scenario, not yet read.
     File(String),
     /// The triangles, inline.
     Inline(Vec<Triangle>),
+}
+
+impl<'de> Deserialize<'de> for ObjTable {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let expected = "an OBJ file's name (\"shape.obj\") or its triangles, [{ group = \"bus\", v = [[x, y, z], [x, y, z], [x, y, z]] }, ...]";
+        Ok(match file_or_rows(d, expected)? {
+            FileOrRows::File(name) => ObjTable::File(name),
+            FileOrRows::Rows(rows) => ObjTable::Inline(rows),
+        })
+    }
 }
 
 /// One triangle of an OBJ file, as the loader writes it in: its group and
