@@ -114,6 +114,12 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
         ("inclination_deg = 98.3", "", "|orbit.inclination_deg:|missing field"),
         (
             "altitude_km = 770",
+            "altitude_km = 770\naltitude_km = 800",
+            "bad.toml:5:|orbit.altitude_km:|is given twice (first at line 4)",
+        ),
+        ("[body]", "[orbit]\n[body]", "|orbit:|the table [orbit] is given twice (first at line 3)"),
+        (
+            "altitude_km = 770",
             "altitude_km = 1e300",
             "bad.toml:4:|orbit.altitude_km:|must be at most 1500000 km|Hill sphere",
         ),

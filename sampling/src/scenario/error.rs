@@ -67,11 +67,45 @@ pub(super) fn from_toml_error(e: &toml::de::Error, text: &str, file: &str) -> Sc
     // A wrong value's key is the one assigned on its line, under its table.
     let key = if key.is_empty() { line.and_then(|l| key_on_line(text, l)).unwrap_or_default() } else { key };
     // A broken table header has no key: say which header it was.
+    // A key given twice: the parser says only "duplicate key", and the text
+    // does not parse for the key's path to be found; read off the lines.
+    let (key, mut message) = match (key.is_empty() && message.starts_with("duplicate key"), line) {
+        (true, Some(l)) => duplicate(text, l).unwrap_or((key, message)),
+        _ => (key, message),
+    };
     let header = line.and_then(|l| text.lines().nth(l - 1)).map(str::trim).filter(|h| h.starts_with('['));
     if let (true, Some(header)) = (key.is_empty(), header) {
         message.push_str(&format!(" (in the table header `{header}`)"));
     }
     ScenarioError { file: file.into(), line, key, message }
+}
+
+/// The key given twice at 1-based `line` and its message, from the lines
+/// alone: `key = ...` under the nearest `[table]` above, or a `[table]`
+/// header itself, with the line that gave it first.
+fn duplicate(text: &str, line: usize) -> Option<(String, String)> {
+    let lines: Vec<&str> = text.lines().map(str::trim).collect();
+    let here = *lines.get(line.checked_sub(1)?)?;
+    let header_of = |l: &str| l.strip_prefix('[').map(|h| h.trim_matches(['[', ']']).trim().to_string());
+    if let Some(table) = header_of(here) {
+        let first = lines[..line - 1].iter().position(|l| header_of(l).as_deref() == Some(table.as_str()))?;
+        let message = format!("the table [{table}] is given twice (first at line {})", first + 1);
+        return Some((table, message));
+    }
+    let name = |l: &str| l.split_once('=').map(|(k, _)| k.trim().to_string()).filter(|k| !k.starts_with('#'));
+    let key = name(here)?;
+    let start = lines[..line - 1].iter().rposition(|l| header_of(l).is_some()).map_or(0, |h| h + 1);
+    let table = start.checked_sub(1).and_then(|h| header_of(lines[h]));
+    let first = (start..line - 1).find(|&i| name(lines[i]).as_deref() == Some(key.as_str()));
+    let dotted = match &table {
+        Some(t) if !t.starts_with("cells") => format!("{t}.{key}"),
+        _ => key.clone(),
+    };
+    let message = match first {
+        Some(i) => format!("is given twice (first at line {})", i + 1),
+        None => "is given twice".to_string(),
+    };
+    Some((dotted, message))
 }
 
 /// The offset of the innermost `[` or `{` of a value still open at
