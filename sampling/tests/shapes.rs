@@ -64,6 +64,28 @@ fn a_drawn_panel_tilt_and_optics_give_each_run_its_own_facets() {
 }
 
 #[test]
+fn optics_that_leave_nothing_to_absorb_are_refused_by_their_keys_or_drawn_again() {
+    // Fixed: refused at the key (it was "body.shape: facet 6 of the shape").
+    let fixed = PANEL.replace("panel_specular = 0.05", "panel_specular = 0.85");
+    let e = Plan::parse(&scenario("radiation = true\n", &fixed), "r.toml").unwrap_err();
+    assert_eq!((e.key.as_str(), e.line), ("body.shape.panel_specular", Some(24)), "{e}");
+    assert!(e.message.starts_with("panel_specular + panel_diffuse = 1.07 is more than 1"), "{e}");
+    let bus = PANEL.replace("diffuse = 0.375", "diffuse = 0.95");
+    let e = Plan::parse(&scenario("radiation = true\n", &bus), "r.toml").unwrap_err();
+    assert_eq!(e.key, "body.shape.specular", "{e}");
+    assert!(e.message.contains("specular + diffuse = 1.0"), "{e}");
+    // Drawn: a draw that would is drawn again, so every run absorbs.
+    let drawn = PANEL.replace("panel_specular = 0.05", "panel_specular = { uniform = [0.5, 0.9] }");
+    let s = Plan::parse(&scenario("radiation = true\n", &drawn), "r.toml").unwrap();
+    let runs = s.runs();
+    assert!(runs.iter().any(|r| r.redraws > 0), "about half the draws exceed 0.78");
+    for run in runs {
+        let Some(Value::Number(specular)) = run.factor(Factor::PanelSpecular) else { panic!() };
+        assert!(specular + 0.22 <= 1.0 && run.body.shape[6].absorbed >= 0.0, "{specular}");
+    }
+}
+
+#[test]
 fn radiation_without_its_needs_and_shapes_with_wrong_keys_are_refused_by_key() {
     let refused = |text: String| Plan::parse(&text, "r.toml").unwrap_err();
     let e = refused(scenario("radiation = true\n", ""));
@@ -115,13 +137,13 @@ fn radiation_without_its_needs_and_shapes_with_wrong_keys_are_refused_by_key() {
         refused(scenario("radiation = true\n", "[body.shape]\nkind = \"facets\"\nfacets = \"shape.csv\"\n"));
     assert!(e.message.contains("loader"), "{e}");
     // Drawn optics that leave nothing absorbed are re-drawn, and when every
-    // draw fails the scenario is refused at the shape's key.
+    // draw fails the scenario is refused at the drawn key.
     let e = refused(scenario(
         "radiation = true\n",
         &PANEL.replace("specular = { uniform = [0.1, 0.3] }", "specular = { uniform = [0.7, 0.9] }"),
     ));
-    assert_eq!(e.key, "body.shape");
-    assert!(e.message.contains("sum to 1") || e.message.contains("0..1"), "{e}");
+    assert_eq!(e.key, "body.shape.specular");
+    assert!(e.message.contains("specular + diffuse = ") && e.message.contains("is more than 1"), "{e}");
 }
 
 #[test]

@@ -655,6 +655,9 @@ impl ScenarioFile {
                 return e("initial.nutation_azimuth_deg", format!("must be a finite number, got {psi}"));
             }
         }
+        if self.body.shape.is_some() {
+            r.shape.check_optics()?;
+        }
         self.body(r).validate().map_err(|err| {
             let key = match err {
                 engine::BodyError::NonFinite { what: "magnetic tensor" }

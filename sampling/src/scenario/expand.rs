@@ -57,7 +57,7 @@ pub(super) struct Resolved {
     pub(super) tensor_rotation: Option<Matrix3<f64>>,
     tensor_factor: Option<f64>,
     /// The shape's numbers (NaN where not given).
-    shape: super::shape::ShapeNumbers,
+    pub(super) shape: super::shape::ShapeNumbers,
     /// The moment vector, A m^2 (body axes), and its magnitude.
     pub(super) moment: Option<Vector3<f64>>,
     pub(super) moment_magnitude: Option<f64>,

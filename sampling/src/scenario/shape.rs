@@ -418,6 +418,37 @@ impl ShapeNumbers {
     }
 }
 
+impl ShapeNumbers {
+    /// The drawn (or fixed) optics of a surface, each within 0..1 and
+    /// leaving a share to absorb (absorbed = 1 - specular - diffuse, as
+    /// the facets take it): `Err((key, why))` naming the shape's own key,
+    /// where the facets' own check could name only a facet's number.
+    pub(super) fn check_optics(&self) -> Result<(), (String, String)> {
+        let or0 = |x: f64| if x.is_nan() { 0.0 } else { x };
+        for (prefix, s, d) in
+            [("", self.specular, self.diffuse), ("panel_", self.panel_specular, self.panel_diffuse)]
+        {
+            let (s, d) = (or0(s), or0(d));
+            for (name, x) in [("specular", s), ("diffuse", d)] {
+                if !(0.0..=1.0).contains(&x) {
+                    return Err((
+                        format!("body.shape.{prefix}{name}"),
+                        format!("must be within 0..1, got {x}"),
+                    ));
+                }
+            }
+            if 1.0 - s - d < 0.0 {
+                let why = format!(
+                    "{prefix}specular + {prefix}diffuse = {} is more than 1, which leaves a negative share to absorb (absorbed = 1 - specular - diffuse)",
+                    s + d
+                );
+                return Err((format!("body.shape.{prefix}specular"), why));
+            }
+        }
+        Ok(())
+    }
+}
+
 fn unit(v: [f64; 3]) -> [f64; 3] {
     let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     v.map(|x| x / n)
