@@ -176,7 +176,8 @@ enum Command {
 /// as every command that integrates a campaign takes them.
 #[derive(clap::Args, Debug)]
 struct Workers {
-    /// Worker threads, at least 1 (default: all cores).
+    /// Worker threads, at least 1 (default: all cores; more than four a
+    /// core are brought down to four a core, with a warning).
     #[arg(long, value_parser = at_least_one)]
     threads: Option<usize>,
     /// Runs integrated side by side in SIMD lanes per thread: auto (the

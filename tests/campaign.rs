@@ -73,6 +73,15 @@ fn runs_arrow_is_identical_across_threads_and_shards_and_records_failures() {
     ok(&despin(&["run", "s.toml", "-o", "two", "--threads", "2", "--chunk", "7"], &dir));
     let reference = bytes(dir.join("one/runs.arrow"));
     assert_eq!(reference, bytes(dir.join("two/runs.arrow")), "threads 1 and 2 differ");
+    // A thread count far beyond the cores is brought down to four a core,
+    // and said (100,000 threads ran for minutes before the first run).
+    let out = despin(&["run", "s.toml", "-o", "many", "--threads", "100000"], &dir);
+    ok(&out);
+    let cores = std::thread::available_parallelism().unwrap().get();
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(said.contains(&format!("--threads 100000: this machine has {cores} cores")), "{said}");
+    assert!(said.contains(&format!("using {}", 4 * cores)), "{said}");
+    assert_eq!(reference, bytes(dir.join("many/runs.arrow")));
     // The chunk size is how work is saved, not what the result is.
     ok(&despin(&["run", "s.toml", "-o", "chunked", "--threads", "2", "--chunk", "3"], &dir));
     assert_eq!(reference, bytes(dir.join("chunked/runs.arrow")), "chunks of 3 and 7 differ");

@@ -147,6 +147,26 @@ pub fn run_campaign(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failu
 }
 
 /// The aggregate tables of an unsharded campaign's `rows` and their report.
+/// The most worker threads a campaign starts: four per core. Threads are
+/// speed only (every count writes the same bytes), and beyond the cores
+/// they only slow it: 1000 on two cores cost 2.5 s of a 0.02 s campaign,
+/// and 100,000 ran for minutes before the first run.
+const THREADS_PER_CORE: usize = 4;
+
+/// `asked` worker threads, or at most [`THREADS_PER_CORE`] per core, with
+/// a warning that says so.
+fn thread_count(asked: usize, notes: &Notes) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let most = THREADS_PER_CORE * cores;
+    if asked > most {
+        notes.warn(format!(
+            "--threads {asked}: this machine has {cores} cores, and more than {THREADS_PER_CORE} threads a core only slow a campaign; using {most}"
+        ));
+        return most;
+    }
+    asked
+}
+
 fn finish(loaded: &LoadedScenario, args: &RunArgs, rows: &[RunRow]) -> Result<(), Failure> {
     let shard = args.shard.unwrap_or(Shard::ALL);
     if shard.n == 1 {
@@ -185,7 +205,7 @@ fn run_rows(loaded: &LoadedScenario, args: &RunArgs) -> Result<Vec<RunRow>, Fail
     let (manifest, _lock) = dir.open(&loaded.text, manifest, args.resume)?;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = args.threads {
-        pool = pool.num_threads(n);
+        pool = pool.num_threads(thread_count(n, &args.notes));
     }
     let pool = pool.build().map_err(|e| run_err(e.to_string()))?;
     let provenance = pipeline::provenance(loaded);
