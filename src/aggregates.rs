@@ -223,6 +223,21 @@ fn rank_correlations(rows: &[RunRow]) -> Vec<tables::RankCorrelation> {
 /// A finished campaign read back from DIR/runs.arrow alone (the scenario
 /// is never parsed or expanded again): its rows, the campaign information
 /// of its metadata, and the file's provenance.
+/// Refuses a shard's directory where a whole campaign's tables or figures
+/// are asked for: they would describe a part of it as if it were all
+/// (`despin run --shard` writes none of its own for that reason).
+pub fn whole_campaign(dir: &Path) -> Result<(), Failure> {
+    let manifest = crate::campaign::directory::CampaignDir::at(dir).existing_manifest()?;
+    match manifest {
+        Some(m) if m.shard != crate::campaign::shard::Shard::ALL => Err(Failure::Input(format!(
+            "{}: holds shard {} of its campaign, whose tables and figures would describe a part as the whole: `despin merge -o DIR SHARD_DIRS...` gathers the shards and writes the campaign's",
+            dir.display(),
+            m.shard
+        ))),
+        _ => Ok(()),
+    }
+}
+
 pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenance), Failure> {
     let path = dir.join("runs.arrow");
     if !path.is_file() {

@@ -96,8 +96,20 @@ fn runs_arrow_is_identical_across_threads_and_shards_and_records_failures() {
     ok(&despin(&["merge", "-o", "merged", "shard2", "shard1", "shard3"], &dir));
     assert_eq!(reference, bytes(dir.join("merged/runs.arrow")), "merged shards differ");
     assert_eq!(bytes(dir.join("one/regimes.arrow")), bytes(dir.join("merged/regimes.arrow")));
-    // A shard writes no aggregates of its own (they would describe a part).
+    // A shard writes no aggregates of its own (they would describe a part),
+    // nor do analyze and plot write them for it; merge does, for the whole.
     assert!(!dir.join("shard1/regimes.arrow").exists());
+    for args in [&["analyze", "shard1"][..], &["plot", "shard1"], &["plot", "merged", "--against", "shard1"]]
+    {
+        let out = despin(args, &dir);
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {said}");
+        assert!(
+            said.contains("shard1: holds shard 1/3 of its campaign") && said.contains("despin merge"),
+            "{said}"
+        );
+    }
+    assert!(!dir.join("shard1/regimes.arrow").exists() && !dir.join("shard1/figures").exists());
 
     // The runs the scenario's [output] names write their trajectories, the
     // same whatever the threads or shards; a failed run's stops where it failed.
