@@ -445,6 +445,22 @@ fn slurm_writes_scripts_and_status_follows_the_shards_to_the_merge() {
     let out = despin(&["slurm", "other.toml", "-o", "c", "--tasks", "3"], &dir);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("holds another scenario"));
+    // What sbatch would refuse at submission is refused here, before a file.
+    for (option, value, expected) in [
+        ("--time", "abc", "--time abc: not a Slurm time limit"),
+        ("--time", "4h", "give minutes, MM:SS, HH:MM:SS"),
+        ("--partition", "a b", "--partition \"a b\": a Slurm name is one word"),
+    ] {
+        let out = despin(&["slurm", "s.toml", "-o", "d", "--tasks", "3", option, value], &dir);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(expected),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(!dir.join("d").exists());
+    }
+    ok(&despin(&["slurm", "s.toml", "-o", "d", "--tasks", "3", "--time", "1-12:00:00"], &dir));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

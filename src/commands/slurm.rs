@@ -14,6 +14,18 @@ pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
     if args.chunk == 0 {
         return Err(input("--chunk must be at least 1".into()));
     }
+    if let Some(time) = args.time.as_deref().filter(|t| !is_slurm_time(t)) {
+        return Err(input(format!(
+            "--time {time}: not a Slurm time limit; give minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS (such as 4:00:00), or UNLIMITED"
+        )));
+    }
+    for (option, value) in [("--partition", &args.partition), ("--account", &args.account)] {
+        if let Some(v) = value.as_deref().filter(|v| v.is_empty() || v.contains(char::is_whitespace)) {
+            return Err(input(format!(
+                "{option} {v:?}: a Slurm name is one word (several partitions go as a,b)"
+            )));
+        }
+    }
     let loaded = load_scenario(&args.scenario)?;
     if loaded.scenario.file().sampling.target_halfwidth.is_some() {
         return Err(input(format!(
@@ -77,4 +89,32 @@ pub fn slurm_command(args: &SlurmArgs) -> Result<(), Failure> {
         "if a task fails or is cancelled: scancel {merge_id}, then run this command again (finished shards resume at once)"
     );
     Ok(())
+}
+
+/// Whether `t` is a time limit sbatch takes: minutes, MM:SS, HH:MM:SS,
+/// D-HH, D-HH:MM, D-HH:MM:SS, or UNLIMITED (INFINITE).
+fn is_slurm_time(t: &str) -> bool {
+    if t.eq_ignore_ascii_case("unlimited") || t.eq_ignore_ascii_case("infinite") {
+        return true;
+    }
+    let number = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    let (days, clock) = match t.split_once('-') {
+        Some((d, c)) => (Some(d), c),
+        None => (None, t),
+    };
+    let parts: Vec<&str> = clock.split(':').collect();
+    days.is_none_or(number) && (1..=3).contains(&parts.len()) && parts.iter().all(|p| number(p))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn slurm_time_limits_are_the_forms_sbatch_takes() {
+        for ok in ["30", "30:00", "4:00:00", "1-00", "1-12:30", "2-00:00:00", "UNLIMITED", "infinite"] {
+            assert!(super::is_slurm_time(ok), "{ok}");
+        }
+        for bad in ["", "abc", "4h", "1:2:3:4", "-4:00", "1-", "4:00:", "1.5", "1-2-3"] {
+            assert!(!super::is_slurm_time(bad), "{bad}");
+        }
+    }
 }
