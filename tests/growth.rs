@@ -84,6 +84,35 @@ fn an_extended_campaign_is_the_campaign_run_at_its_size_from_the_start() {
     assert!(refused(&despin(&["extend", "s1", "--runs", "60"], &dir)).contains("is shard 1/2 of a campaign"));
     ok(&despin(&["merge", "-o", "merged", "s1", "s2"], &dir));
     same(&dir.join("grown"), &dir.join("merged"), &["runs.arrow", "regimes.arrow"]);
+    // Merged into the grown campaign itself, the same bytes, and the
+    // manifest keeps the sizes it grew from.
+    ok(&despin(&["merge", "-o", "grown", "s1", "s2"], &dir));
+    same(&dir.join("grown"), &dir.join("fresh"), TABLES);
+    assert_eq!(std::fs::read_to_string(dir.join("grown/manifest.toml")).unwrap(), manifest);
+    // A merge never replaces another campaign: shards of the small size
+    // over the grown one, over a shard, over a campaign of another scenario.
+    for k in ["1/2", "2/2"] {
+        let out = format!("small{}", &k[..1]);
+        ok(&despin(&["run", "small.toml", "-o", &out, "--shard", k, "--chunk", "8"], &dir));
+    }
+    let runs = std::fs::read(dir.join("grown/runs.arrow")).unwrap();
+    for (into, what) in [
+        ("grown", "the campaign these shards ran, grown since by `despin extend`"),
+        ("s1", "a shard"),
+        ("fresh", "another campaign"),
+    ] {
+        let said = refused(&despin(&["merge", "-o", into, "small1", "small2"], &dir));
+        assert!(said.starts_with(&format!("despin: {into}: holds {what}")), "{said}");
+    }
+    std::fs::write(dir.join("other.toml"), scenario("monte-carlo", 20, "").replace("seed = ", "seed = 9"))
+        .unwrap();
+    ok(&despin(&["run", "other.toml", "-o", "other"], &dir));
+    let said = refused(&despin(&["merge", "-o", "other", "small1", "small2"], &dir));
+    assert!(
+        said.starts_with("despin: other: holds another campaign, which the merge would replace"),
+        "{said}"
+    );
+    assert_eq!(std::fs::read(dir.join("grown/runs.arrow")).unwrap(), runs, "untouched");
 }
 
 #[test]

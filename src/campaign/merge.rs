@@ -79,17 +79,46 @@ pub fn merge(
     // Into a new or empty directory, an earlier merge of these shards, or
     // the directory `despin slurm` wrote for them (its scenario.toml is
     // theirs).
+    // Never over another campaign: a directory whose manifest is not the
+    // merge of these shards is refused (it replaced a finished campaign of
+    // another scenario, runs, manifest and all).
     let campaign = CampaignDir::at(out);
     let slurm_dir = std::fs::read_to_string(campaign.scenario_path()).is_ok_and(|t| t == text)
         && out.join("array.sbatch").is_file();
-    if !slurm_dir && campaign.existing_manifest()?.is_none() {
-        campaign.check_empty()?;
+    let merged = Manifest { shard: Shard::ALL, ..first.clone() };
+    // What a campaign grown to these shards' size remembers of its earlier
+    // sizes (the hashes its older chunks name) stays with it.
+    let mut earlier = Vec::new();
+    // (The directory `despin slurm` wrote has the scenario and no manifest
+    // until the first merge.)
+    let existing = if slurm_dir && !campaign.manifest_path().exists() {
+        None
+    } else {
+        campaign.existing_manifest()?
+    };
+    match existing {
+        Some(m) if merged.same_campaign(&m) => earlier = m.earlier,
+        Some(m) => {
+            let what = if m.shard != Shard::ALL {
+                "a shard"
+            } else if m.owns_hash(&first.scenario_hash) {
+                "the campaign these shards ran, grown since by `despin extend`"
+            } else {
+                "another campaign"
+            };
+            return Err(input(format!(
+                "{}: holds {what}, which the merge would replace: merge into a new directory, or remove it",
+                out.display()
+            )));
+        }
+        None if slurm_dir => {}
+        None => campaign.check_empty()?,
     }
     crate::failure::make_dir(out)?;
     let _lock = campaign.lock()?;
     write_text(&campaign.scenario_path(), &text, false)?;
     let dropped = crate::aggregates::dropped_files(out, format);
-    let manifest = Manifest { shard: Shard::ALL, format, ..first.clone() };
+    let manifest = Manifest { shard: Shard::ALL, format, earlier, ..first.clone() };
     write_text(&campaign.manifest_path(), &manifest.text(), false)?;
     write_runs(&campaign.runs(), &rows, RUNS_BATCH_ROWS, &provenance, format)?;
     // The shards' trajectories (their names hold the run id, so they cannot clash).
