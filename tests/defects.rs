@@ -215,6 +215,30 @@ fn the_aggregate_group_name_is_reserved_for_it() {
         assert!(err.contains("`all` names the aggregate of every group"), "{err}");
         assert!(!dir.join("out").exists());
     }
+    // Nor may a group's label be empty or break a table's row (the printed
+    // tables had a blank or a broken row for it); a cell's at its line.
+    for (name, text, expected) in [
+        (
+            "empty.toml",
+            small(1).replace("name = \"small\"", "name = \" \""),
+            "empty.toml:1: name: must not be empty",
+        ),
+        (
+            "lines.toml",
+            small(1).replace("name = \"small\"", "name = \"a\\nb\""),
+            "lines.toml:1: name: must not hold tabs or line breaks",
+        ),
+        (
+            "cell2.toml",
+            format!("{}\n[[cells]]\nlabel = \"a\"\n[[cells]]\nlabel = \"b\\tc\"\n", small(1)),
+            ": label: cells[1]: must not hold tabs or line breaks",
+        ),
+    ] {
+        std::fs::write(dir.join(name), text).unwrap();
+        let err = refused(&despin(&["run", name, "-o", "out"], &dir));
+        assert!(err.contains(expected), "{err}");
+        assert!(!dir.join("out").exists());
+    }
     assert_eq!(sampling::AGGREGATE_GROUP, analysis::tables::ALL);
     std::fs::remove_dir_all(&dir).unwrap();
 }

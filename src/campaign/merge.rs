@@ -91,11 +91,8 @@ pub fn merge(
     let mut earlier = Vec::new();
     // (The directory `despin slurm` wrote has the scenario and no manifest
     // until the first merge.)
-    let existing = if slurm_dir && !campaign.manifest_path().exists() {
-        None
-    } else {
-        campaign.existing_manifest()?
-    };
+    let existing =
+        if slurm_dir && !campaign.manifest_path().exists() { None } else { campaign.existing_manifest()? };
     match existing {
         Some(m) if merged.same_campaign(&m) => earlier = m.earlier,
         Some(m) => {

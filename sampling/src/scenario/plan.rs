@@ -75,12 +75,37 @@ impl Plan {
         // A group named as the aggregate would be merged into it.
         let reserved =
             |v: Option<&toml::Value>| v.and_then(toml::Value::as_str) == Some(super::AGGREGATE_GROUP);
+        // A cell's label, at its own line.
+        let cell_label = |i: usize, why: &str| ScenarioError {
+            file: file.into(),
+            line: super::line_of_key(text, &format!("cells[{i}].label")),
+            key: "label".into(),
+            message: format!("cells[{i}]: {why}"),
+        };
         if let Some(i) = scenario.cells.iter().position(|c| reserved(c.get("label"))) {
-            let e = at_key(text, file, "label", super::reserved_group_message());
-            return Err(ScenarioError { message: format!("cells[{i}]: {}", e.message), ..e });
+            return Err(cell_label(i, &super::reserved_group_message()));
         }
         if scenario.name == super::AGGREGATE_GROUP {
             return Err(at_key(text, file, "name", super::reserved_group_message()));
+        }
+        // A group's label heads a row of every printed table: one line, not
+        // empty (a population's ids and names are held to the same).
+        let bad_label = |label: &str| {
+            if label.trim().is_empty() {
+                Some("must not be empty: it labels the runs' group in every table")
+            } else if label.contains(['\t', '\n', '\r']) {
+                Some("must not hold tabs or line breaks: it labels a row of every table")
+            } else {
+                None
+            }
+        };
+        if let Some(why) = bad_label(&scenario.name) {
+            return Err(at_key(text, file, "name", why));
+        }
+        for (i, c) in scenario.cells.iter().enumerate() {
+            if let Some(why) = c.get("label").and_then(toml::Value::as_str).and_then(bad_label) {
+                return Err(cell_label(i, why));
+            }
         }
         let (objects, cells) = if scenario.population.is_some() {
             population::object_cells(&scenario, text, file)?
