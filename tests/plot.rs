@@ -202,7 +202,11 @@ fn two_campaigns_are_drawn_against_each_other() {
     let dir = temp_dir("plot-against");
     std::fs::write(dir.join("known.toml"), KNOWN).unwrap();
     ok(&despin(&["run", "known.toml", "-o", "whole"], &dir));
-    ok(&despin(&["run", "known.toml", "-o", "half", "--shard", "1/2"], &dir));
+    // The other campaign: the first cell alone (the runs of shard 1/2,
+    // which plot refuses: a shard's figures would describe a part).
+    let (first_cell, _) = KNOWN.split_once("[[cells]]\nlabel = \"magnetic lock\"").unwrap();
+    std::fs::write(dir.join("half.toml"), first_cell).unwrap();
+    ok(&despin(&["run", "half.toml", "-o", "half"], &dir));
     ok(&despin(&["plot", "whole", "--against", "half", "-o", "figs"], &dir));
     check_png(&dir.join("figs/regimes_against.png"), (1200, 700), 0.01);
     let svg_path = dir.join("figs/regimes_against.svg");
