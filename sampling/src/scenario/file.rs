@@ -284,67 +284,63 @@ pub struct PopulationSection {
     pub draws_per_object: u64,
 }
 
-/// `[population] objects`.
+/// `[population] objects`: a table file not yet read, or the rows, inline:
+/// `{ id = "..", name = "..", altitude_km = .., .. }`.
+pub type Objects = FileOrRows<toml::Table>;
+
+impl Rows for toml::Table {
+    const EXPECTED: &'static str =
+        "a table file's name (\"objects.csv\") or the rows, [{ id = \"a\", altitude_km = 700 }, ...]";
+}
+
+/// A key that names a file, or holds its rows written in (by despin's
+/// loader, which reads the file, or by hand).
 #[derive(Clone, Debug, PartialEq)]
-pub enum Objects {
-    /// A table file, not yet read.
-    File(String),
-    /// The rows, inline: `{ id = "..", name = "..", altitude_km = .., .. }`.
-    Inline(Vec<toml::Table>),
-}
-
-impl<'de> Deserialize<'de> for Objects {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let expected =
-            "a table file's name (\"objects.csv\") or the rows, [{ id = \"a\", altitude_km = 700 }, ...]";
-        Ok(match file_or_rows(d, expected)? {
-            FileOrRows::File(name) => Objects::File(name),
-            FileOrRows::Rows(rows) => Objects::Inline(rows),
-        })
-    }
-}
-
-/// A key that names a file or holds its rows, written in.
-pub(super) enum FileOrRows<T> {
-    /// The file's name.
+pub enum FileOrRows<T> {
+    /// The file's name, not yet read.
     File(String),
     /// Its rows.
-    Rows(Vec<T>),
+    Inline(Vec<T>),
 }
 
-/// A key that names a file (a string) or holds its rows (an array, each
-/// element a `T`); a row that is no `T` is refused by its number and
-/// what is wrong with it, anything else as not `expected`.
-pub(super) fn file_or_rows<'de, D, T>(d: D, expected: &str) -> Result<FileOrRows<T>, D::Error>
-where
-    D: serde::Deserializer<'de>,
-    T: serde::de::DeserializeOwned,
-{
-    use serde::de::Error;
-    match toml::Value::deserialize(d)? {
-        toml::Value::String(name) => Ok(FileOrRows::File(name)),
-        toml::Value::Array(rows) => rows
-            .into_iter()
-            .enumerate()
-            .map(|(i, row)| {
-                row.try_into::<T>().map_err(|e| {
-                    // serde's words for a row's keys, without the backticks
-                    // by which a message names the scenario's own key.
-                    let why = e
-                        .message()
-                        .trim()
-                        .replace("missing field", "no key")
-                        .replace("unknown field", "unknown key");
-                    let why = match why.find("expected struct ") {
-                        Some(k) => format!("{}expected a table", &why[..k]),
-                        None => why.replace("expected a map", "expected a table"),
-                    };
-                    D::Error::custom(format!("row {}: {}", i + 1, why.replace('`', "")))
+/// The rows of a [`FileOrRows`]: what a message says the key takes.
+pub trait Rows {
+    /// The key's forms, for a value that is neither a name nor rows.
+    const EXPECTED: &'static str;
+}
+
+/// A string is the file's name and an array its rows, each a `T`; a row
+/// that is no `T` is refused by its number and what is wrong with it,
+/// anything else as not [`Rows::EXPECTED`].
+impl<'de, T: serde::de::DeserializeOwned + Rows> Deserialize<'de> for FileOrRows<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        match toml::Value::deserialize(d)? {
+            toml::Value::String(name) => Ok(FileOrRows::File(name)),
+            toml::Value::Array(rows) => rows
+                .into_iter()
+                .enumerate()
+                .map(|(i, row)| {
+                    row.try_into::<T>().map_err(|e| {
+                        // serde's words for a row's keys, without the
+                        // backticks by which a message names the scenario's
+                        // own key.
+                        let why = e
+                            .message()
+                            .trim()
+                            .replace("missing field", "no key")
+                            .replace("unknown field", "unknown key");
+                        let why = match why.find("expected struct ") {
+                            Some(k) => format!("{}expected a table", &why[..k]),
+                            None => why.replace("expected a map", "expected a table"),
+                        };
+                        D::Error::custom(format!("row {}: {}", i + 1, why.replace('`', "")))
+                    })
                 })
-            })
-            .collect::<Result<_, _>>()
-            .map(FileOrRows::Rows),
-        other => Err(D::Error::custom(format!("expected {expected}, got {other}"))),
+                .collect::<Result<_, _>>()
+                .map(FileOrRows::Inline),
+            other => Err(D::Error::custom(format!("expected {}, got {other}", T::EXPECTED))),
+        }
     }
 }
 

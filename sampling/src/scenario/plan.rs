@@ -247,7 +247,7 @@ impl Plan {
             .sum()
     }
 
-    /// Run `run_id` alone (equal to row `run_id` of [`ScenarioFile::runs`]).
+    /// Run `run_id` alone (equal to row `run_id` of [`Plan::runs`]).
     /// Runs are ordered by cell (file order), then by design point
     /// (factorial: the first factor of [`Factor::ALL`] slowest), then by
     /// initial direction (fastest).

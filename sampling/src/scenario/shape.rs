@@ -11,7 +11,7 @@
 
 use serde::Deserialize;
 
-use super::file::{FileOrRows, Number, file_or_rows};
+use super::file::{FileOrRows, Number, Rows};
 use engine::radiation::Facet;
 
 /// The kind of shape.
@@ -120,42 +120,18 @@ impl FacetRow {
 }
 
 /// `facets`: a table file not yet read, or its rows written in.
-#[derive(Clone, Debug, PartialEq)]
-pub enum FacetTable {
-    /// A CSV file beside the scenario, not yet read.
-    File(String),
-    /// The rows, inline.
-    Inline(Vec<FacetRow>),
-}
+pub type FacetTable = FileOrRows<FacetRow>;
 
-impl<'de> Deserialize<'de> for FacetTable {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let expected =
-            "a facet table's name (\"shape.csv\") or its rows, [{ area_m2 = .., normal_x = .., ... }, ...]";
-        Ok(match file_or_rows(d, expected)? {
-            FileOrRows::File(name) => FacetTable::File(name),
-            FileOrRows::Rows(rows) => FacetTable::Inline(rows),
-        })
-    }
+impl Rows for FacetRow {
+    const EXPECTED: &'static str =
+        "a facet table's name (\"shape.csv\") or its rows, [{ area_m2 = .., normal_x = .., ... }, ...]";
 }
 
 /// `obj`: an OBJ file not yet read, or its triangles written in.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ObjTable {
-    /// A Wavefront OBJ file beside the scenario, not yet read.
-    File(String),
-    /// The triangles, inline.
-    Inline(Vec<Triangle>),
-}
+pub type ObjTable = FileOrRows<Triangle>;
 
-impl<'de> Deserialize<'de> for ObjTable {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let expected = "an OBJ file's name (\"shape.obj\") or its triangles, [{ group = \"bus\", v = [[x, y, z], [x, y, z], [x, y, z]] }, ...]";
-        Ok(match file_or_rows(d, expected)? {
-            FileOrRows::File(name) => ObjTable::File(name),
-            FileOrRows::Rows(rows) => ObjTable::Inline(rows),
-        })
-    }
+impl Rows for Triangle {
+    const EXPECTED: &'static str = "an OBJ file's name (\"shape.obj\") or its triangles, [{ group = \"bus\", v = [[x, y, z], [x, y, z], [x, y, z]] }, ...]";
 }
 
 /// One triangle of an OBJ file, as the loader writes it in: its group and
