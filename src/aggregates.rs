@@ -241,10 +241,23 @@ pub fn whole_campaign(dir: &Path) -> Result<(), Failure> {
 pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenance), Failure> {
     let path = dir.join("runs.arrow");
     if !path.is_file() {
-        return Err(Failure::Input(format!(
-            "{}: no runs.arrow here (is it a campaign directory written by `despin run`?)",
-            dir.display()
-        )));
+        // A campaign under way, or stopped, has its manifest and no
+        // runs.arrow until its last run is in.
+        let campaign = crate::campaign::directory::CampaignDir::at(dir);
+        let why = if !campaign.manifest_path().is_file() {
+            "no runs.arrow here (is it a campaign directory written by `despin run`?)".to_string()
+        } else if campaign.is_live() {
+            format!(
+                "the campaign is still running (a despin holds its lock), and its runs.arrow comes when its last run is in; `despin status {}` says how far it is",
+                dir.display()
+            )
+        } else {
+            format!(
+                "the campaign is not finished (it has no runs.arrow yet); `despin status {}` says how far it is and how to continue it",
+                dir.display()
+            )
+        };
+        return Err(Failure::Input(format!("{}: {why}", dir.display())));
     }
     let (rows, metadata) = read_runs(&path).map_err(|e| {
         // A damaged runs.arrow of a campaign whose chunks are on disk is

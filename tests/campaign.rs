@@ -226,6 +226,18 @@ fn a_campaign_killed_mid_way_and_resumed_equals_an_uninterrupted_one() {
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     assert!(!dir.join("killed/runs.arrow").exists(), "killed before the end");
+    // Its tables are asked for: it is a campaign, not finished, and status
+    // says how to go on (it was "no runs.arrow here (is it a campaign
+    // directory written by `despin run`?)").
+    let out = despin(&["analyze", "killed"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.contains(
+            "killed: the campaign is not finished (it has no runs.arrow yet); `despin status killed`"
+        ),
+        "{said}"
+    );
 
     // Resuming requires --resume, and refuses another scenario.
     let out = despin(&["run", "s.toml", "-o", "killed", "--chunk", "2"], &dir);
