@@ -138,6 +138,33 @@ pub(super) fn draw_envelope<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f
 /// At most this many samples of a quantity drawn as points.
 pub(super) const SAMPLE_POINTS: usize = 4000;
 
+/// The positive samples of `values` as a line of at most `2 * buckets`
+/// points: every sample where there are at most `buckets`, else the least
+/// and the largest of each run of samples, in their order, so that the
+/// line keeps its envelope (a run sampled 7 million times drew a 53 MB
+/// SVG of every sample).
+pub(super) fn min_max_path(t: &[f64], values: &[Option<f64>], buckets: usize) -> Vec<(f64, f64)> {
+    let points = t.iter().zip(values).filter_map(|(t, v)| v.filter(|v| *v > 0.0).map(|v| (*t, v)));
+    if t.len() <= buckets {
+        return points.collect();
+    }
+    let points: Vec<(f64, f64)> = points.collect();
+    let size = points.len().div_ceil(buckets).max(1);
+    let mut out = Vec::with_capacity(2 * buckets);
+    for chunk in points.chunks(size) {
+        let by_value = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
+        let (lo, hi) = (chunk.iter().min_by(by_value), chunk.iter().max_by(by_value));
+        if let (Some(lo), Some(hi)) = (lo, hi) {
+            let (first, second) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
+            out.push(*first);
+            if second != first {
+                out.push(*second);
+            }
+        }
+    }
+    out
+}
+
 /// A run spanning more than this many days gets a years axis on top.
 pub(super) const YEARS_AXIS_DAYS: f64 = 180.0;
 
@@ -239,9 +266,7 @@ pub(super) fn draw_run<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, tr: &T
                     .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 24, y + 5)], BLACK.mix(0.25).filled()));
             }
             None => {
-                let values = &tr.columns["omega_ratio"];
-                let points =
-                    tr.t.iter().zip(values).filter_map(|(t, v)| v.filter(|v| *v > 0.0).map(|v| (*t, v)));
+                let points = min_max_path(&tr.t, &tr.columns["omega_ratio"], SAMPLE_POINTS);
                 chart
                     .draw_series(LineSeries::new(points, BLACK.stroke_width(1)))
                     .map_err(err)?
@@ -441,4 +466,23 @@ pub(super) fn draw_torques<DB: DrawingBackend>(
     }
     legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::min_max_path;
+
+    #[test]
+    fn a_long_line_keeps_each_buckets_least_and_largest_in_time_order() {
+        let t: Vec<f64> = (0..10).map(f64::from).collect();
+        let v: Vec<Option<f64>> =
+            [3.0, 1.0, 2.0, 5.0, 4.0, 9.0, 8.0, 7.0, 6.0, 0.0].into_iter().map(Some).collect();
+        // Few samples: all of them (the non-positive left out, on a log axis).
+        assert_eq!(min_max_path(&t, &v, 10).len(), 9);
+        // Three buckets of three: (3, 1, 2) (5, 4, 9) (8, 7, 6).
+        assert_eq!(
+            min_max_path(&t, &v, 3),
+            vec![(0.0, 3.0), (1.0, 1.0), (4.0, 4.0), (5.0, 9.0), (6.0, 8.0), (8.0, 6.0)]
+        );
+    }
 }
