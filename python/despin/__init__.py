@@ -207,10 +207,20 @@ def _progress(progress: bool) -> Tuple[str, Optional[Callable[[int, int, int, st
     return "auto", None
 
 
+def _threads(threads: Optional[int]) -> Optional[int]:
+    """A worker count as the command line takes it: None (all cores) or at
+    least 1; 0 or a negative count is refused by name (0 meant all cores,
+    a negative one an OverflowError from the conversion)."""
+    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
+        raise ValueError(f"threads={threads!r}: must be at least 1 (None for all cores)")
+    return threads
+
+
 def _run(scenario, out_dir, threads, resume, shard, progress, format, sensitivity) -> "Campaign":
     """The native campaign call behind :func:`run` and :func:`sensitivity`,
     its refusals in Python's words (the command line's message says
     `--resume` where Python says `resume=True`), and its Campaign."""
+    threads = _threads(threads)
     s = _scenario(scenario)
     out = _out_dir(out_dir)
     mode, callback = _progress(progress)
@@ -429,6 +439,7 @@ def extend(
     the same call. ``threads``, ``progress`` and ``format`` are
     :func:`run`'s (the format the campaign remembers unless given).
     Returns the :class:`Campaign`."""
+    threads = _threads(threads)
     mode, callback = _progress(progress)
     with _in_pythons_words():
         _despin.extend_campaign(os.fspath(out_dir), runs, draws_per_object, threads, format, mode, callback)

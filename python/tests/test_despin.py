@@ -185,6 +185,17 @@ def test_results_go_on_to_pandas_and_polars(tmp_path, small):
     assert (tmp_path / "c" / "regimes.parquet").is_file()
 
 
+def test_a_thread_count_below_one_is_refused_by_name(tmp_path, small):
+    # 0 meant all cores (the command line refuses it), and a negative count
+    # raised an OverflowError from the conversion.
+    for threads in (0, -2, 1.5):
+        with pytest.raises(ValueError, match=r"threads=.*: must be at least 1 \(None for all cores\)"):
+            despin.run(small, out_dir=tmp_path / "t", threads=threads, progress=False)
+    assert not (tmp_path / "t").exists()
+    with pytest.raises(ValueError, match="threads=0: must be at least 1"):
+        despin.extend(tmp_path, runs=5, threads=0)
+
+
 def test_a_refused_resume_raises_with_its_reason(tmp_path, small):
     despin.run(small, out_dir=tmp_path / "c", progress=False)
     with pytest.raises(despin.CampaignError, match="already holds a campaign: pass resume=True to continue it, or choose another out_dir"):
