@@ -220,9 +220,6 @@ fn rank_correlations(rows: &[RunRow]) -> Vec<tables::RankCorrelation> {
     tables::rank_correlations(rows, &names, &factors)
 }
 
-/// A finished campaign read back from DIR/runs.arrow alone (the scenario
-/// is never parsed or expanded again): its rows, the campaign information
-/// of its metadata, and the file's provenance.
 /// Refuses a shard's directory where a whole campaign's tables or figures
 /// are asked for: they would describe a part of it as if it were all
 /// (`despin run --shard` writes none of its own for that reason).
@@ -238,6 +235,9 @@ pub fn whole_campaign(dir: &Path) -> Result<(), Failure> {
     }
 }
 
+/// A finished campaign read back from DIR/runs.arrow alone (the scenario
+/// is never parsed or expanded again): its rows, the campaign information
+/// of its metadata, and the file's provenance.
 pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenance), Failure> {
     let path = dir.join("runs.arrow");
     if !path.is_file() {

@@ -124,7 +124,7 @@ fn inline_table(
                 None => message,
             },
         };
-    let Table { rows } =
+    let rows =
         if is_arrow(&name, &bytes) { arrow_rows(&bytes, table_key) } else { csv_rows(&bytes, table_key) }
             .map_err(|e| table_error(e.row, e.line, &e.column, e.message))?;
     for (i, (line, row)) in rows.iter().enumerate() {
@@ -207,11 +207,6 @@ use sampling::scenario::shape;
 /// A row: its line (CSV) and its cells, by column.
 type Row = (Option<usize>, Vec<(String, toml::Value)>);
 
-/// A table as read: its rows.
-struct Table {
-    rows: Vec<Row>,
-}
-
 /// A table's problem: the row (0-based) and line when known, the column
 /// (empty: the table as a whole) and why.
 struct TableError {
@@ -269,7 +264,7 @@ fn unique_names(names: &[String], line: Option<usize>) -> Result<(), TableError>
 
 /// The rows of a CSV table: a header of column names, `#` comment lines,
 /// empty cells for "not given".
-fn csv_rows(bytes: &[u8], key: &TableKey) -> Result<Table, TableError> {
+fn csv_rows(bytes: &[u8], key: &TableKey) -> Result<Vec<Row>, TableError> {
     let with_id = key.with_id;
     let mut reader = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(bytes);
     let header =
@@ -314,20 +309,20 @@ fn csv_rows(bytes: &[u8], key: &TableKey) -> Result<Table, TableError> {
         }
         rows.push((line, row));
     }
-    Ok(Table { rows })
+    Ok(rows)
 }
 
 /// The rows of an Arrow IPC file: text columns as strings, numeric
 /// columns as numbers, nulls for "not given". A malformed file that the
 /// Arrow reader panics on (it does on some damaged buffers) is refused as
 /// not an Arrow IPC file, like any other it cannot read.
-fn arrow_rows(bytes: &[u8], key: &TableKey) -> Result<Table, TableError> {
+fn arrow_rows(bytes: &[u8], key: &TableKey) -> Result<Vec<Row>, TableError> {
     analysis::io::guarded(|| arrow_rows_unguarded(bytes, key)).unwrap_or_else(|| {
         Err(TableError::new(None, None, "", "not an Arrow IPC file: malformed contents".into()))
     })
 }
 
-fn arrow_rows_unguarded(bytes: &[u8], key: &TableKey) -> Result<Table, TableError> {
+fn arrow_rows_unguarded(bytes: &[u8], key: &TableKey) -> Result<Vec<Row>, TableError> {
     let with_id = key.with_id;
     let reader = arrow::ipc::reader::FileReader::try_new(std::io::Cursor::new(bytes.to_vec()), None)
         .map_err(|e| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}")))?;
@@ -381,7 +376,7 @@ fn arrow_rows_unguarded(bytes: &[u8], key: &TableKey) -> Result<Table, TableErro
             }
         }
     }
-    Ok(Table { rows })
+    Ok(rows)
 }
 
 #[cfg(test)]

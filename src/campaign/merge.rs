@@ -78,10 +78,9 @@ pub fn merge(
         analysis::io::Provenance { version: env!("CARGO_PKG_VERSION").into(), ..shard_provenance };
     // Into a new or empty directory, an earlier merge of these shards, or
     // the directory `despin slurm` wrote for them (its scenario.toml is
-    // theirs).
-    // Never over another campaign: a directory whose manifest is not the
-    // merge of these shards is refused (it replaced a finished campaign of
-    // another scenario, runs, manifest and all).
+    // theirs); never over another campaign, whose manifest is not the
+    // merge of these shards (it replaced a finished campaign of another
+    // scenario, runs, manifest and all).
     let campaign = CampaignDir::at(out);
     let slurm_dir = std::fs::read_to_string(campaign.scenario_path()).is_ok_and(|t| t == text)
         && out.join("array.sbatch").is_file();

@@ -66,13 +66,13 @@ pub(super) fn from_toml_error(e: &toml::de::Error, text: &str, file: &str) -> Sc
     };
     // A wrong value's key is the one assigned on its line, under its table.
     let key = if key.is_empty() { line.and_then(|l| key_on_line(text, l)).unwrap_or_default() } else { key };
-    // A broken table header has no key: say which header it was.
     // A key given twice: the parser says only "duplicate key", and the text
     // does not parse for the key's path to be found; read off the lines.
     let (key, mut message) = match (key.is_empty() && message.starts_with("duplicate key"), line) {
         (true, Some(l)) => duplicate(text, l).unwrap_or((key, message)),
         _ => (key, message),
     };
+    // A broken table header has no key: say which header it was.
     let header = line.and_then(|l| text.lines().nth(l - 1)).map(str::trim).filter(|h| h.starts_with('['));
     if let (true, Some(header)) = (key.is_empty(), header) {
         message.push_str(&format!(" (in the table header `{header}`)"));
