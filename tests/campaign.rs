@@ -507,6 +507,11 @@ direction = "isotropic"
 report_years = [0.5]
 "#;
     std::fs::write(dir.join("d.toml"), text).unwrap();
+    // `despin sensitivity` is Sobol's; it says where this design's delta is.
+    let out = despin(&["sensitivity", "d.toml", "-o", "s"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(said.contains("(it is \"monte-carlo\"); `despin run` writes Borgonovo's delta"), "{said}");
     let out = despin(&["run", "d.toml", "-o", "d"], &dir);
     ok(&out);
     let report = String::from_utf8_lossy(&out.stdout);

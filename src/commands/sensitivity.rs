@@ -33,9 +33,9 @@ pub fn run_sensitivity_of(loaded: &LoadedScenario, args: &RunArgs) -> Result<Str
     let s = &loaded.scenario;
     if s.file().sampling.design != Design::Saltelli {
         return Err(Failure::Input(format!(
-            "{}: sampling.design must be \"saltelli\" for sensitivity indices (it is {:?}); rank correlations of other designs come with `despin analyze`",
+            "{}: sampling.design must be \"saltelli\" for Sobol' indices (it is \"{}\"); `despin run` writes Borgonovo's delta and the rank correlations of any design with two or more drawn inputs (sensitivity.arrow, rank_correlations.arrow)",
             loaded.source,
-            s.file().sampling.design
+            s.file().sampling.design.name()
         )));
     }
     if s.group_count() > 1 {
