@@ -17,6 +17,7 @@ the scenario format and the tables' columns are described in the
 repository's README.md and docs/.
 """
 
+import operator
 import os
 import tempfile
 from pathlib import Path
@@ -169,7 +170,7 @@ def simulate(scenario: ScenarioLike, run: int = 0, orbits: bool = False, torques
     lit share ``sunlit``; the per-orbit table each torque's RMS over the
     orbit (``torque_eddy_rms``, ...).
     """
-    trajectory, per_orbit, _failure = _despin.simulate(_scenario(scenario)._native, run, torques)
+    trajectory, per_orbit, _failure = _despin.simulate(_scenario(scenario)._native, _count("run", run, 0), torques)
     return (trajectory, per_orbit) if orbits else trajectory
 
 
@@ -207,13 +208,28 @@ def _progress(progress: bool) -> Tuple[str, Optional[Callable[[int, int, int, st
     return "auto", None
 
 
+def _count(name: str, value: Optional[int], least: int, none: str = "") -> Optional[int]:
+    """A whole-number argument of at least ``least`` (None where ``none``
+    says what None means), refused by name as a ValueError: a negative one
+    raised an OverflowError from the native conversion, and threads=0 had
+    meant all cores (the command line refuses --threads 0)."""
+    if value is None and none:
+        return None
+    try:
+        # Any integer (a numpy one too), not a float or a bool.
+        whole = None if isinstance(value, bool) else operator.index(value)
+    except TypeError:
+        whole = None
+    if whole is None or whole < least:
+        also = f" ({none})" if none else ""
+        raise ValueError(f"{name}={value!r}: must be a whole number of at least {least}{also}")
+    return whole
+
+
 def _threads(threads: Optional[int]) -> Optional[int]:
     """A worker count as the command line takes it: None (all cores) or at
-    least 1; 0 or a negative count is refused by name (0 meant all cores,
-    a negative one an OverflowError from the conversion)."""
-    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
-        raise ValueError(f"threads={threads!r}: must be at least 1 (None for all cores)")
-    return threads
+    least 1."""
+    return _count("threads", threads, 1, "None for all cores")
 
 
 def _run(scenario, out_dir, threads, resume, shard, progress, format, sensitivity) -> "Campaign":
@@ -359,7 +375,7 @@ def field(
     ``east_nt``, ``down_nt``, ``total_nt`` and ``gradient_nt_per_km``
     (rows: north, east, down of B; columns: along north, east, down). A
     value out of range raises ValueError naming the argument."""
-    return _despin.field(epoch, lat_deg, lon_deg, alt_km, model, degree)
+    return _despin.field(epoch, lat_deg, lon_deg, alt_km, model, _count("degree", degree, 1))
 
 
 def run(
@@ -440,6 +456,8 @@ def extend(
     :func:`run`'s (the format the campaign remembers unless given).
     Returns the :class:`Campaign`."""
     threads = _threads(threads)
+    runs = _count("runs", runs, 1, "None to give draws_per_object")
+    draws_per_object = _count("draws_per_object", draws_per_object, 1, "None to give runs")
     mode, callback = _progress(progress)
     with _in_pythons_words():
         _despin.extend_campaign(os.fspath(out_dir), runs, draws_per_object, threads, format, mode, callback)

@@ -189,11 +189,21 @@ def test_a_thread_count_below_one_is_refused_by_name(tmp_path, small):
     # 0 meant all cores (the command line refuses it), and a negative count
     # raised an OverflowError from the conversion.
     for threads in (0, -2, 1.5):
-        with pytest.raises(ValueError, match=r"threads=.*: must be at least 1 \(None for all cores\)"):
+        with pytest.raises(ValueError, match=r"threads=.*: must be a whole number of at least 1 \(None for all cores\)"):
             despin.run(small, out_dir=tmp_path / "t", threads=threads, progress=False)
     assert not (tmp_path / "t").exists()
-    with pytest.raises(ValueError, match="threads=0: must be at least 1"):
+    with pytest.raises(ValueError, match="threads=0: must be a whole number of at least 1"):
         despin.extend(tmp_path, runs=5, threads=0)
+    # The other counts likewise, by name (they raised OverflowError).
+    with pytest.raises(ValueError, match="run=-1: must be a whole number of at least 0"):
+        despin.simulate(small, run=-1)
+    with pytest.raises(ValueError, match="degree=-1: must be a whole number of at least 1"):
+        despin.field("2020-01-01", 0.0, 0.0, 500.0, degree=-1)
+    with pytest.raises(ValueError, match="runs=-5: must be a whole number of at least 1"):
+        despin.extend(tmp_path, runs=-5)
+    # A numpy integer is a whole number.
+    import numpy
+    assert despin.simulate(small, run=numpy.int64(1)).num_rows > 0
 
 
 def test_a_refused_resume_raises_with_its_reason(tmp_path, small):
