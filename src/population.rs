@@ -222,6 +222,18 @@ impl TableError {
     }
 }
 
+/// A table's column names (its header's, at `line` in a CSV table): each
+/// given and given once, each known and every one needed there, and an
+/// id column where the rows are objects.
+fn check_header(names: &[String], line: Option<usize>, key: &TableKey) -> Result<(), TableError> {
+    unique_names(names, line)?;
+    known_names(names, line, key)?;
+    if key.with_id && !names.iter().any(|h| h == "id") {
+        return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
+    }
+    Ok(())
+}
+
 /// A table's column names, each known (where the table's columns are
 /// checked here) and every column it needs there.
 fn known_names(names: &[String], line: Option<usize>, key: &TableKey) -> Result<(), TableError> {
@@ -276,11 +288,7 @@ fn csv_rows(bytes: &[u8], key: &TableKey) -> Result<Vec<Row>, TableError> {
         .position(|l| !l.starts_with(b"#") && !l.trim_ascii().is_empty())
         .map_or(1, |i| i + 1);
     let header: Vec<String> = header.iter().map(str::to_string).collect();
-    unique_names(&header, Some(header_line))?;
-    known_names(&header, Some(header_line), key)?;
-    if with_id && !header.iter().any(|h| h == "id") {
-        return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
-    }
+    check_header(&header, Some(header_line), key)?;
     let mut rows = Vec::new();
     for (i, record) in reader.records().enumerate() {
         let record = record.map_err(|e| {
@@ -323,16 +331,11 @@ fn arrow_rows(bytes: &[u8], key: &TableKey) -> Result<Vec<Row>, TableError> {
 }
 
 fn arrow_rows_unguarded(bytes: &[u8], key: &TableKey) -> Result<Vec<Row>, TableError> {
-    let with_id = key.with_id;
     let reader = arrow::ipc::reader::FileReader::try_new(std::io::Cursor::new(bytes.to_vec()), None)
         .map_err(|e| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}")))?;
     let schema = reader.schema();
     let names: Vec<String> = schema.fields().iter().map(|f| f.name().clone()).collect();
-    unique_names(&names, None)?;
-    known_names(&names, None, key)?;
-    if with_id && schema.column_with_name("id").is_none() {
-        return Err(TableError::new(None, None, "id", "the table needs an id column".into()));
-    }
+    check_header(&names, None, key)?;
     let mut rows = Vec::new();
     for batch in reader {
         let batch =

@@ -146,7 +146,6 @@ pub fn run_campaign(loaded: &LoadedScenario, args: &RunArgs) -> Result<(), Failu
     Ok(())
 }
 
-/// The aggregate tables of an unsharded campaign's `rows` and their report.
 /// The most worker threads a campaign starts: four per core. Threads are
 /// speed only (every count writes the same bytes), and beyond the cores
 /// they only slow it: 1000 on two cores cost 2.5 s of a 0.02 s campaign,
@@ -167,6 +166,7 @@ fn thread_count(asked: usize, notes: &Notes) -> usize {
     asked
 }
 
+/// The aggregate tables of an unsharded campaign's `rows` and their report.
 fn finish(loaded: &LoadedScenario, args: &RunArgs, rows: &[RunRow]) -> Result<(), Failure> {
     let shard = args.shard.unwrap_or(Shard::ALL);
     if shard.n == 1 {

@@ -49,8 +49,7 @@ pub fn analyze_command(dir: &Path, format: Option<TableFormat>) -> Result<(), Fa
 pub fn analyze_campaign(dir: &Path, format: Option<TableFormat>, notes: &Notes) -> Result<String, Failure> {
     // Read before anything is written: a directory that is no campaign is
     // refused as it is.
-    read_campaign(dir)?;
-    crate::aggregates::whole_campaign(dir)?;
+    crate::aggregates::read_whole_campaign(dir)?;
     let format = CampaignDir::at(dir).settle_format(format)?;
     let dropped = dropped_files(dir, format);
     let report = analyze(dir, format, notes)?;

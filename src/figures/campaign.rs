@@ -360,8 +360,7 @@ pub(super) fn draw_final_omega<DB: DrawingBackend>(
 
 /// The campaign in `dir`, for its figures.
 fn read(dir: &Path) -> Result<Campaign, Failure> {
-    let (rows, info, _) = crate::aggregates::read_campaign(dir)?;
-    crate::aggregates::whole_campaign(dir)?;
+    let (rows, info, _) = crate::aggregates::read_whole_campaign(dir)?;
     let names = analysis::groups::Names::new(&info.name, &info.objects, analysis::groups::Face::Typeset);
     Ok(Campaign {
         window_days: info.window_days,

@@ -31,8 +31,7 @@ pub fn plot_map(
     let (x, y) = factors.split_once(',').map(|(a, b)| (a.trim(), b.trim())).ok_or_else(|| {
         Failure::Input(format!("--map {factors}: two factor columns, as FACTOR_X,FACTOR_Y"))
     })?;
-    let (rows, _, provenance) = crate::aggregates::read_campaign(dir)?;
-    crate::aggregates::whole_campaign(dir)?;
+    let (rows, _, provenance) = crate::aggregates::read_whole_campaign(dir)?;
     let map = regime_map(&rows, x, y).map_err(|e| {
         let columns = analysis::runs::factor_columns(&rows);
         Failure::Input(format!(

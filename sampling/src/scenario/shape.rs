@@ -392,9 +392,7 @@ impl ShapeNumbers {
             panel_diffuse: value(Factor::PanelDiffuse),
         }
     }
-}
 
-impl ShapeNumbers {
     /// The drawn (or fixed) optics of a surface, each within 0..1 and
     /// leaving a share to absorb (absorbed = 1 - specular - diffuse, as
     /// the facets take it): `Err((key, why))` naming the shape's own key,
