@@ -375,3 +375,38 @@ fn a_runs_figure_draws_per_orbit_envelopes() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--orbits goes with a trajectory file"));
 }
+
+/// `plot TRAJECTORY --orbits FILE` refuses the per-orbit statistics of
+/// another run, or of another scenario's run, by their provenance: they
+/// were drawn over the trajectory as if they were its own.
+#[test]
+fn a_runs_figure_refuses_another_runs_orbits() {
+    let dir = temp_dir("plot-other-orbits");
+    let text = |seed: u32| {
+        format!(
+            "name = \"pair\"\nseed = {seed}\nhorizon_years = 0.01\nsample_interval_days = 0.05\n{}\
+             [sampling]\ndesign = \"monte-carlo\"\nruns = 2\n\
+             [initial]\nomega_deg_s = 2.0\ndirection = \"isotropic\"\n",
+            common::TYPICAL
+        )
+    };
+    std::fs::write(dir.join("pair.toml"), text(4)).unwrap();
+    std::fs::write(dir.join("other.toml"), text(5)).unwrap();
+    for (scenario, run, stem) in
+        [("pair.toml", "0", "a0"), ("pair.toml", "1", "a1"), ("other.toml", "0", "b0")]
+    {
+        let orbits = format!("{stem}-orbits.arrow");
+        ok(&despin(&["simulate", scenario, "--run", run, "-o", stem, "--orbits", &orbits], &dir));
+    }
+    ok(&despin(&["plot", "a0.arrow", "--orbits", "a0-orbits.arrow", "-o", "same", "--format", "svg"], &dir));
+    assert!(dir.join("same/a0.svg").is_file());
+    for (orbits, of) in
+        [("a1-orbits.arrow", "are of run 1 of pair, "), ("b0-orbits.arrow", "another scenario's text")]
+    {
+        let out = despin(&["plot", "a0.arrow", "--orbits", orbits, "-o", "mixed", "--format", "svg"], &dir);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(of) && err.contains("the trajectory is of run 0 of pair"), "{err}");
+        assert!(!dir.join("mixed/a0.svg").exists(), "nothing drawn");
+    }
+}

@@ -71,14 +71,46 @@ pub(super) fn read_trajectory(path: &Path, orbits: Option<&[RecordBatch]>) -> Re
     let Columns { t, columns } =
         columns_of(&batches, "t_days").ok_or_else(|| fail(&"no t_days column: not a trajectory file"))?;
     let orbits = match orbits {
-        Some(b) => Some(columns_of(b, ORBIT_TIME).ok_or_else(|| {
-            fail(&format!(
-                "the per-orbit statistics have no {ORBIT_TIME} column (not from simulate --orbits)"
-            ))
-        })?),
+        Some(b) => {
+            let per_orbit = columns_of(b, ORBIT_TIME).ok_or_else(|| {
+                fail(&format!(
+                    "the per-orbit statistics have no {ORBIT_TIME} column (not from simulate --orbits)"
+                ))
+            })?;
+            if let Some(first) = b.first() {
+                same_run(&meta, &first.schema().metadata().clone().into_iter().collect())
+                    .map_err(|e| fail(&e))?;
+            }
+            Some(per_orbit)
+        }
         None => None,
     };
     Ok(Trajectory { t, columns, meta, orbits })
+}
+
+/// Refuses per-orbit statistics written for another run than the
+/// trajectory's (by their provenance: the scenario's text, the run's index
+/// and seed), which would be drawn over it as if they were its own. Files
+/// without provenance are taken as they are.
+fn same_run(trajectory: &HashMap<String, String>, orbits: &HashMap<String, String>) -> Result<(), String> {
+    let run_of = |meta: &HashMap<String, String>| {
+        let name = meta.get("despin.name").map_or("?", String::as_str);
+        format!("run {} of {name}", meta.get("despin.run_id").map_or("?", String::as_str))
+    };
+    for key in ["despin.scenario", "despin.run_id", "despin.run_seed"] {
+        if let (Some(a), Some(b)) = (trajectory.get(key), orbits.get(key))
+            && a != b
+        {
+            let other = if key == "despin.scenario" { " (another scenario's text)" } else { "" };
+            return Err(format!(
+                "the per-orbit statistics given with --orbits are of {}{other}, the trajectory is of {}: \
+                 give the --orbits file that simulate wrote with this trajectory",
+                run_of(orbits),
+                run_of(trajectory)
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// At most this many bins of orbits across a panel: about a pixel each, so
