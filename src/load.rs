@@ -45,6 +45,12 @@ pub fn scenario_text(arg: &str) -> Result<(String, String), Failure> {
         Ok((text.to_string(), format!("embedded:{arg}")))
     } else {
         let what = if path.is_dir() { "a directory, not a scenario file" } else { "no such file" };
+        // A path (a separator, or a .toml name) names no embedded scenario:
+        // the list would only hide what is wrong.
+        let is_path = arg.contains(std::path::MAIN_SEPARATOR) || arg.contains('/') || arg.ends_with(".toml");
+        if is_path {
+            return Err(Failure::Input(format!("{arg}: {what}")));
+        }
         Err(Failure::Input(format!("{arg}: {what}, and {}", unknown_name(arg))))
     }
 }

@@ -282,5 +282,18 @@ fn a_directory_named_like_an_embedded_scenario_does_not_hide_it() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("nonesuch: a directory, not a scenario file"), "{err}");
     assert!(!dir.join("x").exists(), "nothing written for a refused scenario");
+    // A path names a file only: no list of embedded names after it.
+    for path in ["nonesuch/", "scenarios/quik.toml", "quik.toml"] {
+        let out = despin(&["run", path, "-o", "x"], &dir);
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(&format!("{path}: ")) && !err.contains("embedded"), "{err}");
+    }
+    let out = despin(&["run", "quik", "-o", "x"], &dir);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("quik: no such file, and no embedded scenario of that name (did you mean `quick`?)"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
