@@ -115,20 +115,51 @@ fn prism(sides: usize) -> Vec<engine::radiation::Facet> {
     shape
 }
 
+/// The same cylinder with a smooth side: its two round ends as facets and
+/// the side in closed form.
+fn smooth_cylinder() -> Shape {
+    let (r, half, offset) = (1.5, 4.0, 1.0);
+    let end = std::f64::consts::PI * r * r;
+    let ends = vec![
+        facet([1.0, 0.0, 0.0], [half - offset, 0.0, 0.0], end),
+        facet([-1.0, 0.0, 0.0], [-half - offset, 0.0, 0.0], end),
+    ];
+    let f = facet([1.0, 0.0, 0.0], [0.0; 3], 1.0);
+    let side = engine::radiation::CylinderSide {
+        axis: [1.0, 0.0, 0.0],
+        offset_m: -offset,
+        radius_m: r,
+        length_m: 2.0 * half,
+        absorbed: f.absorbed,
+        specular: f.specular,
+        diffuse: f.diffuse,
+        emissivity: f.emissivity.0,
+    };
+    (ends, vec![side])
+}
+
+/// A shape: its facets and its smooth sides.
+type Shape = (Vec<engine::radiation::Facet>, Vec<engine::radiation::CylinderSide>);
+
+/// `facets` alone, as a shape.
+fn faceted(facets: Vec<engine::radiation::Facet>) -> Shape {
+    (facets, Vec::new())
+}
+
 /// Runs of `params` with radiation on `shape` beside `switches`' torques,
 /// at an epoch, on the paper's orbit, from `omega_deg_s`.
 fn radiating(
     params: &Params,
     config: &RunConfig,
     switches: ModelSwitches,
-    shape: Vec<engine::radiation::Facet>,
+    (shape, sides): Shape,
     omega_deg_s: f64,
 ) -> Vec<RunInput> {
     let elements = engine::OrbitElements {
         epoch: Some("2013-06-01T00:00:00Z".into()),
         ..engine::OrbitElements::default()
     };
-    let body = engine::Body { shape, ..params.body().clone() };
+    let body = engine::Body { shape, sides, ..params.body().clone() };
     let switches = ModelSwitches { radiation: true, ..switches };
     let p = Params::new(&elements, body, params.field().clone(), switches).expect("a valid radiating body");
     inputs(&p, 16, omega_deg_s, config)
@@ -162,9 +193,10 @@ fn bench_radiation(params: &Params, days: f64, omega_deg_s: f64) {
             Params::new(&elements, params.body().clone(), params.field().clone(), ModelSwitches::default())
                 .expect("a valid model");
         let shapes = [
-            ("a box and a panel, 8 facets in 6 groups", box_and_panel(1)),
-            ("a box and a panel in 13 strips, 32 facets in 6 groups", box_and_panel(13)),
-            ("a 30-sided cylinder and its ends, 32 facets of 32 normals", prism(30)),
+            ("a box and a panel, 8 facets in 6 groups", faceted(box_and_panel(1))),
+            ("a box and a panel in 13 strips, 32 facets in 6 groups", faceted(box_and_panel(13))),
+            ("a 30-sided cylinder and its ends, 32 facets of 32 normals", faceted(prism(30))),
+            ("the same cylinder smooth (its side in closed form, its ends 2 facets)", smooth_cylinder()),
         ];
         let mut variants = vec![inputs(&plain, 16, omega_deg_s, &config)];
         variants.extend(shapes.iter().map(|(_, shape)| {
@@ -221,17 +253,22 @@ fn bench_kernels(params: &Params, widths: &[LaneWidth]) {
         ),
         (
             "rhs, + radiation (8 facets, the Sun, the shadow)",
-            radiating(params, &config, off.clone(), box_and_panel(1), 2.0),
+            radiating(params, &config, off.clone(), faceted(box_and_panel(1)), 2.0),
             Kernel::Rhs,
         ),
         (
             "rhs, full + radiation (32 facets in 6 groups)",
-            radiating(params, &config, ModelSwitches::default(), box_and_panel(13), 2.0),
+            radiating(params, &config, ModelSwitches::default(), faceted(box_and_panel(13)), 2.0),
             Kernel::Rhs,
         ),
         (
             "rhs, full + radiation (32 facets, 32 normals)",
-            radiating(params, &config, ModelSwitches::default(), prism(30), 2.0),
+            radiating(params, &config, ModelSwitches::default(), faceted(prism(30)), 2.0),
+            Kernel::Rhs,
+        ),
+        (
+            "rhs, full + radiation (a smooth cylinder)",
+            radiating(params, &config, ModelSwitches::default(), smooth_cylinder(), 2.0),
             Kernel::Rhs,
         ),
         ("orbit point alone", with(ModelSwitches::default()), Kernel::OrbitPoint),

@@ -396,3 +396,57 @@ fn the_embedded_topex_scenario_reads_d_spose_s_shape_from_its_embedded_table() {
     assert!((area(&|f| f.normal[0] > 0.9 && f.normal[0] < 0.99) - 25.5).abs() < 0.01);
     run.params().expect("valid");
 }
+
+/// A rocket body with a smooth side: a campaign writes the same bytes in
+/// every lane width, and spin-averaged about its axis its radiation torque
+/// per orbit is a fine prism's (the average over a turn about another axis
+/// is the engine's unit tests'; about an axis across the cylinder it
+/// vanishes, by the symmetry of the swept body).
+#[test]
+fn a_smooth_cylinder_runs_alike_in_every_width_and_averaged_as_a_fine_prism() {
+    let dir = setup("radiation-smooth-cylinder");
+    let cylinder = "[body.shape]\nkind = \"cylinder\"\naxis = \"z\"\nradius_m = 1.2\nlength_m = 9\n\
+                    com_offset_m = 0.8\nsegments = \"smooth\"\nspecular = 0.2\ndiffuse = 0.3\nemissivity = 0.8\n";
+    let text = SCENARIO.replace("[body.shape]\nkind = \"facets\"\nfacets = \"shape.csv\"\n", cylinder);
+    assert!(text.contains("\"smooth\""));
+    std::fs::write(dir.join("in/smooth.toml"), &text).unwrap();
+    for (out, lanes) in [("one", "1"), ("widest", "auto")] {
+        let done = despin(&["run", "in/smooth.toml", "-o", out, "--lanes", lanes], &dir);
+        assert!(done.status.success(), "{}", stderr(&done));
+    }
+    let one = std::fs::read(dir.join("one/runs.arrow")).unwrap();
+    assert_eq!(one, std::fs::read(dir.join("widest/runs.arrow")).unwrap(), "every width, the same bytes");
+    assert_eq!(strings(&read_table(&dir.join("one/runs.arrow")).0, "status"), vec!["ok"; 6]);
+    // Spun fast about body z, its axis, averaged to the end: the side's
+    // torque against a 400-sided prism's in closed form (the orbits'
+    // trapezoids over other steps: 2e-3).
+    let fast = |segments: &str| {
+        text.replace("omega_deg_s = 0.5", "omega_deg_s = 20").replace("\"smooth\"", segments)
+            + "[integrator]\naveraging = \"auto\"\n"
+    };
+    let mut rms = Vec::new();
+    for (name, segments) in [("smooth", "\"smooth\""), ("prism", "400")] {
+        std::fs::write(dir.join(format!("in/{name}-fast.toml")), fast(segments)).unwrap();
+        let orbits = format!("{name}-o.arrow");
+        let args = [
+            "simulate",
+            &format!("in/{name}-fast.toml"),
+            "-o",
+            &format!("{name}.arrow"),
+            "--orbits",
+            &orbits,
+            "--torques",
+        ];
+        let done = despin(&args, &dir);
+        assert!(done.status.success(), "{}", stderr(&done));
+        let o = read_table(&dir.join(&orbits)).0;
+        let column = o.column_by_name("torque_radiation_rms").unwrap();
+        let column = column.as_any().downcast_ref::<arrow::array::Float32Array>().unwrap();
+        rms.push(column.values().to_vec());
+    }
+    assert_eq!(rms[0].len(), rms[1].len());
+    assert!(rms[0].len() > 10);
+    for (smooth, prism) in rms[0].iter().zip(&rms[1]) {
+        assert!(*smooth > 1e-5 && (smooth - prism).abs() < 2e-3 * prism, "{smooth} against {prism}");
+    }
+}

@@ -268,7 +268,7 @@ pub(crate) const RADIATION_PHASES: usize = 32;
 
 /// The sines and cosines of [`RADIATION_PHASES`] equal steps of a turn,
 /// once per process (the same values as computed each time: the same bits).
-fn radiation_phases() -> &'static [(f64, f64); RADIATION_PHASES] {
+pub(crate) fn radiation_phases() -> &'static [(f64, f64); RADIATION_PHASES] {
     static PHASES: std::sync::OnceLock<[(f64, f64); RADIATION_PHASES]> = std::sync::OnceLock::new();
     PHASES.get_or_init(|| {
         let two_pi = 2.0 * std::f64::consts::PI;

@@ -31,6 +31,14 @@ pub enum BodyError {
     /// The facets' outlines do not fit the shape.
     #[error("the shape's outlines: {0}")]
     Outlines(String),
+    /// A smooth cylinder's side cannot exist.
+    #[error("the smooth side {index} of the shape: {reason}")]
+    Side {
+        /// Its index, 0-based.
+        index: usize,
+        /// Why.
+        reason: String,
+    },
     /// A facet of the shape cannot exist.
     #[error("facet {index} of the shape: {reason}")]
     Facet {
@@ -61,6 +69,10 @@ pub struct Body {
     /// has none (a facet table). Default: none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub outlines: Vec<Vec<[f64; 3]>>,
+    /// Smooth cylinders' curved sides that radiation pushes besides the
+    /// facets (body axes). Default: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sides: Vec<crate::radiation::CylinderSide>,
 }
 
 /// F0 of docs/model.md, S m^4: the typical satellite's spherical magnetic tensor scale.
@@ -74,6 +86,7 @@ impl Default for Body {
             residual_moment: Vector3::new(10.0, 0.0, 0.0),
             shape: Vec::new(),
             outlines: Vec::new(),
+            sides: Vec::new(),
         }
     }
 }
@@ -130,6 +143,9 @@ impl Body {
         for (index, facet) in self.shape.iter().enumerate() {
             facet.check().map_err(|reason| BodyError::Facet { index, reason })?;
         }
+        for (index, side) in self.sides.iter().enumerate() {
+            side.check().map_err(|reason| BodyError::Side { index, reason })?;
+        }
         if !self.outlines.is_empty() && self.outlines.len() != self.shape.len() {
             return Err(BodyError::Outlines(format!(
                 "{} outlines for {} facets: one per facet, or none",
@@ -183,7 +199,32 @@ mod tests {
             residual_moment: Vector3::zeros(),
             shape: Vec::new(),
             outlines: Vec::new(),
+            sides: Vec::new(),
         };
         assert_eq!(body.validate(), Ok(()));
+    }
+
+    #[test]
+    fn a_smooth_side_that_cannot_exist_is_refused_by_its_index() {
+        let side = crate::radiation::CylinderSide {
+            axis: [0.0, 0.0, 1.0],
+            offset_m: 0.5,
+            radius_m: 1.0,
+            length_m: 6.0,
+            absorbed: 0.5,
+            specular: 0.3,
+            diffuse: 0.2,
+            emissivity: 0.8,
+        };
+        assert_eq!(Body { sides: vec![side], ..Body::default() }.validate(), Ok(()));
+        for (bad, says) in [
+            (crate::radiation::CylinderSide { radius_m: 0.0, ..side }, "radius and length must be positive"),
+            (crate::radiation::CylinderSide { axis: [0.0, 0.0, 2.0], ..side }, "axis must be a unit vector"),
+            (crate::radiation::CylinderSide { diffuse: 0.4, ..side }, "must sum to 1"),
+            (crate::radiation::CylinderSide { offset_m: f64::NAN, ..side }, "finite"),
+        ] {
+            let err = Body { sides: vec![side, bad], ..Body::default() }.validate().unwrap_err().to_string();
+            assert!(err.contains("the smooth side 1 of the shape") && err.contains(says), "{err}");
+        }
     }
 }

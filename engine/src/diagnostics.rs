@@ -80,6 +80,7 @@ pub fn simulate_with_torques(
     let sunlight = params.epoch().map(|epoch| {
         crate::radiation::RadiationLanes::new(
             &[],
+            &[],
             None,
             false,
             epoch.julian_date() - crate::sun::J2000_JD,

@@ -132,8 +132,14 @@ impl Params {
                 "radiation needs the orbit's epoch, which places the Sun".into(),
             ));
         }
-        if self.body.shape.is_empty() {
+        if self.body.shape.is_empty() && self.body.sides.is_empty() {
             return Err(ParamsError::Radiation("radiation needs a shape: the body has no facets".into()));
+        }
+        if self.switches.self_shadowing && !self.body.sides.is_empty() {
+            return Err(ParamsError::Radiation(
+                "self-shadowing needs the facets' outlines, which a smooth cylinder's side does not have"
+                    .into(),
+            ));
         }
         if self.switches.self_shadowing && self.body.outlines.len() != self.body.shape.len() {
             return Err(ParamsError::Radiation(
@@ -288,6 +294,7 @@ impl ModelLanes<f64> {
                 let epoch = p.epoch().expect("checked: radiation has an epoch");
                 crate::radiation::RadiationLanes::new(
                     &b.shape,
+                    &b.sides,
                     p.switches().self_shadowing.then_some(b.outlines.as_slice()),
                     p.switches().thermal_reemission,
                     epoch.julian_date() - crate::sun::J2000_JD,

@@ -132,6 +132,95 @@ impl Facet {
     }
 }
 
+/// The curved side of a circular cylinder, smooth (the limit of a prism of
+/// ever more side facets), with the centre of mass on its axis: a rocket
+/// body's shell. Lit over the half that faces the Sun, its force and torque
+/// have a closed form (docs/model.md, "A smooth cylinder"): with `a` the
+/// axis, `s` the unit vector to the Sun, `u = a . s`, the lit half's
+/// projected width `2 R |p|`, `|p| = sqrt(1 - u^2)`, and the side's middle
+/// at `gamma a` from the centre of mass,
+///
+/// `T = -P (a x s) [gamma R L (2 + 2 rho_s / 3) |p| + gamma R L (pi / 2) rho_d'
+///      - (pi / 2) (1 - rho_s) R^2 L u]`
+///
+/// with `rho_d' = 2 rho_d / 3` plus the thermal recoil's `(2/3) rho_a` when
+/// the side emits (its inside, facing the body, emits nothing). The caps
+/// are flat facets.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CylinderSide {
+    /// The axis, a unit vector in body axes.
+    pub axis: [f64; 3],
+    /// The side's middle from the centre of mass, along `axis`, m.
+    pub offset_m: f64,
+    /// Radius, m.
+    pub radius_m: f64,
+    /// Length, m.
+    pub length_m: f64,
+    /// Fraction absorbed.
+    pub absorbed: f64,
+    /// Fraction reflected specularly.
+    pub specular: f64,
+    /// Fraction reflected diffusely.
+    pub diffuse: f64,
+    /// The outside's emissivity, for the thermal part (0: none).
+    pub emissivity: f64,
+}
+
+impl CylinderSide {
+    /// Why the side cannot exist, if it cannot: the facet's checks (finite
+    /// numbers, a unit axis, optics within 0..1 summing to 1), and a
+    /// positive radius and length.
+    pub fn check(&self) -> Result<(), String> {
+        if !(self.radius_m.is_finite()
+            && self.radius_m > 0.0
+            && self.length_m.is_finite()
+            && self.length_m > 0.0)
+        {
+            return Err(format!(
+                "the radius and length must be positive, got {} m and {} m",
+                self.radius_m, self.length_m
+            ));
+        }
+        self.as_facet().check().map_err(|e| e.replace("normal", "axis"))
+    }
+
+    /// The side's numbers as a facet's, for the checks they share.
+    fn as_facet(&self) -> Facet {
+        Facet {
+            area_m2: 1.0,
+            normal: self.axis,
+            centroid_m: [0.0, 0.0, self.offset_m],
+            absorbed: self.absorbed,
+            specular: self.specular,
+            diffuse: self.diffuse,
+            emissivity: (self.emissivity, 0.0),
+        }
+    }
+
+    /// The closed form's three coefficients: `[e1, e0, eu]` with the torque
+    /// `-P (a x s) (e1 |p| + e0 - eu u)` (N m per Pa).
+    fn coefficients(&self, thermal: bool) -> [f64; 3] {
+        let (r, l, gamma) = (self.radius_m, self.length_m, self.offset_m);
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        let diffuse = 2.0 * self.diffuse / 3.0 + heat(&self.as_facet(), thermal);
+        [
+            gamma * r * l * (2.0 + 2.0 * self.specular / 3.0),
+            gamma * r * l * half_pi * diffuse,
+            half_pi * (1.0 - self.specular) * r * r * l,
+        ]
+    }
+
+    /// The radiation torque on the side about the centre of mass (N m),
+    /// in the axes of `axis` and `sun`, under pressure `pressure_pa`.
+    pub fn torque(&self, sun: [f64; 3], pressure_pa: f64, thermal: bool) -> [f64; 3] {
+        let [e1, e0, eu] = self.coefficients(thermal);
+        let u = dot(self.axis, sun);
+        let width = (1.0 - u * u).max(0.0).sqrt();
+        let coefficient = -pressure_pa * (e1 * width + e0 - eu * u);
+        cross(self.axis, sun).map(|x| x * coefficient)
+    }
+}
+
 /// The radiation force (N) and the torque about the centre of mass (N m)
 /// on `facets`, body axes, for the unit direction `sun` to the Sun (body
 /// axes) and the radiation pressure `pressure_pa`.
@@ -186,6 +275,28 @@ struct GroupLanes<R> {
     specular: R,
     /// 2 rho_d / 3 + the thermal recoil.
     diffuse: R,
+}
+
+/// A smooth cylinder's side in lanes ([`CylinderSide`]): its torque is
+/// `-P (a x s) (e1 |p| + e0 - eu u)`.
+#[derive(Clone, Debug, PartialEq)]
+struct SideLanes<R> {
+    axis: V3<R>,
+    e1: R,
+    e0: R,
+    eu: R,
+}
+
+impl SideLanes<f64> {
+    /// A side that adds nothing (a zero axis): it fills a lane whose shape
+    /// has fewer sides than another's in the batch, adding +0 or -0 to
+    /// sums that are never -0, so their bits stay.
+    const NONE: SideLanes<f64> = SideLanes { axis: V3 { x: 0.0, y: 0.0, z: 0.0 }, e1: 0.0, e0: 0.0, eu: 0.0 };
+
+    fn of(side: &CylinderSide, thermal: bool) -> Self {
+        let [e1, e0, eu] = side.coefficients(thermal);
+        SideLanes { axis: V3::splat(side.axis), e1, e0, eu }
+    }
 }
 
 impl GroupLanes<f64> {
@@ -245,6 +356,9 @@ pub(crate) struct RadiationLanes<R> {
     /// optics (as many in every lane: a lane with fewer is filled with
     /// groups that add nothing); empty with.
     groups: Vec<GroupLanes<R>>,
+    /// Smooth cylinders' sides (as many in every lane: a lane with fewer is
+    /// filled with sides that add nothing).
+    sides: Vec<SideLanes<R>>,
     /// With self-shadowing, each lane's table (none for a convex shape,
     /// which shades nothing); empty without.
     shadow: Vec<Option<std::sync::Arc<crate::shadow::ShadowTable>>>,
@@ -265,11 +379,13 @@ const PRESSURE_AU2: f64 = crate::sun::SOLAR_IRRADIANCE_W_M2 / SPEED_OF_LIGHT_M_S
     * crate::sun::ASTRONOMICAL_UNIT_M;
 
 impl RadiationLanes<f64> {
-    /// The model of one run: its facets (`thermal`: with the re-emitted
-    /// heat's recoil; `outlines`: with self-shadowing), `days0` days after
+    /// The model of one run: its facets and smooth cylinders' sides
+    /// (`thermal`: with the re-emitted heat's recoil; `outlines`: with
+    /// self-shadowing, which a side has no outline for), `days0` days after
     /// J2000.0 at its start, on an orbit of radius `radius_m`.
     pub(crate) fn new(
         facets: &[Facet],
+        sides: &[CylinderSide],
         outlines: Option<&[Vec<[f64; 3]>]>,
         thermal: bool,
         days0: f64,
@@ -297,6 +413,7 @@ impl RadiationLanes<f64> {
             facet_count: facets.len(),
             facets: each,
             groups,
+            sides: sides.iter().map(|side| SideLanes::of(side, thermal)).collect(),
             shadow,
             sun: crate::sun::SunLanes::new(vec![crate::sun::SunTrack::new(days0)]),
             earth,
@@ -350,6 +467,16 @@ impl<R: Real> RadiationLanes<R> {
                 diffuse: s(&|m| group(m, k).diffuse),
             })
             .collect();
+        let most = models.iter().map(|m| m.sides.len()).max().unwrap_or(0);
+        let side = |m: &RadiationLanes<f64>, k: usize| m.sides.get(k).unwrap_or(&SideLanes::NONE).clone();
+        let sides = (0..most)
+            .map(|k| SideLanes {
+                axis: v(&|m| side(m, k).axis),
+                e1: s(&|m| side(m, k).e1),
+                e0: s(&|m| side(m, k).e0),
+                eu: s(&|m| side(m, k).eu),
+            })
+            .collect();
         let shadow = if models[0].shadow.is_empty() {
             Vec::new()
         } else {
@@ -359,6 +486,7 @@ impl<R: Real> RadiationLanes<R> {
             facet_count,
             facets,
             groups,
+            sides,
             shadow,
             sun: crate::sun::SunLanes::new(models.iter().flat_map(|m| m.sun.runs()).collect()),
             earth: (s(&|m| m.earth.0), s(&|m| m.earth.1), s(&|m| m.earth.2), s(&|m| m.earth.3)),
@@ -429,6 +557,13 @@ impl<R: Real> RadiationLanes<R> {
                 incident = incident.plus(g.incident.scale(cos));
                 along = along.plus(g.lever.scale(cos * (g.specular * cos + g.diffuse)));
             }
+        }
+        // Smooth sides: their torque is along a x s, into `along` (which
+        // the sum below turns by -P as it does the facets').
+        for side in &self.sides {
+            let u = side.axis.dot(s);
+            let width = (R::splat(1.0) - u * u).max(zero).sqrt();
+            along = along.plus(side.axis.cross(s).scale(side.e1 * width + side.e0 - side.eu * u));
         }
         let pressure = R::splat(PRESSURE_AU2) * inverse * inverse * lit;
         let torque = incident.cross(s).plus(along).scale(-pressure);
@@ -517,8 +652,38 @@ impl RadiationLanes<f64> {
             incident += c_par * i0 + c0 * i1;
             along += (l_par * j0 + l0 * j1) * g.specular + (l_par * i0 + l0 * i1) * g.diffuse;
         }
+        // Smooth sides: their width on the Sun, |p| = sqrt(1 - u^2), has no
+        // closed-form mean over the turn (an elliptic integral), so the
+        // turn is sampled at [`crate::averaged::RADIATION_PHASES`] equal
+        // steps: exact for the side's other terms (trigonometric
+        // polynomials of degree 2), and for |p| to rounding while the axis
+        // stays clear of the Sun; where it turns through the Sun (a kink
+        // of |p|) the error falls as the square of the steps (7e-7 of the
+        // torque in the test). A side along the turn's axis does not move:
+        // one sample.
+        let mut turned = Vector3::zeros();
+        for side in &self.sides {
+            let a = reference * Vector3::from(side.axis);
+            let torque = |a: Vector3<f64>| {
+                let u = a.dot(&s);
+                let width = (1.0 - u * u).max(0.0).sqrt();
+                a.cross(&s) * (side.e1 * width + side.e0 - side.eu * u)
+            };
+            let a_perp = across(a);
+            if a_perp.norm_squared() <= 1e-24 {
+                turned += torque(a);
+                continue;
+            }
+            let (a_par, b) = (a - a_perp, k.cross(&a_perp));
+            let phases = crate::averaged::radiation_phases();
+            let mut sum = Vector3::zeros();
+            for &(sin, cos) in phases {
+                sum += torque(a_par + a_perp * cos + b * sin);
+            }
+            turned += sum / phases.len() as f64;
+        }
         let pressure = PRESSURE_AU2 / (ds * ds) * lit;
-        Some((incident.cross(&s) + along) * -pressure)
+        Some((incident.cross(&s) + along + turned) * -pressure)
     }
 }
 
@@ -651,7 +816,7 @@ mod tests {
             // The torque the kernel takes from the groups at several Sun
             // directions (1 AU away, in full light, body axes as inertial
             // ones) against the facet law at that pressure.
-            let model = RadiationLanes::new(&shape, None, thermal, 5000.0, 7.1e6);
+            let model = RadiationLanes::new(&shape, &[], None, thermal, 5000.0, 7.1e6);
             let ds = crate::sun::ASTRONOMICAL_UNIT_M;
             let pressure = PRESSURE_AU2 / (ds * ds);
             let identity = M3::from(nalgebra::Matrix3::identity());
@@ -678,6 +843,144 @@ mod tests {
         assert_eq!(GroupLanes::of(&[shape[0], zero], false).len(), 1);
     }
 
+    /// A cylinder's side as a prism of `n` flat facets (their centroids at
+    /// the flats' middles), along `side.axis` = z.
+    fn prism(side: &CylinderSide, n: usize) -> Vec<Facet> {
+        let half = std::f64::consts::PI / n as f64;
+        (0..n)
+            .map(|k| {
+                let phi = 2.0 * half * k as f64;
+                let normal = [phi.cos(), phi.sin(), 0.0];
+                let d = side.radius_m * half.cos();
+                Facet {
+                    area_m2: 2.0 * side.radius_m * half.sin() * side.length_m,
+                    normal,
+                    centroid_m: [d * normal[0], d * normal[1], side.offset_m],
+                    absorbed: side.absorbed,
+                    specular: side.specular,
+                    diffuse: side.diffuse,
+                    emissivity: (side.emissivity, 0.0),
+                }
+            })
+            .collect()
+    }
+
+    fn side(offset_m: f64, optics: (f64, f64, f64), emissivity: f64) -> CylinderSide {
+        CylinderSide {
+            axis: [0.0, 0.0, 1.0],
+            offset_m,
+            radius_m: 1.5,
+            length_m: 8.0,
+            absorbed: optics.0,
+            specular: optics.1,
+            diffuse: optics.2,
+            emissivity,
+        }
+    }
+
+    #[test]
+    fn a_smooth_side_is_the_limit_of_prisms_of_ever_more_facets() {
+        // The closed form against prisms of 1000 and 2000 facets, at Sun
+        // directions all round, for black, mirror, diffuse and mixed sides
+        // off and on their middle, with heat: the prisms' error falls as
+        // 1/n^2, within 2e-5 of the torque's scale (P R L (R + |offset|))
+        // at 1000 facets and 5e-6 at 2000.
+        let p = 4.56e-6;
+        let sides = [
+            side(0.0, (1.0, 0.0, 0.0), 0.0),
+            side(1.3, (1.0, 0.0, 0.0), 0.0),
+            side(-2.0, (0.0, 1.0, 0.0), 0.0),
+            side(0.7, (0.0, 0.0, 1.0), 0.0),
+            side(-0.9, (0.5, 0.2, 0.3), 0.85),
+        ];
+        for (i, side) in sides.iter().enumerate() {
+            let (coarse, fine) = (prism(side, 1000), prism(side, 2000));
+            for k in 0..12 {
+                let (polar, azimuth) = (0.1 + 0.25 * k as f64, 0.7 * k as f64);
+                let sun = [polar.sin() * azimuth.cos(), polar.sin() * azimuth.sin(), polar.cos()];
+                for thermal in [false, true] {
+                    let smooth = side.torque(sun, p, thermal);
+                    // The scale of the terms, which cancel in places.
+                    let size = p * side.radius_m * side.length_m * (side.radius_m + side.offset_m.abs());
+                    let error = |facets: &[Facet]| {
+                        let t = force_and_torque(facets, sun, p, thermal).1;
+                        (0..3).map(|j| (t[j] - smooth[j]).abs()).fold(0.0, f64::max)
+                    };
+                    let (e1000, e2000) = (error(&coarse), error(&fine));
+                    assert!(e1000 <= 2e-5 * size, "side {i}, sun {sun:?}: {e1000} of {size}");
+                    assert!(e2000 <= 5e-6 * size, "side {i}, sun {sun:?}: {e2000} of {size}");
+                }
+            }
+        }
+        // Centred, with heat, along the axis or across it: no torque.
+        let centred = side(0.0, (0.5, 0.2, 0.3), 0.9);
+        for sun in [[0.0, 0.0, 1.0], [0.6, 0.8, 0.0]] {
+            assert!(centred.torque(sun, p, true).iter().all(|x| x.abs() < 1e-20), "{sun:?}");
+        }
+        // A black side's middle 1 m off the centre of mass, lit across its
+        // axis: its force P 2 R L at the arm, (0, 0, 1) x (-P 2 R L, 0, 0).
+        let arm = side(1.0, (1.0, 0.0, 0.0), 0.0).torque([1.0, 0.0, 0.0], p, false);
+        assert!(close(arm, [0.0, -p * 2.0 * 1.5 * 8.0, 0.0], 1e-18), "{arm:?}");
+    }
+
+    #[test]
+    fn smooth_sides_in_lanes_are_the_closed_form_and_their_turn_s_average_is_sampled() {
+        let sides = [
+            side(1.1, (0.5, 0.2, 0.3), 0.85),
+            CylinderSide { axis: [0.0, 0.6, 0.8], ..side(-0.4, (0.3, 0.3, 0.4), 0.0) },
+        ];
+        let caps = [
+            Facet { area_m2: 7.0, ..plate([0.0, 0.0, 1.0], [0.0, 0.0, 5.1], (0.6, 0.3, 0.1)) },
+            Facet { area_m2: 7.0, ..plate([0.0, 0.0, -1.0], [0.0, 0.0, -2.9], (0.6, 0.3, 0.1)) },
+        ];
+        let model = RadiationLanes::new(&caps, &sides, None, true, 5000.0, 7.1e6);
+        let ds = crate::sun::ASTRONOMICAL_UNIT_M;
+        let pressure = PRESSURE_AU2 / (ds * ds);
+        let identity = M3::from(nalgebra::Matrix3::identity());
+        for sun in [[0.6, 0.0, 0.8], [-0.48, 0.6, -0.64], [0.0, -0.8, -0.6], [0.36, 0.48, 0.8]] {
+            let got = model.torque_in((V3::splat(sun).scale(ds), ds, 1.0), &identity);
+            let (_, mut want) = force_and_torque(&caps, sun, pressure, true);
+            for side in &sides {
+                let t = side.torque(sun, pressure, true);
+                (0..3).for_each(|j| want[j] += t[j]);
+            }
+            let size = want.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            for (got, want) in [got.x, got.y, got.z].into_iter().zip(want) {
+                assert!((got - want).abs() < 1e-13 * size, "sun {sun:?}: {got} vs {want}");
+            }
+        }
+        // The turn's average against 20,000 phases: sampled at 32, within
+        // 5e-8 where the axes stay clear of the Sun (the 20,000 phases' own
+        // error from the caps' terminators), and within 1e-5 where one
+        // turns through it (|p|'s kink: 7e-7 here).
+        let rotation = |axis: nalgebra::Vector3<f64>, angle: f64| {
+            *nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle).matrix()
+        };
+        for (axis, sun, tolerance) in [
+            ((0.0, 0.0, 1.0), (0.3, -0.5, 1.2), 5e-8),
+            ((0.2, 0.1, 1.0), (-0.7, 0.2, 0.4), 5e-8),
+            ((0.0, 0.0, 1.0), (0.6, 0.0, 0.8), 1e-5),
+        ] {
+            let to_sun = V3::new(sun.0, sun.1, sun.2).scale(1.5e11);
+            let ds = to_sun.dot(to_sun).sqrt();
+            let sunlight = (to_sun, ds, 1.0);
+            let k = nalgebra::Vector3::new(axis.0, axis.1, axis.2).normalize();
+            let reference = nalgebra::Matrix3::identity();
+            let averaged = model.spin_averaged_torque(sunlight, &k, &reference).expect("no self-shadowing");
+            let n = 20_000;
+            let mut sum = nalgebra::Vector3::zeros();
+            for i in 0..n {
+                let a = rotation(k, std::f64::consts::TAU * (i as f64 + 0.5) / n as f64) * reference;
+                sum += a * nalgebra::Vector3::from(model.torque_in(sunlight, &a.into()));
+            }
+            let numeric = sum / n as f64;
+            let size = numeric.norm();
+            assert!(size > 1e-7, "a torque to compare: {numeric:?}");
+            let error = (averaged - numeric).norm() / size;
+            assert!(error < tolerance, "axis {axis:?}: {averaged:?} vs {numeric:?}");
+        }
+    }
+
     #[test]
     fn the_spin_averaged_torque_in_closed_form_is_the_turn_s_average() {
         // A cube in triangles and a tilted panel with another optics behind
@@ -690,7 +993,7 @@ mod tests {
         let (st, ct) = 0.3f64.sin_cos();
         shape.push(Facet { area_m2: 20.0, ..plate([0.0, -st, ct], [0.5, 6.0, 0.2], (0.8, 0.1, 0.1)) });
         shape.push(Facet { area_m2: 20.0, ..plate([0.0, st, -ct], [0.5, 6.0, 0.2], (0.4, 0.0, 0.6)) });
-        let model = RadiationLanes::new(&shape, None, true, 5000.0, 7.1e6);
+        let model = RadiationLanes::new(&shape, &[], None, true, 5000.0, 7.1e6);
         let rotation = |axis: nalgebra::Vector3<f64>, angle: f64| {
             *nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle).matrix()
         };
@@ -721,7 +1024,7 @@ mod tests {
         }
         // Self-shadowing's shares move with the Sun in body axes: no closed form.
         let outlines: Vec<Vec<[f64; 3]>> = vec![Vec::new(); shape.len()];
-        let shaded = RadiationLanes::new(&shape, Some(&outlines), true, 5000.0, 7.1e6);
+        let shaded = RadiationLanes::new(&shape, &[], Some(&outlines), true, 5000.0, 7.1e6);
         assert!(shaded.spin_averaged_torque(sunlight, &s, &nalgebra::Matrix3::identity()).is_none());
     }
 }

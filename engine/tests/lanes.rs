@@ -410,3 +410,66 @@ fn radiation_gives_the_scalar_bits_in_every_width_through_the_shadows() {
         check_every_width(&inputs);
     }
 }
+
+#[test]
+fn smooth_cylinders_give_the_scalar_bits_in_every_width() {
+    // Rocket bodies with smooth sides (their caps two facets) of other
+    // sizes, axes, centre-of-mass offsets and optics, with and without the
+    // thermal part, beside a lane of two plain facets and no side, which
+    // the batch fills with a side that adds nothing.
+    let cap = |normal: [f64; 3], centroid: [f64; 3]| engine::radiation::Facet {
+        area_m2: 7.0,
+        normal,
+        centroid_m: centroid,
+        absorbed: 0.6,
+        specular: 0.3,
+        diffuse: 0.1,
+        emissivity: (0.8, 0.0),
+    };
+    let run =
+        |epoch: &str, axis: [f64; 3], offset: f64, radius: f64, thermal: bool, side: bool, days: f64| {
+            let elements = OrbitElements {
+                altitude_km: 800.0,
+                inclination_deg: 71.0,
+                raan0_deg: 120.0,
+                u0_deg: 30.0,
+                epoch: Some(epoch.into()),
+            };
+            let end = |sign: f64| axis.map(|x| sign * x);
+            let shape = vec![cap(end(1.0), end(5.0 - offset)), cap(end(-1.0), end(-5.0 - offset))];
+            let sides = if side {
+                vec![engine::radiation::CylinderSide {
+                    axis,
+                    offset_m: -offset,
+                    radius_m: radius,
+                    length_m: 10.0,
+                    absorbed: 0.5,
+                    specular: 0.2,
+                    diffuse: 0.3,
+                    emissivity: 0.9,
+                }]
+            } else {
+                Vec::new()
+            };
+            let body = engine::Body {
+                shape,
+                sides,
+                inertia: nalgebra::Vector3::new(2.0e4, 1.9e4, 3.0e3),
+                ..Default::default()
+            };
+            let switches =
+                ModelSwitches { radiation: true, thermal_reemission: thermal, ..ModelSwitches::default() };
+            let params = Params::new(&elements, body, DipoleField::default(), switches).expect("valid");
+            input(params, 60.0, 100.0, 0.5, RunConfig { horizon_days: days, ..RunConfig::default() })
+        };
+    for thermal in [false, true] {
+        let inputs = vec![
+            run("2013-03-20T11:02:00Z", [0.0, 0.0, 1.0], 1.2, 1.5, thermal, true, 1.5),
+            run("2016-06-21", [1.0, 0.0, 0.0], -0.7, 2.0, thermal, true, 1.0),
+            run("2014-01-01", [0.0, 0.0, 1.0], 0.0, 1.0, thermal, false, 2.0),
+            run("2020-09-01", [0.0, 1.0, 0.0], 2.5, 1.2, thermal, true, 0.8),
+            run("2013-03-20T11:02:00Z", [0.0, 0.0, 1.0], 0.4, 3.0, thermal, true, 1.2),
+        ];
+        check_every_width(&inputs);
+    }
+}

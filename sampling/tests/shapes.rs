@@ -379,3 +379,54 @@ fn self_shadowing_gives_each_run_its_outlines_and_is_refused_where_there_are_non
     let e = refused(shading, table);
     assert!(e.message.contains("a facet table does not give"), "{e}");
 }
+
+#[test]
+fn a_smooth_cylinder_is_its_caps_and_one_side_and_is_refused_where_it_cannot_be() {
+    let smooth = "[body.shape]\nkind = \"cylinder\"\nradius_m = 1.2\nlength_m = 7.5\naxis = \"x\"\n\
+                  segments = \"smooth\"\ncom_offset_m = { uniform = [-1, 1] }\nspecular = 0.2\ndiffuse = 0.3\n\
+                  emissivity = 0.8\n";
+    let s = Plan::parse(&scenario("radiation = true\nthermal_reemission = true\n", smooth), "r.toml")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let kind = s.batch_kind(0).unwrap();
+    for id in 0..8 {
+        let run = s.run(id).unwrap();
+        let Some(Value::Number(offset)) = run.factor(Factor::ComOffset) else { panic!("{:?}", run.factors) };
+        // Two round caps, each pi R^2 at the ends, and the side along x
+        // with its middle -offset from the centre of mass.
+        assert_eq!(run.body.shape.len(), 2);
+        assert_eq!(s.batch_kind(id).unwrap(), kind);
+        for (cap, sign) in run.body.shape.iter().zip([1.0, -1.0]) {
+            assert!((cap.area_m2 - std::f64::consts::PI * 1.44).abs() < 1e-12, "{cap:?}");
+            assert_eq!(cap.normal, [sign, 0.0, 0.0]);
+            assert!((cap.centroid_m[0] - (sign * 3.75 - offset)).abs() < 1e-12);
+        }
+        let [side] = run.body.sides[..] else { panic!("{:?}", run.body.sides) };
+        assert_eq!((side.axis, side.radius_m, side.length_m), ([1.0, 0.0, 0.0], 1.2, 7.5));
+        assert_eq!((side.offset_m, side.specular, side.diffuse, side.emissivity), (-offset, 0.2, 0.3, 0.8));
+        assert!((side.absorbed - 0.5).abs() < 1e-15);
+        run.params().expect("valid");
+    }
+    // A faceted cylinder has no smooth side.
+    let faceted = smooth.replace("segments = \"smooth\"", "segments = 30");
+    let run = Plan::parse(&scenario("radiation = true\n", &faceted), "r.toml").unwrap().run(0).unwrap();
+    assert_eq!((run.body.shape.len(), run.body.sides.len()), (32, 0));
+    let refused = |model: &str, shape: &str| Plan::parse(&scenario(model, shape), "r.toml").unwrap_err();
+    let e = refused("radiation = true\nself_shadowing = true\n", smooth);
+    assert_eq!(e.key, "model.self_shadowing");
+    assert!(
+        e.message.contains("a smooth cylinder's side does not have") && e.message.contains("segments = N"),
+        "{e}"
+    );
+    let sphere = "[body.shape]\nkind = \"sphere\"\nradius_m = 1.0\nsegments = \"smooth\"\n";
+    let e = refused("radiation = true\n", sphere);
+    assert_eq!(e.key, "body.shape.segments");
+    assert!(e.message.contains("a sphere's segments are a count"), "{e}");
+    for (value, says) in
+        [("\"round\"", "got \"round\""), ("-3", "got -3"), ("2.5", "a count of facets or \"smooth\"")]
+    {
+        let e = refused("radiation = true\n", &smooth.replace("\"smooth\"", value));
+        assert!(e.key.ends_with("segments") && e.message.contains(says), "{value}: {e}");
+    }
+    let e = refused("radiation = true\n", &smooth.replace("\"smooth\"", "2"));
+    assert!(e.message.contains("must be 3 to 1000 or \"smooth\", got 2"), "{e}");
+}

@@ -664,7 +664,7 @@ impl ScenarioFile {
                 | engine::BodyError::AsymmetricTensor
                 | engine::BodyError::IndefiniteTensor(_) => "body.magnetic_tensor",
                 engine::BodyError::NonFinite { what: "residual moment" } => "body.residual_moment",
-                engine::BodyError::Facet { .. } => "body.shape",
+                engine::BodyError::Facet { .. } | engine::BodyError::Side { .. } => "body.shape",
                 _ => "body.inertia_kg_m2",
             };
             (key.to_string(), err.to_string())

@@ -581,6 +581,7 @@ impl ScenarioFile {
             magnetic_tensor: magnetic_tensor * r.tensor_factor.unwrap_or(1.0),
             residual_moment: r.moment.unwrap_or_else(Vector3::zeros),
             shape: self.body.shape.as_ref().map_or_else(Vec::new, |s| s.facets(&r.shape)),
+            sides: self.body.shape.as_ref().map_or_else(Vec::new, |s| s.sides(&r.shape)),
             // Only a run that shades itself carries the outlines (checked
             // at parse: its shape has them).
             outlines: match &self.body.shape {

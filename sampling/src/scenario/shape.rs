@@ -12,7 +12,47 @@
 use serde::Deserialize;
 
 use super::file::{FileOrRows, Number, Rows};
-use engine::radiation::Facet;
+use engine::radiation::{CylinderSide, Facet};
+
+/// `segments`: how many facets a cylinder's side (or a sphere) is cut
+/// into, or `"smooth"`: a cylinder's curved side in closed form, the limit
+/// of ever more facets, with none of their terminators' kinks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Segments {
+    /// This many side facets (a sphere: facets around).
+    Count(usize),
+    /// A cylinder's side smooth.
+    Smooth,
+}
+
+impl<'de> Deserialize<'de> for Segments {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = Segments;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a count of facets or \"smooth\"")
+            }
+            fn visit_i64<E: serde::de::Error>(self, n: i64) -> Result<Segments, E> {
+                usize::try_from(n)
+                    .map(Segments::Count)
+                    .map_err(|_| E::custom(format!("must be a count of facets or \"smooth\", got {n}")))
+            }
+            fn visit_u64<E: serde::de::Error>(self, n: u64) -> Result<Segments, E> {
+                usize::try_from(n)
+                    .map(Segments::Count)
+                    .map_err(|_| E::custom(format!("{n} is too many facets")))
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<Segments, E> {
+                match s {
+                    "smooth" => Ok(Segments::Smooth),
+                    _ => Err(E::custom(format!("must be a count of facets or \"smooth\", got \"{s}\""))),
+                }
+            }
+        }
+        deserializer.deserialize_any(Visitor)
+    }
+}
 
 /// The kind of shape.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
@@ -346,9 +386,9 @@ pub struct ShapeSection {
     /// cylinder: the centre of mass along the cylinder's axis (+z, or +x
     /// or +y with `axis`) from its middle, m. Default: 0.
     pub com_offset_m: Option<Number>,
-    /// cylinder: side facets (default 24); sphere: facets around (default
-    /// 24, in 12 bands).
-    pub segments: Option<usize>,
+    /// cylinder: side facets (default 24), or `"smooth"` (the side in
+    /// closed form); sphere: facets around (default 24, in 12 bands).
+    pub segments: Option<Segments>,
     /// The body surface's specular fraction (bus, cylinder, sphere). Default: 0.
     pub specular: Option<Number>,
     /// The body surface's diffuse fraction. Default: 0.
@@ -534,9 +574,10 @@ impl ShapeSection {
                 _ => 0,
             },
             ShapeKind::BoxPanel => 8 + self.plate_facets(),
-            ShapeKind::Cylinder => self.segments.unwrap_or(24) + 2 + self.plate_facets(),
+            ShapeKind::Cylinder if self.smooth() => 2 + self.plate_facets(),
+            ShapeKind::Cylinder => self.segment_count() + 2 + self.plate_facets(),
             ShapeKind::Sphere => {
-                let n = self.segments.unwrap_or(24);
+                let n = self.segment_count();
                 n * (n / 2)
             }
             ShapeKind::Obj => match &self.obj {
@@ -547,6 +588,40 @@ impl ShapeSection {
                 _ => 0,
             },
         }
+    }
+
+    /// The facets a cylinder's side or a sphere is cut into: `segments`'
+    /// count, 24 by default (and for a smooth side, which has none).
+    fn segment_count(&self) -> usize {
+        match self.segments {
+            Some(Segments::Count(n)) => n,
+            _ => 24,
+        }
+    }
+
+    /// Whether the shape is a cylinder with a smooth side.
+    pub fn smooth(&self) -> bool {
+        self.kind == ShapeKind::Cylinder && self.segments == Some(Segments::Smooth)
+    }
+
+    /// A smooth cylinder's side, for a run with the numbers `v` (none for
+    /// any other shape). Unchecked, as the facets are.
+    pub(super) fn sides(&self, v: &ShapeNumbers) -> Vec<CylinderSide> {
+        if !self.smooth() {
+            return Vec::new();
+        }
+        let or0 = |x: f64| if x.is_nan() { 0.0 } else { x };
+        let (specular, diffuse) = (or0(v.specular), or0(v.diffuse));
+        vec![CylinderSide {
+            axis: self.axis.unwrap_or_default().place([0.0, 0.0, 1.0]),
+            offset_m: -or0(v.com_offset_m),
+            radius_m: self.radius_m.unwrap_or(0.0),
+            length_m: self.length_m.unwrap_or(0.0),
+            absorbed: 1.0 - specular - diffuse,
+            specular,
+            diffuse,
+            emissivity: self.emissivity.unwrap_or(0.0),
+        }]
     }
 
     /// How many facets the added plates have (two each).
@@ -600,7 +675,9 @@ impl ShapeSection {
             ShapeKind::Cylinder => {
                 let (r, l) = (self.radius_m.unwrap_or(0.0), self.length_m.unwrap_or(0.0));
                 let z0 = -or0(v.com_offset_m);
-                let n = self.segments.unwrap_or(24);
+                // A smooth side is no facets ([`Self::sides`]) and its caps
+                // are circles.
+                let n = if self.smooth() { 0 } else { self.segment_count() };
                 let half = std::f64::consts::PI / n as f64;
                 let mut out = Vec::with_capacity(n + 2);
                 for k in 0..n {
@@ -610,7 +687,11 @@ impl ShapeSection {
                     let centroid = [d * normal[0], d * normal[1], z0];
                     out.push(facet(2.0 * r * half.sin() * l, normal, centroid, surface, (e, 0.0)));
                 }
-                let cap = 0.5 * n as f64 * r * r * (2.0 * half).sin();
+                let cap = if n == 0 {
+                    std::f64::consts::PI * r * r
+                } else {
+                    0.5 * n as f64 * r * r * (2.0 * half).sin()
+                };
                 out.push(facet(cap, [0.0, 0.0, 1.0], [0.0, 0.0, z0 + l / 2.0], surface, (e, 0.0)));
                 out.push(facet(cap, [0.0, 0.0, -1.0], [0.0, 0.0, z0 - l / 2.0], surface, (e, 0.0)));
                 let axis = self.axis.unwrap_or_default();
@@ -622,7 +703,7 @@ impl ShapeSection {
             }
             ShapeKind::Sphere => {
                 let r = self.radius_m.unwrap_or(0.0);
-                let np = self.segments.unwrap_or(24);
+                let np = self.segment_count();
                 let nt = np / 2;
                 let pi = std::f64::consts::PI;
                 let mut out = Vec::with_capacity(np * nt);
@@ -714,10 +795,13 @@ impl ShapeSection {
                 out.extend(self.plates.iter().flatten().flat_map(Plate::outlines));
                 Ok(out)
             }
+            ShapeKind::Cylinder if self.smooth() => Err(
+                "needs the facets' outlines, which a smooth cylinder's side does not have: give segments = N (a count of side facets)",
+            ),
             ShapeKind::Cylinder => {
                 let (r, l) = (self.radius_m.unwrap_or(0.0), self.length_m.unwrap_or(0.0));
                 let z0 = -or0(v.com_offset_m);
-                let n = self.segments.unwrap_or(24);
+                let n = self.segment_count();
                 let half = std::f64::consts::PI / n as f64;
                 let rim = |phi: f64, z: f64| [r * phi.cos(), r * phi.sin(), z];
                 let (low, high) = (z0 - l / 2.0, z0 + l / 2.0);
@@ -875,11 +959,21 @@ impl ShapeSection {
                 );
             }
         }
-        if let Some(n) = self.segments {
-            let least = if self.kind == ShapeKind::Sphere { 4 } else { 3 };
-            if !(least..=1000).contains(&n) {
-                return e("segments", format!("must be {least} to 1000, got {n}"));
+        match self.segments {
+            Some(Segments::Count(n)) => {
+                let least = if self.kind == ShapeKind::Sphere { 4 } else { 3 };
+                if !(least..=1000).contains(&n) {
+                    return e("segments", format!("must be {least} to 1000 or \"smooth\", got {n}"));
+                }
             }
+            Some(Segments::Smooth) if self.kind != ShapeKind::Cylinder => {
+                return e(
+                    "segments",
+                    "\"smooth\" is a cylinder's side in closed form; a sphere's segments are a count, 4 to 1000"
+                        .into(),
+                );
+            }
+            _ => {}
         }
         for (key, x) in [("emissivity", self.emissivity), ("panel_emissivity", self.panel_emissivity)] {
             if let Some(x) = x
