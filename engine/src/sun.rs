@@ -264,8 +264,8 @@ fn acos_lanes<R: Real>(u: R) -> R {
 /// without a division (`-r . s <= cos(b + a_max) |r| |s|`). Full light and
 /// the umbra are told apart by cosines alone (`c >= a + b` is `cos c <=
 /// cos(a + b)`), and when every lane is in one of them the answer is 1 or
-/// 0 without an angle; only a lane in the penumbra needs the discs'
-/// overlap. The lanes take the Earth's disc larger than the Sun's (b > a:
+/// 0 without an angle; only a batch with a lane in the penumbra needs the
+/// discs' overlap. The lanes take the Earth's disc larger than the Sun's (b > a:
 /// any orbit below the umbra's tip, 1.4 million km), so the annular case is
 /// not theirs.
 #[inline(always)]
@@ -293,6 +293,11 @@ pub(crate) fn lit_fraction_lanes<R: Real>(
     let dark = (cos_a * cos_b + sin_a * sin_b).le_bits(cos_c) & !lit;
     if dark == R::ALL {
         return zero;
+    }
+    // Lanes lit and lanes dark but none in the penumbra (the common case
+    // of lanes at other places on their orbits): no angles either.
+    if lit | dark == R::ALL {
+        return R::blend(lit, zero, one);
     }
     let a = atan2(sin_a, cos_a);
     let c = acos_lanes(cos_c);
@@ -416,8 +421,11 @@ mod tests {
             partial += (lanes > 0.0 && lanes < 1.0) as usize;
         }
         assert!(partial > 10, "the points cross the penumbra: {partial}");
-        // Eight lanes at once (lit, dark and penumbra side by side).
-        for chunk in points.chunks_exact(8).step_by(37) {
+        // Eight lanes at once (lit, dark and penumbra side by side), and
+        // lanes lit and dark with none in the penumbra (told apart without
+        // the overlap).
+        let mixed = [0.0, 3.1, 1.0, 4.0, 0.5, 3.0, 1.5, 3.5];
+        for chunk in points.chunks_exact(8).step_by(37).chain([&mixed[..]]) {
             let rs: Vec<[f64; 3]> = chunk.iter().map(|&u| point(u)).collect();
             let sp = s.position();
             let l = |f: &dyn Fn(usize) -> f64| Lanes::<8>(std::array::from_fn(f));
@@ -442,6 +450,12 @@ mod tests {
                     earth,
                 );
                 assert_eq!(lit.0[i].to_bits(), one.to_bits(), "lane {i}");
+            }
+            if chunk == mixed {
+                assert_eq!(
+                    lit.0.map(|x| x.to_bits()),
+                    [1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0].map(f64::to_bits)
+                );
             }
         }
     }
