@@ -155,14 +155,35 @@ fn radiating(
     (shape, sides): Shape,
     omega_deg_s: f64,
 ) -> Vec<RunInput> {
-    let elements = engine::OrbitElements {
-        epoch: Some("2013-06-01T00:00:00Z".into()),
-        ..engine::OrbitElements::default()
-    };
     let body = engine::Body { shape, sides, ..params.body().clone() };
     let switches = ModelSwitches { radiation: true, ..switches };
-    let p = Params::new(&elements, body, params.field().clone(), switches).expect("a valid radiating body");
-    inputs(&p, 16, omega_deg_s, config)
+    along_the_orbit(
+        &Params::new(&at_epoch(), body, params.field().clone(), switches).expect("valid"),
+        omega_deg_s,
+        config,
+    )
+}
+
+/// The paper's orbit at an epoch (which radiation needs to place the Sun).
+fn at_epoch() -> engine::OrbitElements {
+    engine::OrbitElements { epoch: Some("2013-06-01T00:00:00Z".into()), ..engine::OrbitElements::default() }
+}
+
+/// 16 runs of `params` as [`inputs`] makes them, each started at its own
+/// place on the orbit (every 22.5 deg), so that the lanes of a batch are
+/// lit and in the shadow at other times, as a campaign's are (started
+/// together, every lane would enter and leave the shadow at once).
+fn along_the_orbit(params: &Params, omega_deg_s: f64, config: &RunConfig) -> Vec<RunInput> {
+    let mut runs = inputs(params, 16, omega_deg_s, config);
+    for (i, run) in runs.iter_mut().enumerate() {
+        let elements = engine::OrbitElements { u0_deg: 22.5 * i as f64, ..at_epoch() };
+        let p =
+            Params::new(&elements, params.body().clone(), params.field().clone(), params.switches().clone())
+                .expect("valid");
+        run.initial_state = flat_spin(p.orbit(), 10.0 + 10.0 * i as f64, 37.0 * i as f64, omega_deg_s);
+        run.params = p;
+    }
+    runs
 }
 
 /// Radiation in a campaign's lanes (one thread, the widest lanes): CPU
@@ -185,12 +206,8 @@ fn bench_radiation(params: &Params, days: f64, omega_deg_s: f64) {
     for (field_name, field) in fields {
         let params = params.clone().with_field(field).expect("a valid field");
         // Without radiation, at the same epoch (so on the same field).
-        let elements = engine::OrbitElements {
-            epoch: Some("2013-06-01T00:00:00Z".into()),
-            ..engine::OrbitElements::default()
-        };
         let plain =
-            Params::new(&elements, params.body().clone(), params.field().clone(), ModelSwitches::default())
+            Params::new(&at_epoch(), params.body().clone(), params.field().clone(), ModelSwitches::default())
                 .expect("a valid model");
         let shapes = [
             ("a box and a panel, 8 facets in 6 groups", faceted(box_and_panel(1))),
@@ -198,7 +215,7 @@ fn bench_radiation(params: &Params, days: f64, omega_deg_s: f64) {
             ("a 30-sided cylinder and its ends, 32 facets of 32 normals", faceted(prism(30))),
             ("the same cylinder smooth (its side in closed form, its ends 2 facets)", smooth_cylinder()),
         ];
-        let mut variants = vec![inputs(&plain, 16, omega_deg_s, &config)];
+        let mut variants = vec![along_the_orbit(&plain, omega_deg_s, &config)];
         variants.extend(shapes.iter().map(|(_, shape)| {
             radiating(&params, &config, ModelSwitches::default(), shape.clone(), omega_deg_s)
         }));

@@ -323,18 +323,20 @@ fn the_embedded_rocket_bodies_are_their_rows_cylinders_along_x_with_and_without_
         let object = &s.objects()[(id % 8) as usize];
         let (radius, length, offset) =
             if object.class == "SL-16" { (1.95, 11.0, 0.75) } else { (1.2, 6.5, 0.45) };
+        // Smooth: the side along x in closed form, the caps two round
+        // facets on it; the centre of mass off the middle along x within
+        // 50% of the row's offset.
         let f = &run.body.shape;
-        assert_eq!(f.len(), 26);
-        // The side facets around x, the caps on it: end on, pi r^2 within
-        // the 24-gon's 1.2%; the centre of mass off the middle along x
-        // within 50% of the row's offset.
-        let end_on: f64 = f.iter().map(|f| f.area_m2 * f.normal[0].max(0.0)).sum();
+        assert_eq!(f.len(), 2);
         let circle = std::f64::consts::PI * radius * radius;
-        assert!((end_on / circle - 1.0).abs() < 0.012, "{}: {end_on} vs {circle}", object.id);
-        let (top, bottom) = (f[24].centroid_m[0], f[25].centroid_m[0]);
-        assert!((top - bottom - length).abs() < 1e-9 && f[24].normal == [1.0, 0.0, 0.0]);
+        assert!(f.iter().all(|cap| (cap.area_m2 - circle).abs() < 1e-9), "{}: {f:?}", object.id);
+        let (top, bottom) = (f[0].centroid_m[0], f[1].centroid_m[0]);
+        assert!((top - bottom - length).abs() < 1e-9 && f[0].normal == [1.0, 0.0, 0.0]);
         let shift = -(top + bottom) / 2.0;
         assert!(shift >= 0.5 * offset && shift <= 1.5 * offset, "{}: {shift}", object.id);
+        let [side] = run.body.sides[..] else { panic!("one smooth side: {:?}", run.body.sides) };
+        assert_eq!((side.axis, side.radius_m, side.length_m), ([1.0, 0.0, 0.0], radius, length));
+        assert!((side.offset_m + shift).abs() < 1e-9, "the side's middle where the caps' is");
         assert!(run.switches.radiation);
         assert_eq!(run.field.igrf.as_ref().map(|f| f.degree), Some(13));
         // The same inputs with radiation off.

@@ -6,15 +6,23 @@ use std::path::Path;
 use analysis::io::TableFormat;
 
 use crate::Failure;
-use crate::aggregates::{FILES, dropped_files, read_campaign, remove_dropped, write_aggregates, written};
+use crate::aggregates::{FILES, dropped_files, remove_dropped, write_aggregates, written};
 use crate::campaign::directory::CampaignDir;
 use crate::notes::{Note, Notes};
 
 /// Recomputes the tables of the finished campaign in `dir` from its
-/// runs.arrow alone, in `format`: the aggregates and, for a Saltelli
-/// campaign, the Sobol' indices. Returns the report to print.
-pub fn analyze(dir: &Path, format: TableFormat, notes: &Notes) -> Result<String, Failure> {
-    let (rows, info, provenance) = read_campaign(dir)?;
+/// runs.arrow alone (`campaign`, as read), in `format`: the aggregates and,
+/// for a Saltelli campaign, the Sobol' indices. Returns the report to print.
+fn analyze(
+    dir: &Path,
+    (rows, info, provenance): (
+        Vec<analysis::runs::RunRow>,
+        analysis::runs::CampaignInfo,
+        analysis::io::Provenance,
+    ),
+    format: TableFormat,
+    notes: &Notes,
+) -> Result<String, Failure> {
     let mut report = write_aggregates(dir, &rows, &info, &provenance, format)?;
     if crate::sensitivity::is_saltelli(&rows) {
         // A Saltelli campaign's indices, from the same rows alone.
@@ -49,10 +57,10 @@ pub fn analyze_command(dir: &Path, format: Option<TableFormat>) -> Result<(), Fa
 pub fn analyze_campaign(dir: &Path, format: Option<TableFormat>, notes: &Notes) -> Result<String, Failure> {
     // Read before anything is written: a directory that is no campaign is
     // refused as it is.
-    crate::aggregates::read_whole_campaign(dir)?;
+    let campaign = crate::aggregates::read_whole_campaign(dir)?;
     let format = CampaignDir::at(dir).settle_format(format)?;
     let dropped = dropped_files(dir, format);
-    let report = analyze(dir, format, notes)?;
+    let report = analyze(dir, campaign, format, notes)?;
     remove_dropped(&dropped, format, notes)?;
     Ok(report)
 }
