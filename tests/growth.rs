@@ -192,6 +192,22 @@ fn precision_rounds_grow_until_the_widest_interval_meets_the_target() {
     let log = ok(&despin(&["run", "cap.toml", "-o", "c"], &dir));
     assert!(log.contains("despin: round 2: 30 runs"), "{log}");
     assert!(log.contains("despin: stopped at max_runs = 30: the target 0.01 is not reached"), "{log}");
+    // Extended beyond its cap, the cap is raised to the new size (it was
+    // refused as "max_runs: must be at least the first round's 40 runs"),
+    // and the campaign is the one of 40 runs and a cap of 40 from the
+    // start: one round.
+    let log = ok(&despin(&["extend", "c", "--runs", "40"], &dir));
+    assert!(log.contains("precision rounds' max_runs is raised to 40"), "{log}");
+    let kept = std::fs::read_to_string(dir.join("c/scenario.toml")).unwrap();
+    assert!(kept.contains("runs = 40\n") && kept.contains("max_runs = 40\n"), "{kept}");
+    std::fs::write(
+        dir.join("forty.toml"),
+        scenario("monte-carlo", 40, "target_halfwidth = 0.01\nmax_runs = 40"),
+    )
+    .unwrap();
+    let log = ok(&despin(&["run", "forty.toml", "-o", "forty"], &dir));
+    assert_eq!(log.lines().filter(|l| l.starts_with("despin: round")).count(), 1, "{log}");
+    same(&dir.join("c"), &dir.join("forty"), TABLES);
     // What cannot do rounds is refused with the key.
     let bad = [
         (

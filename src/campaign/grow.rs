@@ -22,11 +22,17 @@ use crate::{Failure, LoadedScenario};
 
 /// Sets the campaign in `out` (run from `old`) to `count` of its size's
 /// key, keeping every finished run; returns the grown scenario. The
-/// caller resumes it.
+/// caller resumes it. A campaign of precision rounds grown beyond its
+/// `max_runs` (by `despin extend`) has its cap raised to the new size, so
+/// that its scenario, run from the start, is this campaign: a first round
+/// of the new size, and no more.
 pub fn grow(out: &Path, old: &LoadedScenario, count: u64) -> Result<LoadedScenario, Failure> {
     let size = old.scenario.size().map_err(|why| input(format!("{} cannot grow: {why}", out.display())))?;
     old.scenario.check_growth(count).map_err(|why| input(format!("{}: {why}", out.display())))?;
-    let text = sampling::with_count(&old.text, size.key, count).map_err(input)?;
+    let mut text = sampling::with_count(&old.text, size.key, count).map_err(input)?;
+    if let Some(raised) = raised_cap(old, count) {
+        text = sampling::with_count(&text, "sampling.max_runs", raised).map_err(input)?;
+    }
     let new = crate::load::from_text(&text, &old.source).map_err(|e| input(e.to_string()))?;
     // What makes growing sound, checked rather than assumed: every run
     // the campaign has expands as before.
@@ -83,6 +89,15 @@ pub fn grow(out: &Path, old: &LoadedScenario, count: u64) -> Result<LoadedScenar
     Ok(new)
 }
 
+/// The `max_runs` a campaign of precision rounds grown to `count` needs,
+/// where its own is below the runs that makes; None where it has none or
+/// it suffices.
+fn raised_cap(old: &LoadedScenario, count: u64) -> Option<u64> {
+    let cap = old.scenario.file().sampling.max_runs?;
+    let runs = count.saturating_mul(old.scenario.size().ok()?.runs_per_count);
+    (runs > cap).then_some(runs)
+}
+
 /// Which size `despin extend` was given.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Extent {
@@ -121,6 +136,12 @@ pub fn extend_command(extent: Extent, args: &RunArgs) -> Result<(), Failure> {
             )));
         }
     };
+    if let Some(raised) = raised_cap(&loaded, count) {
+        args.notes.warn(format!(
+            "{}: its precision rounds' max_runs is raised to {raised}, the runs it grows to",
+            out.display()
+        ));
+    }
     let grown = if count == size.count { loaded } else { grow(out, &loaded, count)? };
     let args = RunArgs { resume: true, chunk: Manifest::read(out)?.chunk, ..args.clone() };
     super::run_campaign(&grown, &args)
