@@ -365,7 +365,7 @@ pub(crate) struct RadiationLanes<R> {
     /// The Sun along each lane's time.
     sun: crate::sun::SunLanes<R>,
     /// The Earth's disc from the orbit ([`crate::sun::earth_disc`]).
-    earth: (R, R, R, R),
+    earth: (R, R, R, R, R),
 }
 
 /// The widest lanes a batch has (the table positions are kept on the
@@ -489,7 +489,13 @@ impl<R: Real> RadiationLanes<R> {
             sides,
             shadow,
             sun: crate::sun::SunLanes::new(models.iter().flat_map(|m| m.sun.runs()).collect()),
-            earth: (s(&|m| m.earth.0), s(&|m| m.earth.1), s(&|m| m.earth.2), s(&|m| m.earth.3)),
+            earth: (
+                s(&|m| m.earth.0),
+                s(&|m| m.earth.1),
+                s(&|m| m.earth.2),
+                s(&|m| m.earth.3),
+                s(&|m| m.earth.4),
+            ),
         }
     }
 

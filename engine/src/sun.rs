@@ -231,19 +231,24 @@ impl<R: Real> SunLanes<R> {
     }
 }
 
-/// The largest apparent radius of the Sun seen from below 4e8 m from the
-/// Earth's centre (the Sun at perihelion, 0.9833 AU, and the satellite
-/// toward it), rounded up: asin(R_sun / 0.98 AU), rad.
-const SUN_RADIUS_MAX_RAD: f64 = 4.746e-3;
+/// The largest apparent radius of the Sun seen from below 1e9 m from the
+/// Earth's centre, where radiation's shadow model holds (the Sun at
+/// perihelion, 0.98329 AU, and the satellite 1e9 m toward it), rounded up:
+/// asin(R_sun / 1.46098e11 m) = 4.7619e-3 rad. (Until 2026-12-24 it was
+/// 4.746e-3, from 4e8 m, which let a satellite above 4e8 m that saw the
+/// Sun's disc just touch the Earth's count as fully lit.)
+const SUN_RADIUS_MAX_RAD: f64 = 4.763e-3;
 
 /// The Earth's apparent radius from a distance `r` (m) from its centre:
-/// `(sin b, cos b, b, cos(b + a_max))`, the constants of
-/// [`lit_fraction_lanes`] for a circular orbit, the last the cosine below
-/// which the Sun's disc is clear of the Earth's wherever the Sun is.
-pub fn earth_disc(r: f64) -> (f64, f64, f64, f64) {
+/// `(sin b, cos b, b, cos(b + a_max), cos(b - a_max))`, the constants of
+/// [`lit_fraction_lanes`] for a circular orbit: the cosines of the angle
+/// from the Earth's centre to the Sun's below which the Sun's disc is clear
+/// of the Earth's, and above which it is hidden behind it, wherever the Sun
+/// is (a_max its largest apparent radius).
+pub fn earth_disc(r: f64) -> (f64, f64, f64, f64, f64) {
     let sin_b = (EARTH_RADIUS_M / r).min(1.0);
     let b = sin_b.asin();
-    (sin_b, (1.0 - sin_b * sin_b).sqrt(), b, (b + SUN_RADIUS_MAX_RAD).cos())
+    (sin_b, (1.0 - sin_b * sin_b).sqrt(), b, (b + SUN_RADIUS_MAX_RAD).cos(), (b - SUN_RADIUS_MAX_RAD).cos())
 }
 
 /// `acos(u)` for u in [-1, 1] (clamped), lane by lane.
@@ -261,7 +266,9 @@ fn acos_lanes<R: Real>(u: R) -> R {
 /// [`earth_disc`].
 ///
 /// A Sun clear of the Earth's disc whatever its apparent size is told
-/// without a division (`-r . s <= cos(b + a_max) |r| |s|`). Full light and
+/// without a division (`-r . s <= cos(b + a_max) |r| |s|`), and so is one
+/// hidden behind it whatever its size (`-r . s >= cos(b - a_max) |r| |s|`):
+/// a batch whose lanes are each one or the other needs no more. Full light and
 /// the umbra are told apart by cosines alone (`c >= a + b` is `cos c <=
 /// cos(a + b)`), and when every lane is in one of them the answer is 1 or
 /// 0 without an angle; only a batch with a lane in the penumbra needs the
@@ -274,18 +281,29 @@ pub(crate) fn lit_fraction_lanes<R: Real>(
     r: R,
     to_sun: V3<R>,
     ds: R,
-    earth: (R, R, R, R),
+    earth: (R, R, R, R, R),
 ) -> R {
-    let (sin_b, cos_b, b, clear) = earth;
+    let (sin_b, cos_b, b, clear, hidden) = earth;
     let one = R::splat(1.0);
     let zero = R::splat(0.0);
     let toward = -position.dot(to_sun);
-    if toward.le_bits(clear * (r * ds)) == R::ALL {
+    let r_ds = r * ds;
+    let surely_lit = toward.le_bits(clear * r_ds);
+    if surely_lit == R::ALL {
         return one;
+    }
+    // Some lanes lit and the rest in the umbra, whatever the Sun's size
+    // (the common case of lanes at other places on their orbits): the
+    // umbra's test below would say the same, with margins far above
+    // rounding (a_max is above the Sun's apparent radius by 1e-6 rad or
+    // more).
+    let surely_dark = (hidden * r_ds).le_bits(toward);
+    if surely_lit | surely_dark == R::ALL {
+        return R::blend(surely_lit, zero, one);
     }
     let sin_a = R::splat(SUN_RADIUS_M) / ds;
     let cos_a = (one - sin_a * sin_a).sqrt();
-    let cos_c = toward / (r * ds);
+    let cos_c = toward / r_ds;
     let lit = cos_c.le_bits(cos_a * cos_b - sin_a * sin_b);
     if lit == R::ALL {
         return one;
@@ -437,6 +455,7 @@ mod tests {
                 Lanes::<8>::splat(earth.1),
                 Lanes::<8>::splat(earth.2),
                 Lanes::<8>::splat(earth.3),
+                Lanes::<8>::splat(earth.4),
             );
             let lit =
                 lit_fraction_lanes(position, Lanes::<8>::splat(r0), to_sun, to_sun.dot(to_sun).sqrt(), disc);
