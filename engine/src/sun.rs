@@ -231,13 +231,12 @@ impl<R: Real> SunLanes<R> {
     }
 }
 
-/// The largest apparent radius of the Sun seen from below 1e9 m from the
-/// Earth's centre, where radiation's shadow model holds (the Sun at
-/// perihelion, 0.98329 AU, and the satellite 1e9 m toward it), rounded up:
-/// asin(R_sun / 1.46098e11 m) = 4.7619e-3 rad. (Until 2026-12-24 it was
-/// 4.746e-3, from 4e8 m, which let a satellite above 4e8 m that saw the
-/// Sun's disc just touch the Earth's count as fully lit.)
-const SUN_RADIUS_MAX_RAD: f64 = 4.763e-3;
+/// The largest apparent radius of the Sun where it matters, near the
+/// Earth's disc, rounded up: there the satellite is farther from the Sun
+/// than the Earth's centre, so the Sun's disc is at most asin(R_sun / the
+/// perihelion's 0.98329 AU) = 4.730e-3 rad; this is asin(R_sun / 0.98 AU)
+/// (also the bound anywhere below 4e8 m), 1.6e-5 rad above it.
+const SUN_RADIUS_MAX_RAD: f64 = 4.746e-3;
 
 /// The Earth's apparent radius from a distance `r` (m) from its centre:
 /// `(sin b, cos b, b, cos(b + a_max), cos(b - a_max))`, the constants of
@@ -295,8 +294,8 @@ pub(crate) fn lit_fraction_lanes<R: Real>(
     // Some lanes lit and the rest in the umbra, whatever the Sun's size
     // (the common case of lanes at other places on their orbits): the
     // umbra's test below would say the same, with margins far above
-    // rounding (a_max is above the Sun's apparent radius by 1e-6 rad or
-    // more).
+    // rounding (a_max is above the Sun's apparent radius by 1.6e-5 rad or
+    // more near the Earth's disc).
     let surely_dark = (hidden * r_ds).le_bits(toward);
     if surely_lit | surely_dark == R::ALL {
         return R::blend(surely_lit, zero, one);
