@@ -160,8 +160,17 @@ fn a_directory_that_is_not_a_campaign_or_has_lost_its_manifest_is_never_written_
     let before = std::fs::read(dir.join("empty/runs.arrow")).unwrap();
     for args in [&["run", "s.toml", "-o", "empty"][..], &["run", "s.toml", "-o", "empty", "--resume"]] {
         let err = refused(&despin(args, &dir));
-        assert!(err.contains("empty/manifest.toml: not a despin manifest"), "{err}");
+        assert!(err.contains("empty/manifest.toml: not a despin manifest (not TOML at line 1: "), "{err}");
     }
+    // Which key is wrong, where the TOML is whole.
+    let manifest =
+        "scenario_hash = \"5fecd684d8a02b90\"\nseed = 1\nruns = \"many\"\nshard = \"1/1\"\nchunk = 4\n";
+    std::fs::write(dir.join("empty/manifest.toml"), manifest).unwrap();
+    let err = refused(&despin(&["status", "empty"], &dir));
+    assert!(err.contains("not a despin manifest (runs = \"many\" is not what a manifest holds)"), "{err}");
+    std::fs::write(dir.join("empty/manifest.toml"), manifest.replace("runs = \"many\"\n", "")).unwrap();
+    let err = refused(&despin(&["analyze", "empty"], &dir));
+    assert!(err.contains("not a despin manifest (it has no runs)"), "{err}");
     std::fs::remove_file(dir.join("empty/manifest.toml")).unwrap();
     let err = refused(&despin(&["run", "s.toml", "-o", "empty", "--resume"], &dir));
     assert!(err.contains("holds a campaign's chunks/ but no manifest.toml"), "{err}");

@@ -96,12 +96,51 @@ impl Manifest {
         .filter(|m| m.shard.n > 0)
     }
 
+    /// Why `text` is not a manifest ([`Manifest::parse`] gave None): where
+    /// its TOML breaks, or the first key that is missing or not what a
+    /// manifest holds.
+    fn why_not(text: &str) -> String {
+        let t: toml::Table = match toml::from_str(text) {
+            Ok(t) => t,
+            Err(e) => {
+                let line = e.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+                let at = line.map_or(String::new(), |l| format!(" at line {l}"));
+                return format!("not TOML{at}: {}", e.message().trim());
+            }
+        };
+        let good = |key: &str| -> bool {
+            match (key, t.get(key)) {
+                ("format", None) | ("earlier", None) => true,
+                ("shard", Some(v)) => {
+                    v.as_str().and_then(|s| s.parse::<Shard>().ok()).is_some_and(|s| s.n > 0)
+                }
+                ("scenario_hash", Some(v)) => v.is_str(),
+                ("format", Some(v)) => v.as_str().and_then(|f| f.parse::<TableFormat>().ok()).is_some(),
+                ("earlier", Some(v)) => v.as_array().is_some_and(|a| a.iter().all(toml::Value::is_str)),
+                ("chunk", Some(v)) => v.as_integer().is_some_and(|c| c > 0),
+                (_, Some(v)) => v.as_integer().is_some_and(|c| c >= 0),
+                (_, None) => false,
+            }
+        };
+        let keys = ["shard", "scenario_hash", "seed", "runs", "chunk", "format", "earlier"];
+        match keys.into_iter().find(|k| !good(k)) {
+            Some(key) if t.contains_key(key) => format!("{key} = {} is not what a manifest holds", t[key]),
+            Some(key) => format!("it has no {key}"),
+            None => "it is not one".to_string(),
+        }
+    }
+
     /// Reads `DIR/manifest.toml`.
     pub fn read(dir: &Path) -> Result<Manifest, Failure> {
         let path = dir.join("manifest.toml");
         let text = std::fs::read_to_string(&path).map_err(|e| unreadable_campaign_file(dir, &path, &e))?;
-        Manifest::parse(&text)
-            .ok_or_else(|| Failure::Input(format!("{}: not a despin manifest", path.display())))
+        Manifest::parse(&text).ok_or_else(|| {
+            Failure::Input(format!(
+                "{}: not a despin manifest ({})",
+                path.display(),
+                Manifest::why_not(&text)
+            ))
+        })
     }
 
     /// Whether `other` is the same campaign (everything but the format).
@@ -287,9 +326,10 @@ impl CampaignDir {
         match std::fs::read_to_string(&path) {
             Ok(text) => Manifest::parse(&text).map(Some).ok_or_else(|| {
                 Failure::Input(format!(
-                    "{}: not a despin manifest, so the campaign in {} cannot be resumed or replaced; restore \
-                     it, or choose another -o",
+                    "{}: not a despin manifest ({}), so the campaign in {} cannot be resumed or replaced; \
+                     restore it, or choose another -o",
                     path.display(),
+                    Manifest::why_not(&text),
                     dir.display()
                 ))
             }),
