@@ -266,6 +266,12 @@ fn threads_0_is_refused_and_a_damaged_runs_arrow_says_how_to_rebuild_it() {
     std::fs::write(dir.join("c/runs.arrow"), &full[..full.len() / 2]).unwrap();
     let err = refused(&despin(&["analyze", "c"], &dir));
     assert!(err.contains("`despin run c/scenario.toml -o c --resume` writes it again from chunks/"), "{err}");
+    // `despin status` says so too (it said "stopped", as of a campaign
+    // never finished).
+    let out = despin(&["status", "c"], &dir);
+    ok(&out);
+    let status = String::from_utf8_lossy(&out.stdout);
+    assert!(status.contains("its runs.arrow cannot be read (damaged); `despin run c/scenario.toml -o c --resume` writes it again from chunks/"), "{status}");
     // And it does.
     ok(&despin(&["run", "c/scenario.toml", "-o", "c", "--resume"], &dir));
     assert_eq!(std::fs::read(dir.join("c/runs.arrow")).unwrap(), full);

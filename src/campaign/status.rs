@@ -25,6 +25,9 @@ pub struct CampaignStatus {
     pub failed: u64,
     /// Whether runs.arrow holds every run of the shard.
     pub complete: bool,
+    /// Whether a runs.arrow is there that cannot be read (a damaged file,
+    /// which a resume writes again from the chunks).
+    pub damaged: bool,
     /// The scenario hash and seed (shards of one campaign share them).
     pub campaign: (String, u64),
     /// Whether a despin process is writing it now (it holds the lock).
@@ -39,12 +42,17 @@ impl CampaignStatus {
         } else if self.live {
             "running (a despin process holds its lock)".into()
         } else {
-            format!(
-                "stopped: no despin is running it; `despin run {} -o {} --resume{}` continues it",
+            let command = format!(
+                "`despin run {} -o {} --resume{}`",
                 self.dir.join("scenario.toml").display(),
                 self.dir.display(),
                 if self.shard.n > 1 { format!(" --shard {}", self.shard) } else { String::new() }
-            )
+            );
+            if self.damaged {
+                format!("its runs.arrow cannot be read (damaged); {command} writes it again from chunks/")
+            } else {
+                format!("stopped: no despin is running it; {command} continues it")
+            }
         }
     }
 }
@@ -59,7 +67,9 @@ pub fn campaign_status(dir: &Path) -> Result<CampaignStatus, Failure> {
     let on_disk = campaign.finished(&m)?;
     let finished = on_disk.rows().count() as u64;
     let failed = on_disk.rows().filter(|r| !r.is_ok()).count() as u64;
-    let complete = read_runs(&campaign.runs()).is_ok_and(|(rows, _)| rows.len() as u64 == mine);
+    let read = campaign.runs().is_file().then(|| read_runs(&campaign.runs()));
+    let complete = matches!(&read, Some(Ok((rows, _))) if rows.len() as u64 == mine);
+    let damaged = matches!(read, Some(Err(_)));
     Ok(CampaignStatus {
         dir: dir.to_path_buf(),
         shard: m.shard,
@@ -67,6 +77,7 @@ pub fn campaign_status(dir: &Path) -> Result<CampaignStatus, Failure> {
         finished,
         failed,
         complete,
+        damaged,
         campaign: (m.scenario_hash, m.seed),
         live: campaign.is_live(),
     })
