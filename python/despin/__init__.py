@@ -76,6 +76,13 @@ class Scenario:
     __slots__ = ("_native",)
 
     def __init__(self, native: "_despin.Scenario"):
+        if not isinstance(native, _despin.Scenario):
+            # `Scenario("quick")` or `Scenario(text)` failed later, as an
+            # AttributeError of a str.
+            raise TypeError(
+                f"Scenario({native!r:.40}) is not how a scenario is made: use Scenario.embedded(name), "
+                "Scenario.from_file(path) or Scenario.from_text(text)"
+            )
         self._native = native
 
     @classmethod

@@ -110,6 +110,11 @@ def test_a_scenario_error_carries_its_path_line_and_key(tmp_path):
         despin.run("quik")
     with pytest.raises(despin.ScenarioError, match="no such file"):
         despin.Scenario.from_file(tmp_path / "missing.toml")
+    # The constructor is not how one is made (it was an AttributeError of
+    # a str, later): the message names the three ways.
+    for wrong in ["quick", SMALL]:
+        with pytest.raises(TypeError, match=r"use Scenario.embedded\(name\), Scenario.from_file\(path\)"):
+            despin.Scenario(wrong)
 
 
 def test_simulate_gives_the_trajectory_file_of_the_command_line(tmp_path, small):
