@@ -69,78 +69,52 @@ impl Manifest {
         )
     }
 
-    /// Parses a manifest's text (None if it is not one).
-    pub fn parse(text: &str) -> Option<Manifest> {
-        let t: toml::Table = toml::from_str(text).ok()?;
-        let shard: Shard = t.get("shard")?.as_str()?.parse().ok()?;
-        let count = |key: &str| t.get(key)?.as_integer().and_then(|x| u64::try_from(x).ok());
-        Some(Manifest {
-            scenario_hash: t.get("scenario_hash")?.as_str()?.to_string(),
-            seed: count("seed")?,
-            runs: count("runs")?,
+    /// Parses a manifest's text, or says why it is not one: where its TOML
+    /// breaks, or the first key that is missing or not what a manifest
+    /// holds.
+    pub fn parse(text: &str) -> Result<Manifest, String> {
+        let t: toml::Table = toml::from_str(text).map_err(|e| {
+            let line = e.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+            let at = line.map_or(String::new(), |l| format!(" at line {l}"));
+            format!("not TOML{at}: {}", e.message().trim())
+        })?;
+        let get = |key: &str| t.get(key).ok_or_else(|| format!("it has no {key}"));
+        let bad = |key: &str| format!("{key} = {} is not what a manifest holds", t[key]);
+        let count = |key: &str, least: u64| -> Result<u64, String> {
+            let value = get(key)?.as_integer().and_then(|x| u64::try_from(x).ok());
+            value.filter(|&x| x >= least).ok_or_else(|| bad(key))
+        };
+        let shard = get("shard")?.as_str().and_then(|s| s.parse::<Shard>().ok()).filter(|s| s.n > 0);
+        let shard = shard.ok_or_else(|| bad("shard"))?;
+        let scenario_hash = get("scenario_hash")?.as_str().ok_or_else(|| bad("scenario_hash"))?.to_string();
+        Ok(Manifest {
+            scenario_hash,
+            seed: count("seed", 0)?,
+            runs: count("runs", 0)?,
             shard,
-            chunk: count("chunk").filter(|&c| c > 0)?,
+            chunk: count("chunk", 1)?,
             // A manifest of 0.6.0 or earlier has none: its tables were arrow
             // unless asked otherwise each time.
             format: match t.get("format") {
                 None => TableFormat::Arrow,
-                Some(f) => f.as_str()?.parse().ok()?,
+                Some(f) => f.as_str().and_then(|f| f.parse().ok()).ok_or_else(|| bad("format"))?,
             },
             earlier: match t.get("earlier") {
                 None => Vec::new(),
-                Some(a) => {
-                    a.as_array()?.iter().map(|h| h.as_str().map(str::to_string)).collect::<Option<_>>()?
-                }
+                Some(a) => a
+                    .as_array()
+                    .and_then(|a| a.iter().map(|h| h.as_str().map(str::to_string)).collect::<Option<_>>())
+                    .ok_or_else(|| bad("earlier"))?,
             },
         })
-        .filter(|m| m.shard.n > 0)
-    }
-
-    /// Why `text` is not a manifest ([`Manifest::parse`] gave None): where
-    /// its TOML breaks, or the first key that is missing or not what a
-    /// manifest holds.
-    fn why_not(text: &str) -> String {
-        let t: toml::Table = match toml::from_str(text) {
-            Ok(t) => t,
-            Err(e) => {
-                let line = e.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
-                let at = line.map_or(String::new(), |l| format!(" at line {l}"));
-                return format!("not TOML{at}: {}", e.message().trim());
-            }
-        };
-        let good = |key: &str| -> bool {
-            match (key, t.get(key)) {
-                ("format", None) | ("earlier", None) => true,
-                ("shard", Some(v)) => {
-                    v.as_str().and_then(|s| s.parse::<Shard>().ok()).is_some_and(|s| s.n > 0)
-                }
-                ("scenario_hash", Some(v)) => v.is_str(),
-                ("format", Some(v)) => v.as_str().and_then(|f| f.parse::<TableFormat>().ok()).is_some(),
-                ("earlier", Some(v)) => v.as_array().is_some_and(|a| a.iter().all(toml::Value::is_str)),
-                ("chunk", Some(v)) => v.as_integer().is_some_and(|c| c > 0),
-                (_, Some(v)) => v.as_integer().is_some_and(|c| c >= 0),
-                (_, None) => false,
-            }
-        };
-        let keys = ["shard", "scenario_hash", "seed", "runs", "chunk", "format", "earlier"];
-        match keys.into_iter().find(|k| !good(k)) {
-            Some(key) if t.contains_key(key) => format!("{key} = {} is not what a manifest holds", t[key]),
-            Some(key) => format!("it has no {key}"),
-            None => "it is not one".to_string(),
-        }
     }
 
     /// Reads `DIR/manifest.toml`.
     pub fn read(dir: &Path) -> Result<Manifest, Failure> {
         let path = dir.join("manifest.toml");
         let text = std::fs::read_to_string(&path).map_err(|e| unreadable_campaign_file(dir, &path, &e))?;
-        Manifest::parse(&text).ok_or_else(|| {
-            Failure::Input(format!(
-                "{}: not a despin manifest ({})",
-                path.display(),
-                Manifest::why_not(&text)
-            ))
-        })
+        Manifest::parse(&text)
+            .map_err(|why| Failure::Input(format!("{}: not a despin manifest ({why})", path.display())))
     }
 
     /// Whether `other` is the same campaign (everything but the format).
@@ -324,12 +298,11 @@ impl CampaignDir {
         }
         let path = self.manifest_path();
         match std::fs::read_to_string(&path) {
-            Ok(text) => Manifest::parse(&text).map(Some).ok_or_else(|| {
+            Ok(text) => Manifest::parse(&text).map(Some).map_err(|why| {
                 Failure::Input(format!(
-                    "{}: not a despin manifest ({}), so the campaign in {} cannot be resumed or replaced; \
+                    "{}: not a despin manifest ({why}), so the campaign in {} cannot be resumed or replaced; \
                      restore it, or choose another -o",
                     path.display(),
-                    Manifest::why_not(&text),
                     dir.display()
                 ))
             }),
