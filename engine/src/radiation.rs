@@ -213,11 +213,8 @@ impl CylinderSide {
     /// The radiation torque on the side about the centre of mass (N m),
     /// in the axes of `axis` and `sun`, under pressure `pressure_pa`.
     pub fn torque(&self, sun: [f64; 3], pressure_pa: f64, thermal: bool) -> [f64; 3] {
-        let [e1, e0, eu] = self.coefficients(thermal);
-        let u = dot(self.axis, sun);
-        let width = (1.0 - u * u).max(0.0).sqrt();
-        let coefficient = -pressure_pa * (e1 * width + e0 - eu * u);
-        cross(self.axis, sun).map(|x| x * coefficient)
+        let turning = SideLanes::of(self, thermal).turning(V3::splat(self.axis), V3::splat(sun));
+        [turning.x, turning.y, turning.z].map(|x| -pressure_pa * x)
     }
 }
 
@@ -285,6 +282,18 @@ struct SideLanes<R> {
     e1: R,
     e0: R,
     eu: R,
+}
+
+impl<R: Real> SideLanes<R> {
+    /// The side's torque over -P with its axis at `axis` (its own, or
+    /// turned), for the unit vector `s` to the Sun in the same axes:
+    /// `(a x s) (e1 |p| + e0 - eu u)`.
+    #[inline(always)]
+    fn turning(&self, axis: V3<R>, s: V3<R>) -> V3<R> {
+        let u = axis.dot(s);
+        let width = (R::splat(1.0) - u * u).max(R::splat(0.0)).sqrt();
+        axis.cross(s).scale(self.e1 * width + self.e0 - self.eu * u)
+    }
 }
 
 impl SideLanes<f64> {
@@ -567,9 +576,7 @@ impl<R: Real> RadiationLanes<R> {
         // Smooth sides: their torque is along a x s, into `along` (which
         // the sum below turns by -P as it does the facets').
         for side in &self.sides {
-            let u = side.axis.dot(s);
-            let width = (R::splat(1.0) - u * u).max(zero).sqrt();
-            along = along.plus(side.axis.cross(s).scale(side.e1 * width + side.e0 - side.eu * u));
+            along = along.plus(side.turning(side.axis, s));
         }
         let pressure = R::splat(PRESSURE_AU2) * inverse * inverse * lit;
         let torque = incident.cross(s).plus(along).scale(-pressure);
@@ -670,11 +677,7 @@ impl RadiationLanes<f64> {
         let mut turned = Vector3::zeros();
         for side in &self.sides {
             let a = reference * Vector3::from(side.axis);
-            let torque = |a: Vector3<f64>| {
-                let u = a.dot(&s);
-                let width = (1.0 - u * u).max(0.0).sqrt();
-                a.cross(&s) * (side.e1 * width + side.e0 - side.eu * u)
-            };
+            let torque = |a: Vector3<f64>| Vector3::from(side.turning(a.into(), s.into()));
             let a_perp = across(a);
             if a_perp.norm_squared() <= 1e-24 {
                 turned += torque(a);

@@ -267,11 +267,11 @@ fn acos_lanes<R: Real>(u: R) -> R {
 /// A Sun clear of the Earth's disc whatever its apparent size is told
 /// without a division (`-r . s <= cos(b + a_max) |r| |s|`), and so is one
 /// hidden behind it whatever its size (`-r . s >= cos(b - a_max) |r| |s|`):
-/// a batch whose lanes are each one or the other needs no more. Full light and
-/// the umbra are told apart by cosines alone (`c >= a + b` is `cos c <=
-/// cos(a + b)`), and when every lane is in one of them the answer is 1 or
-/// 0 without an angle; only a batch with a lane in the penumbra needs the
-/// discs' overlap. The lanes take the Earth's disc larger than the Sun's (b > a:
+/// a batch whose lanes are each one or the other needs no more. Then full
+/// light and the umbra are told apart by cosines alone (`c >= a + b` is
+/// `cos c <= cos(a + b)`), and a batch all lit or all dark needs no angle;
+/// only a batch with a lane in the penumbra, or within a_max's margin of
+/// it, computes the discs' overlap. The lanes take the Earth's disc larger than the Sun's (b > a:
 /// any orbit below the umbra's tip, 1.4 million km), so the annular case is
 /// not theirs.
 #[inline(always)]
@@ -310,11 +310,6 @@ pub(crate) fn lit_fraction_lanes<R: Real>(
     let dark = (cos_a * cos_b + sin_a * sin_b).le_bits(cos_c) & !lit;
     if dark == R::ALL {
         return zero;
-    }
-    // Lanes lit and lanes dark but none in the penumbra (the common case
-    // of lanes at other places on their orbits): no angles either.
-    if lit | dark == R::ALL {
-        return R::blend(lit, zero, one);
     }
     let a = atan2(sin_a, cos_a);
     let c = acos_lanes(cos_c);
