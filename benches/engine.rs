@@ -45,13 +45,16 @@ fn time<R>(repeats: usize, mut f: impl FnMut() -> R) -> (f64, R) {
 
 /// Inputs of the typical satellite, `n` directions, at `omega_deg_s`.
 fn inputs(params: &Params, n: usize, omega_deg_s: f64, config: &RunConfig) -> Vec<RunInput> {
-    (0..n)
-        .map(|i| RunInput {
-            params: params.clone(),
-            initial_state: flat_spin(params.orbit(), 10.0 + 10.0 * i as f64, 37.0 * i as f64, omega_deg_s),
-            config: config.clone(),
-        })
-        .collect()
+    (0..n).map(|i| input(params.clone(), i, omega_deg_s, config)).collect()
+}
+
+/// Run `i` of [`inputs`] on `params`: its own direction of K.
+fn input(params: Params, i: usize, omega_deg_s: f64, config: &RunConfig) -> RunInput {
+    RunInput {
+        initial_state: flat_spin(params.orbit(), 10.0 + 10.0 * i as f64, 37.0 * i as f64, omega_deg_s),
+        params,
+        config: config.clone(),
+    }
 }
 
 /// Nanoseconds per lane of `kernel` at `width`.
@@ -174,16 +177,19 @@ fn at_epoch() -> engine::OrbitElements {
 /// lit and in the shadow at other times, as a campaign's are (started
 /// together, every lane would enter and leave the shadow at once).
 fn along_the_orbit(params: &Params, omega_deg_s: f64, config: &RunConfig) -> Vec<RunInput> {
-    let mut runs = inputs(params, 16, omega_deg_s, config);
-    for (i, run) in runs.iter_mut().enumerate() {
-        let elements = engine::OrbitElements { u0_deg: 22.5 * i as f64, ..at_epoch() };
-        let p =
-            Params::new(&elements, params.body().clone(), params.field().clone(), params.switches().clone())
-                .expect("valid");
-        run.initial_state = flat_spin(p.orbit(), 10.0 + 10.0 * i as f64, 37.0 * i as f64, omega_deg_s);
-        run.params = p;
-    }
-    runs
+    (0..16)
+        .map(|i| {
+            let elements = engine::OrbitElements { u0_deg: 22.5 * i as f64, ..at_epoch() };
+            let p = Params::new(
+                &elements,
+                params.body().clone(),
+                params.field().clone(),
+                params.switches().clone(),
+            )
+            .expect("valid");
+            input(p, i, omega_deg_s, config)
+        })
+        .collect()
 }
 
 /// Radiation in a campaign's lanes (one thread, the widest lanes): CPU
