@@ -175,6 +175,12 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
             "bad.toml:4:|orbit.altitude_km|missing comma",
         ),
         ("name = \"t\"", "", "bad.toml:1:|name|missing field"),
+        // A required key that is not written: at its table's line.
+        (
+            "scale_s_m4 = 62.5e3",
+            "",
+            "bad.toml:8:|body.magnetic_tensor.scale_s_m4: is required for kind = \"spherical\"",
+        ),
     ];
     for (from, to, expected) in cases {
         assert!(GOOD.contains(from), "{from}");

@@ -22,15 +22,14 @@ pub struct ScenarioError {
 }
 
 /// The error at `key` (its line found in `text`; an index such as
-/// `cells[2]` is dropped from the key, since the line is the key's).
+/// `cells[2]` is dropped from the key, since the line is the key's). A key
+/// that is not written (one that is required, say) is placed at the line
+/// of the nearest table above it that is.
 pub(super) fn at_key(text: &str, file: &str, key: &str, message: impl Into<String>) -> ScenarioError {
     let base = key.split('[').next().unwrap_or(key);
-    ScenarioError {
-        file: file.into(),
-        line: line_of_key(text, base),
-        key: base.into(),
-        message: message.into(),
-    }
+    let line = std::iter::successors(Some(base), |k| k.rsplit_once('.').map(|(table, _)| table))
+        .find_map(|k| line_of_key(text, k));
+    ScenarioError { file: file.into(), line, key: base.into(), message: message.into() }
 }
 
 /// A toml error as a [`ScenarioError`]: its line from the span, its key
