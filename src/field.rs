@@ -5,7 +5,7 @@
 //! radius) plus the altitude.
 
 use engine::constants::DIPOLE_CONSTANT;
-use engine::field::igrf::{Igrf, REFERENCE_RADIUS_M};
+use engine::field::igrf::{Igrf, REFERENCE_RADIUS_M, valid_years};
 use engine::time::Epoch;
 
 use crate::Failure;
@@ -29,7 +29,8 @@ pub struct FieldArgs {
     /// The IGRF's degree and order (1 to 13).
     #[arg(long, default_value_t = 13)]
     pub degree: usize,
-    /// The UTC epoch, e.g. 2013-06-01T00:00:00Z (IGRF: 1900 to 2030).
+    /// The UTC epoch, e.g. 2013-06-01T00:00:00Z (IGRF: from 1900; after
+    /// 2030, where IGRF-14 ends, the 2030 model, as runs hold it).
     #[arg(long)]
     pub epoch: String,
     /// Geocentric latitude, degrees (-90 to 90).
@@ -54,6 +55,9 @@ pub struct FieldAt {
     pub ned: [f64; 3],
     /// The gradient in the local axes, nT/km.
     pub gradient: [[f64; 3]; 3],
+    /// Whether the epoch is after the model's end (2030), so that the field
+    /// is the model at its end, held there as a run holds it.
+    pub held: bool,
 }
 
 /// The unit vectors north, east and down, in Earth-fixed axes.
@@ -112,7 +116,7 @@ fn field_at(model: &Model, lat_deg: f64, lon_deg: f64, r_m: f64) -> FieldAt {
             dot(&axes[i], &gu) * 1e3
         })
     });
-    FieldAt { ned, gradient }
+    FieldAt { ned, gradient, held: false }
 }
 
 /// Evaluates the field `args` asks for.
@@ -136,11 +140,16 @@ pub fn evaluate(args: &FieldArgs) -> Result<FieldAt, Failure> {
             engine::constants::MAX_ALTITUDE_KM
         )));
     }
+    // After the model's last epoch a run's field stays at it (docs/model.md),
+    // and so does this one's.
+    let end = Epoch::from_civil(valid_years().1 as i64, 1, 1, 0.0);
+    let held = args.model == FieldModel::Igrf && epoch > end;
     let model = match args.model {
         FieldModel::Igrf => Model::Igrf(Box::new(
-            Igrf::at(&epoch, args.degree).map_err(|e| input(format!("--epoch/--degree: {e}")))?,
+            Igrf::at(if held { &end } else { &epoch }, args.degree)
+                .map_err(|e| input(format!("--epoch/--degree: {e}")))?,
         )),
         FieldModel::Dipole => Model::Dipole,
     };
-    Ok(field_at(&model, args.lat, args.lon, REFERENCE_RADIUS_M + args.alt_km * 1e3))
+    Ok(FieldAt { held, ..field_at(&model, args.lat, args.lon, REFERENCE_RADIUS_M + args.alt_km * 1e3) })
 }

@@ -272,6 +272,19 @@ fn field_prints_the_igrf_as_ppigrf_gives_it_and_refuses_bad_points() {
     assert!(text.contains(&format!("north  {c:>12.1} nT")), "{text}");
     // Its gradient: dB_north/d(down) = 3 B / r, the other terms zero there.
     assert!(text.contains(&format!("{:>10.4}\n", 3.0 * c / 6371.2)), "{text}");
+    // After 2030, where IGRF-14 ends, the 2030 model, held as a run holds
+    // it, and said so; at 2030 itself, the model without a word.
+    let at = |epoch: &str| {
+        let mut a: Vec<&str> = args.to_vec();
+        a[2] = epoch;
+        let out = despin(&a, &dir);
+        assert!(out.status.success(), "{epoch}: {}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let (end, later) = (at("2030-01-01"), at("2044-07-01"));
+    assert!(!end.contains("its 2030 model") && later.contains("its 2030 model"), "{later}");
+    let components = |t: &str| t.lines().skip(1).collect::<Vec<_>>().join("\n");
+    assert_eq!(components(&end), components(&later));
     for (flag, value, message) in [
         ("--lat", "95", "--lat 95: a latitude is between -90 and 90 degrees"),
         ("--epoch", "1899-01-01", "IGRF-14 covers 1900-01-01 to 2030-01-01"),

@@ -379,9 +379,11 @@ def field(
     geocentric latitude and east longitude in degrees, altitude above the
     6371.2 km sphere in km; ``model`` ``"igrf"`` (IGRF-14 to ``degree``) or
     ``"dipole"`` (the paper's centred dipole). Returns a dict: ``north_nt``,
-    ``east_nt``, ``down_nt``, ``total_nt`` and ``gradient_nt_per_km``
-    (rows: north, east, down of B; columns: along north, east, down). A
-    value out of range raises ValueError naming the argument."""
+    ``east_nt``, ``down_nt``, ``total_nt``, ``gradient_nt_per_km`` (rows:
+    north, east, down of B; columns: along north, east, down) and
+    ``held_at_model_end`` (after 2030, where IGRF-14 ends, the field is its
+    2030 model, as a run holds it). A value out of range raises ValueError
+    naming the argument."""
     return _despin.field(epoch, lat_deg, lon_deg, alt_km, model, _count("degree", degree, 1))
 
 

@@ -522,6 +522,7 @@ fn field(
     out.set_item("down_nt", d)?;
     out.set_item("total_nt", (n * n + e * e + d * d).sqrt())?;
     out.set_item("gradient_nt_per_km", f.gradient.map(|row| row.to_vec()).to_vec())?;
+    out.set_item("held_at_model_end", f.held)?;
     Ok(out.unbind())
 }
 

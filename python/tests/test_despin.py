@@ -463,6 +463,10 @@ def test_field_is_the_command_lines(tmp_path):
     assert d["down_nt"] == pytest.approx(0.0, abs=1e-6) and d["east_nt"] == pytest.approx(0.0, abs=1e-6)
     mu0_over_4pi, mu_e, r = 1.257e-6 / (4 * 3.141592653589793), 7.94e22, 6371.2e3
     assert d["north_nt"] == pytest.approx(mu0_over_4pi * mu_e / r**3 * 1e9, rel=1e-9)
+    # After 2030 the field is the 2030 model, held, and says so.
+    end, later = despin.field("2030-01-01", 10.0, 20.0, 700), despin.field("2041-06-01", 10.0, 20.0, 700)
+    assert later["held_at_model_end"] and not end["held_at_model_end"] and not f["held_at_model_end"]
+    assert later["north_nt"] == end["north_nt"] and later["down_nt"] == end["down_nt"]
     with pytest.raises(ValueError, match="lat_deg 95"):
         despin.field("2013-06-01T00:00:00Z", 95.0, 0.0, 770)
     with pytest.raises(ValueError, match='model="sun"'):

@@ -10,6 +10,12 @@ pub fn field_command(args: &FieldArgs) -> Result<(), Failure> {
     let [n, e, d] = f.ned;
     let total = (n * n + e * e + d * d).sqrt();
     let model = match args.model {
+        FieldModel::Igrf if f.held => {
+            format!(
+                "IGRF-14 degree {} (its 2030 model: the model ends there, and runs hold it after)",
+                args.degree
+            )
+        }
         FieldModel::Igrf => format!("IGRF-14 degree {}", args.degree),
         FieldModel::Dipole => "the centred dipole".to_string(),
     };
@@ -17,13 +23,14 @@ pub fn field_command(args: &FieldArgs) -> Result<(), Failure> {
         let g: Vec<String> =
             f.gradient.iter().map(|row| format!("[{}]", row.map(|x| format!("{x:e}")).join(", "))).collect();
         crate::outln!(
-            "{{\"model\": \"{}\", \"degree\": {}, \"epoch\": \"{}\", \"lat_deg\": {}, \"lon_deg\": {}, \"alt_km\": {}, \"radius_km\": {}, \"north_nt\": {n}, \"east_nt\": {e}, \"down_nt\": {d}, \"total_nt\": {total}, \"gradient_nt_per_km\": [{}], \"gradient_axes\": \"[i][j] = dB_i/dx_j, i and j in (north, east, down)\"}}",
+            "{{\"model\": \"{}\", \"degree\": {}, \"epoch\": \"{}\", \"held_at_model_end\": {}, \"lat_deg\": {}, \"lon_deg\": {}, \"alt_km\": {}, \"radius_km\": {}, \"north_nt\": {n}, \"east_nt\": {e}, \"down_nt\": {d}, \"total_nt\": {total}, \"gradient_nt_per_km\": [{}], \"gradient_axes\": \"[i][j] = dB_i/dx_j, i and j in (north, east, down)\"}}",
             match args.model {
                 FieldModel::Igrf => "igrf",
                 FieldModel::Dipole => "dipole",
             },
             if args.model == FieldModel::Igrf { args.degree.to_string() } else { "null".into() },
             args.epoch.replace('"', ""),
+            f.held,
             args.lat,
             args.lon,
             args.alt_km,
