@@ -94,12 +94,16 @@ pub fn simulate_run(
         trajectory = with_torques(&trajectory, &record.samples).map_err(arrow)?;
         per_orbit = per_orbit_with_torques(&per_orbit, &record.orbits).map_err(arrow)?;
     }
+    // The state where the run ended (the horizon, unless it failed), not
+    // the last sample's, which is the last multiple of the sample interval.
+    let last = engine::observables::observe(&params, result.final_t_s, &result.final_state);
     let report = format!(
-        "{status} in {wall:.2} s: {} steps ({} rejected), {} rhs evaluations; final omega/omega_0 {:.3}{classified}",
+        "{status} in {wall:.2} s: {} steps ({} rejected), {} rhs evaluations; final omega/omega_0 {:.3} (at {:.3} days){classified}",
         result.stats.steps,
         result.stats.rejected,
         result.stats.rhs_evaluations,
-        result.samples.last().map_or(f64::NAN, |s| s.omega_ratio),
+        last.omega_ratio,
+        result.final_t_s / engine::constants::SECONDS_PER_DAY,
     );
     Ok(Simulated { trajectory, per_orbit, report, failure: result.outcome.reason() })
 }

@@ -120,6 +120,29 @@ fn simulate_writes_a_trajectory_with_the_contract_columns_and_metadata() {
         assert!(said.contains(expected) && !said.contains("simulating"), "{args:?}: {said}");
     }
     assert!(!dir.join("same.arrow").exists() && !dir.join("t3.arrow").exists());
+    // The final omega/omega_0 said is the run's at its horizon (2.0001
+    // days), not the last sample's: the same whatever the sample interval.
+    let final_said = |interval: &str| {
+        let text =
+            SHORT.replace("sample_interval_days = 0.25", &format!("sample_interval_days = {interval}"));
+        std::fs::write(dir.join("interval.toml"), text).unwrap();
+        let out = despin(&["simulate", "interval.toml", "-o", "interval.arrow"], &dir);
+        let said = String::from_utf8_lossy(&out.stderr).into_owned();
+        let at = said.find("final omega/omega_0 ").unwrap_or_else(|| panic!("{said}")) + 20;
+        assert!(said[at..].contains(" (at 2.000 days)"), "{said}");
+        said[at..].split(' ').next().unwrap().parse::<f64>().unwrap()
+    };
+    let (fine, coarse) = (final_said("0.25"), final_said("1.5"));
+    let reader = FileReader::try_new(File::open(dir.join("interval.arrow")).unwrap(), None).unwrap();
+    let batch = reader.map(|b| b.unwrap()).next().unwrap();
+    let omega = batch.column_by_name("omega_ratio").unwrap().as_any().downcast_ref::<Float64Array>().unwrap();
+    assert_eq!(omega.len(), 2, "t = 0 and 1.5 days");
+    assert_eq!(fine, coarse);
+    assert!(
+        omega.value(1) - coarse > 0.005,
+        "braked on after the last sample: {} then {coarse}",
+        omega.value(1)
+    );
     // And plot takes the name simulate was given.
     let out = despin(&["plot", "run_0.5", "--orbits", "run_0.5-orbits", "-o", "figs"], &dir);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

@@ -94,12 +94,12 @@ pub fn simulate_command(
     let scenario = &loaded.scenario;
     if let Some(spec) = scenario.run(run) {
         crate::errln!(
-            "despin: simulating run {run} of {} ({} runs): rho0 {:.2} deg, sigma0 {:.2} deg, {:.1} years",
+            "despin: simulating run {run} of {} ({} runs): rho0 {:.2} deg, sigma0 {:.2} deg, {}",
             loaded.source,
             scenario.run_count(),
             spec.rho0_deg,
             spec.sigma0_deg,
-            spec.config.horizon_days / engine::constants::DAYS_PER_YEAR
+            span(spec.config.horizon_days)
         );
     }
     let done = simulate_run(&loaded, run, torques, &std::sync::atomic::AtomicBool::new(false))?;
@@ -123,4 +123,11 @@ pub fn simulate_command(
         )));
     }
     Ok((written, done.per_orbit))
+}
+
+/// A horizon as a person reads it: in years from a tenth of one, else in
+/// days (a horizon of 0.01 years is not "0.0 years").
+fn span(days: f64) -> String {
+    let years = days / engine::constants::DAYS_PER_YEAR;
+    if years >= 0.1 { format!("{years:.1} years") } else { format!("{days:.3} days") }
 }
