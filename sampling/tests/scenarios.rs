@@ -175,6 +175,14 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
             "bad.toml:4:|orbit.altitude_km|missing comma",
         ),
         ("name = \"t\"", "", "bad.toml:1:|name|missing field"),
+        // A table written only through its subtables lacks its own keys,
+        // not the subtable's: at the subtable's header, the table's first.
+        (
+            "[body]\ninertia_kg_m2 = [2750, 2570, 4070]\n",
+            "",
+            "bad.toml:6:|body.inertia_kg_m2: missing field `inertia_kg_m2`",
+        ),
+        ("kind = \"spherical\"\n", "", "bad.toml:8:|body.magnetic_tensor.kind: missing field `kind`"),
         // A required key that is not written: at its table's line.
         (
             "scale_s_m4 = 62.5e3",

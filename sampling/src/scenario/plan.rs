@@ -64,13 +64,37 @@ fn file_error(e: &toml::de::Error, text: &str, file: &str) -> ScenarioError {
     error
 }
 
+/// A missing field's key is its table's (`path`, where serde stood) and
+/// the field: the text cannot say which of the tables written at a line an
+/// absent key belongs to (`[body.magnetic_tensor]` without `[body]` lacks
+/// `body.inertia_kg_m2`, not `body.magnetic_tensor.inertia_kg_m2`). Its
+/// line is that table's, or the nearest written above it.
+fn missing_at_its_table(error: &mut ScenarioError, path: &str, text: &str) {
+    let Some(field) = error.message.strip_prefix("missing field `").and_then(|m| m.split('`').next()) else {
+        return;
+    };
+    if path == "." {
+        error.key = field.into();
+        return;
+    }
+    let key = format!("{path}.{field}");
+    let placed = at_key(text, &error.file, &key, "");
+    error.line = placed.line.or(error.line);
+    error.key = placed.key;
+}
+
 impl Plan {
     /// Parses and checks a scenario's text; `file` names it in messages.
     /// Every cell, every combination of levels and the first runs of a
     /// random design are checked here, so a scenario that parses expands
     /// without error.
     pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
-        let scenario: ScenarioFile = toml::from_str(text).map_err(|e| file_error(&e, text, file))?;
+        let de = toml::Deserializer::parse(text).map_err(|e| file_error(&e, text, file))?;
+        let scenario: ScenarioFile = serde_path_to_error::deserialize(de).map_err(|e| {
+            let mut error = file_error(e.inner(), text, file);
+            missing_at_its_table(&mut error, &e.path().to_string(), text);
+            error
+        })?;
         scenario.check_precision(text, file)?;
         // A group named as the aggregate would be merged into it.
         let reserved =
