@@ -39,7 +39,9 @@ pub const LATEST_YEAR: i64 = 9999;
 #[derive(Clone, Debug, Error, PartialEq, Eq)]
 pub enum EpochError {
     /// Not of the form of a date and time.
-    #[error("`{0}`: an epoch is a UTC date and time, YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ")]
+    #[error(
+        "`{0}`: an epoch is a UTC date and time, YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ (or with an offset from UTC, +HH:MM)"
+    )]
     Malformed(String),
     /// A year no field model or ephemeris reaches.
     #[error("`{0}`: the year must be within {EARLIEST_YEAR}..{LATEST_YEAR}")]
@@ -68,13 +70,29 @@ impl Epoch {
     }
 
     /// Parses `YYYY-MM-DD`, `YYYY-MM-DDTHH:MM:SSZ` or with fractional
-    /// seconds (`...:SS.sssZ`); the time is UTC (the `Z` may be left out).
+    /// seconds (`...:SS.sssZ`); the time is UTC (the `Z` may be left out),
+    /// or local with its offset from UTC, as RFC 3339 writes it
+    /// (`...:SS+02:00` is two hours before `...:SSZ`).
     pub fn parse(text: &str) -> Result<Self, EpochError> {
         let bad = || EpochError::Malformed(text.into());
         let t = text.trim();
-        let (date, time) = match t.split_once(['T', ' ']) {
-            Some((d, tm)) => (d, Some(tm.strip_suffix('Z').unwrap_or(tm))),
+        let (date, time) = match t.split_once(['T', 't', ' ']) {
+            Some((d, tm)) => (d, Some(tm.strip_suffix(['Z', 'z']).unwrap_or(tm))),
             None => (t.strip_suffix('Z').unwrap_or(t), None),
+        };
+        // An offset from UTC: `+HH:MM` or `-HH:MM` after the time.
+        let (time, offset_s) = match time.and_then(|tm| tm.rfind(['+', '-']).map(|at| tm.split_at(at))) {
+            Some((tm, offset)) => {
+                let (sign, hm) = offset.split_at(1);
+                let (h, m) = hm.split_once(':').ok_or_else(bad)?;
+                let (h, m): (u32, u32) = (h.parse().map_err(|_| bad())?, m.parse().map_err(|_| bad())?);
+                if h > 23 || m > 59 || hm.len() != 5 {
+                    return Err(bad());
+                }
+                let seconds = f64::from(h * 3600 + m * 60);
+                (Some(tm), if sign == "+" { seconds } else { -seconds })
+            }
+            None => (time, 0.0),
         };
         let mut parts = date.split('-');
         let (Some(y), Some(m), Some(d), None) = (parts.next(), parts.next(), parts.next(), parts.next())
@@ -113,7 +131,7 @@ impl Epoch {
                 f64::from(h) * 3600.0 + f64::from(mi) * 60.0 + s
             }
         };
-        Ok(Epoch::from_civil(year, month, day, seconds))
+        Ok(Epoch::from_civil(year, month, day, seconds - offset_s))
     }
 
     /// The Julian date (UTC).
@@ -164,6 +182,21 @@ mod tests {
         for bad in
             ["2013-13-01", "2013-02-29", "2013-06", "June 1", "2013-06-01T25:00:00Z", "2013-06-01T10:61"]
         {
+            assert!(Epoch::parse(bad).is_err(), "{bad}");
+        }
+        // An offset from UTC, as RFC 3339 (and TOML's offset date-time)
+        // writes it: the same instant.
+        let utc = Epoch::parse("2013-06-01T10:00:00Z").unwrap();
+        for local in ["2013-06-01T12:00:00+02:00", "2013-06-01T05:30:00-04:30", "2013-06-01t10:00:00z"] {
+            assert_eq!(Epoch::parse(local).unwrap(), utc, "{local}");
+        }
+        assert_eq!(Epoch::parse("2013-05-31T22:00:00-12:00").unwrap(), utc);
+        for bad in [
+            "2013-06-01T10:00:00+2",
+            "2013-06-01T10:00:00+24:00",
+            "2013-06-01T10:00:00+02:60",
+            "2013-06-01-02:00",
+        ] {
             assert!(Epoch::parse(bad).is_err(), "{bad}");
         }
         assert!(Epoch::parse("2012-02-29").is_ok());
