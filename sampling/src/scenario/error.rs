@@ -47,6 +47,7 @@ pub(super) fn from_toml_error(e: &toml::de::Error, text: &str, file: &str) -> Sc
             "the `{what}` opened here is not closed (the parser stopped at line {stopped}: {message})"
         );
     }
+    message = in_words(&message);
     if message.contains("invalid type: map") {
         message.push_str(" (this key takes a plain value, not levels or a distribution)");
     }
@@ -226,6 +227,33 @@ fn entries(text: &str, strict: bool) -> Option<Vec<Entry>> {
     walk(document.get_ref(), text, "", &mut out);
     out.sort_by_key(|e| e.key.start);
     Some(out)
+}
+
+/// serde's message of a value of the wrong type or range, in the user's
+/// words: `invalid value: integer `-8`, expected u64` is "expected a
+/// whole number, 0 or more, got -8" (the Rust type names say nothing to
+/// someone writing a scenario).
+fn in_words(message: &str) -> String {
+    let Some((got, expected)) = message.rsplit_once(", expected ") else {
+        return message.to_string();
+    };
+    let wanted = match expected {
+        "u8" | "u16" | "u32" | "u64" | "u128" | "usize" => "a whole number, 0 or more",
+        "i8" | "i16" | "i32" | "i64" | "i128" | "isize" => "a whole number",
+        "f32" | "f64" => "a number",
+        _ => return message.to_string(),
+    };
+    let value = got
+        .strip_prefix("invalid value: ")
+        .or_else(|| got.strip_prefix("invalid type: "))
+        .map(|g| g.trim_end_matches(" as i128").replace('`', ""))
+        .map(|g| {
+            g.strip_prefix("integer ").or_else(|| g.strip_prefix("floating point ")).unwrap_or(&g).to_string()
+        });
+    match value {
+        Some(v) => format!("expected {wanted}, got {v}"),
+        None => format!("expected {wanted}"),
+    }
 }
 
 /// The 1-based line of byte `offset`.
