@@ -175,6 +175,17 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
             "bad.toml:4:|orbit.altitude_km|missing comma",
         ),
         ("name = \"t\"", "", "bad.toml:1:|name|missing field"),
+        // serde's type names in words.
+        (
+            "horizon_years = 1",
+            "horizon_years = \"1\"",
+            "bad.toml:2:|horizon_years: expected a number, got string \"1\"",
+        ),
+        (
+            "horizon_years = 1",
+            "horizon_years = 1\nseed = -3",
+            "bad.toml:3:|seed: expected a whole number, 0 or more, got -3",
+        ),
         // A table written only through its subtables lacks its own keys,
         // not the subtable's: at the subtable's header, the table's first.
         (
@@ -321,7 +332,14 @@ fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
         Plan::parse(&with(epoch, "field = \"igrf\"\nigrf_evaluation = \"exact\""), "ok.toml").unwrap();
     assert_eq!(exact.run(0).unwrap().field.igrf.unwrap().evaluation, IgrfEvaluation::Exact);
     // TOML's own dates, unquoted, are the same epochs as their strings.
-    for date in ["epoch = 2013-06-01T00:00:00Z", "epoch = 2013-06-01", "epoch = 2013-06-01T00:00:00"] {
+    // An offset from UTC, quoted or TOML's, is the same instant.
+    for date in [
+        "epoch = 2013-06-01T00:00:00Z",
+        "epoch = 2013-06-01",
+        "epoch = 2013-06-01T00:00:00",
+        "epoch = 2013-06-01T02:00:00+02:00",
+        "epoch = \"2013-05-31T19:00:00-05:00\"",
+    ] {
         let plan = Plan::parse(&with(date, "field = \"igrf\"\nigrf_degree = 8"), "ok.toml").unwrap();
         let field = plan.run(0).unwrap().field.igrf.unwrap();
         let parsed = engine::time::Epoch::parse(&field.epoch).unwrap();
@@ -341,7 +359,6 @@ fn the_igrf_needs_an_epoch_in_its_range_and_a_degree_it_has() {
         (epoch, "field = \"igr\"", "|model.field|unknown variant `igr`"),
         (epoch, "field = [1]", "|model.field|expected `dipole` or `igrf`, got [1]"),
         ("epoch = 2013", "field = \"igrf\"", "bad.toml:6:|orbit.epoch|expected a UTC date|got 2013"),
-        ("epoch = 2013-06-01T00:00:00+02:00", "", "|orbit.epoch|an epoch is a UTC date and time"),
     ] {
         let msg = error_of(&with(orbit_extra, model));
         for fragment in expected.split('|').filter(|f| !f.is_empty()) {
