@@ -245,6 +245,15 @@ fn simulate(
     torques: bool,
 ) -> PyResult<(Py<PyAny>, Py<PyAny>, Option<String>)> {
     let loaded = scenario.loaded.clone();
+    // In Python's words, where the command line names its option.
+    let count = loaded.scenario.run_count();
+    if loaded.scenario.run(run).is_none() {
+        return Err(PyValueError::new_err(format!(
+            "run={run}: {} has runs 0..{} ({count} in all)",
+            loaded.source,
+            count - 1
+        )));
+    }
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = cancel.clone();
     let done = interruptible(

@@ -202,6 +202,8 @@ def test_a_thread_count_below_one_is_refused_by_name(tmp_path, small):
     # The other counts likewise, by name (they raised OverflowError).
     with pytest.raises(ValueError, match="run=-1: must be a whole number of at least 0"):
         despin.simulate(small, run=-1)
+    with pytest.raises(ValueError, match=r"run=99: .* has runs 0\.\."):
+        despin.simulate(small, run=99)
     with pytest.raises(ValueError, match="degree=-1: must be a whole number of at least 1"):
         despin.field("2020-01-01", 0.0, 0.0, 500.0, degree=-1)
     with pytest.raises(ValueError, match="runs=-5: must be a whole number of at least 1"):
