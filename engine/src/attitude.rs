@@ -57,6 +57,25 @@ pub fn quaternion_rate_lanes<R: Real>(q: [R; 4], omega: V3<R>) -> [R; 4] {
     ]
 }
 
+/// nalgebra's `UnitQuaternion::from_matrix` (Mueller's iteration from the
+/// identity), stopped after [`ROTATION_ITERATIONS`]: unbounded, a matrix
+/// that is not finite (a spin that overflowed) never converged and the run
+/// never ended. A rotation converges long before, to the same bits; a
+/// matrix that is not finite gives some rotation, and the run, whose spin
+/// is then not finite either, fails as non-finite at its first step.
+pub fn rotation_quaternion(a: &Matrix3<f64>) -> nalgebra::UnitQuaternion<f64> {
+    let r = nalgebra::Rotation3::from_matrix_eps(
+        a,
+        f64::EPSILON,
+        ROTATION_ITERATIONS,
+        nalgebra::Rotation3::identity(),
+    );
+    nalgebra::UnitQuaternion::from_rotation_matrix(&r)
+}
+
+/// The most iterations [`rotation_quaternion`] takes.
+pub const ROTATION_ITERATIONS: usize = 10_000;
+
 /// The unit quaternion of a rotation matrix (Shepperd's method, stable for
 /// every rotation), with `w >= 0`.
 pub fn quaternion_from_matrix(a: &Matrix3<f64>) -> Quat {
@@ -115,5 +134,26 @@ mod tests {
         let da = (rotation_matrix(&q2) - rotation_matrix(&q)) / dt;
         let expected = rotation_matrix(&q) * omega.cross_matrix();
         assert!((da - expected).norm() < 1e-6, "{da} vs {expected}");
+    }
+
+    #[test]
+    fn the_rotation_quaternion_is_nalgebras_and_ends_on_a_matrix_that_is_not_finite() {
+        use nalgebra::{Rotation3, UnitQuaternion, Vector3};
+        // nalgebra's own iteration, unbounded, to the same bits: rotations
+        // all round, half turns (where the iteration from the identity
+        // starts worst) among them.
+        let mut angles = vec![std::f64::consts::PI, -std::f64::consts::PI, std::f64::consts::PI - 1e-9];
+        angles.extend((0..40).map(|k| -3.1 + 0.155 * k as f64));
+        for (k, angle) in angles.into_iter().enumerate() {
+            let axis = Vector3::new((k as f64 * 0.7).sin(), (k as f64 * 1.3).cos(), 0.4 - 0.03 * k as f64);
+            let a = *Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle).matrix();
+            let ours = rotation_quaternion(&a);
+            let theirs = UnitQuaternion::from_matrix(&a);
+            assert_eq!(ours.coords, theirs.coords, "angle {angle}");
+        }
+        // A spin that overflowed made a NaN attitude, on which the
+        // unbounded iteration never returned: now it does.
+        let q = rotation_quaternion(&Matrix3::from_element(f64::NAN));
+        assert!((q.coords.norm() - 1.0).abs() < 1e-12, "{q:?}");
     }
 }

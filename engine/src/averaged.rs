@@ -219,7 +219,7 @@ impl<'a> AveragedSystem<'a> {
     pub(crate) fn full_state(&self, y: &[f64; 3], phase: f64) -> crate::dynamics::StateVector {
         let kv = Vector3::from(*y);
         let omega = kv.norm() / self.inertia[self.k];
-        let q = nalgebra::UnitQuaternion::from_matrix(&self.attitude(&kv.normalize(), phase));
+        let q = crate::attitude::rotation_quaternion(&self.attitude(&kv.normalize(), phase));
         let mut w = [0.0; 3];
         w[self.k] = omega * self.sign;
         [w[0], w[1], w[2], q.w, q.i, q.j, q.k]
@@ -710,7 +710,7 @@ mod tests {
             );
             close(&(a * Vector3::ith(k, 1.0)), &s);
             // The same as a quaternion's matrix (the kernel's convention).
-            let q = nalgebra::UnitQuaternion::from_matrix(&a);
+            let q = crate::attitude::rotation_quaternion(&a);
             let m = rotation_matrix(&[q.w, q.i, q.j, q.k]);
             assert!((m - a).norm() < 1e-12);
         }

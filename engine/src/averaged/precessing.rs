@@ -367,7 +367,7 @@ impl<'a> Precessing<'a> {
         let body = att.transpose() * (m.h * m.momentum);
         let inertia = Vector3::from(self.model.inertia);
         let w = body.component_div(&inertia);
-        let q = nalgebra::UnitQuaternion::from_matrix(&att);
+        let q = crate::attitude::rotation_quaternion(&att);
         [w.x, w.y, w.z, q.w, q.i, q.j, q.k]
     }
 }
