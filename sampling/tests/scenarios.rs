@@ -175,6 +175,9 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
             "bad.toml:4:|orbit.altitude_km|missing comma",
         ),
         ("name = \"t\"", "", "bad.toml:1:|name|missing field"),
+        // A spin no structure survives (far past it, its square overflowed
+        // and the run never ended).
+        ("omega_deg_s = 2.0", "omega_deg_s = 2e5", "|initial.omega_deg_s: must be at most 100000 deg/s"),
         // serde's type names in words.
         (
             "horizon_years = 1",

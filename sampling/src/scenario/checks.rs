@@ -8,6 +8,20 @@ use super::expand::Resolved;
 use super::file::*;
 use super::shape::ShapeNumbers;
 
+/// The fastest initial spin taken, deg/s: 100,000 (278 turns a second).
+/// A body two metres across spinning so would have its rim at 1.7 km/s, past
+/// what any structure holds; the fastest tracked objects turn a few times
+/// a second. (Far past it the spin's square overflowed, and the run failed
+/// at its first step.)
+pub const MAX_SPIN_DEG_S: f64 = 1e5;
+
+/// The message for an initial spin past [`MAX_SPIN_DEG_S`].
+fn too_fast(w: f64) -> String {
+    format!(
+        "must be at most {MAX_SPIN_DEG_S} deg/s (278 turns a second: no structure holds together faster), got {w}"
+    )
+}
+
 impl ScenarioFile {
     /// `[[sampling.correlations]]`: on a Monte Carlo or Latin hypercube
     /// design, each of two distinct drawn numbers by their keys, each pair
@@ -363,6 +377,10 @@ impl ScenarioFile {
                 if !w.iter().all(|x| x.is_finite()) {
                     return e("initial.omega_body_deg_s", "must be finite numbers".into());
                 }
+                let rate = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if rate > MAX_SPIN_DEG_S {
+                    return e("initial.omega_body_deg_s", too_fast(rate));
+                }
                 let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
                 if !n.is_finite() || (n - 1.0).abs() > 1e-6 {
                     return e(
@@ -646,6 +664,11 @@ impl ScenarioFile {
             && !(w.is_finite() && w >= 0.0)
         {
             return e("initial.omega_deg_s", format!("must be >= 0, got {w}"));
+        }
+        if let Some(w) = r.omega_deg_s
+            && w > MAX_SPIN_DEG_S
+        {
+            return e("initial.omega_deg_s", too_fast(w));
         }
         if let Some((nu, psi)) = r.nutation {
             if !(0.0..=180.0).contains(&nu) {
