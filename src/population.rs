@@ -353,6 +353,11 @@ fn arrow_rows_unguarded(bytes: &[u8], key: &TableKey) -> Result<Vec<Row>, TableE
                         .map(|k| c.is_valid(k).then(|| toml::Value::String(c.value(k).into())))
                         .collect()
                 }
+                // An epoch as a date or timestamp (as pandas or polars
+                // write one): its text, RFC 3339, which the epoch takes.
+                DataType::Timestamp(..) | DataType::Date32 | DataType::Date64 if name == "epoch" => {
+                    epoch_texts(column).into_iter().map(|t| t.map(toml::Value::String)).collect()
+                }
                 t if t.is_numeric() && !text => {
                     let c = arrow::compute::cast(column, &DataType::Float64).expect("a number to f64");
                     let c = c.as_primitive::<Float64Type>();
@@ -382,9 +387,95 @@ fn arrow_rows_unguarded(bytes: &[u8], key: &TableKey) -> Result<Vec<Row>, TableE
     Ok(rows)
 }
 
+/// An Arrow column of dates or timestamps as the UTC times it holds, in
+/// RFC 3339 (`2013-06-01T00:00:00Z`, a date as `2013-06-01`). A
+/// timestamp's values are instants whatever its time zone (the zone only
+/// says how to show them), and one without a zone is taken as UTC, as an
+/// epoch without `Z` is.
+fn epoch_texts(column: &arrow::array::ArrayRef) -> Vec<Option<String>> {
+    use arrow::array::{ArrowPrimitiveType, PrimitiveArray};
+    use arrow::datatypes::*;
+    fn times<T: ArrowPrimitiveType<Native = i64> + ArrowTemporalType>(
+        c: &PrimitiveArray<T>,
+    ) -> Vec<Option<String>> {
+        (0..c.len())
+            .map(|k| {
+                c.is_valid(k)
+                    .then(|| c.value_as_datetime(k).map(|t| t.format("%Y-%m-%dT%H:%M:%S%.fZ").to_string()))
+                    .flatten()
+            })
+            .collect()
+    }
+    match column.data_type() {
+        DataType::Timestamp(TimeUnit::Second, _) => times(column.as_primitive::<TimestampSecondType>()),
+        DataType::Timestamp(TimeUnit::Millisecond, _) => {
+            times(column.as_primitive::<TimestampMillisecondType>())
+        }
+        DataType::Timestamp(TimeUnit::Microsecond, _) => {
+            times(column.as_primitive::<TimestampMicrosecondType>())
+        }
+        DataType::Timestamp(TimeUnit::Nanosecond, _) => {
+            times(column.as_primitive::<TimestampNanosecondType>())
+        }
+        DataType::Date64 => times(column.as_primitive::<Date64Type>()),
+        DataType::Date32 => {
+            let c = column.as_primitive::<Date32Type>();
+            (0..c.len())
+                .map(|k| {
+                    c.is_valid(k)
+                        .then(|| c.value_as_date(k).map(|d| d.format("%Y-%m-%d").to_string()))
+                        .flatten()
+                })
+                .collect()
+        }
+        _ => unreachable!("called on dates and timestamps"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_epoch_column_of_dates_or_timestamps_is_the_utc_times_it_holds() {
+        use arrow::array::{
+            ArrayRef, Date32Array, Date64Array, TimestampMillisecondArray, TimestampNanosecondArray,
+            TimestampSecondArray,
+        };
+        use std::sync::Arc;
+        // 2013-06-01T00:00:00Z is 1370044800 s after 1970; a null is "not given".
+        let s = 1_370_044_800i64;
+        let columns: Vec<(ArrayRef, Vec<Option<&str>>)> = vec![
+            // pandas' and polars' default, with a zone (values are UTC instants
+            // whatever the zone) and without (taken as UTC).
+            (
+                Arc::new(
+                    TimestampNanosecondArray::from(vec![Some(s * 1_000_000_000 + 500_000_000), None])
+                        .with_timezone("UTC"),
+                ),
+                vec![Some("2013-06-01T00:00:00.500Z"), None],
+            ),
+            (
+                Arc::new(TimestampSecondArray::from(vec![s + 3600]).with_timezone("+02:00")),
+                vec![Some("2013-06-01T01:00:00Z")],
+            ),
+            (Arc::new(TimestampMillisecondArray::from(vec![s * 1000])), vec![Some("2013-06-01T00:00:00Z")]),
+            (Arc::new(Date32Array::from(vec![(s / 86_400) as i32])), vec![Some("2013-06-01")]),
+            (Arc::new(Date64Array::from(vec![s * 1000])), vec![Some("2013-06-01T00:00:00Z")]),
+        ];
+        for (column, expected) in columns {
+            let texts = epoch_texts(&column);
+            assert_eq!(
+                texts.iter().map(|t| t.as_deref()).collect::<Vec<_>>(),
+                expected,
+                "{:?}",
+                column.data_type()
+            );
+            for text in texts.iter().flatten() {
+                assert!(engine::time::Epoch::parse(text).is_ok(), "{text}");
+            }
+        }
+    }
 
     #[test]
     fn a_csv_table_is_written_into_the_text_in_place() {
