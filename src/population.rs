@@ -124,9 +124,14 @@ fn inline_table(
                 None => message,
             },
         };
-    let rows =
-        if is_arrow(&name, &bytes) { arrow_rows(&bytes, table_key) } else { csv_rows(&bytes, table_key) }
-            .map_err(|e| table_error(e.row, e.line, &e.column, e.message))?;
+    let rows = if is_parquet(&name, &bytes) {
+        parquet_rows(bytes, table_key)
+    } else if is_arrow(&name, &bytes) {
+        arrow_rows(&bytes, table_key)
+    } else {
+        csv_rows(&bytes, table_key)
+    }
+    .map_err(|e| table_error(e.row, e.line, &e.column, e.message))?;
     for (i, (line, row)) in rows.iter().enumerate() {
         if let Some(c) = table_key.columns.0.iter().find(|c| !row.iter().any(|(k, _)| k == *c)) {
             let message =
@@ -195,6 +200,10 @@ pub(crate) fn table_bytes(name: &str, source: &str, what: &str) -> Result<(Strin
     };
     let bytes = std::fs::read(&path).map_err(|e| format!("the {what} {}: {e}", path.display()))?;
     Ok((path.display().to_string(), bytes))
+}
+
+fn is_parquet(name: &str, bytes: &[u8]) -> bool {
+    bytes.starts_with(b"PAR1") || name.ends_with(".parquet")
 }
 
 fn is_arrow(name: &str, bytes: &[u8]) -> bool {
@@ -331,15 +340,51 @@ fn arrow_rows(bytes: &[u8], key: &TableKey) -> Result<Vec<Row>, TableError> {
 }
 
 fn arrow_rows_unguarded(bytes: &[u8], key: &TableKey) -> Result<Vec<Row>, TableError> {
-    let reader = arrow::ipc::reader::FileReader::try_new(std::io::Cursor::new(bytes.to_vec()), None)
-        .map_err(|e| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}")))?;
+    let not =
+        |e: arrow::error::ArrowError| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}"));
+    let reader =
+        arrow::ipc::reader::FileReader::try_new(std::io::Cursor::new(bytes.to_vec()), None).map_err(not)?;
     let schema = reader.schema();
+    batch_rows(&schema, reader.map(|b| b.map_err(not)), key)
+}
+
+/// The rows of a Parquet file, as [`arrow_rows`] reads an Arrow file's
+/// (the columns' Arrow types, which the file keeps).
+fn parquet_rows(bytes: Vec<u8>, key: &TableKey) -> Result<Vec<Row>, TableError> {
+    analysis::io::guarded(|| {
+        let not = |e: &dyn std::fmt::Display| {
+            let e = e.to_string();
+            let message = match e.split("Disabled feature at compile time: ").nth(1) {
+                // despin's Parquet is Snappy only (the other codecs are C
+                // builds); polars writes zstd by default.
+                Some(codec) => format!(
+                    "compressed with {codec}, which despin does not read: write it uncompressed or with Snappy (pyarrow's default; polars: compression=\"snappy\"), or as CSV or Arrow IPC"
+                ),
+                None => format!("not a Parquet file despin reads: {e}"),
+            };
+            TableError::new(None, None, "", message)
+        };
+        let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(bytes::Bytes::from(bytes))
+            .map_err(|e| not(&e))?;
+        let schema = builder.schema().clone();
+        let reader = builder.build().map_err(|e| not(&e))?;
+        batch_rows(&schema, reader.map(|b| b.map_err(|e| not(&e))), key)
+    })
+    .unwrap_or_else(|| Err(TableError::new(None, None, "", "not a Parquet file: malformed contents".into())))
+}
+
+/// The rows of a table's record batches: text columns as strings, numeric
+/// columns as numbers, nulls for "not given".
+fn batch_rows(
+    schema: &arrow::datatypes::SchemaRef,
+    batches: impl Iterator<Item = Result<arrow::array::RecordBatch, TableError>>,
+    key: &TableKey,
+) -> Result<Vec<Row>, TableError> {
     let names: Vec<String> = schema.fields().iter().map(|f| f.name().clone()).collect();
     check_header(&names, None, key)?;
     let mut rows = Vec::new();
-    for batch in reader {
-        let batch =
-            batch.map_err(|e| TableError::new(None, None, "", format!("not an Arrow IPC file: {e}")))?;
+    for batch in batches {
+        let batch = batch?;
         let first = rows.len();
         rows.extend((0..batch.num_rows()).map(|_| (None, Vec::new())));
         for (field, column) in schema.fields().iter().zip(batch.columns()) {

@@ -193,6 +193,14 @@ fn arrow_table(path: &Path) {
     w.write(&batch).unwrap();
     w.finish().unwrap();
     assert_eq!(batch.column(0).data_type(), &DataType::Utf8);
+    // The same table as Parquet, Snappy-compressed (pyarrow's default).
+    let props = parquet::file::properties::WriterProperties::builder()
+        .set_compression(parquet::basic::Compression::SNAPPY)
+        .build();
+    let file = std::fs::File::create(path.with_extension("parquet")).unwrap();
+    let mut w = parquet::arrow::ArrowWriter::try_new(file, schema, Some(props)).unwrap();
+    w.write(&batch).unwrap();
+    w.close().unwrap();
 }
 
 #[test]
@@ -205,6 +213,17 @@ fn an_arrow_table_gives_the_runs_of_the_same_csv_table_and_shards_merge_to_the_s
     let (csv, _) = read_runs(&dir.join("csv/runs.arrow")).unwrap();
     let (arrow, _) = read_runs(&dir.join("arrow/runs.arrow")).unwrap();
     assert_eq!(csv, arrow);
+    // And a Parquet table; a file cut short is refused, named.
+    std::fs::write(dir.join("in/parquet.toml"), SCENARIO.replace("objects.csv", "objects.parquet")).unwrap();
+    ok(&despin(&["run", "in/parquet.toml", "-o", "parquet", "--threads", "2"], &dir));
+    assert_eq!(csv, read_runs(&dir.join("parquet/runs.arrow")).unwrap().0);
+    let whole = std::fs::read(dir.join("in/objects.parquet")).unwrap();
+    std::fs::write(dir.join("in/objects.parquet"), &whole[..whole.len() / 2]).unwrap();
+    let out = despin(&["run", "in/parquet.toml", "-o", "cut"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let said = stderr(&out);
+    assert!(said.contains("objects.parquet: not a Parquet file despin reads"), "{said}");
+    assert!(!dir.join("cut").exists());
     // Shards of a population merge to the unsharded bytes.
     for k in ["1/2", "2/2"] {
         let shard = format!("shard{}", &k[..1]);
