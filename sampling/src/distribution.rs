@@ -78,6 +78,10 @@ impl Distribution {
                     t.sd, t.min, t.max
                 ))
             }
+            Distribution::TruncatedNormal(t) if truncated_mass(t) == 0.0 => Err(format!(
+                "truncated_normal's interval [{}, {}] lies so far from its mean {} (sd {}) that it holds none of the normal's mass in double precision (below 1e-300): give a uniform, or an interval nearer the mean",
+                t.min, t.max, t.mean, t.sd
+            )),
             Distribution::Lognormal(l)
                 if !(finite(&[l.median, l.sigma]) && l.median > 0.0 && l.sigma > 0.0) =>
             {
@@ -103,7 +107,7 @@ impl Distribution {
                 let normal = Normal::new(t.mean, t.sd).expect("checked");
                 // Rejection while the interval holds a fair share of the mass;
                 // the quantile method where it is far in a tail.
-                let mass = normal_cdf((t.max - t.mean) / t.sd) - normal_cdf((t.min - t.mean) / t.sd);
+                let mass = truncated_mass(t);
                 if mass > 0.05 {
                     loop {
                         let x = normal.sample(rng);
@@ -130,6 +134,13 @@ impl Distribution {
         match self {
             Distribution::Uniform(a, b) => a + (b - a) * u,
             Distribution::Normal(n) => n.mean + n.sd * normal_quantile(u),
+            Distribution::TruncatedNormal(t) if t.min > t.mean => {
+                // Above the mean, the CDF is 1 less a tail that rounds away
+                // (at 8 sd it is 6e-16, an ulp of 1): the mirror image in
+                // the lower tail, where the CDF keeps its digits.
+                let mirrored = TruncatedNormalSpec { mean: -t.mean, sd: t.sd, min: -t.max, max: -t.min };
+                -Distribution::TruncatedNormal(mirrored).quantile(1.0 - u)
+            }
             Distribution::TruncatedNormal(t) => {
                 let lo = normal_cdf((t.min - t.mean) / t.sd);
                 let hi = normal_cdf((t.max - t.mean) / t.sd);
@@ -140,6 +151,13 @@ impl Distribution {
             Distribution::Choice(v) => v[((u * v.len() as f64) as usize).min(v.len() - 1)],
         }
     }
+}
+
+/// The normal's mass in a truncated normal's interval, from the nearer
+/// tail (so that it keeps its digits on either side of the mean).
+fn truncated_mass(t: &TruncatedNormalSpec) -> f64 {
+    let (a, b) = ((t.min - t.mean) / t.sd, (t.max - t.mean) / t.sd);
+    if a > 0.0 { normal_cdf(-a) - normal_cdf(-b) } else { normal_cdf(b) - normal_cdf(a) }
 }
 
 /// The standard normal CDF, from libm's erfc (accurate in both tails).
@@ -275,6 +293,33 @@ mod tests {
             Distribution::TruncatedNormal(TruncatedNormalSpec { mean: 0.0, sd: 1.0, min: 4.0, max: 5.0 });
         let mut rng = stream(3, 3);
         assert!((0..1000).map(|_| tail.draw(&mut rng)).all(|x| (4.0..=5.0).contains(&x)));
+        // Far in the upper tail, where the CDF is 1 less an ulp: on [8, 9]
+        // the median m holds half the mass above 8 (Q(m) = Q(8) / 2, Q
+        // the upper tail), and the mean is (phi(8) - phi(9)) / (Q(8) -
+        // Q(9)) = 8.121. It gave 9.0 and 8.0 exactly, and draws repeated.
+        let far =
+            Distribution::TruncatedNormal(TruncatedNormalSpec { mean: 0.0, sd: 1.0, min: 8.0, max: 9.0 });
+        let median = far.quantile(0.5);
+        let q = |z: f64| normal_cdf(-z);
+        let half = (q(median) - q(9.0)) / (q(8.0) - q(9.0));
+        assert!((half - 0.5).abs() < 1e-9, "median {median}: {half} of the mass above it");
+        let mut rng = stream(3, 4);
+        let draws: Vec<f64> = (0..4000).map(|_| far.draw(&mut rng)).collect();
+        let mean = draws.iter().sum::<f64>() / draws.len() as f64;
+        let phi = |z: f64| (-0.5 * z * z).exp() / (2.0 * std::f64::consts::PI).sqrt();
+        let exact = (phi(8.0) - phi(9.0)) / (q(8.0) - q(9.0));
+        assert!((mean - exact).abs() < 0.006, "mean {mean} against {exact} (its standard error 0.002)");
+        assert!(draws.iter().all(|x| (8.0..9.0).contains(x)));
+        // Mirrored: the same on the other side of the mean.
+        let low =
+            Distribution::TruncatedNormal(TruncatedNormalSpec { mean: 0.0, sd: 1.0, min: -9.0, max: -8.0 });
+        for u in [0.01, 0.5, 0.93] {
+            assert!((low.quantile(u) + far.quantile(1.0 - u)).abs() < 1e-12, "u {u}");
+        }
+        // An interval with no mass in double precision is refused.
+        let none =
+            Distribution::TruncatedNormal(TruncatedNormalSpec { mean: 0.0, sd: 1e-3, min: 50.0, max: 51.0 });
+        assert!(none.check().unwrap_err().contains("holds none of the normal's mass"));
     }
 
     #[test]
