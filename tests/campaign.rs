@@ -503,8 +503,6 @@ direction = "isotropic"
 [initial]
 omega_deg_s = 0.5
 direction = "isotropic"
-[analysis]
-report_years = [0.5]
 "#;
     std::fs::write(dir.join("d.toml"), text).unwrap();
     // `despin sensitivity` is Sobol's; it says where this design's delta is.

@@ -39,6 +39,7 @@ direction = { fibonacci = 3 }
 [model]
 dipole = "tilted"
 [analysis]
+window_years = 0.005
 report_years = [0.01]
 [output]
 trajectories = [1]

@@ -432,6 +432,24 @@ fn a_window_too_short_for_the_horizon_is_refused_where_it_is_read() {
     assert_eq!(s.run_count(), 1);
 }
 
+#[test]
+fn a_report_time_before_the_first_window_ends_is_refused_for_its_empty_row() {
+    // A year's windows over a year: a report at half a year has no
+    // classified window, and its row counted no run.
+    let msg = error_of(&format!("{GOOD}[analysis]\nreport_years = [0.5]\n"));
+    assert!(
+        msg.contains(
+            "analysis.report_years: 0.5 years is before the first classification window ends, at 1 years"
+        ),
+        "{msg}"
+    );
+    // With half-year windows it is a window's end; past the horizon it is
+    // left out, as the default's 5, 10 and 25 are.
+    for ok in ["window_years = 0.5\nreport_years = [0.5]", "report_years = [1, 2]"] {
+        Plan::parse(&format!("{GOOD}[analysis]\n{ok}\n"), "ok.toml").unwrap();
+    }
+}
+
 /// A random design of `runs` runs under a drawn tensor and isotropic K.
 fn monte_carlo(runs: u64) -> String {
     GOOD.replace("[orbit]", &format!("[sampling]\ndesign = \"monte-carlo\"\nruns = {runs}\n[orbit]"))

@@ -474,6 +474,21 @@ impl ScenarioFile {
         if let Some(t) = a.report_years.iter().find(|t| !(t.is_finite() && **t > 0.0)) {
             return e("analysis.report_years", format!("must be positive numbers of years, got {t}"));
         }
+        // A time before the first window ends has no classified window:
+        // its row would count no run. (Times at or past the horizon are
+        // left out, as the format says.)
+        let first_end = a.window_years.min(self.horizon_years);
+        if let Some(t) =
+            a.report_years.iter().find(|t| **t < first_end * (1.0 - 1e-9) && **t < self.horizon_years)
+        {
+            return e(
+                "analysis.report_years",
+                format!(
+                    "{t} years is before the first classification window ends, at {first_end} years (window_years {}): no run has a regime then; give times from {first_end} years on, or a shorter window_years",
+                    a.window_years
+                ),
+            );
+        }
         if !(a.deceleration_end_omega.is_finite() && a.deceleration_end_omega > 0.0) {
             return e(
                 "analysis.deceleration_end_omega",
