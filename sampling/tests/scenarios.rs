@@ -178,6 +178,12 @@ fn broken_scenarios_get_messages_naming_file_line_and_key() {
         // A spin no structure survives (far past it, its square overflowed
         // and the run never ended).
         ("omega_deg_s = 2.0", "omega_deg_s = 2e5", "|initial.omega_deg_s: must be at most 100000 deg/s"),
+        // Samples past what a run holds (1e-5 days over a year: 3.65e7).
+        (
+            "horizon_years = 1",
+            "horizon_years = 1\nsample_interval_days = 1e-5",
+            "|sample_interval_days: 0.00001 days make 3.652e7 samples over the 1-year horizon; a run takes at most 1e7 (sample_interval_days >= 3.653e-5)",
+        ),
         // serde's type names in words.
         (
             "horizon_years = 1",

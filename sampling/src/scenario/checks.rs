@@ -15,6 +15,11 @@ use super::shape::ShapeNumbers;
 /// at its first step.)
 pub const MAX_SPIN_DEG_S: f64 = 1e5;
 
+/// The most samples a run takes (each a stop of the integrator and a row
+/// of its trajectory, held in memory): ten million, a sample every 3.2 s
+/// over a year, or every two minutes over forty.
+pub const MAX_SAMPLES: f64 = 1e7;
+
 /// The message for an initial spin past [`MAX_SPIN_DEG_S`].
 fn too_fast(w: f64) -> String {
     format!(
@@ -248,6 +253,21 @@ impl ScenarioFile {
             return e(
                 "sample_interval_days",
                 format!("must be a positive number, got {}", self.sample_interval_days),
+            );
+        }
+        // Every run steps onto each sample time, and a trajectory holds its
+        // samples in memory: 1e-5 days over a year ran for minutes, a
+        // gigabyte and a half and growing.
+        let samples = self.horizon_years * engine::constants::DAYS_PER_YEAR / self.sample_interval_days;
+        if samples > MAX_SAMPLES {
+            return e(
+                "sample_interval_days",
+                format!(
+                    "{} days make {samples:.3e} samples over the {}-year horizon; a run takes at most {MAX_SAMPLES:e} (sample_interval_days >= {:.3e})",
+                    self.sample_interval_days,
+                    self.horizon_years,
+                    self.horizon_years * engine::constants::DAYS_PER_YEAR / MAX_SAMPLES
+                ),
             );
         }
         let design = self.sampling.design;
