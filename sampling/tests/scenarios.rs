@@ -319,6 +319,9 @@ fn cells_override_the_base_and_label_their_groups() {
     let bad = format!("{GOOD}\n[[cells]]\nlabel = \"x\"\norbit.inclination_deg = 200\n");
     let msg = error_of(&bad);
     assert!(msg.contains("cells[0]") && msg.contains("0..180"), "{msg}");
+    // At the cell's line, where the value is written (it was the base's).
+    let line = bad.lines().position(|l| l.contains("= 200")).unwrap() + 1;
+    assert!(msg.starts_with(&format!("bad.toml:{line}: orbit.inclination_deg: cells[0]:")), "{msg}");
 }
 
 #[test]

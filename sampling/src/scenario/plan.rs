@@ -148,7 +148,10 @@ impl Plan {
             } else if scenario.cells.is_empty() {
                 e
             } else {
-                ScenarioError { message: format!("cells[{i}]: {}", e.message), ..e }
+                // At the cell's own line when the cell sets the key (the
+                // base's line otherwise: the cell took the base's value).
+                let line = super::line_of_key(text, &format!("cells[{i}].{}", e.key)).or(e.line);
+                ScenarioError { message: format!("cells[{i}]: {}", e.message), line, ..e }
             }
         };
         let mut offset = 0u64;
