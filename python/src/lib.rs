@@ -245,24 +245,27 @@ fn simulate(
     torques: bool,
 ) -> PyResult<(Py<PyAny>, Py<PyAny>, Option<String>)> {
     let loaded = scenario.loaded.clone();
-    // In Python's words, where the command line names its option.
-    let count = loaded.scenario.run_count();
-    if loaded.scenario.run(run).is_none() {
-        return Err(PyValueError::new_err(format!(
-            "run={run}: {} has runs 0..{} ({count} in all)",
-            loaded.source,
-            count - 1
-        )));
-    }
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = cancel.clone();
     let done = interruptible(
         py,
-        move || despin::simulate::simulate_run(&loaded, run, torques, &stop),
+        move || {
+            despin::simulate::simulate_run(&loaded, run, torques, &stop).map_err(|e| match e {
+                // A run past the scenario's, in Python's words.
+                Failure::Input(m) => Failure::Input(in_python_words(&m, &[("--run ", "run=")])),
+                e => e,
+            })
+        },
         Some(cancel),
         None,
     )?;
     Ok((batch_table(py, done.trajectory)?, batch_table(py, done.per_orbit)?, done.failure))
+}
+
+/// A library message with the command line's option names (`cli`, in
+/// order) in Python's argument names.
+fn in_python_words(message: &str, names: &[(&str, &str)]) -> String {
+    names.iter().fold(message.to_string(), |m, (cli, python)| m.replace(cli, python))
 }
 
 /// What a campaign call was asked, from Python.
@@ -510,18 +513,16 @@ fn field(
         json: false,
     };
     let f = despin::field::evaluate(&args).map_err(|e| {
-        // The command line's option names in Python's words.
-        let mut m = e.message().to_string();
-        for (cli, python) in [
-            ("--epoch/--degree", "epoch/degree"),
-            ("--epoch", "epoch"),
-            ("--lat", "lat_deg"),
-            ("--lon", "lon_deg"),
-            ("--alt-km", "alt_km"),
-        ] {
-            m = m.replace(cli, python);
-        }
-        PyValueError::new_err(m)
+        PyValueError::new_err(in_python_words(
+            e.message(),
+            &[
+                ("--epoch/--degree", "epoch/degree"),
+                ("--epoch", "epoch"),
+                ("--lat", "lat_deg"),
+                ("--lon", "lon_deg"),
+                ("--alt-km", "alt_km"),
+            ],
+        ))
     })?;
     let [n, e, d] = f.ned;
     let out = PyDict::new(py);
