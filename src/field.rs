@@ -5,7 +5,7 @@
 //! radius) plus the altitude.
 
 use engine::constants::DIPOLE_CONSTANT;
-use engine::field::igrf::{Igrf, REFERENCE_RADIUS_M, valid_years};
+use engine::field::igrf::{Igrf, REFERENCE_RADIUS_M, end_epoch};
 use engine::time::Epoch;
 
 use crate::Failure;
@@ -142,7 +142,7 @@ pub fn evaluate(args: &FieldArgs) -> Result<FieldAt, Failure> {
     }
     // After the model's last epoch a run's field stays at it (docs/model.md),
     // and so does this one's.
-    let end = Epoch::from_civil(valid_years().1 as i64, 1, 1, 0.0);
+    let end = end_epoch();
     let held = args.model == FieldModel::Igrf && epoch > end;
     let model = match args.model {
         FieldModel::Igrf => Model::Igrf(Box::new(

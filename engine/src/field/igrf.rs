@@ -131,6 +131,12 @@ fn project(v: [f64; 3], basis: &[[f64; 3]; 3]) -> [f64; 3] {
     basis.map(|u| u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
 }
 
+/// The model's last epoch, 1 January of its last year (2030): a run's
+/// field after it is the model there, held.
+pub fn end_epoch() -> Epoch {
+    new_year(valid_years().1)
+}
+
 /// 1 January of `year` (a whole year of the table), 00:00 UTC.
 fn new_year(year: f64) -> Epoch {
     Epoch::from_civil(year as i64, 1, 1, 0.0)
