@@ -235,18 +235,21 @@ pub fn whole_campaign(dir: &Path) -> Result<(), Failure> {
     }
 }
 
-/// A finished campaign read back from DIR/runs.arrow alone (the scenario
-/// is never parsed or expanded again): its rows, the campaign information
+/// A campaign as runs.arrow holds it: its rows, the campaign information
 /// of its metadata, and the file's provenance.
+pub type ReadCampaign = (Vec<RunRow>, CampaignInfo, Provenance);
+
 /// [`read_campaign`] of a whole campaign, for its tables and figures: a
 /// shard's directory is refused ([`whole_campaign`]).
-pub fn read_whole_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenance), Failure> {
+pub fn read_whole_campaign(dir: &Path) -> Result<ReadCampaign, Failure> {
     let campaign = read_campaign(dir)?;
     whole_campaign(dir)?;
     Ok(campaign)
 }
 
-pub fn read_campaign(dir: &Path) -> Result<(Vec<RunRow>, CampaignInfo, Provenance), Failure> {
+/// A finished campaign read back from DIR/runs.arrow alone (the scenario
+/// is never parsed or expanded again).
+pub fn read_campaign(dir: &Path) -> Result<ReadCampaign, Failure> {
     let path = dir.join("runs.arrow");
     if !path.is_file() {
         // A campaign under way, or stopped, has its manifest and no

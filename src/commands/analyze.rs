@@ -6,7 +6,7 @@ use std::path::Path;
 use analysis::io::TableFormat;
 
 use crate::Failure;
-use crate::aggregates::{FILES, dropped_files, remove_dropped, write_aggregates, written};
+use crate::aggregates::{FILES, ReadCampaign, dropped_files, remove_dropped, write_aggregates, written};
 use crate::campaign::directory::CampaignDir;
 use crate::notes::{Note, Notes};
 
@@ -15,11 +15,7 @@ use crate::notes::{Note, Notes};
 /// for a Saltelli campaign, the Sobol' indices. Returns the report to print.
 fn analyze(
     dir: &Path,
-    (rows, info, provenance): (
-        Vec<analysis::runs::RunRow>,
-        analysis::runs::CampaignInfo,
-        analysis::io::Provenance,
-    ),
+    (rows, info, provenance): ReadCampaign,
     format: TableFormat,
     notes: &Notes,
 ) -> Result<String, Failure> {
