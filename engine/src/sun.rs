@@ -271,9 +271,9 @@ fn acos_lanes<R: Real>(u: R) -> R {
 /// light and the umbra are told apart by cosines alone (`c >= a + b` is
 /// `cos c <= cos(a + b)`), and a batch all lit or all dark needs no angle;
 /// only a batch with a lane in the penumbra, or within a_max's margin of
-/// it, computes the discs' overlap. The lanes take the Earth's disc larger than the Sun's (b > a:
-/// any orbit below the umbra's tip, 1.4 million km), so the annular case is
-/// not theirs.
+/// it, computes the discs' overlap. The lanes take the Earth's disc larger
+/// than the Sun's (b > a: any orbit below the umbra's tip, 1.4 million km),
+/// so the annular case is not theirs.
 #[inline(always)]
 pub(crate) fn lit_fraction_lanes<R: Real>(
     position: V3<R>,
