@@ -227,6 +227,7 @@ fn bench_radiation(params: &Params, days: f64, omega_deg_s: f64) {
         }));
         let mut seconds = vec![Vec::new(); variants.len()];
         let mut steps = vec![0u64; variants.len()];
+        let mut rejected = vec![0u64; variants.len()];
         for round in 0..7 {
             // Each round in another order, so that no variant always
             // follows the same one.
@@ -235,19 +236,23 @@ fn bench_radiation(params: &Params, days: f64, omega_deg_s: f64) {
                 let (secs, results) = batch(width, &variants[k]);
                 seconds[k].push(secs);
                 steps[k] = results.iter().map(|r| r.stats.steps).sum();
+                rejected[k] = results.iter().map(|r| r.stats.rejected).sum();
             }
         }
         let ratio = |k: usize| median((0..7).map(|i| seconds[k][i] / seconds[0][i]).collect());
         println!(
-            "radiation in a campaign under {field_name} ({width}, one thread, 16 runs of {days} days from {omega_deg_s:.3} deg/s, 7 rounds): without {:.2} ms a run ({:.0} steps)",
+            "radiation in a campaign under {field_name} ({width}, one thread, 16 runs of {days} days from {omega_deg_s:.3} deg/s, 7 rounds): without {:.2} ms a run ({:.0} steps, {:.0} rejected)",
             median(seconds[0].clone()) / 16.0 * 1e3,
-            steps[0] as f64 / 16.0
+            steps[0] as f64 / 16.0,
+            rejected[0] as f64 / 16.0
         );
         for (k, (name, _)) in shapes.iter().enumerate() {
             let r = ratio(k + 1);
             println!(
-                "  with radiation on {name}: {r:.2}x ({:.2}x per step)",
-                r * steps[0] as f64 / steps[k + 1] as f64
+                "  with radiation on {name}: {r:.2}x ({:.0} steps, {:.0} rejected; {:.2}x per attempt)",
+                steps[k + 1] as f64 / 16.0,
+                rejected[k + 1] as f64 / 16.0,
+                r * (steps[0] + rejected[0]) as f64 / (steps[k + 1] + rejected[k + 1]) as f64
             );
         }
     }
