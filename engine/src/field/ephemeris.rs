@@ -103,7 +103,7 @@ impl Track<TERMS, 6> for OrbitField {
                         Some(Arc::new(Phases::new::<R>(&self.igrf, &self.orbit, self.length, interval)));
                 }
                 let phases = self.phases.as_ref().expect("just built");
-                phases.segment(&self.orbit, self.length, k)
+                phases.segment::<R>(&self.orbit, self.length, k)
             };
             self.slots.keep(k, segment);
         }
@@ -252,7 +252,7 @@ impl Phases {
     /// the polynomials at the segment's lambda, with the time since the
     /// interval's start, turned by the segment's Omega.
     #[inline(always)]
-    fn segment(&self, orbit: &OrbitLanes<f64>, length: f64, k: f64) -> [[f64; TERMS]; 6] {
+    fn segment<R: Real>(&self, orbit: &OrbitLanes<f64>, length: f64, k: f64) -> [[f64; TERMS]; 6] {
         use crate::trig::sin_cos;
         let q = k.rem_euclid(SEGMENTS_PER_ORBIT as f64) as usize;
         let start = k * length;
@@ -266,14 +266,25 @@ impl Phases {
             trig[2 * m - 1] = c;
             trig[2 * m] = s;
         }
-        let mut sum = [0.0; 3 * TERMS];
-        for (p, tp) in trig.iter().enumerate().take(self.terms) {
+        // The sums, R::LANES coefficients at a time in registers: each
+        // coefficient's sum takes the same operations in the same order as
+        // one at a time, so every width gives the scalar path's bits.
+        let width = R::LANES;
+        let chunks = const { 3 * TERMS } / width;
+        debug_assert_eq!(chunks * width, 3 * TERMS, "the lanes divide a segment's coefficients");
+        let mut sums = [R::splat(0.0); 3 * TERMS];
+        for (p, &tp) in trig.iter().enumerate().take(self.terms) {
             let at = (q * self.terms + p) * 3 * TERMS;
             let (value, rate) = (&self.value[at..][..3 * TERMS], &self.rate[at..][..3 * TERMS]);
-            let tr = since * tp;
-            for ((s, v), r) in sum.iter_mut().zip(value).zip(rate) {
-                *s += v * tp + r * tr;
+            let (tp_lanes, tr_lanes) = (R::splat(tp), R::splat(since * tp));
+            for (c, s) in sums.iter_mut().enumerate().take(chunks) {
+                let (v, r) = (R::load(&value[c * width..]), R::load(&rate[c * width..]));
+                *s = *s + (v * tp_lanes + r * tr_lanes);
             }
+        }
+        let mut sum = [0.0; 3 * TERMS];
+        for (c, s) in sums.iter().enumerate().take(chunks) {
+            s.store(&mut sum[c * width..]);
         }
         let (so, co) = sin_cos(orbit.raan0 + orbit.nodal_rate * start);
         let mut turned = [[0.0; TERMS]; 3];
@@ -446,7 +457,10 @@ mod tests {
             for k in [0.0, 1.0, 2.0, 3.0, 4.0, 9.0, 10_443.0, 34_000.0, 40_001.0, 50_002.0] {
                 let interval = igrf.interval_index(k * length);
                 let phases = Phases::new::<f64>(&igrf, &o, length, interval);
-                let from_phases = phases.segment(&o, length, k);
+                let from_phases = phases.segment::<f64>(&o, length, k);
+                // Summed four and eight coefficients at a time: the same bits.
+                assert_eq!(phases.segment::<crate::lanes::Lanes<4>>(&o, length, k), from_phases);
+                assert_eq!(phases.segment::<crate::lanes::Lanes<8>>(&o, length, k), from_phases);
                 let exact = fit::<f64>(&igrf, &o, length, k);
                 let late = usize::from(k > 100.0);
                 for c in 0..6 {
