@@ -166,6 +166,10 @@ enum Command {
     Field(despin::field::FieldArgs),
     /// Lists the embedded scenarios, or prints one's text (to copy and change).
     Scenarios {
+        /// Print this embedded scenario's (or objects table's) text
+        /// (`despin scenarios quick` is `despin scenarios --show quick`).
+        #[arg(value_name = "NAME", conflicts_with = "show")]
+        name: Option<String>,
         /// Print this embedded scenario's (or objects table's) text.
         #[arg(long, value_name = "NAME")]
         show: Option<String>,
@@ -301,11 +305,13 @@ fn main() -> ExitCode {
             map.as_deref(),
             against.as_deref(),
         ),
-        Command::Scenarios { show: None } => {
-            commands::scenarios::list();
-            Ok(())
-        }
-        Command::Scenarios { show: Some(name) } => commands::scenarios::show(&name),
+        Command::Scenarios { name, show } => match name.or(show) {
+            None => {
+                commands::scenarios::list();
+                Ok(())
+            }
+            Some(name) => commands::scenarios::show(&name),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

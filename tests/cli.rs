@@ -29,6 +29,16 @@ fn scenarios_lists_the_embedded_scenarios() {
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("typical-sso") && text.contains("40 years"), "{text}");
+    // One line per scenario, every description in one column (past the
+    // longest name and two spaces), whatever the name's length.
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), sampling::embedded::EMBEDDED.len(), "{text}");
+    let longest = sampling::embedded::EMBEDDED.iter().map(|(n, _)| n.len()).max().unwrap();
+    for (line, (name, _)) in lines.iter().zip(sampling::embedded::EMBEDDED) {
+        assert!(line.starts_with(name), "{line}");
+        assert_eq!(line[name.len()..longest + 2].trim(), "", "{line}");
+        assert_ne!(line.as_bytes()[longest + 2], b' ', "{line}");
+    }
 }
 
 #[test]
@@ -188,6 +198,21 @@ fn scenarios_show_prints_an_embedded_scenario_that_parses_back() {
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert_eq!(text, sampling::embedded::embedded("quick").unwrap());
+    // The name alone says the same (`despin scenarios quick`), and an
+    // objects table too.
+    let out = despin(&["scenarios", "quick"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), text);
+    let out = despin(&["scenarios", "leo-objects.csv"], &dir);
+    assert!(
+        out.status.success() && out.stdout.starts_with(b"# The objects"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Two names at once are refused.
+    let out = despin(&["scenarios", "quick", "--show", "paper-sso"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot be used with"));
     // Copied to a file, it is the same scenario.
     std::fs::write(dir.join("mine.toml"), &text).unwrap();
     let a = despin::load_scenario(dir.join("mine.toml").to_str().unwrap()).unwrap();
