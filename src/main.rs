@@ -151,8 +151,9 @@ enum Command {
         #[arg(long, value_enum, default_value = "both")]
         format: plot::Format,
         /// A regime map of a campaign over two factor columns of its
-        /// runs.arrow, as FACTOR_X,FACTOR_Y: each regime's probability per
-        /// cell (figures/regime_map) and DIR/regime_map.arrow.
+        /// runs.arrow (or the inputs every run has: cell, moment_x, f_xx,
+        /// ...), as FACTOR_X,FACTOR_Y: each regime's probability per cell
+        /// (figures/regime_map) and DIR/regime_map.arrow.
         #[arg(long, value_name = "FACTOR_X,FACTOR_Y")]
         map: Option<String>,
         /// Another campaign directory: the shares of each regime over time

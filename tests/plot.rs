@@ -227,6 +227,46 @@ fn two_campaigns_are_drawn_against_each_other() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A map over a design of cells: the cell and a run's own inputs
+/// (`moment_x`) are axes as factor columns are, and the cells land where
+/// their runs' regimes are known.
+#[test]
+fn a_map_is_drawn_over_the_cells_and_the_runs_own_inputs() {
+    let dir = temp_dir("plot-map-cells");
+    std::fs::write(dir.join("known.toml"), KNOWN).unwrap();
+    ok(&despin(&["run", "known.toml", "-o", "whole"], &dir));
+    ok(&despin(&["plot", "whole", "--map", "cell,moment_x"], &dir));
+    check_png(&dir.join("whole/figures/regime_map.png"), (1500, 50 + 420 + 36), 0.01);
+    let (map, _) = common::read_table(&dir.join("whole/regime_map.arrow"));
+    let (x, y) = (common::reals(&map, "x"), common::reals(&map, "y"));
+    let (regime, probability) = (common::strings(&map, "regime"), common::reals(&map, "probability"));
+    let p = |cell: f64, moment: f64, r: &str| {
+        let row = (0..map.num_rows())
+            .find(|&i| x[i] == Some(cell) && y[i] == Some(moment) && regime[i] == r)
+            .unwrap_or_else(|| {
+                panic!("no row for cell {cell}, moment {moment}, {r}: {x:?} {y:?} {regime:?}")
+            });
+        probability[row]
+    };
+    // Cell 0 (eddy braking alone) settles at 9:5, cell 1 (its moment of
+    // 0.05 A m^2 along x) locks to the field; the other two cells hold no run.
+    assert_eq!(p(0.0, 0.0, "eddy_current_rotation"), Some(1.0));
+    assert_eq!(p(1.0, 0.05, "magnetic_rotation"), Some(1.0));
+    assert_eq!(p(0.0, 0.05, "eddy_current_rotation"), None);
+    assert_eq!(p(1.0, 0.0, "magnetic_rotation"), None);
+    // A column that is neither is named, with what there is.
+    let out = despin(&["plot", "whole", "--map", "cell,moment_w"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        message.contains("no factor column moment_w")
+            && message.contains("this campaign has no factor columns")
+            && message.contains("every run's own inputs: cell, altitude_km"),
+        "{message}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn plot_refuses_what_it_cannot_draw() {
     let dir = temp_dir("plot-bad");

@@ -328,7 +328,8 @@ class Campaign:
         format: str = "png",
     ) -> Tuple["pyarrow.Table", List[Path]]:
         """Each final regime's probability over a grid of the factor
-        columns ``x`` and ``y`` of runs.arrow, as ``despin plot DIR --map
+        columns ``x`` and ``y`` of runs.arrow (or of the inputs every run
+        has: ``cell``, ``moment_x``, ``f_xx``, ...), as ``despin plot DIR --map
         X,Y`` makes it: writes DIR/regime_map.arrow and the figure
         ``regime_map`` (into ``out_dir``, default the campaign's
         ``figures/``), and returns ``(table, figures)``: regime_map.arrow

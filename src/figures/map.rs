@@ -34,9 +34,13 @@ pub fn plot_map(
     let (rows, _, provenance) = crate::aggregates::read_whole_campaign(dir)?;
     let map = regime_map(&rows, x, y).map_err(|e| {
         let columns = analysis::runs::factor_columns(&rows);
+        let factors_named = match columns.is_empty() {
+            true => "this campaign has no factor columns".to_string(),
+            false => format!("the factor columns of this campaign: {}", columns.join(", ")),
+        };
         Failure::Input(format!(
-            "--map {factors}: {e}; the factor columns of this campaign: {}",
-            columns.join(", ")
+            "--map {factors}: {e}; {factors_named}; and every run's own inputs: {}",
+            analysis::runs::INPUT_COLUMNS.join(", ")
         ))
     })?;
     let table_format: TableFormat = crate::campaign::directory::CampaignDir::at(dir).format(None);
@@ -53,6 +57,12 @@ pub fn plot_map(
     let size = (1500, 50 + 420 * lines + LEGEND_ROW);
     written.extend(render!(&figures.join("regime_map"), size, format, draw_map, &map));
     Ok(written)
+}
+
+/// A tick's label on `axis`: the number, but on the axis of the cells
+/// (whole numbers) none between them.
+fn axis_tick(axis: &analysis::tables::Axis, v: f64) -> String {
+    if axis.factor == "cell" && v.fract() != 0.0 { String::new() } else { tick(&v) }
 }
 
 /// The white-to-`c` shade of probability `p`.
@@ -93,8 +103,8 @@ fn draw_map<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &RegimeMap) 
             .disable_mesh()
             .x_desc(&map.x.factor)
             .y_desc(&map.y.factor)
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
+            .x_label_formatter(&|v| axis_tick(&map.x, *v))
+            .y_label_formatter(&|v| axis_tick(&map.y, *v))
             .label_style(("sans-serif", 12))
             .draw()
             .map_err(err)?;

@@ -123,15 +123,17 @@ impl RegimeMap {
     }
 }
 
-/// The map of the final regimes of `rows` over the factor columns `x` and
-/// `y`: the classified runs that have both, binned per axis into a cell per
-/// level (at most [`MAX_LEVELS`] distinct values) or into cells of
-/// equal width, about sqrt(runs / [`RUNS_PER_CELL`]) of them (2 to
-/// [`MAX_CELLS_PER_AXIS`]). An error names what is missing: a factor no
-/// run has, or no classified run.
+/// The map of the final regimes of `rows` over the columns `x` and `y`,
+/// each a factor column or one of the inputs every run has
+/// ([`RunRow::input`]: `cell`, `moment_x`, ...): the classified runs that
+/// have both, binned per axis into a cell per level (at most
+/// [`MAX_LEVELS`] distinct values) or into cells of equal width, about
+/// sqrt(runs / [`RUNS_PER_CELL`]) of them (2 to [`MAX_CELLS_PER_AXIS`]).
+/// An error names what is missing: a column no run has, or no classified
+/// run.
 pub fn regime_map(rows: &[RunRow], x: &str, y: &str) -> Result<RegimeMap, String> {
     for f in [x, y] {
-        if !rows.iter().any(|r| r.factor(f).is_some()) {
+        if !rows.iter().any(|r| r.input(f).is_some()) {
             return Err(format!("no factor column {f} in runs.arrow"));
         }
     }
@@ -141,7 +143,7 @@ pub fn regime_map(rows: &[RunRow], x: &str, y: &str) -> Result<RegimeMap, String
     let points: Vec<(f64, f64, Regime)> = rows
         .iter()
         .filter(|r| r.is_ok())
-        .filter_map(|r| Some((r.factor(x)?, r.factor(y)?, r.regime?)))
+        .filter_map(|r| Some((r.input(x)?, r.input(y)?, r.regime?)))
         .collect();
     if points.is_empty() {
         return Err(format!("no classified run has both {x} and {y}"));
@@ -256,6 +258,34 @@ mod tests {
             Column::Count(_, v) => v.len() == 24,
             Column::Real(_, v) | Column::Named(_, v) => v.len() == 24,
         }));
+    }
+
+    #[test]
+    fn the_runs_own_inputs_are_axes_too() {
+        // A design of cells: cell 1 has a moment along z, cell 0 none.
+        let rows: Vec<RunRow> = (0..20)
+            .map(|k| {
+                let cell = (k % 2) as u32;
+                let regime = if cell == 1 { Regime::MagneticRotation } else { Regime::Chaos };
+                RunRow {
+                    position: crate::runs::Position { cell, ..Default::default() },
+                    moment: [0.0, 0.0, 20.0 * f64::from(cell)],
+                    ..run(k as f64, 0.0, regime)
+                }
+            })
+            .collect();
+        let map = regime_map(&rows, "cell", "moment_z").unwrap();
+        assert_eq!((map.x.centres.clone(), map.y.centres.clone()), (vec![0.0, 1.0], vec![0.0, 20.0]));
+        assert_eq!(map.cell(0, 0, Regime::Chaos).map(|c| (c.count, c.runs)), Some((10, 10)));
+        assert_eq!(map.cell(1, 1, Regime::MagneticRotation).map(|c| (c.count, c.runs)), Some((10, 10)));
+        assert_eq!(map.cell(1, 0, Regime::Chaos).map(|c| c.runs), Some(0));
+        // A factor column and an input together.
+        let map = regime_map(&rows, "a", "cell").unwrap();
+        assert_eq!(map.y.centres, vec![0.0, 1.0]);
+        // Every input column names a value of every run.
+        assert!(crate::runs::INPUT_COLUMNS.iter().all(|c| rows[1].input(c).is_some()));
+        assert_eq!(rows[1].input("moment_z"), Some(20.0));
+        assert_eq!(rows[1].input("nope"), None);
     }
 
     #[test]
