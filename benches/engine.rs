@@ -167,9 +167,18 @@ fn radiating(
     )
 }
 
-/// The paper's orbit at an epoch (which radiation needs to place the Sun).
+/// The paper's orbit at an epoch (which radiation needs to place the Sun),
+/// its ascending node at 22:00 local time as Envisat's (right ascension
+/// 218.5 deg on 1 June 2013, the Sun's 68.5 plus 150): a third of each
+/// orbit in the Earth's shadow. (At the paper's node, 0 deg, the orbit's
+/// beta angle is beyond the shadow's reach in June, and a benchmark there
+/// never meets the shadow.)
 fn at_epoch() -> engine::OrbitElements {
-    engine::OrbitElements { epoch: Some("2013-06-01T00:00:00Z".into()), ..engine::OrbitElements::default() }
+    engine::OrbitElements {
+        epoch: Some("2013-06-01T00:00:00Z".into()),
+        raan0_deg: 218.5,
+        ..engine::OrbitElements::default()
+    }
 }
 
 /// 16 runs of `params` as [`inputs`] makes them, each started at its own

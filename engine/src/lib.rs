@@ -60,6 +60,7 @@ mod chebyshev;
 pub mod constants;
 pub mod diagnostics;
 pub mod dynamics;
+mod eclipse;
 pub mod field;
 
 pub mod initial;

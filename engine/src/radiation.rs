@@ -438,6 +438,13 @@ impl RadiationLanes<f64> {
     pub(crate) fn facet_count(&self) -> usize {
         self.facet_count
     }
+
+    /// The Earth's shadow's edges along `orbit` under this run's Sun
+    /// ([`crate::eclipse`]).
+    pub(crate) fn shadow_edges(&self, orbit: &crate::orbit::OrbitLanes<f64>) -> crate::eclipse::ShadowEdges {
+        let sun = crate::sun::SunLanes::new(self.sun.runs());
+        crate::eclipse::ShadowEdges::new(*orbit, sun, (self.earth.0, self.earth.1))
+    }
 }
 
 impl<R: Real> RadiationLanes<R> {

@@ -359,6 +359,9 @@ struct LaneRun {
     handover_days: Option<f64>,
     /// How the spin-averaged part failed, if it did: the run ends so.
     pending: Option<Outcome>,
+    /// With radiation, the Earth's shadow's edges, where a long step ends
+    /// ([`crate::eclipse`]).
+    shadow: Option<crate::eclipse::ShadowEdges>,
 }
 
 impl LaneRun {
@@ -431,12 +434,14 @@ impl LaneRun {
             prefix_stats,
             handover_days,
             pending,
+            shadow: model.radiation.as_ref().map(|r| r.shadow_edges(&model.orbit)),
         };
         (run, model, y, f0, first)
     }
 
     /// The next attempt, stepping exactly onto the next sample time, orbit
-    /// boundary or the horizon; or how the run ended.
+    /// boundary, the horizon or, for a long step with radiation, the
+    /// Earth's shadow's next edge; or how the run ended.
     #[inline]
     fn propose(&mut self) -> Result<Attempt, Outcome> {
         if let Some(outcome) = self.pending {
@@ -452,7 +457,11 @@ impl LaneRun {
         let (t_sample, t_orbit) =
             next_stops(self.horizon, self.sample_dt, self.next_sample, self.period, self.next_orbit);
         self.reach = (reached_from(t_sample), reached_from(t_orbit));
-        self.controller.propose(t, self.horizon.min(t_sample).min(t_orbit)).map_err(Outcome::of_step_error)
+        let mut stop = self.horizon.min(t_sample).min(t_orbit);
+        if let Some(shadow) = self.shadow.as_mut().filter(|s| s.applies(self.controller.next_step())) {
+            stop = stop.min(shadow.after(t));
+        }
+        self.controller.propose(t, stop).map_err(Outcome::of_step_error)
     }
 
     /// Whether the accepted step that ended at `self.t` is observed: at a

@@ -473,3 +473,62 @@ fn smooth_cylinders_give_the_scalar_bits_in_every_width() {
         check_every_width(&inputs);
     }
 }
+
+/// Slow runs with radiation end their long steps on the Earth's shadow's
+/// edges (engine::eclipse): beside fast runs that do not, and beside one
+/// another at other places on other orbits, every width gives the scalar
+/// bits; and the stops do what they are for, a slow run's steps are
+/// rarely rejected at the shadow.
+#[test]
+fn slow_runs_stop_at_the_shadow_s_edges_and_give_the_scalar_bits_in_every_width() {
+    let facet = |normal: [f64; 3], centroid: [f64; 3], area: f64| engine::radiation::Facet {
+        area_m2: area,
+        normal,
+        centroid_m: centroid,
+        absorbed: 0.7,
+        specular: 0.2,
+        diffuse: 0.1,
+        emissivity: (0.0, 0.0),
+    };
+    // A 2 m cube and a 16 m^2 panel on a 5 m arm along x.
+    let mut shape: Vec<_> = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]]
+        .into_iter()
+        .map(|n| facet(n, n, 4.0))
+        .collect();
+    shape.push(facet([0.0, 0.0, 1.0], [5.0, 0.0, 0.0], 16.0));
+    shape.push(facet([0.0, 0.0, -1.0], [5.0, 0.0, 0.0], 16.0));
+    let run = |raan_deg: f64, u0_deg: f64, altitude_km: f64, omega_deg_s: f64, days: f64| {
+        let elements = OrbitElements {
+            altitude_km,
+            inclination_deg: 98.4,
+            raan0_deg: raan_deg,
+            u0_deg,
+            epoch: Some("2013-06-01T00:00:00Z".into()),
+        };
+        let body = engine::Body {
+            inertia: Vector3::new(2750.0, 2570.0, 4070.0),
+            shape: shape.clone(),
+            ..Default::default()
+        };
+        let switches = ModelSwitches { radiation: true, ..ModelSwitches::default() };
+        let params = Params::new(&elements, body, DipoleField::default(), switches).expect("valid");
+        input(params, 30.0, 60.0, omega_deg_s, RunConfig { horizon_days: days, ..RunConfig::default() })
+    };
+    // Nodes at 22:00 local time (a third of each orbit in shadow) and
+    // elsewhere, slow (twice the orbital rate) and fast.
+    let inputs = vec![
+        run(218.5, 0.0, 765.0, 0.12, 1.0),
+        run(218.5, 100.0, 765.0, 2.0, 0.3),
+        run(300.0, 45.0, 600.0, 0.12, 0.8),
+        run(218.5, 200.0, 900.0, 0.1, 1.2),
+        run(150.0, 10.0, 765.0, 0.15, 0.6),
+        run(0.0, 0.0, 765.0, 0.12, 0.5),
+    ];
+    check_every_width(&inputs);
+    // Without the stops this run took 343 steps and 250 rejected attempts
+    // (measured); with them 258 and 93.
+    let slow = simulate(&inputs[0].params, &inputs[0].initial_state, &inputs[0].config);
+    let (steps, rejected) = (slow.stats.steps, slow.stats.rejected);
+    assert!(slow.per_orbit.orbits.iter().any(|o| o.shadow.mean > 0.2), "the run crosses the shadow");
+    assert!(steps + rejected < 400, "{steps} steps and {rejected} rejected attempts");
+}
