@@ -360,8 +360,13 @@ struct LaneRun {
     /// How the spin-averaged part failed, if it did: the run ends so.
     pending: Option<Outcome>,
     /// With radiation, the Earth's shadow's edges, where a long step ends
-    /// ([`crate::eclipse`]).
+    /// ([`crate::eclipse`]), and when the edge the step being attempted
+    /// stops at counts as reached (infinite when it stops at none): a
+    /// step that ends on an edge is observed, so that the per-orbit
+    /// trapezoids (the eclipse fraction among them) have a point at every
+    /// corner of the lit share.
     shadow: Option<crate::eclipse::ShadowEdges>,
+    edge_reach: f64,
 }
 
 impl LaneRun {
@@ -435,6 +440,7 @@ impl LaneRun {
             handover_days,
             pending,
             shadow: model.radiation.as_ref().map(|r| r.shadow_edges(&model.orbit)),
+            edge_reach: f64::INFINITY,
         };
         (run, model, y, f0, first)
     }
@@ -458,20 +464,27 @@ impl LaneRun {
             next_stops(self.horizon, self.sample_dt, self.next_sample, self.period, self.next_orbit);
         self.reach = (reached_from(t_sample), reached_from(t_orbit));
         let mut stop = self.horizon.min(t_sample).min(t_orbit);
+        self.edge_reach = f64::INFINITY;
         if let Some(shadow) = self.shadow.as_mut().filter(|s| s.applies(self.controller.next_step())) {
-            stop = stop.min(shadow.after(t));
+            let edge = shadow.after(t);
+            stop = stop.min(edge);
+            self.edge_reach = reached_from(edge);
         }
         self.controller.propose(t, stop).map_err(Outcome::of_step_error)
     }
 
     /// Whether the accepted step that ended at `self.t` is observed: at a
-    /// sample time, an orbit's end, or at least `min_spacing` after the
-    /// last observation (in the fast phase there are hundreds of steps per
-    /// orbit; the statistics need no more than OBSERVATIONS_PER_ORBIT).
+    /// sample time, an orbit's end, a shadow's edge it stopped at, or at
+    /// least `min_spacing` after the last observation (in the fast phase
+    /// there are hundreds of steps per orbit; the statistics need no more
+    /// than OBSERVATIONS_PER_ORBIT).
     #[inline]
     fn observes(&self) -> bool {
         let t = self.t;
-        self.at_sample() || self.at_orbit_end() || t - self.last_observed >= self.min_spacing
+        self.at_sample()
+            || self.at_orbit_end()
+            || t >= self.edge_reach
+            || t - self.last_observed >= self.min_spacing
     }
 
     /// Whether the accepted step that ended at `self.t` is at a sample time.

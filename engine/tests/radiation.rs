@@ -268,10 +268,11 @@ fn the_eclipse_shortens_with_the_beta_angle_as_the_shadow_s_geometry_says() {
     // acos(sqrt(1 - (R_E/r)^2) / cos(beta)) / pi of the orbit (the
     // cylinder's; the cone's umbra and half-lit penumbra change it by a
     // few tenths of a percent), none beyond asin(R_E / r). Each orbit's
-    // fraction is a trapezoid over the accepted steps, which cross the
-    // shadow's edges with steps of a minute or two: good to about 1% of the
-    // orbit, off the edges' timing, not the shadow's (at beta 0 the steps
-    // happen to fall well, within 0.1%).
+    // fraction is a trapezoid over the observed steps; these runs' steps
+    // are long, so each ends on the shadow's edges (engine::eclipse) and is
+    // observed there, and the trapezoid has a point at every corner of the
+    // lit share: within 0.3% of the orbit (it was 1.5%, off the edges'
+    // timing, when the steps crossed the edges).
     let r_e = engine::constants::EARTH_RADIUS_M;
     for beta_deg in [0.0f64, 30.0, 55.0, 80.0] {
         let elements = OrbitElements { raan0_deg: beta_deg, ..elements(0.0) };
@@ -292,7 +293,7 @@ fn the_eclipse_shortens_with_the_beta_angle_as_the_shadow_s_geometry_says() {
         for (i, o) in whole.iter().enumerate() {
             let eclipse = o.shadow.mean as f64;
             assert!(
-                (eclipse - expected).abs() < 1.5e-2,
+                (eclipse - expected).abs() < 3e-3,
                 "node {beta_deg}, beta {}, orbit {i}: {eclipse} vs {expected}",
                 beta.to_degrees()
             );
