@@ -68,6 +68,33 @@ fn mixed_runs(field: DipoleField, switches: ModelSwitches) -> Vec<RunInput> {
     ]
 }
 
+/// A flat facet of absorbed 0.7, specular 0.2 and diffuse 0.1, with its
+/// front and back emissivities.
+fn facet(
+    normal: [f64; 3],
+    centroid: [f64; 3],
+    area: f64,
+    emissivity: (f64, f64),
+) -> engine::radiation::Facet {
+    engine::radiation::Facet {
+        area_m2: area,
+        normal,
+        centroid_m: centroid,
+        absorbed: 0.7,
+        specular: 0.2,
+        diffuse: 0.1,
+        emissivity,
+    }
+}
+
+/// The +x, -x, +y and -y faces of a 2 m cube, each of `area`.
+fn cube_sides(area: f64, emissivity: (f64, f64)) -> Vec<engine::radiation::Facet> {
+    [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]]
+        .into_iter()
+        .map(|n| facet(n, n, area, emissivity))
+        .collect()
+}
+
 fn check_every_width(inputs: &[RunInput]) {
     // Which widths this check ran, past the harness's capture, for the log.
     {
@@ -324,19 +351,9 @@ fn radiation_gives_the_scalar_bits_in_every_width_through_the_shadows() {
     // batch fills with groups that add nothing.
     let panel = |tilt_deg: f64, split: bool| {
         let (s, c) = tilt_deg.to_radians().sin_cos();
-        let facet = |normal: [f64; 3], centroid: [f64; 3], area: f64| engine::radiation::Facet {
-            area_m2: area,
-            normal,
-            centroid_m: centroid,
-            absorbed: 0.7,
-            specular: 0.2,
-            diffuse: 0.1,
-            emissivity: (0.85, 0.4),
-        };
-        let mut shape: Vec<_> = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]]
-            .into_iter()
-            .map(|n| facet(n, n, 6.0))
-            .collect();
+        let facet =
+            |normal: [f64; 3], centroid: [f64; 3], area: f64| facet(normal, centroid, area, (0.85, 0.4));
+        let mut shape = cube_sides(6.0, (0.85, 0.4));
         shape.push(facet([0.0, -s, c], [0.0, 7.0, 0.0], 30.0));
         shape.push(facet([0.0, s, -c], [0.0, 7.0, 0.0], 30.0));
         if split {
@@ -481,22 +498,10 @@ fn smooth_cylinders_give_the_scalar_bits_in_every_width() {
 /// rarely rejected at the shadow.
 #[test]
 fn slow_runs_stop_at_the_shadow_s_edges_and_give_the_scalar_bits_in_every_width() {
-    let facet = |normal: [f64; 3], centroid: [f64; 3], area: f64| engine::radiation::Facet {
-        area_m2: area,
-        normal,
-        centroid_m: centroid,
-        absorbed: 0.7,
-        specular: 0.2,
-        diffuse: 0.1,
-        emissivity: (0.0, 0.0),
-    };
     // A 2 m cube and a 16 m^2 panel on a 5 m arm along x.
-    let mut shape: Vec<_> = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]]
-        .into_iter()
-        .map(|n| facet(n, n, 4.0))
-        .collect();
-    shape.push(facet([0.0, 0.0, 1.0], [5.0, 0.0, 0.0], 16.0));
-    shape.push(facet([0.0, 0.0, -1.0], [5.0, 0.0, 0.0], 16.0));
+    let mut shape = cube_sides(4.0, (0.0, 0.0));
+    shape.push(facet([0.0, 0.0, 1.0], [5.0, 0.0, 0.0], 16.0, (0.0, 0.0)));
+    shape.push(facet([0.0, 0.0, -1.0], [5.0, 0.0, 0.0], 16.0, (0.0, 0.0)));
     let run = |raan_deg: f64, u0_deg: f64, altitude_km: f64, omega_deg_s: f64, days: f64| {
         let elements = OrbitElements {
             altitude_km,
