@@ -40,7 +40,7 @@ pub fn plot_map(
         };
         Failure::Input(format!(
             "--map {factors}: {e}; {factors_named}; and every run's own inputs: {}",
-            analysis::runs::INPUT_COLUMNS.join(", ")
+            analysis::runs::input_columns().collect::<Vec<_>>().join(", ")
         ))
     })?;
     let table_format: TableFormat = crate::campaign::directory::CampaignDir::at(dir).format(None);

@@ -1,6 +1,7 @@
 //! One run's row: its status, its place in the design and its values.
 
 use super::RunFailure;
+use super::schema::{Get, INPUTS};
 use crate::regimes::Regime;
 
 /// Whether a run finished.
@@ -158,56 +159,28 @@ impl RunRow {
 
     /// The value of a column of runs.arrow that says what the run was
     /// given: a factor column ([`Self::factor`]), or one of the inputs
-    /// every run has ([`INPUT_COLUMNS`]: its cell, orbit, inertia, tensor,
+    /// every run has ([`input_columns`]: its cell, orbit, inertia, tensor,
     /// moment and initial spin), which is what a design of cells varies.
     pub fn input(&self, column: &str) -> Option<f64> {
         if let Some(v) = self.factor(column) {
             return Some(v);
         }
-        let [fxx, fyy, fzz, fxy, fxz, fyz] = self.tensor;
-        Some(match column {
-            "cell" => f64::from(self.position.cell),
-            "altitude_km" => self.altitude_km,
-            "inclination_deg" => self.inclination_deg,
-            "inertia_x" => self.inertia[0],
-            "inertia_y" => self.inertia[1],
-            "inertia_z" => self.inertia[2],
-            "f_xx" => fxx,
-            "f_yy" => fyy,
-            "f_zz" => fzz,
-            "f_xy" => fxy,
-            "f_xz" => fxz,
-            "f_yz" => fyz,
-            "moment_x" => self.moment[0],
-            "moment_y" => self.moment[1],
-            "moment_z" => self.moment[2],
-            "omega_initial_deg_s" => self.omega_initial_deg_s,
-            "rho0_deg" => self.rho0_deg,
-            "sigma0_deg" => self.sigma0_deg,
-            _ => return None,
-        })
+        if column == "cell" {
+            return Some(f64::from(self.position.cell));
+        }
+        given().find(|(name, _)| *name == column).map(|(_, get)| get(self))
     }
 }
 
+/// runs.arrow's input columns ([`INPUTS`]) but the horizon, which says how
+/// long a run ran, not what it was given.
+fn given() -> impl Iterator<Item = (&'static str, Get)> {
+    INPUTS.iter().filter(|(name, ..)| *name != "horizon_days").map(|(name, get, _)| (*name, *get))
+}
+
 /// The columns of runs.arrow that every run has and that say what it was
-/// given ([`RunRow::input`]), in the file's order.
-pub const INPUT_COLUMNS: [&str; 18] = [
-    "cell",
-    "altitude_km",
-    "inclination_deg",
-    "inertia_x",
-    "inertia_y",
-    "inertia_z",
-    "f_xx",
-    "f_yy",
-    "f_zz",
-    "f_xy",
-    "f_xz",
-    "f_yz",
-    "moment_x",
-    "moment_y",
-    "moment_z",
-    "omega_initial_deg_s",
-    "rho0_deg",
-    "sigma0_deg",
-];
+/// given ([`RunRow::input`]), in the file's order: `cell`, then the orbit,
+/// inertia, tensor, moment and initial spin.
+pub fn input_columns() -> impl Iterator<Item = &'static str> {
+    std::iter::once("cell").chain(given().map(|(name, _)| name))
+}

@@ -283,7 +283,9 @@ mod tests {
         let map = regime_map(&rows, "a", "cell").unwrap();
         assert_eq!(map.y.centres, vec![0.0, 1.0]);
         // Every input column names a value of every run.
-        assert!(crate::runs::INPUT_COLUMNS.iter().all(|c| rows[1].input(c).is_some()));
+        assert_eq!(crate::runs::input_columns().count(), 18);
+        assert!(crate::runs::input_columns().all(|c| rows[1].input(c).is_some()));
+        assert_eq!(rows[1].input("horizon_days"), None);
         assert_eq!(rows[1].input("moment_z"), Some(20.0));
         assert_eq!(rows[1].input("nope"), None);
     }
