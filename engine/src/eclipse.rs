@@ -40,7 +40,7 @@
 //! same bits.
 
 use crate::orbit::OrbitLanes;
-use crate::sun::SunLanes;
+use crate::sun::{ShadowTests, SunLanes};
 
 /// The stops apply when the proposed step is longer than this share of the
 /// orbit period (about two minutes in low orbit): far above a fast phase's
@@ -111,18 +111,16 @@ impl ShadowEdges {
 
     /// The shadow's two margins at `t`: `cos c - cos(a + b)` (positive
     /// once the Earth's disc cuts the Sun's) and `cos c - cos(b - a)`
-    /// (positive in the umbra), as [`crate::sun::lit_fraction_lanes`]
-    /// computes its tests.
+    /// (positive in the umbra), from the lit share's own tests
+    /// ([`ShadowTests`]).
     pub(crate) fn margins(&self, t: f64) -> [f64; 2] {
         let p = self.orbit.point(self.orbit.node_angle(t), t);
         let position = p.radial.scale(self.orbit.radius);
         let to_sun = self.sun.vector(t).minus(position);
         let ds = to_sun.dot(to_sun).sqrt();
-        let sin_a = crate::sun::SUN_RADIUS_M / ds;
-        let cos_a = (1.0 - sin_a * sin_a).sqrt();
-        let cos_c = -position.dot(to_sun) / (self.orbit.radius * ds);
-        let (sin_b, cos_b) = (self.sin_b, self.cos_b);
-        [cos_c - (cos_a * cos_b - sin_a * sin_b), cos_c - (cos_a * cos_b + sin_a * sin_b)]
+        let tests =
+            ShadowTests::of(-position.dot(to_sun), self.orbit.radius * ds, ds, self.sin_b, self.cos_b);
+        [tests.cos_c - tests.lit_to, tests.cos_c - tests.dark_from]
     }
 
     /// The first edge after `t0` within an orbit and a sixteenth, and the

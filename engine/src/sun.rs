@@ -258,6 +258,37 @@ fn acos_lanes<R: Real>(u: R) -> R {
     atan2((one - u * u).max(R::splat(0.0)).sqrt(), u)
 }
 
+/// The conical shadow's tests ([`lit_fraction_lanes`]): the Sun's apparent
+/// radius a (`sin_a`, `cos_a`), the cosine of the angle c between the
+/// Sun's centre and the Earth's, and the cosines `cos(a + b)` at or below
+/// which `cos c` is full light and `cos(b - a)` from which it is the umbra.
+/// The shadow's edges ([`crate::eclipse`]) are the roots of the same two.
+pub(crate) struct ShadowTests<R> {
+    pub(crate) sin_a: R,
+    pub(crate) cos_a: R,
+    pub(crate) cos_c: R,
+    pub(crate) lit_to: R,
+    pub(crate) dark_from: R,
+}
+
+impl<R: Real> ShadowTests<R> {
+    /// The tests for `toward` = -r . s (the satellite at r, the Sun at s
+    /// from it), `r_ds` = |r| |s|, `ds` = |s| and the Earth's disc
+    /// `(sin b, cos b)`.
+    #[inline(always)]
+    pub(crate) fn of(toward: R, r_ds: R, ds: R, sin_b: R, cos_b: R) -> Self {
+        let sin_a = R::splat(SUN_RADIUS_M) / ds;
+        let cos_a = (R::splat(1.0) - sin_a * sin_a).sqrt();
+        ShadowTests {
+            sin_a,
+            cos_a,
+            cos_c: toward / r_ds,
+            lit_to: cos_a * cos_b - sin_a * sin_b,
+            dark_from: cos_a * cos_b + sin_a * sin_b,
+        }
+    }
+}
+
 /// The lit share of the solar disc, lane by lane, for a satellite at
 /// `position` (m, inertial, `r` from the Earth's centre) with the Sun at
 /// `to_sun` from it (m, `ds` its length): the conical model of
@@ -300,14 +331,13 @@ pub(crate) fn lit_fraction_lanes<R: Real>(
     if surely_lit | surely_dark == R::ALL {
         return R::blend(surely_lit, zero, one);
     }
-    let sin_a = R::splat(SUN_RADIUS_M) / ds;
-    let cos_a = (one - sin_a * sin_a).sqrt();
-    let cos_c = toward / r_ds;
-    let lit = cos_c.le_bits(cos_a * cos_b - sin_a * sin_b);
+    let ShadowTests { sin_a, cos_a, cos_c, lit_to, dark_from } =
+        ShadowTests::of(toward, r_ds, ds, sin_b, cos_b);
+    let lit = cos_c.le_bits(lit_to);
     if lit == R::ALL {
         return one;
     }
-    let dark = (cos_a * cos_b + sin_a * sin_b).le_bits(cos_c) & !lit;
+    let dark = dark_from.le_bits(cos_c) & !lit;
     if dark == R::ALL {
         return zero;
     }
