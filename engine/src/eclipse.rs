@@ -100,13 +100,14 @@ impl ShadowEdges {
     }
 
     /// The first edge after `t` (s), infinite if none comes within the
-    /// next orbit (searched again once `t` is past that).
-    pub(crate) fn after(&mut self, t: f64) -> f64 {
+    /// next orbit (searched again once `t` is past that), and when it
+    /// counts as reached ([`crate::integrator::reached_from`]).
+    pub(crate) fn after(&mut self, t: f64) -> (f64, f64) {
         if t >= self.reach || t >= self.until {
             (self.next, self.until) = self.search(t + 10.0 * EDGE_TOLERANCE_S);
             self.reach = crate::integrator::reached_from(self.next);
         }
-        self.next
+        (self.next, self.reach)
     }
 
     /// The shadow's two margins at `t`: `cos c - cos(a + b)` (positive
@@ -254,7 +255,7 @@ mod tests {
             let mut t = 0.0;
             let mut found = Vec::new();
             while t < 3.0 * e.period {
-                let edge = e.after(t);
+                let (edge, _) = e.after(t);
                 if !edge.is_finite() {
                     t = e.until;
                     continue;

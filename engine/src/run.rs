@@ -466,9 +466,9 @@ impl LaneRun {
         let mut stop = self.horizon.min(t_sample).min(t_orbit);
         self.edge_reach = f64::INFINITY;
         if let Some(shadow) = self.shadow.as_mut().filter(|s| s.applies(self.controller.next_step())) {
-            let edge = shadow.after(t);
+            let edge;
+            (edge, self.edge_reach) = shadow.after(t);
             stop = stop.min(edge);
-            self.edge_reach = reached_from(edge);
         }
         self.controller.propose(t, stop).map_err(Outcome::of_step_error)
     }
