@@ -146,7 +146,7 @@ impl Params {
                 "self-shadowing needs the facets' outlines, which this shape does not have".into(),
             ));
         }
-        if self.orbit.radius_m > 1.0e9 {
+        if self.orbit.radius_m > crate::constants::RADIATION_MAX_RADIUS_M {
             return Err(ParamsError::Radiation(format!(
                 "radiation's shadow model holds below 1e9 m from the Earth's centre, not at {} m",
                 self.orbit.radius_m

@@ -430,3 +430,25 @@ fn a_smooth_cylinder_is_its_caps_and_one_side_and_is_refused_where_it_cannot_be(
     let e = refused("radiation = true\n", &smooth.replace("\"smooth\"", "2"));
     assert!(e.message.contains("must be 3 to 1000 or \"smooth\", got 2"), "{e}");
 }
+
+#[test]
+fn radiation_beyond_the_shadow_s_model_is_refused_at_the_altitude_or_drawn_again() {
+    // The engine's shadow holds within 1e9 m of the Earth's centre; every
+    // run of such a scenario failed, one by one, where the scenario is what
+    // is wrong.
+    let far = |altitude: &str, model: &str| {
+        scenario(model, PANEL).replace("altitude_km = 765", &format!("altitude_km = {altitude}"))
+    };
+    let text = far("1000000", "radiation = true\n");
+    let e = Plan::parse(&text, "r.toml").unwrap_err();
+    assert_eq!((e.key.as_str(), e.line), ("orbit.altitude_km", Some(8)), "{e}");
+    assert!(e.message.starts_with("must be at most 993621 km with [model] radiation, got 1000000 km"), "{e}");
+    // The highest allowed runs; without radiation the Hill sphere is the bound.
+    Plan::parse(&far("993621", "radiation = true\n"), "r.toml").unwrap().run(0).unwrap().params().unwrap();
+    Plan::parse(&far("1000000", ""), "r.toml").unwrap();
+    // Drawn across the bound: the draws beyond it are drawn again.
+    let s = Plan::parse(&far("{ uniform = [900000, 1100000] }", "radiation = true\n"), "r.toml").unwrap();
+    let runs = s.runs();
+    assert!(runs.iter().any(|r| r.redraws > 0), "half the draws are beyond");
+    assert!(runs.iter().all(|r| r.elements.altitude_km <= 993621.0 && r.params().is_ok()));
+}

@@ -682,6 +682,17 @@ impl ScenarioFile {
             );
             return e("orbit.altitude_km", message);
         }
+        let radius_m = engine::constants::EARTH_RADIUS_M + r.altitude_km * 1e3;
+        if self.model.radiation && radius_m > engine::constants::RADIATION_MAX_RADIUS_M {
+            let highest = ((engine::constants::RADIATION_MAX_RADIUS_M - engine::constants::EARTH_RADIUS_M)
+                / 1e3)
+                .floor();
+            let message = format!(
+                "must be at most {highest:.0} km with [model] radiation, got {} km: the Earth's shadow is modelled within 1e9 m of its centre (inside the umbra's tip, 1.4 million km)",
+                r.altitude_km
+            );
+            return e("orbit.altitude_km", message);
+        }
         if !(0.0..=180.0).contains(&r.inclination_deg) {
             return e("orbit.inclination_deg", format!("must be within 0..180, got {}", r.inclination_deg));
         }
