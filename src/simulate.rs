@@ -59,7 +59,7 @@ pub fn simulate_run(
     let start = Instant::now();
     let params = spec.params().map_err(|e| Failure::Input(format!("run {run}: {e}")))?;
     let (y0, config) = (&spec.initial_state, &spec.config);
-    let (result, record) = if torques {
+    let (mut result, record) = if torques {
         engine::diagnostics::simulate_with_torques(&params, y0, config, cancel).map(|(r, t)| (r, Some(t)))
     } else {
         engine::simulate_cancellable(&params, y0, config, cancel).map(|r| (r, None))
@@ -67,6 +67,9 @@ pub fn simulate_run(
     .ok_or_else(|| {
         Failure::Interrupted(format!("interrupted: run {run} of {} was stopped", loaded.source))
     })?;
+    // Each orbit's eclipse fraction from the orbit and the Sun, not from
+    // the steps' trapezoid, which a slow run's long steps make coarse.
+    engine::set_eclipse_fractions(&params, &mut result.per_orbit, result.final_t_s);
     let wall = start.elapsed().as_secs_f64();
     let status = result.outcome.reason().unwrap_or_else(|| "completed".into());
     let c = result.outcome.reason().is_none().then(|| {

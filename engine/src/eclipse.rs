@@ -215,6 +215,180 @@ impl ShadowEdges {
     }
 }
 
+/// Scan points per orbit period in [`ShadowEdges::dark_mean`], which must
+/// find every edge of an interval (a search for stops may miss a graze).
+const FINE_SCAN_PER_ORBIT: f64 = 32.0;
+
+/// Gauss-Legendre nodes across a penumbra in [`ShadowEdges::dark_mean`].
+const PENUMBRA_NODES: usize = 16;
+
+/// The Gauss-Legendre nodes and weights of [`PENUMBRA_NODES`] points on
+/// [-1, 1] (Newton's method on the Legendre polynomial).
+fn gauss_legendre() -> &'static [(f64, f64); PENUMBRA_NODES] {
+    static RULE: std::sync::OnceLock<[(f64, f64); PENUMBRA_NODES]> = std::sync::OnceLock::new();
+    RULE.get_or_init(|| {
+        let n = PENUMBRA_NODES;
+        std::array::from_fn(|i| {
+            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            let mut derivative = 1.0;
+            for _ in 0..100 {
+                // P_n(x) and P_n'(x) by the three-term recurrence.
+                let (mut p0, mut p1) = (1.0, x);
+                for k in 2..=n {
+                    (p0, p1) = (p1, ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64);
+                }
+                derivative = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                let dx = p1 / derivative;
+                x -= dx;
+                if dx.abs() < 1e-16 {
+                    break;
+                }
+            }
+            (x, 2.0 / ((1.0 - x * x) * derivative * derivative))
+        })
+    })
+}
+
+impl ShadowEdges {
+    /// The lit share of the Sun's disc at `t`, as the lanes compute it,
+    /// with the Earth's disc `earth` ([`crate::sun::earth_disc`]).
+    fn lit(&self, t: f64, earth: (f64, f64, f64, f64, f64)) -> f64 {
+        let p = self.orbit.point(self.orbit.node_angle(t), t);
+        let position = p.radial.scale(self.orbit.radius);
+        let to_sun = self.sun.vector(t).minus(position);
+        let ds = to_sun.dot(to_sun).sqrt();
+        crate::sun::lit_fraction_lanes(position, self.orbit.radius, to_sun, ds, earth)
+    }
+
+    /// The mean over `[t0, t1]` of the share of the Sun's disc the Earth
+    /// hides (1 - the lit share): the orbit's eclipse fraction over an
+    /// orbit. The interval is cut at every edge in it (a scan at 32nds of
+    /// an orbit, the roots of each change of sign, and of each graze: a
+    /// margin that comes nearer zero at a scan point than at both of its
+    /// neighbours, and whose parabola through the three comes near zero,
+    /// is followed to its extremum, which crosses zero or not),
+    /// so each piece is lit, umbra or penumbra throughout; the umbra's
+    /// pieces count whole and the penumbra's by Gauss-Legendre's rule of 16
+    /// nodes. It depends on the orbit and the Sun alone, not on the steps.
+    pub(crate) fn dark_mean(&self, t0: f64, t1: f64) -> f64 {
+        self.dark_mean_scanned(t0, t1, FINE_SCAN_PER_ORBIT)
+    }
+
+    /// [`Self::dark_mean`] with `scan` points an orbit (tests give fewer,
+    /// to find a graze between two).
+    #[allow(clippy::needless_range_loop)] // m indexes each scan point's pair of margins
+    fn dark_mean_scanned(&self, t0: f64, t1: f64, scan: f64) -> f64 {
+        let earth = crate::sun::earth_disc(self.orbit.radius);
+        if t1 <= t0 {
+            return 1.0 - self.lit(t0, earth);
+        }
+        let n = ((t1 - t0) / (self.period / scan)).ceil().max(2.0) as usize;
+        let at = |k: usize| if k == n { t1 } else { t0 + (t1 - t0) * k as f64 / n as f64 };
+        let g: Vec<[f64; 2]> = (0..=n).map(|k| self.margins(at(k))).collect();
+        let mut cuts = vec![t0, t1];
+        for m in 0..2 {
+            for k in 0..n {
+                if (g[k][m] > 0.0) != (g[k + 1][m] > 0.0) {
+                    cuts.push(self.root(m, (at(k), g[k][m]), (at(k + 1), g[k + 1][m])));
+                }
+            }
+            for k in 1..n {
+                let (before, here, after) = (g[k - 1][m], g[k][m], g[k + 1][m]);
+                let side = if here > 0.0 { -1.0 } else { 1.0 };
+                let same = (before > 0.0) == (here > 0.0) && (after > 0.0) == (here > 0.0);
+                if same && side * here >= side * before && side * here >= side * after {
+                    // The parabola's vertex through the three points (the
+                    // margins are smooth over a sixteenth of an orbit):
+                    // far from zero against the points' spread, no graze.
+                    let curvature = before - 2.0 * here + after;
+                    let vertex = if curvature == 0.0 {
+                        here
+                    } else {
+                        here - (after - before) * (after - before) / (8.0 * curvature)
+                    };
+                    let spread = (here - before).abs() + (here - after).abs();
+                    if side * vertex > -2.0 * spread {
+                        cuts.extend(self.graze(m, side, at(k - 1), at(k + 1)));
+                    }
+                }
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        let rule = gauss_legendre();
+        let mut dark = 0.0;
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if b - a <= 0.0 {
+                continue;
+            }
+            let [outer, umbra] = self.margins(0.5 * (a + b));
+            if outer <= 0.0 {
+                continue;
+            }
+            if umbra > 0.0 {
+                dark += b - a;
+                continue;
+            }
+            let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+            dark +=
+                half * rule.iter().map(|&(x, w)| w * (1.0 - self.lit(mid + half * x, earth))).sum::<f64>();
+        }
+        dark / (t1 - t0)
+    }
+
+    /// The two roots of margin `m` where, between `a` and `b`, it comes to
+    /// zero and goes back (a graze, from the side `-side` of zero), if it
+    /// does: the extremum by golden-section search, then a root on each
+    /// side of it.
+    fn graze(&self, m: usize, side: f64, mut a: f64, mut b: f64) -> Vec<f64> {
+        let (start, end) = (a, b);
+        let f = |t: f64| side * self.margins(t)[m];
+        let ratio = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
+        let (mut fc, mut fd) = (f(c), f(d));
+        while b - a > EDGE_TOLERANCE_S {
+            if fc > fd {
+                (b, d, fd) = (d, c, fc);
+                c = b - ratio * (b - a);
+                fc = f(c);
+            } else {
+                (a, c, fc) = (c, d, fd);
+                d = a + ratio * (b - a);
+                fd = f(d);
+            }
+        }
+        let top = 0.5 * (a + b);
+        let g = self.margins(top)[m];
+        if (g > 0.0) == (self.margins(start)[m] > 0.0) {
+            return Vec::new();
+        }
+        let (gs, ge) = (self.margins(start)[m], self.margins(end)[m]);
+        vec![self.root(m, (start, gs), (top, g)), self.root(m, (top, g), (end, ge))]
+    }
+}
+
+/// Sets the eclipse fraction of each orbit of `series` (its shadow's mean)
+/// from the orbit and the Sun alone ([`ShadowEdges::dark_mean`]), for a
+/// run with radiation that ended at `end_s`: the run's own is a trapezoid
+/// over its steps, which a long step across a penumbra (a slow run's, at a
+/// graze) misses. Orbit `i` covers `[i P, (i + 1) P)`, the last one cut at
+/// the end. Nothing changes without radiation.
+pub fn set_eclipse_fractions(params: &crate::Params, series: &mut crate::stats::PerOrbitSeries, end_s: f64) {
+    if !params.switches().radiation {
+        return;
+    }
+    let Some(epoch) = params.epoch() else { return };
+    let orbit = OrbitLanes::from_orbit(params.orbit());
+    let sun = SunLanes::new(vec![crate::sun::SunTrack::new(epoch.julian_date() - crate::sun::J2000_JD)]);
+    let (sin_b, cos_b, ..) = crate::sun::earth_disc(params.orbit().radius_m);
+    let edges = ShadowEdges::new(orbit, sun, (sin_b, cos_b));
+    let period = series.period_s;
+    for (i, o) in series.orbits.iter_mut().enumerate() {
+        let (t0, t1) = (i as f64 * period, ((i + 1) as f64 * period).min(end_s));
+        o.shadow.mean = edges.dark_mean(t0, t1) as f32;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -297,5 +471,59 @@ mod tests {
                 assert_eq!(kinds.len(), 1, "raan {raan}: between {} and {}", w[0], w[1]);
             }
         }
+    }
+
+    /// The mean hidden share over the first orbit, by the midpoint rule at
+    /// 0.2 s (30,000 points) of the scalar conical model.
+    fn brute_dark(e: &ShadowEdges, jd0: f64) -> f64 {
+        let n = (e.period / 0.2).ceil() as usize;
+        let dt = e.period / n as f64;
+        (0..n).map(|k| 1.0 - lit(e, jd0, (k as f64 + 0.5) * dt)).sum::<f64>() / n as f64
+    }
+
+    #[test]
+    fn an_orbit_s_dark_share_is_the_conical_model_s_mean_at_a_graze_too() {
+        // Nodes with a long eclipse, none, and between them (by bisection
+        // on the brute mean) an orbit that only grazes the shadow, where the
+        // run's trapezoid over long steps was 15-30% off.
+        for raan in [218.5, 300.0, 0.0, 90.0, 180.0] {
+            let (e, jd0) = edges(raan);
+            let (exact, brute) = (e.dark_mean(0.0, e.period), brute_dark(&e, jd0));
+            assert!((exact - brute).abs() < 2e-6, "raan {raan}: {exact} vs {brute}");
+        }
+        let (mut lit_raan, mut dark_raan) = (0.0, 300.0);
+        let mut graze = None;
+        for _ in 0..30 {
+            let mid = 0.5 * (lit_raan + dark_raan);
+            let (e, jd0) = edges(mid);
+            let brute = brute_dark(&e, jd0);
+            if brute == 0.0 {
+                lit_raan = mid;
+            } else {
+                dark_raan = mid;
+                if brute < 2e-3 {
+                    graze = Some((e, brute));
+                    break;
+                }
+            }
+        }
+        let (e, brute) = graze.expect("an orbit that grazes the shadow");
+        let exact = e.dark_mean(0.0, e.period);
+        assert!((exact - brute).abs() < 2e-6 + 1e-3 * brute, "a graze: {exact} vs {brute}");
+        // Scanned at quarters, the graze lies between two scan points with
+        // no change of sign at them: the margin's extremum finds it.
+        let coarse = e.dark_mean_scanned(0.0, e.period, 4.0);
+        assert!(
+            (coarse - brute).abs() < 2e-6 + 1e-3 * brute,
+            "a graze, scanned at quarters: {coarse} vs {brute}"
+        );
+        // Part of an orbit, and an empty interval (the share there).
+        let (e, jd0) = edges(218.5);
+        let (t0, t1) = (0.3 * e.period, 0.9 * e.period);
+        let n = 20_000;
+        let dt = (t1 - t0) / n as f64;
+        let brute = (0..n).map(|k| 1.0 - lit(&e, jd0, t0 + (k as f64 + 0.5) * dt)).sum::<f64>() / n as f64;
+        assert!((e.dark_mean(t0, t1) - brute).abs() < 2e-6, "{} vs {brute}", e.dark_mean(t0, t1));
+        assert!((e.dark_mean(t0, t0) - (1.0 - lit(&e, jd0, t0))).abs() < 1e-12);
     }
 }

@@ -91,6 +91,7 @@ pub mod bench {
 }
 pub use body::{Body, BodyError, TYPICAL_TENSOR_SCALE};
 pub use dynamics::{Params, ParamsError, StateVector};
+pub use eclipse::set_eclipse_fractions;
 pub use field::{DipoleField, DipoleKind};
 pub use kernel::BatchKind;
 pub use model::ModelSwitches;
