@@ -173,6 +173,18 @@ fn simulate_torques_adds_each_torque_the_sun_and_per_orbit_rms_and_draws_them() 
         assert!(dir.join(format!("torques.{ext}")).is_file());
         assert!(dir.join(format!("torques-torques.{ext}")).is_file(), "the torques' {ext}");
     }
+    // Its key is a row under the plot, below the time axis's name (a box
+    // in the corner hid the largest torque's line along the top).
+    let svg = std::fs::read_to_string(dir.join("torques-torques.svg")).unwrap();
+    let y_of = |label: &str| -> f64 {
+        let at = svg.find(&format!("\n{label}\n")).unwrap_or_else(|| panic!("{label} in the figure"));
+        let tag = &svg[svg[..at].rfind("<text").unwrap()..at];
+        tag.split("y=\"").nth(1).and_then(|v| v.split('"').next()).unwrap().parse().unwrap()
+    };
+    // (No residual moment here: its torque is zero, and not drawn on a log axis.)
+    for label in ["gravity gradient", "eddy currents", "radiation"] {
+        assert!(y_of(label) > y_of("t (days)"), "{label}'s key under the axis");
+    }
     let svg = std::fs::read_to_string(dir.join("torques-torques.svg")).unwrap();
     assert!(
         svg.contains("RMS over each orbit") && svg.contains("eddy currents") && svg.contains("radiation")

@@ -453,6 +453,9 @@ pub(super) fn draw_torques<DB: DrawingBackend>(
         if series.iter().all(|s| s.per_orbit) { "RMS over each orbit" } else { "magnitude at each sample" };
     let (top, body) = root.split_vertically(40);
     top.titled(&format!("run {run} of {name}: the torques, {how}"), ("sans-serif", 22)).map_err(err)?;
+    // The key in a row under the plot: a box over it hid the largest
+    // torque's line, which runs along the top.
+    let (body, key) = body.split_vertically(body.dim_in_pixel().1 as i32 - LEGEND_ROW as i32);
     let t_max = tr.t.iter().copied().filter(|t| t.is_finite()).fold(0.0, f64::max).max(1e-9);
     let values = series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
     let (lo, hi) = values.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
@@ -480,24 +483,17 @@ pub(super) fn draw_torques<DB: DrawingBackend>(
         draw_years_axis(&mut chart)?;
     }
     for s in series {
-        let style = s.colour.stroke_width(2);
         if s.per_orbit {
             chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), style))
-                .map_err(err)?
-                .label(s.label)
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], style));
+                .draw_series(LineSeries::new(s.points.iter().copied(), s.colour.stroke_width(2)))
+                .map_err(err)?;
         } else {
             let colour = s.colour;
-            chart
-                .draw_series(s.points.iter().map(|p| Circle::new(*p, 2, colour.filled())))
-                .map_err(err)?
-                .label(s.label)
-                .legend(move |(x, y)| Circle::new((x + 12, y), 4, colour.filled()));
+            chart.draw_series(s.points.iter().map(|p| Circle::new(*p, 2, colour.filled()))).map_err(err)?;
         }
     }
-    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
-    Ok(())
+    let entries: Vec<(&str, RGBColor)> = series.iter().map(|s| (s.label, s.colour)).collect();
+    key_row(&key, &entries, series.iter().all(|s| s.per_orbit))
 }
 
 #[cfg(test)]

@@ -83,17 +83,33 @@ pub(super) fn legend_row<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     regimes: &[Regime],
 ) -> DrawResult {
+    let entries: Vec<(&str, RGBColor)> = regimes.iter().map(|r| (r.name(), colour(*r))).collect();
+    key_row(area, &entries, false)
+}
+
+/// A key of `entries` (name, colour) as one row, centred in `area`: each a
+/// short line (`lines`) or a point, then its name.
+pub(super) fn key_row<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(&str, RGBColor)],
+    lines: bool,
+) -> DrawResult {
     let font: TextStyle = ("sans-serif", 15).into_font().into();
-    let widths: Vec<i32> = regimes
+    let mark = if lines { 24 } else { 0 };
+    let widths: Vec<i32> = entries
         .iter()
-        .map(|r| area.estimate_text_size(r.name(), &font).map_or(120, |(w, _)| w as i32) + 44)
+        .map(|(name, _)| area.estimate_text_size(name, &font).map_or(120, |(w, _)| w as i32) + 44 + mark)
         .collect();
     let (w, h) = area.dim_in_pixel();
     let mut x = (w as i32 - widths.iter().sum::<i32>()).max(0) / 2;
     let y = h as i32 / 2;
-    for (regime, width) in regimes.iter().zip(widths) {
-        area.draw(&Circle::new((x + 8, y), 4, colour(*regime).filled())).map_err(err)?;
-        area.draw(&Text::new(regime.name(), (x + 18, y - 8), font.clone())).map_err(err)?;
+    for ((name, c), width) in entries.iter().zip(widths) {
+        if lines {
+            area.draw(&PathElement::new([(x, y), (x + 24, y)], c.stroke_width(2))).map_err(err)?;
+        } else {
+            area.draw(&Circle::new((x + 8, y), 4, c.filled())).map_err(err)?;
+        }
+        area.draw(&Text::new(*name, (x + 18 + mark, y - 8), font.clone())).map_err(err)?;
         x += width;
     }
     Ok(())
