@@ -1,5 +1,6 @@
 //! The Earth's shadow's edges along a run's orbit, as stops for the step
-//! control.
+//! control, and each orbit's eclipse fraction from them
+//! ([`set_eclipse_fractions`]).
 //!
 //! The lit share of the Sun's disc ([`crate::sun::lit_fraction_lanes`]) is
 //! 1 in sunlight, falls to 0 across the penumbra and stays 0 in the umbra.
@@ -20,9 +21,9 @@
 //! Earth's seen from the satellite and a, b their apparent radii, computed
 //! as the lanes compute them. They depend on the orbit and the Sun alone
 //! (not on the attitude), so they are found ahead: a scan of the coming
-//! orbit at sixteenths, then regula falsi (Illinois) to a tenth of a
-//! millisecond. A stop placed that close to a kink leaves it in a step
-//! only a tenth of a millisecond from the step's start, which the error
+//! orbit at sixteenths, then regula falsi (Illinois) to a millisecond
+//! ([`EDGE_TOLERANCE_S`]). A stop placed that close to a kink leaves it in
+//! a step only a millisecond from the step's start, which the error
 //! control does not notice.
 //!
 //! Steps in the fast phase are far shorter than the penumbra, and a stop
@@ -368,7 +369,8 @@ impl ShadowEdges {
 }
 
 /// Sets the eclipse fraction of each orbit of `series` (its shadow's mean)
-/// from the orbit and the Sun alone ([`ShadowEdges::dark_mean`]), for a
+/// from the orbit and the Sun alone (each orbit cut at the shadow's edges,
+/// its penumbra by Gauss-Legendre: `ShadowEdges::dark_mean`), for a
 /// run with radiation that ended at `end_s`: the run's own is a trapezoid
 /// over its steps, which a long step across a penumbra (a slow run's, at a
 /// graze) misses. Orbit `i` covers `[i P, (i + 1) P)`, the last one cut at
