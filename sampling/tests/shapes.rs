@@ -452,3 +452,34 @@ fn radiation_beyond_the_shadow_s_model_is_refused_at_the_altitude_or_drawn_again
     assert!(runs.iter().any(|r| r.redraws > 0), "half the draws are beyond");
     assert!(runs.iter().all(|r| r.elements.altitude_km <= 993621.0 && r.params().is_ok()));
 }
+
+#[test]
+fn a_cylinder_s_centre_of_mass_beyond_its_ends_is_refused_at_its_key_or_drawn_again() {
+    let cylinder = |offset: &str| {
+        format!(
+            "[body.shape]\nkind = \"cylinder\"\nradius_m = 1.2\nlength_m = 6.5\ncom_offset_m = {offset}\n"
+        )
+    };
+    let text = scenario("radiation = true\n", &cylinder("4"));
+    let e = Plan::parse(&text, "r.toml").unwrap_err();
+    let line = text.lines().position(|l| l == "com_offset_m = 4").map(|i| i + 1);
+    assert_eq!((e.key.as_str(), e.line), ("body.shape.com_offset_m", line), "{e}");
+    assert!(
+        e.message.starts_with("must be within -3.25..3.25 m, half the cylinder's length_m of 6.5 m"),
+        "{e}"
+    );
+    // At the end itself, and toward the other end, it runs.
+    for offset in ["3.25", "-3.25", "-1"] {
+        let s = Plan::parse(&scenario("radiation = true\n", &cylinder(offset)), "r.toml").unwrap();
+        s.run(0).unwrap().params().unwrap();
+    }
+    // Drawn across the ends: the draws beyond are drawn again.
+    let s =
+        Plan::parse(&scenario("radiation = true\n", &cylinder("{ uniform = [0, 5] }")), "r.toml").unwrap();
+    let runs = s.runs();
+    assert!(runs.iter().any(|r| r.redraws > 0), "a third of the draws are beyond the end");
+    for run in runs {
+        let Some(Value::Number(offset)) = run.factor(Factor::ComOffset) else { panic!() };
+        assert!((0.0..=3.25).contains(&offset), "{offset}");
+    }
+}

@@ -724,8 +724,22 @@ impl ScenarioFile {
                 return e("initial.nutation_azimuth_deg", format!("must be a finite number, got {psi}"));
             }
         }
-        if self.body.shape.is_some() {
+        if let Some(shape) = &self.body.shape {
             r.shape.check_optics()?;
+            // A cylinder is the whole body (a rocket stage): its centre of
+            // mass lies inside it.
+            let offset = r.shape.com_offset_m;
+            if let Some(length) = shape.length_m
+                && offset.abs() > 0.5 * length
+            {
+                return e(
+                    "body.shape.com_offset_m",
+                    format!(
+                        "must be within -{half}..{half} m, half the cylinder's length_m of {length} m (the centre of mass lies inside the cylinder), got {offset} m",
+                        half = 0.5 * length
+                    ),
+                );
+            }
         }
         self.body(r).validate().map_err(|err| {
             let key = match err {
