@@ -40,6 +40,7 @@
 //! proposed step), so every lane width, thread count and resume gives the
 //! same bits.
 
+use crate::lanes::V3;
 use crate::orbit::OrbitLanes;
 use crate::sun::{ShadowTests, SunLanes};
 
@@ -67,9 +68,8 @@ const DRIFT_S: f64 = 5.0;
 pub(crate) struct ShadowEdges {
     orbit: OrbitLanes<f64>,
     sun: SunLanes<f64>,
-    /// sin b and cos b of the Earth's apparent radius b from the orbit.
-    sin_b: f64,
-    cos_b: f64,
+    /// The Earth's disc seen from the orbit ([`crate::sun::earth_disc`]).
+    earth: (f64, f64, f64, f64, f64),
     /// The orbit's draconic period, s.
     period: f64,
     /// The next edge (s from the run's start; infinite when none comes
@@ -86,12 +86,12 @@ pub(crate) struct ShadowEdges {
 
 impl ShadowEdges {
     /// The edges along `orbit` of the Sun `sun` (one lane), with the
-    /// Earth's disc `(sin b, cos b)` seen from the orbit.
-    pub(crate) fn new(orbit: OrbitLanes<f64>, sun: SunLanes<f64>, (sin_b, cos_b): (f64, f64)) -> Self {
+    /// Earth's disc `earth` seen from the orbit.
+    pub(crate) fn new(orbit: OrbitLanes<f64>, sun: SunLanes<f64>, earth: (f64, f64, f64, f64, f64)) -> Self {
         let period = std::f64::consts::TAU / orbit.draconic_rate;
         let none = f64::NEG_INFINITY;
         let last = [(none, 0); 4];
-        ShadowEdges { orbit, sun, sin_b, cos_b, period, next: none, reach: none, until: none, last }
+        ShadowEdges { orbit, sun, earth, period, next: none, reach: none, until: none, last }
     }
 
     /// Whether a step of `h` s is long enough for the stops.
@@ -116,13 +116,19 @@ impl ShadowEdges {
     /// (positive in the umbra), from the lit share's own tests
     /// ([`ShadowTests`]).
     pub(crate) fn margins(&self, t: f64) -> [f64; 2] {
+        let (position, to_sun, ds) = self.sight(t);
+        let (sin_b, cos_b, ..) = self.earth;
+        let tests = ShadowTests::of(-position.dot(to_sun), self.orbit.radius * ds, ds, sin_b, cos_b);
+        [tests.cos_c - tests.lit_to, tests.cos_c - tests.dark_from]
+    }
+
+    /// The satellite's position at `t` (m, inertial), the vector from it
+    /// to the Sun and that vector's length, as the lanes compute them.
+    fn sight(&self, t: f64) -> (V3<f64>, V3<f64>, f64) {
         let p = self.orbit.point(self.orbit.node_angle(t), t);
         let position = p.radial.scale(self.orbit.radius);
         let to_sun = self.sun.vector(t).minus(position);
-        let ds = to_sun.dot(to_sun).sqrt();
-        let tests =
-            ShadowTests::of(-position.dot(to_sun), self.orbit.radius * ds, ds, self.sin_b, self.cos_b);
-        [tests.cos_c - tests.lit_to, tests.cos_c - tests.dark_from]
+        (position, to_sun, to_sun.dot(to_sun).sqrt())
     }
 
     /// The first edge after `t0` within an orbit and a sixteenth, and the
@@ -251,14 +257,10 @@ fn gauss_legendre() -> &'static [(f64, f64); PENUMBRA_NODES] {
 }
 
 impl ShadowEdges {
-    /// The lit share of the Sun's disc at `t`, as the lanes compute it,
-    /// with the Earth's disc `earth` ([`crate::sun::earth_disc`]).
-    fn lit(&self, t: f64, earth: (f64, f64, f64, f64, f64)) -> f64 {
-        let p = self.orbit.point(self.orbit.node_angle(t), t);
-        let position = p.radial.scale(self.orbit.radius);
-        let to_sun = self.sun.vector(t).minus(position);
-        let ds = to_sun.dot(to_sun).sqrt();
-        crate::sun::lit_fraction_lanes(position, self.orbit.radius, to_sun, ds, earth)
+    /// The lit share of the Sun's disc at `t`, as the lanes compute it.
+    fn lit(&self, t: f64) -> f64 {
+        let (position, to_sun, ds) = self.sight(t);
+        crate::sun::lit_fraction_lanes(position, self.orbit.radius, to_sun, ds, self.earth)
     }
 
     /// The mean over `[t0, t1]` of the share of the Sun's disc the Earth
@@ -279,9 +281,8 @@ impl ShadowEdges {
     /// to find a graze between two).
     #[allow(clippy::needless_range_loop)] // m indexes each scan point's pair of margins
     fn dark_mean_scanned(&self, t0: f64, t1: f64, scan: f64) -> f64 {
-        let earth = crate::sun::earth_disc(self.orbit.radius);
         if t1 <= t0 {
-            return 1.0 - self.lit(t0, earth);
+            return 1.0 - self.lit(t0);
         }
         let n = ((t1 - t0) / (self.period / scan)).ceil().max(2.0) as usize;
         let at = |k: usize| if k == n { t1 } else { t0 + (t1 - t0) * k as f64 / n as f64 };
@@ -309,7 +310,7 @@ impl ShadowEdges {
                     };
                     let spread = (here - before).abs() + (here - after).abs();
                     if side * vertex > -2.0 * spread {
-                        cuts.extend(self.graze(m, side, at(k - 1), at(k + 1)));
+                        cuts.extend(self.graze(m, side, (at(k - 1), before), (at(k + 1), after)));
                     }
                 }
             }
@@ -331,18 +332,17 @@ impl ShadowEdges {
                 continue;
             }
             let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
-            dark +=
-                half * rule.iter().map(|&(x, w)| w * (1.0 - self.lit(mid + half * x, earth))).sum::<f64>();
+            dark += half * rule.iter().map(|&(x, w)| w * (1.0 - self.lit(mid + half * x))).sum::<f64>();
         }
         dark / (t1 - t0)
     }
 
-    /// The two roots of margin `m` where, between `a` and `b`, it comes to
-    /// zero and goes back (a graze, from the side `-side` of zero), if it
-    /// does: the extremum by golden-section search, then a root on each
-    /// side of it.
-    fn graze(&self, m: usize, side: f64, mut a: f64, mut b: f64) -> Vec<f64> {
-        let (start, end) = (a, b);
+    /// The two roots of margin `m` where, between `start` and `end` (with
+    /// its values there, of one sign), it comes to zero and goes back (a
+    /// graze, from the side `-side` of zero), if it does: the extremum by
+    /// golden-section search, then a root on each side of it.
+    fn graze(&self, m: usize, side: f64, (start, gs): (f64, f64), (end, ge): (f64, f64)) -> Vec<f64> {
+        let (mut a, mut b) = (start, end);
         let f = |t: f64| side * self.margins(t)[m];
         let ratio = 0.5 * (5f64.sqrt() - 1.0);
         let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
@@ -360,10 +360,9 @@ impl ShadowEdges {
         }
         let top = 0.5 * (a + b);
         let g = self.margins(top)[m];
-        if (g > 0.0) == (self.margins(start)[m] > 0.0) {
+        if (g > 0.0) == (gs > 0.0) {
             return Vec::new();
         }
-        let (gs, ge) = (self.margins(start)[m], self.margins(end)[m]);
         vec![self.root(m, (start, gs), (top, g)), self.root(m, (top, g), (end, ge))]
     }
 }
@@ -380,10 +379,12 @@ pub fn set_eclipse_fractions(params: &crate::Params, series: &mut crate::stats::
         return;
     }
     let Some(epoch) = params.epoch() else { return };
-    let orbit = OrbitLanes::from_orbit(params.orbit());
-    let sun = SunLanes::new(vec![crate::sun::SunTrack::new(epoch.julian_date() - crate::sun::J2000_JD)]);
-    let (sin_b, cos_b, ..) = crate::sun::earth_disc(params.orbit().radius_m);
-    let edges = ShadowEdges::new(orbit, sun, (sin_b, cos_b));
+    // The Sun without the shape (a model of no facets), as the run's own
+    // edges are made.
+    let days0 = epoch.julian_date() - crate::sun::J2000_JD;
+    let sunlight =
+        crate::radiation::RadiationLanes::new(&[], &[], None, false, days0, params.orbit().radius_m);
+    let edges = sunlight.shadow_edges(&OrbitLanes::from_orbit(params.orbit()));
     let period = series.period_s;
     for (i, o) in series.orbits.iter_mut().enumerate() {
         let (t0, t1) = (i as f64 * period, ((i + 1) as f64 * period).min(end_s));
@@ -409,8 +410,8 @@ mod tests {
         let orbit = Orbit::new(&elements);
         let jd0 = Epoch::parse("2013-06-01T00:00:00Z").unwrap().julian_date();
         let sun = SunLanes::new(vec![SunTrack::new(jd0 - 2_451_545.0)]);
-        let (sin_b, cos_b, ..) = crate::sun::earth_disc(orbit.radius_m);
-        (ShadowEdges::new(OrbitLanes::from_orbit(&orbit), sun, (sin_b, cos_b)), jd0)
+        let earth = crate::sun::earth_disc(orbit.radius_m);
+        (ShadowEdges::new(OrbitLanes::from_orbit(&orbit), sun, earth), jd0)
     }
 
     /// The lit share at `t` as the conical model gives it (the scalar

@@ -443,7 +443,7 @@ impl RadiationLanes<f64> {
     /// ([`crate::eclipse`]).
     pub(crate) fn shadow_edges(&self, orbit: &crate::orbit::OrbitLanes<f64>) -> crate::eclipse::ShadowEdges {
         let sun = crate::sun::SunLanes::new(self.sun.runs());
-        crate::eclipse::ShadowEdges::new(*orbit, sun, (self.earth.0, self.earth.1))
+        crate::eclipse::ShadowEdges::new(*orbit, sun, self.earth)
     }
 }
 
