@@ -36,8 +36,13 @@ pub const MAX_ALTITUDE_KM: f64 = 1.5e6;
 /// The farthest from the Earth's centre that radiation may be switched
 /// on, m: the lanes' shadow takes the Earth's disc to look larger than the
 /// Sun's, which holds inside the umbra's tip (1.4 million km); rounded
-/// down. An altitude of at most 993,621 km.
+/// down.
 pub const RADIATION_MAX_RADIUS_M: f64 = 1.0e9;
+
+/// The highest orbit radiation may be switched on for, km above the
+/// surface: [`RADIATION_MAX_RADIUS_M`] less the Earth's radius, 993,621.755
+/// km.
+pub const RADIATION_MAX_ALTITUDE_KM: f64 = (RADIATION_MAX_RADIUS_M - EARTH_RADIUS_M) / 1e3;
 
 /// The dipole field's constant mu_0 mu_E / (4 pi), T m^3.
 pub const DIPOLE_CONSTANT: f64 = MU_0 * EARTH_DIPOLE_A_M2 / (4.0 * std::f64::consts::PI);

@@ -34,9 +34,10 @@ pub fn plot_map(
     let (rows, _, provenance) = crate::aggregates::read_whole_campaign(dir)?;
     let map = regime_map(&rows, x, y).map_err(|e| {
         let columns = analysis::runs::factor_columns(&rows);
-        let factors_named = match columns.is_empty() {
-            true => "this campaign has no factor columns".to_string(),
-            false => format!("the factor columns of this campaign: {}", columns.join(", ")),
+        let factors_named = if columns.is_empty() {
+            "this campaign has no factor columns".to_string()
+        } else {
+            format!("the factor columns of this campaign: {}", columns.join(", "))
         };
         Failure::Input(format!(
             "--map {factors}: {e}; {factors_named}; and every run's own inputs: {}",

@@ -682,13 +682,10 @@ impl ScenarioFile {
             );
             return e("orbit.altitude_km", message);
         }
-        let radius_m = engine::constants::EARTH_RADIUS_M + r.altitude_km * 1e3;
-        if self.model.radiation && radius_m > engine::constants::RADIATION_MAX_RADIUS_M {
-            let highest = ((engine::constants::RADIATION_MAX_RADIUS_M - engine::constants::EARTH_RADIUS_M)
-                / 1e3)
-                .floor();
+        if self.model.radiation && r.altitude_km > engine::constants::RADIATION_MAX_ALTITUDE_KM {
             let message = format!(
-                "must be at most {highest:.0} km with [model] radiation, got {} km: the Earth's shadow is modelled within 1e9 m of its centre (inside the umbra's tip, 1.4 million km)",
+                "must be at most {:.0} km with [model] radiation, got {} km: the Earth's shadow is modelled within 1e9 m of its centre (inside the umbra's tip, 1.4 million km)",
+                engine::constants::RADIATION_MAX_ALTITUDE_KM.floor(),
                 r.altitude_km
             );
             return e("orbit.altitude_km", message);
